@@ -1,0 +1,109 @@
+// Shared by every SPH pass: the particle and parameter structs (mirrored by #[repr(C)] structs in
+// src/sim/params.rs), the Müller 2003 kernels and the uniform grid helpers.
+
+const WORKGROUP_SIZE: u32 = 64u;
+
+struct Particle {
+    position: vec3<f32>,
+    id: u32,
+    velocity: vec3<f32>,
+    density: f32,
+    pressure: f32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+struct SimParams {
+    domain_min: vec3<f32>,
+    particle_count: u32,
+    domain_max: vec3<f32>,
+    cell_size: f32,
+    grid_dims: vec3<u32>,
+    cell_count: u32,
+    gravity: vec3<f32>,
+    dt: f32,
+    h: f32,
+    h2: f32,
+    mass: f32,
+    rest_density: f32,
+    stiffness: f32,
+    viscosity: f32,
+    restitution: f32,
+    wall_density_scale: f32,
+    poly6_coef: f32,
+    spiky_grad_coef: f32,
+    visc_laplacian_coef: f32,
+    wall_margin: f32,
+    clamp_negative_pressure: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: SimParams;
+
+// Thread index of a 1-D dispatch that may have been folded into two dimensions.
+fn linear_index(gid: vec3<u32>, num_workgroups: vec3<u32>) -> u32 {
+    return gid.x + gid.y * num_workgroups.x * WORKGROUP_SIZE;
+}
+
+// W_poly6 (paper eq. 9) of a squared distance.
+fn w_poly6(r2: f32) -> f32 {
+    if (r2 >= params.h2) {
+        return 0.0;
+    }
+    let d = params.h2 - r2;
+    return params.poly6_coef * d * d * d;
+}
+
+// Magnitude of grad W_spiky (eq. 10, with Müller's 1/h^6 normalisation) along the unit vector
+// from j to i; the force pushes i away from j.
+fn spiky_grad_magnitude(r: f32) -> f32 {
+    let d = params.h - r;
+    return params.spiky_grad_coef * d * d;
+}
+
+// Laplacian of W_viscosity (the paper's eq. 11).
+fn visc_laplacian(r: f32) -> f32 {
+    return params.visc_laplacian_coef * (params.h - r);
+}
+
+// Grid cell of a position. Positions outside the grid (or non-finite) are clamped into the
+// nearest edge cell, so a particle is never lost by the sort.
+fn cell_coord(p: vec3<f32>) -> vec3<i32> {
+    let c = vec3<i32>(floor((p - params.domain_min) / params.cell_size));
+    return clamp(c, vec3<i32>(0), vec3<i32>(params.grid_dims) - vec3<i32>(1));
+}
+
+fn cell_index(c: vec3<i32>) -> u32 {
+    let d = params.grid_dims;
+    return u32(c.x) + d.x * (u32(c.y) + d.y * u32(c.z));
+}
+
+fn hash_u32(x: u32) -> u32 {
+    var v = x;
+    v ^= v >> 16u;
+    v *= 0x7feb352du;
+    v ^= v >> 15u;
+    v *= 0x846ca68bu;
+    v ^= v >> 16u;
+    return v;
+}
+
+// Unit direction from particle b to particle a when the two coincide: a fixed pseudo-random
+// direction per pair, antisymmetric in (a, b), so coincident particles separate instead of
+// producing 0/0.
+fn coincident_direction(a: u32, b: u32) -> vec3<f32> {
+    let lo = min(a, b);
+    let hi = max(a, b);
+    let hsh = hash_u32(lo * 0x9e3779b9u ^ hash_u32(hi));
+    let u = f32(hsh & 0xffffu) / 65535.0;
+    let v = f32(hsh >> 16u) / 65535.0;
+    let z = 2.0 * u - 1.0;
+    let phi = 6.2831853 * v;
+    let s = sqrt(max(0.0, 1.0 - z * z));
+    let dir = vec3<f32>(s * cos(phi), s * sin(phi), z);
+    return select(-dir, dir, a < b);
+}
+

@@ -1,0 +1,65 @@
+// Density (paper eq. 4, W_poly6) over the 27 surrounding cells, plus the paper's pseudo wall
+// particle (section 3.1.4); then pressure from the selected equation of state.
+
+// 0: Yan et al. 2009 (eq. 6), 1: ideal gas (eq. 5).
+override EOS: u32 = 0u;
+// The paper's ablation: search all particles instead of the grid.
+override ALL_PAIRS: bool = false;
+
+@group(0) @binding(1) var<storage, read_write> particles: array<Particle>;
+
+// One pseudo wall particle per wall within the kernel radius, weighted by wall_density_scale.
+fn wall_density(x: vec3<f32>) -> f32 {
+    let to_min = x - params.domain_min;
+    let to_max = params.domain_max - x;
+    var w = 0.0;
+    for (var axis = 0u; axis < 3u; axis++) {
+        w += w_poly6(to_min[axis] * to_min[axis]);
+        w += w_poly6(to_max[axis] * to_max[axis]);
+    }
+    return params.wall_density_scale * params.mass * w;
+}
+
+fn pressure_of(density: f32) -> f32 {
+    var p: f32;
+    if (EOS == 1u) {
+        p = params.stiffness * (density - params.rest_density);
+    } else {
+        let ratio = density / params.rest_density;
+        p = params.stiffness * (ratio * ratio * ratio - 1.0);
+    }
+    if (params.clamp_negative_pressure != 0u) {
+        p = max(p, 0.0);
+    }
+    return p;
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = linear_index(gid, nwg);
+    if (i >= params.particle_count) {
+        return;
+    }
+    let xi = particles[i].position;
+    var sum = 0.0;
+    if (ALL_PAIRS) {
+        for (var j = 0u; j < params.particle_count; j++) {
+            let r = xi - particles[j].position;
+            sum += w_poly6(dot(r, r));
+        }
+    } else {
+        let home = cell_coord(xi);
+        for (var dz = -1; dz <= 1; dz++) {
+            for (var dy = -1; dy <= 1; dy++) {
+                let range = row_range(home, dy, dz);
+                for (var j = range.start; j < range.end; j++) {
+                    let r = xi - particles[j].position;
+                    sum += w_poly6(dot(r, r));
+                }
+            }
+        }
+    }
+    let density = params.mass * sum + wall_density(xi);
+    particles[i].density = density;
+    particles[i].pressure = pressure_of(density);
+}

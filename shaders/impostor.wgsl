@@ -1,0 +1,82 @@
+// Sphere impostors: one camera-facing quad per particle, cut to a disc in the fragment shader,
+// lit as a sphere and given the sphere's true depth so overlapping particles sort correctly.
+// The colour map is the CPU twin in src/render/colormap.rs.
+
+struct RenderParams {
+    view: mat4x4<f32>,
+    proj: mat4x4<f32>,
+    radius: f32,
+    pressure_max: f32,
+    speed_max: f32,
+    _pad: f32,
+}
+
+@group(0) @binding(0) var<uniform> rp: RenderParams;
+
+const DARK_BLUE: vec3<f32> = vec3<f32>(0.02, 0.07, 0.32);
+const TURQUOISE: vec3<f32> = vec3<f32>(0.05, 0.62, 0.68);
+const LIGHT_BLUE: vec3<f32> = vec3<f32>(0.45, 0.72, 0.96);
+const NEAR_WHITE: vec3<f32> = vec3<f32>(0.93, 0.97, 1.0);
+// Light direction in view space (up, left, towards the viewer).
+const LIGHT: vec3<f32> = vec3<f32>(-0.4, 0.6, 0.7);
+
+fn particle_colour(pressure: f32, speed: f32) -> vec3<f32> {
+    let low_pressure = 1.0 - clamp(pressure / rp.pressure_max, 0.0, 1.0);
+    let fast = clamp(speed / rp.speed_max, 0.0, 1.0);
+    return DARK_BLUE * (1.0 - low_pressure) * (1.0 - fast)
+        + TURQUOISE * low_pressure * (1.0 - fast)
+        + LIGHT_BLUE * (1.0 - low_pressure) * fast
+        + NEAR_WHITE * low_pressure * fast;
+}
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) centre_view: vec3<f32>,
+    @location(2) colour: vec3<f32>,
+}
+
+@vertex
+fn vs_main(
+    @builtin(vertex_index) vertex: u32,
+    @location(0) position: vec3<f32>,
+    @location(1) velocity: vec3<f32>,
+    @location(2) pressure: f32,
+) -> VertexOut {
+    var corners = array<vec2<f32>, 6>(
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
+    );
+    let uv = corners[vertex];
+    let centre = (rp.view * vec4<f32>(position, 1.0)).xyz;
+    var out: VertexOut;
+    out.clip = rp.proj * vec4<f32>(centre + vec3<f32>(uv * rp.radius, 0.0), 1.0);
+    out.uv = uv;
+    out.centre_view = centre;
+    out.colour = particle_colour(pressure, length(velocity));
+    return out;
+}
+
+struct FragmentOut {
+    @location(0) colour: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> FragmentOut {
+    let d2 = dot(in.uv, in.uv);
+    if (d2 > 1.0) {
+        discard;
+    }
+    let normal = vec3<f32>(in.uv, sqrt(1.0 - d2));
+    let surface = in.centre_view + normal * rp.radius;
+    let clip = rp.proj * vec4<f32>(surface, 1.0);
+    let l = normalize(LIGHT);
+    let diffuse = max(dot(normal, l), 0.0);
+    let specular = pow(max(dot(reflect(-l, normal), vec3<f32>(0.0, 0.0, 1.0)), 0.0), 32.0);
+    let lit = in.colour * (0.45 + 0.55 * diffuse) + vec3<f32>(0.25 * specular);
+    var out: FragmentOut;
+    out.colour = vec4<f32>(clamp(lit, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+    out.depth = clip.z / clip.w;
+    return out;
+}

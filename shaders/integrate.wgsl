@@ -1,0 +1,28 @@
+// Gravity, symplectic Euler integration and the paper's box boundary: a particle that leaves the
+// box (shrunk by wall_margin) is put back on it and its outward velocity reflected with damping.
+
+@group(0) @binding(1) var<storage, read> sorted: array<Particle>;
+@group(0) @binding(2) var<storage, read> acceleration: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> integrated: array<Particle>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = linear_index(gid, nwg);
+    if (i >= params.particle_count) {
+        return;
+    }
+    var p = sorted[i];
+    let a = acceleration[i].xyz + params.gravity;
+    var v = p.velocity + params.dt * a;
+    var x = p.position + params.dt * v;
+
+    let lo = params.domain_min + vec3<f32>(params.wall_margin);
+    let hi = params.domain_max - vec3<f32>(params.wall_margin);
+    let outward = ((x < lo) & (v < vec3<f32>(0.0))) | ((x > hi) & (v > vec3<f32>(0.0)));
+    v = select(v, -params.restitution * v, outward);
+    x = clamp(x, lo, hi);
+
+    p.position = x;
+    p.velocity = v;
+    integrated[i] = p;
+}

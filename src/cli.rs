@@ -1,0 +1,233 @@
+//! The command line: a thin shell over the library.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context};
+use clap::{Args, Parser, Subcommand};
+
+use crate::bench::{bench_scene, markdown_table};
+use crate::gpu::GpuContext;
+use crate::run::{run_scene, RunOptions};
+use crate::scene::{Outputs, Scene};
+use crate::sim::NeighbourSearch;
+
+#[derive(Debug, Parser)]
+#[command(name = "wgsph", version, about = "Headless SPH fluid simulation and rendering on the GPU")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate a scene and write PNG frames, a GIF, VTK (.vtu + .pvd) and PLY files.
+    Run(RunArgs),
+    /// Print the GPU adapter, backend and limits.
+    Info,
+    /// Measure simulation throughput (particle-steps/s), grid search against all-pairs.
+    Bench(BenchArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scene file (TOML); without one the bundled default dam break runs.
+    pub scene: Option<PathBuf>,
+    /// Output folder [default: out/<scene name>].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write exactly N output frames (frame 0 is the initial state); sets the duration.
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
+    /// Image size, e.g. 800x600.
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+    /// Outputs to write, overriding the scene's [output] table: any of png,gif,vtk,ply or none.
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
+    pub outputs: Option<Vec<String>>,
+    /// Do not write PNG frames.
+    #[arg(long)]
+    pub no_png: bool,
+    /// Do not write the GIF.
+    #[arg(long)]
+    pub no_gif: bool,
+    /// Do not write VTK files.
+    #[arg(long)]
+    pub no_vtk: bool,
+    /// Do not write PLY files.
+    #[arg(long)]
+    pub no_ply: bool,
+    /// Hide the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Scene files to measure [default: the bundled dam break].
+    pub scenes: Vec<PathBuf>,
+    /// Timed steps per measurement.
+    #[arg(long, default_value_t = 100)]
+    pub steps: u32,
+    /// Untimed warm-up steps before each measurement.
+    #[arg(long, default_value_t = 5)]
+    pub warmup: u32,
+    /// Also measure the all-pairs neighbour search (the paper's ablation).
+    #[arg(long)]
+    pub all_pairs: bool,
+    /// Steps for the all-pairs measurement [default: --steps].
+    #[arg(long)]
+    pub all_pairs_steps: Option<u32>,
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match execute(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+pub fn execute(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Run(args) => run(args),
+        Command::Info => info(),
+        Command::Bench(args) => bench(args),
+    }
+}
+
+fn load_scene(path: Option<&PathBuf>) -> anyhow::Result<Scene> {
+    Ok(match path {
+        Some(path) => Scene::load(path)?,
+        None => Scene::default_scene(),
+    })
+}
+
+/// Parses `WxH`.
+pub fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
+    let parse = || -> Option<(u32, u32)> {
+        let (w, h) = text.split_once(['x', 'X'])?;
+        Some((w.trim().parse().ok()?, h.trim().parse().ok()?))
+    };
+    parse().with_context(|| format!("--size must look like 800x600, got {text:?}"))
+}
+
+/// The outputs after `--outputs` and the `--no-*` flags.
+pub fn choose_outputs(scene: Outputs, args: &RunArgs) -> anyhow::Result<Outputs> {
+    let mut outputs = scene;
+    if let Some(list) = &args.outputs {
+        outputs = Outputs {
+            png: false,
+            gif: false,
+            vtk: false,
+            ply: false,
+        };
+        for item in list {
+            match item.trim() {
+                "png" => outputs.png = true,
+                "gif" => outputs.gif = true,
+                "vtk" => outputs.vtk = true,
+                "ply" => outputs.ply = true,
+                "none" => {}
+                other => bail!("--outputs: unknown output {other:?}; valid: png, gif, vtk, ply, none"),
+            }
+        }
+    }
+    outputs.png &= !args.no_png;
+    outputs.gif &= !args.no_gif;
+    outputs.vtk &= !args.no_vtk;
+    outputs.ply &= !args.no_ply;
+    Ok(outputs)
+}
+
+fn run(args: RunArgs) -> anyhow::Result<()> {
+    let mut scene = load_scene(args.scene.as_ref())?;
+    if let Some(frames) = args.frames {
+        scene.set_frame_count(frames)?;
+    }
+    if let Some(size) = &args.size {
+        let (w, h) = parse_size(size)?;
+        scene.set_image_size(w, h)?;
+    }
+    let mut options = RunOptions::for_scene(&scene);
+    options.outputs = choose_outputs(scene.outputs, &args)?;
+    options.show_progress = !args.quiet;
+    if let Some(out) = args.out {
+        options.out_dir = out;
+    }
+    let ctx = GpuContext::new()?;
+    eprintln!(
+        "wgsph: {} on {}: {} frames of {} steps (dt {} s)",
+        scene.source.display(),
+        ctx.adapter_summary(),
+        scene.frame_count(),
+        scene.steps_per_frame(),
+        scene.dt
+    );
+    let summary = run_scene(&ctx, &scene, &options)?;
+    println!("{summary}");
+    Ok(())
+}
+
+fn info() -> anyhow::Result<()> {
+    let ctx = GpuContext::new()?;
+    let a = &ctx.adapter_info;
+    println!("adapter   {}", a.name);
+    println!("backend   {:?}", a.backend);
+    println!("type      {:?}", a.device_type);
+    println!("driver    {} {}", a.driver, a.driver_info);
+    let l = &ctx.limits;
+    println!("limits");
+    println!("  max_buffer_size                      {}", l.max_buffer_size);
+    println!(
+        "  max_storage_buffer_binding_size      {}",
+        l.max_storage_buffer_binding_size
+    );
+    println!(
+        "  max_storage_buffers_per_shader_stage {}",
+        l.max_storage_buffers_per_shader_stage
+    );
+    println!(
+        "  max_compute_workgroups_per_dimension {}",
+        l.max_compute_workgroups_per_dimension
+    );
+    println!(
+        "  max_compute_invocations_per_workgroup {}",
+        l.max_compute_invocations_per_workgroup
+    );
+    println!("  max_texture_dimension_2d             {}", l.max_texture_dimension_2d);
+    Ok(())
+}
+
+fn bench(args: BenchArgs) -> anyhow::Result<()> {
+    let scenes = if args.scenes.is_empty() {
+        vec![Scene::default_scene()]
+    } else {
+        args.scenes
+            .iter()
+            .map(|p| Scene::load(p))
+            .collect::<Result<Vec<_>, _>>()?
+    };
+    let ctx = GpuContext::new()?;
+    let mut results = Vec::new();
+    for scene in &scenes {
+        eprintln!("bench: {} (grid)", scene.name);
+        results.push(bench_scene(&ctx, scene, NeighbourSearch::Grid, args.warmup, args.steps)?);
+        if args.all_pairs {
+            eprintln!("bench: {} (all-pairs)", scene.name);
+            let steps = args.all_pairs_steps.unwrap_or(args.steps);
+            results.push(bench_scene(
+                &ctx,
+                scene,
+                NeighbourSearch::AllPairs,
+                args.warmup.min(1),
+                steps,
+            )?);
+        }
+    }
+    print!("{}", markdown_table(&ctx.adapter_summary(), &results));
+    Ok(())
+}

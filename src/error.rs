@@ -1,0 +1,59 @@
+//! Every user-facing failure, with the file, the key and a hint at what would be valid.
+
+use std::path::PathBuf;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("cannot read scene file {path}: {source}")]
+    SceneRead {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+
+    /// The TOML parser's message already names the key, line and column.
+    #[error("{path}: {message}")]
+    SceneParse { path: PathBuf, message: String },
+
+    #[error("{path}: `{key}` {problem}")]
+    SceneInvalid {
+        path: PathBuf,
+        key: String,
+        problem: String,
+    },
+
+    #[error("invalid option {option}: {problem}")]
+    InvalidOption { option: String, problem: String },
+
+    #[error(
+        "no GPU adapter found ({0}). On a machine without a GPU install Mesa's software Vulkan \
+         driver: `apt-get install -y mesa-vulkan-drivers libvulkan1`"
+    )]
+    NoAdapter(String),
+
+    #[error("the GPU device could not be created: {0}")]
+    Device(String),
+
+    #[error(
+        "the scene needs {needed} for {what}, but this adapter allows at most {allowed} bytes per \
+         storage buffer"
+    )]
+    TooLarge {
+        what: String,
+        needed: String,
+        allowed: u64,
+    },
+
+    #[error("GPU read-back failed: {0}")]
+    Readback(String),
+
+    #[error("output folder {path} cannot be used: {source}")]
+    OutputDir {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+
+    #[error("writing {path} failed: {message}")]
+    Write { path: PathBuf, message: String },
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,19 @@
+//! Writers for every output a scene can ask for. Each file is written under a temporary name and
+//! renamed into place, so a failed run never leaves a half-written file.
+
+mod atomic;
+pub mod gif;
+pub mod ply;
+pub mod png;
+pub mod vtk;
+
+pub use atomic::{write_atomically, AtomicFile};
+
+use crate::sim::params::Particle;
+
+/// The particles ordered by id, so every frame's file lists them in the same order.
+pub fn by_id(particles: &[Particle]) -> Vec<Particle> {
+    let mut sorted = particles.to_vec();
+    sorted.sort_by_key(|p| p.id);
+    sorted
+}

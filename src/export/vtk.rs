@@ -1,0 +1,94 @@
+//! VTK XML UnstructuredGrid (`.vtu`, one vertex cell per particle, zlib-compressed inline base64
+//! arrays) and the `.pvd` collection that makes a folder of frames a ParaView animation.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use vtkio::model::{
+    Attribute, Attributes, ByteOrder, CellType, Cells, DataSet, UnstructuredGridPiece, Version,
+    VertexNumbers, Vtk,
+};
+
+use crate::error::Result;
+use crate::export::atomic::io_error;
+use crate::export::{by_id, write_atomically};
+use crate::sim::params::Particle;
+
+/// The particle state as a vtkio model: points, vertex cells and the point arrays
+/// `id` (UInt32), `velocity`, `speed`, `density`, `pressure` (Float32), ordered by id.
+pub fn particles_to_vtk(particles: &[Particle], title: &str) -> Vtk {
+    let particles = by_id(particles);
+    let n = particles.len();
+    let points: Vec<f32> = particles.iter().flat_map(|p| p.position).collect();
+    let velocity: Vec<f32> = particles.iter().flat_map(|p| p.velocity).collect();
+    let arrays = vec![
+        Attribute::scalars("id", 1).with_data(particles.iter().map(|p| p.id).collect::<Vec<u32>>()),
+        Attribute::vectors("velocity").with_data(velocity),
+        Attribute::scalars("speed", 1)
+            .with_data(particles.iter().map(|p| p.speed()).collect::<Vec<f32>>()),
+        Attribute::scalars("density", 1)
+            .with_data(particles.iter().map(|p| p.density).collect::<Vec<f32>>()),
+        Attribute::scalars("pressure", 1)
+            .with_data(particles.iter().map(|p| p.pressure).collect::<Vec<f32>>()),
+    ];
+    Vtk {
+        version: Version::new_xml(1, 0),
+        title: title.to_string(),
+        byte_order: ByteOrder::LittleEndian,
+        file_path: None,
+        data: DataSet::inline(UnstructuredGridPiece {
+            points: points.into(),
+            cells: Cells {
+                cell_verts: VertexNumbers::XML {
+                    connectivity: (0..n as u64).collect(),
+                    offsets: (1..=n as u64).collect(),
+                },
+                types: vec![CellType::Vertex; n],
+            },
+            data: Attributes {
+                point: arrays,
+                cell: vec![],
+            },
+        }),
+    }
+}
+
+/// Writes one frame as `.vtu`.
+pub fn write_vtu(path: &Path, particles: &[Particle], title: &str) -> Result<PathBuf> {
+    let xml = particles_to_vtk(particles, title)
+        .try_into_xml_format(vtkio::xml::Compressor::ZLib, 1)
+        .map_err(|e| io_error(path, e))?;
+    write_atomically(path, |w| xml.write(w).map_err(|e| io_error(path, e)))
+}
+
+/// One `<DataSet>` of a `.pvd` collection: a simulated time and a file relative to the `.pvd`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PvdEntry {
+    pub time: f64,
+    pub file: String,
+}
+
+/// Writes the ParaView collection listing every frame with its simulated time.
+pub fn write_pvd(path: &Path, entries: &[PvdEntry]) -> Result<PathBuf> {
+    write_atomically(path, |w| {
+        let mut text = String::from(
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
+        );
+        for entry in entries {
+            text.push_str(&format!(
+                "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
+                entry.time,
+                xml_escape(&entry.file)
+            ));
+        }
+        text.push_str("  </Collection>\n</VTKFile>\n");
+        w.write_all(text.as_bytes()).map_err(|e| io_error(path, e))
+    })
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('"', "&quot;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}

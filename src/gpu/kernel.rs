@@ -1,0 +1,128 @@
+/// How a pass sees one of its buffers; the index in the slice is the binding number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Binding {
+    Uniform,
+    StorageRead,
+    StorageReadWrite,
+}
+
+/// A compute pipeline and its bind-group layout: code only, no buffers.
+pub struct Kernel {
+    pub pipeline: wgpu::ComputePipeline,
+    pub layout: wgpu::BindGroupLayout,
+    pub label: &'static str,
+}
+
+/// Workgroup size of every per-particle pass; must match `WORKGROUP_SIZE` in common.wgsl.
+pub const WORKGROUP_SIZE: u32 = 64;
+
+impl Kernel {
+    /// Compiles `source` with entry point `main`, specialised by pipeline-overridable
+    /// `constants`.
+    pub fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        source: &str,
+        bindings: &[Binding],
+        constants: &[(&str, f64)],
+    ) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(label),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupLayoutEntry {
+                binding: i as u32,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Buffer {
+                    ty: match b {
+                        Binding::Uniform => wgpu::BufferBindingType::Uniform,
+                        Binding::StorageRead => {
+                            wgpu::BufferBindingType::Storage { read_only: true }
+                        }
+                        Binding::StorageReadWrite => {
+                            wgpu::BufferBindingType::Storage { read_only: false }
+                        }
+                    },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            })
+            .collect();
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(label),
+            entries: &entries,
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(label),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants,
+                zero_initialize_workgroup_memory: true,
+            },
+            cache: None,
+        });
+        Self {
+            pipeline,
+            layout,
+            label,
+        }
+    }
+
+    /// A bind group with `buffers` at bindings 0, 1, 2, ... in order.
+    pub fn bind(&self, device: &wgpu::Device, buffers: &[&wgpu::Buffer]) -> wgpu::BindGroup {
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource: b.as_entire_binding(),
+            })
+            .collect();
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(self.label),
+            layout: &self.layout,
+            entries: &entries,
+        })
+    }
+
+    /// Records one dispatch of this kernel over `invocations` threads of `workgroup_size`.
+    pub fn dispatch(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        bind_group: &wgpu::BindGroup,
+        invocations: u32,
+        workgroup_size: u32,
+    ) {
+        let (x, y) = dispatch_size(invocations, workgroup_size);
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(self.label),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, bind_group, &[]);
+        pass.dispatch_workgroups(x, y, 1);
+    }
+}
+
+/// Workgroup counts (x, y) covering `invocations`, folded into a second dimension past the
+/// 65535-per-dimension limit. Shaders recover the linear index with `linear_index` in common.wgsl.
+pub fn dispatch_size(invocations: u32, workgroup_size: u32) -> (u32, u32) {
+    const MAX_PER_DIM: u32 = 65535;
+    let groups = invocations.div_ceil(workgroup_size).max(1);
+    if groups <= MAX_PER_DIM {
+        (groups, 1)
+    } else {
+        (MAX_PER_DIM, groups.div_ceil(MAX_PER_DIM))
+    }
+}

@@ -1,0 +1,13 @@
+//! GPU plumbing shared by the simulation and the renderer: the device, typed pipeline helpers and
+//! the one padded read-back helper.
+
+mod context;
+mod kernel;
+mod readback;
+
+pub use context::GpuContext;
+pub use kernel::{dispatch_size, Binding, Kernel, WORKGROUP_SIZE};
+pub use readback::{read_buffer, read_buffer_as, read_texture_rgba8};
+
+/// Shared WGSL: SPH kernels, the parameter block and grid helpers. Every pass is compiled with it.
+pub const COMMON_WGSL: &str = include_str!("../../shaders/common.wgsl");

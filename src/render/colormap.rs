@@ -1,0 +1,46 @@
+//! The paper's colour gradient, CPU twin of `particle_colour` in shaders/impostor.wgsl.
+//!
+//! Pressure and speed are weighted per RGB channel: a bilinear blend in (low pressure, speed)
+//! whose corners are the paper's four colours. Slow, high-pressure particles (deep inside) are
+//! dark blue; slow low-pressure ones turquoise; fast high-pressure ones light blue; fast
+//! low-pressure surface particles near white.
+
+pub const DARK_BLUE: [f32; 3] = [0.02, 0.07, 0.32];
+pub const TURQUOISE: [f32; 3] = [0.05, 0.62, 0.68];
+pub const LIGHT_BLUE: [f32; 3] = [0.45, 0.72, 0.96];
+pub const NEAR_WHITE: [f32; 3] = [0.93, 0.97, 1.0];
+
+/// Base colour (before shading) of a particle.
+pub fn particle_colour(pressure: f32, speed: f32, pressure_max: f32, speed_max: f32) -> [f32; 3] {
+    let low_pressure = 1.0 - (pressure / pressure_max).clamp(0.0, 1.0);
+    let fast = (speed / speed_max).clamp(0.0, 1.0);
+    let mut out = [0.0; 3];
+    for c in 0..3 {
+        out[c] = DARK_BLUE[c] * (1.0 - low_pressure) * (1.0 - fast)
+            + TURQUOISE[c] * low_pressure * (1.0 - fast)
+            + LIGHT_BLUE[c] * (1.0 - low_pressure) * fast
+            + NEAR_WHITE[c] * low_pressure * fast;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn corners_are_the_papers_colours() {
+        assert_eq!(particle_colour(1.0, 0.0, 1.0, 1.0), DARK_BLUE);
+        assert_eq!(particle_colour(0.0, 0.0, 1.0, 1.0), TURQUOISE);
+        assert_eq!(particle_colour(1.0, 1.0, 1.0, 1.0), LIGHT_BLUE);
+        assert_eq!(particle_colour(0.0, 1.0, 1.0, 1.0), NEAR_WHITE);
+    }
+
+    #[test]
+    fn faster_lower_pressure_is_lighter() {
+        let brightness = |c: [f32; 3]| c.iter().sum::<f32>();
+        let deep = particle_colour(0.9, 0.1, 1.0, 1.0);
+        let surface = particle_colour(0.1, 0.9, 1.0, 1.0);
+        assert!(brightness(surface) > brightness(deep));
+    }
+}

@@ -1,0 +1,8 @@
+//! Off-screen rendering: a perspective camera, sphere impostors coloured by pressure and speed,
+//! and read-back of the finished frame. No window and no surface.
+
+pub mod camera;
+pub mod colormap;
+mod impostors;
+
+pub use impostors::Renderer;

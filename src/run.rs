@@ -1,0 +1,201 @@
+//! A whole run: simulate, render and export every output frame of a scene.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::error::{Error, Result};
+use crate::export::{gif::GifWriter, ply, png, vtk};
+use crate::gpu::GpuContext;
+use crate::render::Renderer;
+use crate::scene::{Outputs, Scene};
+use crate::sim::{NeighbourSearch, Simulation};
+
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub out_dir: PathBuf,
+    pub outputs: Outputs,
+    pub show_progress: bool,
+}
+
+impl RunOptions {
+    /// `out/<scene name>/` with the scene's own outputs.
+    pub fn for_scene(scene: &Scene) -> Self {
+        Self {
+            out_dir: Path::new("out").join(&scene.name),
+            outputs: scene.outputs,
+            show_progress: true,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    pub adapter: String,
+    pub particles: u32,
+    pub frames: u32,
+    pub steps: u64,
+    pub simulated_time: f64,
+    pub wall_time: Duration,
+    pub out_dir: PathBuf,
+    pub files: Vec<PathBuf>,
+}
+
+impl RunSummary {
+    pub fn particle_steps_per_second(&self) -> f64 {
+        self.particles as f64 * self.steps as f64 / self.wall_time.as_secs_f64().max(1e-9)
+    }
+
+    pub fn files_with_extension(&self, ext: &str) -> usize {
+        self.files
+            .iter()
+            .filter(|f| f.extension().is_some_and(|e| e == ext))
+            .count()
+    }
+}
+
+impl std::fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "adapter          {}", self.adapter)?;
+        writeln!(f, "particles        {}", self.particles)?;
+        writeln!(f, "frames           {}", self.frames)?;
+        writeln!(f, "steps            {}", self.steps)?;
+        writeln!(f, "simulated time   {:.4} s", self.simulated_time)?;
+        writeln!(f, "wall time        {:.2} s", self.wall_time.as_secs_f64())?;
+        writeln!(
+            f,
+            "particle-steps/s {:.3e}",
+            self.particle_steps_per_second()
+        )?;
+        let kinds: Vec<String> = ["png", "gif", "vtu", "pvd", "ply"]
+            .iter()
+            .map(|ext| (ext, self.files_with_extension(ext)))
+            .filter(|(_, n)| *n > 0)
+            .map(|(ext, n)| format!("{n} {ext}"))
+            .collect();
+        write!(
+            f,
+            "files written    {} in {}",
+            if kinds.is_empty() {
+                "none".to_string()
+            } else {
+                kinds.join(", ")
+            },
+            self.out_dir.display()
+        )
+    }
+}
+
+fn make_dir(path: &Path) -> Result<()> {
+    std::fs::create_dir_all(path).map_err(|source| Error::OutputDir {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Frame file name shared by the PNG, VTU and PLY series.
+pub fn frame_file(frame: u32, ext: &str) -> String {
+    format!("frame_{frame:05}.{ext}")
+}
+
+/// Runs `scene` on `ctx` and writes the chosen outputs into `options.out_dir`.
+pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
+    let outputs = options.outputs;
+    let out = &options.out_dir;
+    make_dir(out)?;
+    for (wanted, sub) in [
+        (outputs.png, "frames"),
+        (outputs.vtk, "vtk"),
+        (outputs.ply, "ply"),
+    ] {
+        if wanted {
+            make_dir(&out.join(sub))?;
+        }
+    }
+
+    let start = Instant::now();
+    let mut sim = Simulation::new(ctx, scene, NeighbourSearch::Grid)?;
+    sim.prime(ctx);
+    let renderer = outputs.any_image().then(|| Renderer::new(ctx, scene));
+    let mut gif = match outputs.gif {
+        true => Some(GifWriter::create(
+            &out.join(format!("{}.gif", scene.name)),
+            scene.camera.width,
+            scene.camera.height,
+            scene.frame_rate,
+        )?),
+        false => None,
+    };
+
+    let frames = scene.frame_count();
+    let steps_per_frame = scene.steps_per_frame();
+    let progress = if options.show_progress {
+        ProgressBar::with_draw_target(Some(frames as u64), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    progress.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} frame {pos}/{len} (ETA {eta}) {msg}",
+        )
+        .expect("valid template"),
+    );
+
+    let mut files = Vec::new();
+    let mut pvd_entries = Vec::new();
+    for frame in 0..frames {
+        if frame > 0 {
+            sim.step(ctx, steps_per_frame);
+        }
+        if let Some(renderer) = &renderer {
+            let rgba = renderer.render(ctx, sim.particle_buffer(), sim.particle_count())?;
+            if outputs.png {
+                let path = out.join("frames").join(frame_file(frame, "png"));
+                files.push(png::write_png(&path, &rgba, renderer.width, renderer.height)?);
+            }
+            if let Some(gif) = gif.as_mut() {
+                gif.add_frame(&rgba)?;
+            }
+        }
+        if outputs.vtk || outputs.ply {
+            let particles = sim.read_particles(ctx)?;
+            if outputs.vtk {
+                let name = frame_file(frame, "vtu");
+                let title = format!("{} t={:.5}", scene.name, sim.simulated_time());
+                files.push(vtk::write_vtu(&out.join("vtk").join(&name), &particles, &title)?);
+                pvd_entries.push(vtk::PvdEntry {
+                    time: sim.simulated_time(),
+                    file: format!("vtk/{name}"),
+                });
+                // Rewritten each frame so an interrupted run still opens in ParaView.
+                vtk::write_pvd(&out.join(format!("{}.pvd", scene.name)), &pvd_entries)?;
+            }
+            if outputs.ply {
+                let path = out.join("ply").join(frame_file(frame, "ply"));
+                files.push(ply::write_ply(&path, &particles)?);
+            }
+        }
+        progress.set_message(format!("t = {:.3} s", sim.simulated_time()));
+        progress.inc(1);
+    }
+    ctx.wait_idle();
+    if outputs.vtk {
+        files.push(out.join(format!("{}.pvd", scene.name)));
+    }
+    if let Some(gif) = gif {
+        files.push(gif.finish()?);
+    }
+    progress.finish_and_clear();
+
+    Ok(RunSummary {
+        adapter: ctx.adapter_summary(),
+        particles: sim.particle_count(),
+        frames,
+        steps: sim.steps_done(),
+        simulated_time: sim.simulated_time(),
+        wall_time: start.elapsed(),
+        out_dir: out.clone(),
+        files,
+    })
+}

@@ -1,0 +1,617 @@
+//! Scene files: the TOML schema, its validation and the derived quantities a run needs.
+//!
+//! Parsing is strict: unknown keys are errors (the TOML parser names key, line and column), and
+//! every value is checked with a message that names the file, the key and what would be valid.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+
+/// The bundled default scene, so `wgsph run` works from any folder.
+pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/dam_break.toml");
+pub const DEFAULT_SCENE_NAME: &str = "scenes/dam_break.toml";
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    name: Option<String>,
+    domain: RawBox,
+    particles: RawParticles,
+    #[serde(rename = "fluid")]
+    fluids: Vec<RawFluid>,
+    material: RawMaterial,
+    #[serde(default = "default_gravity")]
+    gravity: [f32; 3],
+    time: RawTime,
+    #[serde(default)]
+    boundary: RawBoundary,
+    camera: RawCamera,
+    #[serde(default)]
+    render: RawRender,
+    #[serde(default)]
+    output: Outputs,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBox {
+    min: [f32; 3],
+    max: [f32; 3],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawParticles {
+    spacing: f32,
+    /// Kernel radius h in metres; give this or `kernel_radius_factor`, not both.
+    kernel_radius: Option<f32>,
+    /// Kernel radius as a multiple of the spacing.
+    kernel_radius_factor: Option<f32>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFluid {
+    min: [f32; 3],
+    max: [f32; 3],
+    #[serde(default)]
+    velocity: [f32; 3],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EquationOfState {
+    /// Yan et al. 2009, the paper's eq. 6: p = k((rho/rho0)^3 - 1).
+    Yan,
+    /// The ideal-gas form, the paper's eq. 5: p = k(rho - rho0).
+    IdealGas,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMaterial {
+    rest_density: f32,
+    stiffness: f32,
+    viscosity: f32,
+    #[serde(default = "default_eos")]
+    equation_of_state: EquationOfState,
+    #[serde(default = "default_true")]
+    clamp_negative_pressure: bool,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTime {
+    dt: f32,
+    duration: f32,
+    frame_rate: f32,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBoundary {
+    #[serde(default = "default_restitution")]
+    restitution: f32,
+    #[serde(default = "default_wall_density_scale")]
+    wall_density_scale: f32,
+}
+
+impl Default for RawBoundary {
+    fn default() -> Self {
+        Self {
+            restitution: default_restitution(),
+            wall_density_scale: default_wall_density_scale(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    position: [f32; 3],
+    target: [f32; 3],
+    #[serde(default = "default_up")]
+    up: [f32; 3],
+    #[serde(default = "default_fov")]
+    fov_degrees: f32,
+    #[serde(default = "default_width")]
+    width: u32,
+    #[serde(default = "default_height")]
+    height: u32,
+}
+
+#[derive(Debug, Clone, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawRender {
+    background: Option<[f32; 3]>,
+    /// Pressure shown darkest; defaults to rho0 * |g| * fluid height.
+    pressure_max: Option<f32>,
+    /// Speed shown lightest; defaults to sqrt(2 |g| fluid height).
+    speed_max: Option<f32>,
+    /// Sphere radius as a multiple of the spacing.
+    radius_factor: Option<f32>,
+}
+
+/// Which files a run writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    #[serde(default = "default_true")]
+    pub png: bool,
+    #[serde(default = "default_true")]
+    pub gif: bool,
+    #[serde(default = "default_true")]
+    pub vtk: bool,
+    #[serde(default = "default_true")]
+    pub ply: bool,
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Self {
+            png: true,
+            gif: true,
+            vtk: true,
+            ply: true,
+        }
+    }
+}
+
+impl Outputs {
+    pub fn any_image(&self) -> bool {
+        self.png || self.gif
+    }
+}
+
+fn default_gravity() -> [f32; 3] {
+    [0.0, -9.81, 0.0]
+}
+fn default_eos() -> EquationOfState {
+    EquationOfState::Yan
+}
+fn default_true() -> bool {
+    true
+}
+fn default_restitution() -> f32 {
+    0.3
+}
+fn default_wall_density_scale() -> f32 {
+    4.0
+}
+fn default_up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn default_fov() -> f32 {
+    45.0
+}
+fn default_width() -> u32 {
+    640
+}
+fn default_height() -> u32 {
+    480
+}
+
+/// An axis-aligned box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aabb {
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+impl Aabb {
+    pub fn size(&self) -> Vec3 {
+        self.max - self.min
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct FluidBlock {
+    pub region: Aabb,
+    pub velocity: Vec3,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    pub rest_density: f32,
+    pub stiffness: f32,
+    pub viscosity: f32,
+    pub equation_of_state: EquationOfState,
+    pub clamp_negative_pressure: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Boundary {
+    /// Fraction of the normal velocity kept after a wall impulse (0 = fully damped).
+    pub restitution: f32,
+    /// The paper's pseudo wall particle: one particle's density per nearby wall, times this.
+    pub wall_density_scale: f32,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Camera {
+    pub position: Vec3,
+    pub target: Vec3,
+    pub up: Vec3,
+    pub fov_degrees: f32,
+    pub width: u32,
+    pub height: u32,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderSettings {
+    pub background: Vec3,
+    pub pressure_max: f32,
+    pub speed_max: f32,
+    pub radius_factor: f32,
+}
+
+/// A validated scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub name: String,
+    pub source: PathBuf,
+    pub domain: Aabb,
+    pub spacing: f32,
+    pub kernel_radius: f32,
+    pub fluids: Vec<FluidBlock>,
+    pub material: Material,
+    pub gravity: Vec3,
+    pub dt: f32,
+    pub duration: f32,
+    pub frame_rate: f32,
+    pub boundary: Boundary,
+    pub camera: Camera,
+    pub render: RenderSettings,
+    pub outputs: Outputs,
+}
+
+/// The largest image side we accept; larger textures exceed common adapter limits.
+pub const MAX_IMAGE_SIDE: u32 = 8192;
+
+impl Scene {
+    /// Loads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::SceneRead {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml(&text, path)
+    }
+
+    /// The bundled default dam break.
+    pub fn default_scene() -> Self {
+        Self::from_toml(DEFAULT_SCENE_TOML, Path::new(DEFAULT_SCENE_NAME))
+            .expect("the bundled default scene is valid")
+    }
+
+    /// Parses and validates scene text; `path` is used for messages and the default name.
+    pub fn from_toml(text: &str, path: &Path) -> Result<Self> {
+        let raw: RawScene = toml::from_str(text).map_err(|e| Error::SceneParse {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        Validator { path }.scene(raw)
+    }
+
+    /// Number of output frames for the scene's duration (frame 0 is the initial state).
+    pub fn frame_count(&self) -> u32 {
+        (self.duration * self.frame_rate + 1e-4).floor() as u32 + 1
+    }
+
+    /// Simulation steps between two output frames.
+    pub fn steps_per_frame(&self) -> u32 {
+        ((1.0 / self.frame_rate) / self.dt).round().max(1.0) as u32
+    }
+
+    /// Overrides the image size (the CLI's `--size`).
+    pub fn set_image_size(&mut self, width: u32, height: u32) -> Result<()> {
+        let validator = Validator { path: &self.source };
+        validator.image_side("camera.width", width)?;
+        validator.image_side("camera.height", height)?;
+        self.camera.width = width;
+        self.camera.height = height;
+        Ok(())
+    }
+
+    /// Sets the duration so that exactly `frames` output frames are written (the CLI's `--frames`).
+    pub fn set_frame_count(&mut self, frames: u32) -> Result<()> {
+        if frames == 0 {
+            return Err(Error::InvalidOption {
+                option: "--frames".into(),
+                problem: "must be at least 1".into(),
+            });
+        }
+        self.duration = (frames - 1) as f32 / self.frame_rate;
+        Ok(())
+    }
+}
+
+struct Validator<'a> {
+    path: &'a Path,
+}
+
+impl Validator<'_> {
+    fn invalid(&self, key: &str, problem: impl Into<String>) -> Error {
+        Error::SceneInvalid {
+            path: self.path.to_path_buf(),
+            key: key.to_string(),
+            problem: problem.into(),
+        }
+    }
+
+    fn positive(&self, key: &str, value: f32) -> Result<f32> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(key, format!("must be a positive number, got {value}")))
+        }
+    }
+
+    fn non_negative(&self, key: &str, value: f32) -> Result<f32> {
+        if value.is_finite() && value >= 0.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(key, format!("must be zero or positive, got {value}")))
+        }
+    }
+
+    fn finite3(&self, key: &str, v: [f32; 3]) -> Result<Vec3> {
+        if v.iter().all(|c| c.is_finite()) {
+            Ok(Vec3::from(v))
+        } else {
+            Err(self.invalid(key, format!("must hold three finite numbers, got {v:?}")))
+        }
+    }
+
+    fn image_side(&self, key: &str, value: u32) -> Result<u32> {
+        if (1..=MAX_IMAGE_SIDE).contains(&value) {
+            Ok(value)
+        } else {
+            Err(self.invalid(
+                key,
+                format!("must be between 1 and {MAX_IMAGE_SIDE} pixels, got {value}"),
+            ))
+        }
+    }
+
+    fn aabb(&self, key: &str, raw: &RawBox) -> Result<Aabb> {
+        let min = self.finite3(&format!("{key}.min"), raw.min)?;
+        let max = self.finite3(&format!("{key}.max"), raw.max)?;
+        if !(max.cmpgt(min).all()) {
+            return Err(self.invalid(
+                key,
+                format!("needs max > min on every axis, got min {min:?} and max {max:?}"),
+            ));
+        }
+        Ok(Aabb { min, max })
+    }
+
+    fn scene(&self, raw: RawScene) -> Result<Scene> {
+        let name = match raw.name {
+            Some(name) => {
+                let valid = !name.is_empty()
+                    && name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+                if !valid {
+                    return Err(self.invalid(
+                        "name",
+                        format!("must be letters, digits, '_' or '-' (it names the output folder), got {name:?}"),
+                    ));
+                }
+                name
+            }
+            None => self
+                .path
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("scene")
+                .to_string(),
+        };
+
+        let domain = self.aabb("domain", &raw.domain)?;
+        let spacing = self.positive("particles.spacing", raw.particles.spacing)?;
+        let kernel_radius = match (
+            raw.particles.kernel_radius,
+            raw.particles.kernel_radius_factor,
+        ) {
+            (Some(_), Some(_)) => {
+                return Err(self.invalid(
+                    "particles.kernel_radius",
+                    "and `particles.kernel_radius_factor` are both given; give one of them",
+                ))
+            }
+            (Some(h), None) => self.positive("particles.kernel_radius", h)?,
+            (None, Some(f)) => self.positive("particles.kernel_radius_factor", f)? * spacing,
+            (None, None) => 2.0 * spacing,
+        };
+        if kernel_radius < spacing {
+            return Err(self.invalid(
+                "particles.kernel_radius",
+                format!(
+                    "must be at least the spacing ({spacing}) so particles see their neighbours, got {kernel_radius}"
+                ),
+            ));
+        }
+        let smallest_side = domain.size().min_element();
+        if kernel_radius > smallest_side {
+            return Err(self.invalid(
+                "particles.kernel_radius",
+                format!("must not exceed the domain's smallest side ({smallest_side}), got {kernel_radius}"),
+            ));
+        }
+
+        if raw.fluids.is_empty() {
+            return Err(self.invalid("fluid", "needs at least one [[fluid]] block"));
+        }
+        let mut fluids = Vec::with_capacity(raw.fluids.len());
+        for (i, block) in raw.fluids.iter().enumerate() {
+            let key = format!("fluid[{i}]");
+            let region = self.aabb(
+                &key,
+                &RawBox {
+                    min: block.min,
+                    max: block.max,
+                },
+            )?;
+            let inside = region.min.cmpge(domain.min).all() && region.max.cmple(domain.max).all();
+            if !inside {
+                return Err(self.invalid(
+                    &key,
+                    format!(
+                        "lies outside the domain: block {:?}..{:?}, domain {:?}..{:?}",
+                        region.min, region.max, domain.min, domain.max
+                    ),
+                ));
+            }
+            if region.size().min_element() < spacing {
+                return Err(self.invalid(
+                    &key,
+                    format!("is thinner than one particle spacing ({spacing}) on some axis"),
+                ));
+            }
+            let velocity = self.finite3(&format!("{key}.velocity"), block.velocity)?;
+            fluids.push(FluidBlock { region, velocity });
+        }
+
+        let material = Material {
+            rest_density: self.positive("material.rest_density", raw.material.rest_density)?,
+            stiffness: self.positive("material.stiffness", raw.material.stiffness)?,
+            viscosity: self.non_negative("material.viscosity", raw.material.viscosity)?,
+            equation_of_state: raw.material.equation_of_state,
+            clamp_negative_pressure: raw.material.clamp_negative_pressure,
+        };
+        let gravity = self.finite3("gravity", raw.gravity)?;
+
+        let dt = self.positive("time.dt", raw.time.dt)?;
+        let duration = self.non_negative("time.duration", raw.time.duration)?;
+        let frame_rate = self.positive("time.frame_rate", raw.time.frame_rate)?;
+        if dt > 1.0 / frame_rate {
+            return Err(self.invalid(
+                "time.dt",
+                format!(
+                    "must not exceed one frame (1 / time.frame_rate = {}), got {dt}",
+                    1.0 / frame_rate
+                ),
+            ));
+        }
+
+        let restitution = raw.boundary.restitution;
+        if !(0.0..=1.0).contains(&restitution) {
+            return Err(self.invalid(
+                "boundary.restitution",
+                format!("must be between 0 and 1, got {restitution}"),
+            ));
+        }
+        let boundary = Boundary {
+            restitution,
+            wall_density_scale: self
+                .non_negative("boundary.wall_density_scale", raw.boundary.wall_density_scale)?,
+        };
+
+        let position = self.finite3("camera.position", raw.camera.position)?;
+        let target = self.finite3("camera.target", raw.camera.target)?;
+        let up = self.finite3("camera.up", raw.camera.up)?;
+        let forward = target - position;
+        if forward.length() < 1e-6 {
+            return Err(self.invalid("camera.target", "must differ from camera.position"));
+        }
+        if forward.normalize().cross(up).length() < 1e-4 {
+            return Err(self.invalid(
+                "camera.up",
+                "must not be parallel to the viewing direction",
+            ));
+        }
+        let fov = raw.camera.fov_degrees;
+        if !(fov > 1.0 && fov < 179.0) {
+            return Err(self.invalid(
+                "camera.fov_degrees",
+                format!("must be between 1 and 179 degrees, got {fov}"),
+            ));
+        }
+        let camera = Camera {
+            position,
+            target,
+            up,
+            fov_degrees: fov,
+            width: self.image_side("camera.width", raw.camera.width)?,
+            height: self.image_side("camera.height", raw.camera.height)?,
+        };
+
+        // Colour scales default to the hydrostatic pressure and free-fall speed of the tallest block.
+        let fluid_height = fluids
+            .iter()
+            .map(|f| f.region.size().y)
+            .fold(0.0f32, f32::max)
+            .max(spacing);
+        let g = gravity.length().max(1.0);
+        let render = RenderSettings {
+            background: match raw.render.background {
+                Some(b) => {
+                    let b = self.finite3("render.background", b)?;
+                    if !(b.cmpge(Vec3::ZERO).all() && b.cmple(Vec3::ONE).all()) {
+                        return Err(self.invalid(
+                            "render.background",
+                            "needs red, green, blue each between 0 and 1",
+                        ));
+                    }
+                    b
+                }
+                None => Vec3::new(0.08, 0.08, 0.1),
+            },
+            pressure_max: match raw.render.pressure_max {
+                Some(p) => self.positive("render.pressure_max", p)?,
+                None => material.rest_density * g * fluid_height,
+            },
+            speed_max: match raw.render.speed_max {
+                Some(s) => self.positive("render.speed_max", s)?,
+                None => (2.0 * g * fluid_height).sqrt(),
+            },
+            radius_factor: match raw.render.radius_factor {
+                Some(r) => self.positive("render.radius_factor", r)?,
+                None => 0.5,
+            },
+        };
+
+        Ok(Scene {
+            name,
+            source: self.path.to_path_buf(),
+            domain,
+            spacing,
+            kernel_radius,
+            fluids,
+            material,
+            gravity,
+            dt,
+            duration,
+            frame_rate,
+            boundary,
+            camera,
+            render,
+            outputs: raw.output,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_scene_parses() {
+        let scene = Scene::default_scene();
+        assert_eq!(scene.name, "dam_break");
+        assert!(scene.frame_count() > 1);
+    }
+
+    #[test]
+    fn frames_override_sets_duration() {
+        let mut scene = Scene::default_scene();
+        scene.set_frame_count(5).unwrap();
+        assert_eq!(scene.frame_count(), 5);
+        assert!(scene.set_frame_count(0).is_err());
+    }
+}

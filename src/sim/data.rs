@@ -1,0 +1,139 @@
+//! Particle and grid buffers only; the passes that read and write them live in `passes/`.
+
+use wgpu::util::DeviceExt;
+use wgpu::BufferUsages as U;
+
+use crate::error::{Error, Result};
+use crate::gpu::GpuContext;
+use crate::sim::params::{Grid, Particle, SimParams};
+
+/// Scan blocks hold this many values; must match `BLOCK` in the scan shaders.
+pub const SCAN_BLOCK: u32 = 256;
+
+pub struct SimData {
+    pub params: wgpu::Buffer,
+    /// The state between steps (the paper's "particles (1)"); also the renderer's vertex buffer.
+    pub particles: wgpu::Buffer,
+    /// The state sorted by cell (the paper's "particles (2)"); density and forces work on it.
+    pub sorted: wgpu::Buffer,
+    pub acceleration: wgpu::Buffer,
+    pub particle_cell: wgpu::Buffer,
+    pub particle_rank: wgpu::Buffer,
+    pub cell_count: wgpu::Buffer,
+    /// Exclusive prefix sum of `cell_count`: index of each cell's first particle in `sorted`.
+    pub cell_start: wgpu::Buffer,
+    /// The scan's upper levels: block sums and their scans.
+    pub scan_levels: Vec<ScanLevel>,
+}
+
+/// One level of the multi-level scan: `values` scanned into `prefix`, block totals to `sums`.
+pub struct ScanLevel {
+    pub len: u32,
+    pub uniform: wgpu::Buffer,
+    pub sums: wgpu::Buffer,
+    /// The scanned `sums`, i.e. the next level's `prefix` (for the top level: unused, len 1).
+    pub sums_prefix: wgpu::Buffer,
+}
+
+fn storage(device: &wgpu::Device, label: &str, size: u64, extra: U) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.max(16),
+        usage: U::STORAGE | U::COPY_SRC | U::COPY_DST | extra,
+        mapped_at_creation: false,
+    })
+}
+
+/// Block counts of each scan level for `len` values, bottom up, until one block remains.
+pub fn scan_level_lengths(len: u32) -> Vec<u32> {
+    let mut lengths = vec![len];
+    while *lengths.last().unwrap() > SCAN_BLOCK {
+        let next = lengths.last().unwrap().div_ceil(SCAN_BLOCK);
+        lengths.push(next);
+    }
+    lengths
+}
+
+/// Checks that every buffer fits the adapter before anything is allocated.
+pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result<()> {
+    let max = (ctx.limits.max_storage_buffer_binding_size as u64).min(ctx.limits.max_buffer_size);
+    let particle_bytes = particle_count * std::mem::size_of::<Particle>() as u64;
+    if particle_bytes > max {
+        return Err(Error::TooLarge {
+            what: format!("{particle_count} particles"),
+            needed: format!(
+                "{particle_bytes} bytes (at most {} particles fit)",
+                max / std::mem::size_of::<Particle>() as u64
+            ),
+            allowed: max,
+        });
+    }
+    let cell_bytes = grid.cell_count() * 4;
+    if cell_bytes > max || grid.cell_count() > u32::MAX as u64 {
+        return Err(Error::TooLarge {
+            what: format!("a grid of {:?} cells", grid.dims),
+            needed: format!("{cell_bytes} bytes (use a larger kernel radius or a smaller domain)"),
+            allowed: max,
+        });
+    }
+    Ok(())
+}
+
+impl SimData {
+    pub fn new(ctx: &GpuContext, params: &SimParams, particles: &[Particle]) -> Self {
+        let device = &ctx.device;
+        let n = particles.len() as u64;
+        let particle_bytes = n * std::mem::size_of::<Particle>() as u64;
+        let cells = params.cell_count as u64;
+        let params_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("sim params"),
+            contents: bytemuck::bytes_of(params),
+            usage: U::UNIFORM | U::COPY_DST,
+        });
+        let particle_buffer = storage(device, "particles", particle_bytes, U::VERTEX);
+        ctx.queue
+            .write_buffer(&particle_buffer, 0, bytemuck::cast_slice(particles));
+
+        let scan_levels = scan_level_lengths(params.cell_count)
+            .into_iter()
+            .map(|len| {
+                let blocks = len.div_ceil(SCAN_BLOCK) as u64;
+                ScanLevel {
+                    len,
+                    uniform: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("scan params"),
+                        contents: bytemuck::cast_slice(&[len, 0, 0, 0]),
+                        usage: U::UNIFORM,
+                    }),
+                    sums: storage(device, "scan block sums", blocks * 4, U::empty()),
+                    sums_prefix: storage(device, "scan block prefix", blocks * 4, U::empty()),
+                }
+            })
+            .collect();
+
+        Self {
+            params: params_buffer,
+            particles: particle_buffer,
+            sorted: storage(device, "sorted particles", particle_bytes, U::VERTEX),
+            acceleration: storage(device, "acceleration", n * 16, U::empty()),
+            particle_cell: storage(device, "particle cell", n * 4, U::empty()),
+            particle_rank: storage(device, "particle rank", n * 4, U::empty()),
+            cell_count: storage(device, "cell count", cells * 4, U::empty()),
+            cell_start: storage(device, "cell start", cells * 4, U::empty()),
+            scan_levels,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::scan_level_lengths;
+
+    #[test]
+    fn scan_levels_shrink_to_one_block() {
+        assert_eq!(scan_level_lengths(100), vec![100]);
+        assert_eq!(scan_level_lengths(256), vec![256]);
+        assert_eq!(scan_level_lengths(257), vec![257, 2]);
+        assert_eq!(scan_level_lengths(70_000), vec![70_000, 274, 2]);
+    }
+}

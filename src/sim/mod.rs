@@ -1,0 +1,239 @@
+//! The GPU simulation: data (buffers) apart from passes (pipelines), and a step that reads as a
+//! list of passes.
+
+pub mod data;
+pub mod init;
+pub mod params;
+pub mod passes;
+
+use crate::error::Result;
+use crate::gpu::{read_buffer_as, GpuContext};
+use crate::scene::Scene;
+use data::SimData;
+use params::{Grid, Particle, SimParams};
+use passes::{
+    density::Density, forces::Forces, grid_count::GridCount, integrate::Integrate,
+    reorder::Reorder, scan::Scan,
+};
+
+/// How density and forces find neighbours.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NeighbourSearch {
+    /// Counting sort into a uniform grid, then the 27 surrounding cells (the paper's method).
+    #[default]
+    Grid,
+    /// Every particle against every other, without sorting: the paper's ablation baseline.
+    AllPairs,
+}
+
+impl NeighbourSearch {
+    pub(crate) fn all_pairs_constant(self) -> f64 {
+        match self {
+            NeighbourSearch::Grid => 0.0,
+            NeighbourSearch::AllPairs => 1.0,
+        }
+    }
+}
+
+/// Steps recorded into one command buffer; bounds the work in flight per submission.
+const STEPS_PER_SUBMIT: u32 = 25;
+
+pub struct Simulation {
+    pub params: SimParams,
+    pub grid: Grid,
+    pub search: NeighbourSearch,
+    data: SimData,
+    grid_count: GridCount,
+    scan: Scan,
+    reorder: Reorder,
+    density: Density,
+    forces: Forces,
+    integrate: Integrate,
+    steps_done: u64,
+}
+
+impl Simulation {
+    /// The scene's initial lattice on the GPU.
+    pub fn new(ctx: &GpuContext, scene: &Scene, search: NeighbourSearch) -> Result<Self> {
+        data::check_limits(ctx, init::lattice_particle_count(scene), Grid::for_scene(scene))?;
+        let particles = init::lattice_particles(scene);
+        Self::with_particles(ctx, scene, &particles, search)
+    }
+
+    /// A given initial state (ids as given) with the scene's physics.
+    pub fn with_particles(
+        ctx: &GpuContext,
+        scene: &Scene,
+        particles: &[Particle],
+        search: NeighbourSearch,
+    ) -> Result<Self> {
+        let grid = Grid::for_scene(scene);
+        data::check_limits(ctx, particles.len() as u64, grid)?;
+        let mass = init::lattice_calibrated_mass(scene);
+        let params = SimParams::new(scene, grid, particles.len() as u32, mass);
+        let data = SimData::new(ctx, &params, particles);
+        let device = &ctx.device;
+        Ok(Self {
+            grid_count: GridCount::new(device, &data),
+            scan: Scan::new(device, &data),
+            reorder: Reorder::new(device, &data),
+            density: Density::new(device, &data, scene.material.equation_of_state, search),
+            forces: Forces::new(device, &data, search),
+            integrate: Integrate::new(device, &data),
+            params,
+            grid,
+            search,
+            data,
+            steps_done: 0,
+        })
+    }
+
+    pub fn particle_count(&self) -> u32 {
+        self.params.particle_count
+    }
+
+    pub fn steps_done(&self) -> u64 {
+        self.steps_done
+    }
+
+    pub fn simulated_time(&self) -> f64 {
+        self.steps_done as f64 * self.params.dt as f64
+    }
+
+    /// The current state, in the layout the renderer draws as instances.
+    pub fn particle_buffer(&self) -> &wgpu::Buffer {
+        &self.data.particles
+    }
+
+    /// Sort `particles` into `sorted` by cell: count, scan, reorder. With the all-pairs search
+    /// there is nothing to sort and the state is copied as it is.
+    pub fn record_sort(&self, encoder: &mut wgpu::CommandEncoder) {
+        let n = self.particle_count();
+        match self.search {
+            NeighbourSearch::Grid => {
+                self.grid_count.record(encoder, &self.data, n);
+                self.scan.record(encoder);
+                self.reorder.record(encoder, n);
+            }
+            NeighbourSearch::AllPairs => {
+                encoder.copy_buffer_to_buffer(
+                    &self.data.particles,
+                    0,
+                    &self.data.sorted,
+                    0,
+                    self.data.particles.size(),
+                );
+            }
+        }
+    }
+
+    pub fn record_density(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.density.record(encoder, self.particle_count());
+    }
+
+    pub fn record_forces(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.forces.record(encoder, self.particle_count());
+    }
+
+    pub fn record_integrate(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.integrate.record(encoder, self.particle_count());
+    }
+
+    /// One time step, as the list of passes it is.
+    pub fn record_step(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.record_sort(encoder);
+        self.record_density(encoder);
+        self.record_forces(encoder);
+        self.record_integrate(encoder);
+    }
+
+    /// Computes density and pressure of the current state without moving it, so the initial
+    /// frame is rendered and exported with real values. Leaves the state in sorted order.
+    pub fn prime(&self, ctx: &GpuContext) {
+        self.run_recorded(ctx, |encoder| {
+            self.record_sort(encoder);
+            self.record_density(encoder);
+            encoder.copy_buffer_to_buffer(
+                &self.data.sorted,
+                0,
+                &self.data.particles,
+                0,
+                self.data.particles.size(),
+            );
+        });
+    }
+
+    /// Advances `steps` time steps (submitted in batches; returns without waiting).
+    pub fn step(&mut self, ctx: &GpuContext, steps: u32) {
+        let mut left = steps;
+        while left > 0 {
+            let batch = left.min(STEPS_PER_SUBMIT);
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            for _ in 0..batch {
+                self.record_step(&mut encoder);
+            }
+            ctx.queue.submit([encoder.finish()]);
+            left -= batch;
+        }
+        self.steps_done += steps as u64;
+    }
+
+    /// Runs one recorded piece of work (a single stage, in tests) and waits for it.
+    pub fn run_recorded(&self, ctx: &GpuContext, record: impl FnOnce(&mut wgpu::CommandEncoder)) {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        record(&mut encoder);
+        ctx.queue.submit([encoder.finish()]);
+        ctx.wait_idle();
+    }
+
+    /// The state between steps.
+    pub fn read_particles(&self, ctx: &GpuContext) -> Result<Vec<Particle>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.particles)
+            .map(|v| truncate(v, self.particle_count()))
+    }
+
+    /// The state as the last sort left it (with density and pressure after the density pass).
+    pub fn read_sorted(&self, ctx: &GpuContext) -> Result<Vec<Particle>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.sorted)
+            .map(|v| truncate(v, self.particle_count()))
+    }
+
+    pub fn read_cell_counts(&self, ctx: &GpuContext) -> Result<Vec<u32>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.cell_count)
+            .map(|v| truncate(v, self.params.cell_count))
+    }
+
+    pub fn read_cell_starts(&self, ctx: &GpuContext) -> Result<Vec<u32>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.cell_start)
+            .map(|v| truncate(v, self.params.cell_count))
+    }
+
+    /// The cell index the count pass gave each particle of the unsorted state.
+    pub fn read_particle_cells(&self, ctx: &GpuContext) -> Result<Vec<u32>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.particle_cell)
+            .map(|v| truncate(v, self.particle_count()))
+    }
+
+    /// Per-particle acceleration from the last forces pass (pressure + viscosity, no gravity).
+    pub fn read_acceleration(&self, ctx: &GpuContext) -> Result<Vec<[f32; 4]>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.acceleration)
+            .map(|v| truncate(v, self.particle_count()))
+    }
+
+    /// The cell a position falls in, computed as the shaders do (the test oracle for the sort).
+    pub fn cell_of(&self, position: [f32; 3]) -> u32 {
+        let p = &self.params;
+        let mut c = [0u32; 3];
+        for axis in 0..3 {
+            let f = ((position[axis] - p.domain_min[axis]) / p.cell_size).floor();
+            let max = p.grid_dims[axis] as i64 - 1;
+            c[axis] = (f as i64).clamp(0, max) as u32;
+        }
+        c[0] + p.grid_dims[0] * (c[1] + p.grid_dims[1] * c[2])
+    }
+}
+
+fn truncate<T>(mut v: Vec<T>, len: u32) -> Vec<T> {
+    v.truncate(len as usize);
+    v
+}

@@ -1,0 +1,45 @@
+//! Counting sort step 1: bin each particle into its cell with an atomic add.
+
+use crate::gpu::{Binding, Kernel};
+use crate::sim::data::SimData;
+use crate::sim::passes::sph_source;
+
+pub struct GridCount {
+    kernel: Kernel,
+    bind_group: wgpu::BindGroup,
+}
+
+impl GridCount {
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
+        use Binding::*;
+        let kernel = Kernel::new(
+            device,
+            "grid_count",
+            &sph_source(include_str!("../../../shaders/grid_count.wgsl")),
+            &[Uniform, StorageRead, StorageReadWrite, StorageReadWrite, StorageReadWrite],
+            &[],
+        );
+        let bind_group = kernel.bind(
+            device,
+            &[
+                &data.params,
+                &data.particles,
+                &data.cell_count,
+                &data.particle_cell,
+                &data.particle_rank,
+            ],
+        );
+        Self { kernel, bind_group }
+    }
+
+    /// Clears the per-cell counts, then counts.
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, data: &SimData, particles: u32) {
+        encoder.clear_buffer(&data.cell_count, 0, None);
+        self.kernel.dispatch(
+            encoder,
+            &self.bind_group,
+            particles,
+            crate::gpu::WORKGROUP_SIZE,
+        );
+    }
+}

@@ -1,0 +1,51 @@
+//! Counting sort step 3: scatter each particle to its cell's start plus its rank.
+
+use crate::gpu::{Binding, Kernel};
+use crate::sim::data::SimData;
+use crate::sim::passes::sph_source;
+
+pub struct Reorder {
+    kernel: Kernel,
+    bind_group: wgpu::BindGroup,
+}
+
+impl Reorder {
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
+        use Binding::*;
+        let kernel = Kernel::new(
+            device,
+            "reorder",
+            &sph_source(include_str!("../../../shaders/reorder.wgsl")),
+            &[
+                Uniform,
+                StorageRead,
+                StorageRead,
+                StorageRead,
+                StorageRead,
+                StorageReadWrite,
+            ],
+            &[],
+        );
+        let bind_group = kernel.bind(
+            device,
+            &[
+                &data.params,
+                &data.particles,
+                &data.cell_start,
+                &data.particle_cell,
+                &data.particle_rank,
+                &data.sorted,
+            ],
+        );
+        Self { kernel, bind_group }
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
+        self.kernel.dispatch(
+            encoder,
+            &self.bind_group,
+            particles,
+            crate::gpu::WORKGROUP_SIZE,
+        );
+    }
+}

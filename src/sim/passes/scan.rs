@@ -1,0 +1,66 @@
+//! Counting sort step 2: a parallel exclusive prefix sum of the cell counts (replacing the
+//! paper's single-thread scan, its named bottleneck). Each level scans blocks of 256 values in
+//! one workgroup each; the block totals are scanned by the next level and added back down.
+
+use crate::gpu::{Binding, Kernel};
+use crate::sim::data::{SimData, SCAN_BLOCK};
+
+pub struct Scan {
+    blocks: Kernel,
+    add: Kernel,
+    /// Per level: (values scanned, bind group of the block scan, bind group of the add-back).
+    levels: Vec<(u32, wgpu::BindGroup, Option<wgpu::BindGroup>)>,
+}
+
+impl Scan {
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
+        use Binding::*;
+        let blocks = Kernel::new(
+            device,
+            "scan_blocks",
+            include_str!("../../../shaders/scan_blocks.wgsl"),
+            &[Uniform, StorageRead, StorageReadWrite, StorageReadWrite],
+            &[],
+        );
+        let add = Kernel::new(
+            device,
+            "scan_add",
+            include_str!("../../../shaders/scan_add.wgsl"),
+            &[Uniform, StorageReadWrite, StorageRead],
+            &[],
+        );
+        let levels_data = &data.scan_levels;
+        let levels = levels_data
+            .iter()
+            .enumerate()
+            .map(|(k, level)| {
+                let (values, prefix) = if k == 0 {
+                    (&data.cell_count, &data.cell_start)
+                } else {
+                    (&levels_data[k - 1].sums, &levels_data[k - 1].sums_prefix)
+                };
+                let scan_bg = blocks.bind(device, &[&level.uniform, values, prefix, &level.sums]);
+                // Levels below the top get their block offsets from the level above.
+                let add_bg = (k + 1 < levels_data.len())
+                    .then(|| add.bind(device, &[&level.uniform, prefix, &level.sums_prefix]));
+                (level.len, scan_bg, add_bg)
+            })
+            .collect();
+        Self {
+            blocks,
+            add,
+            levels,
+        }
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+        for (len, bind_group, _) in &self.levels {
+            self.blocks.dispatch(encoder, bind_group, *len, SCAN_BLOCK);
+        }
+        for (len, _, add_bg) in self.levels.iter().rev() {
+            if let Some(add_bg) = add_bg {
+                self.add.dispatch(encoder, add_bg, *len, SCAN_BLOCK);
+            }
+        }
+    }
+}
