@@ -160,11 +160,11 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     }
     let ctx = GpuContext::new()?;
     eprintln!(
-        "wgsph: {} on {}: {} frames of {} steps (dt {} s)",
+        "wgsph: {} on {}: {} frames, {} steps of {} s",
         scene.source.display(),
         ctx.adapter_summary(),
         scene.frame_count(),
-        scene.steps_per_frame(),
+        scene.steps_until_frame(scene.frame_count() - 1),
         scene.dt
     );
     let summary = run_scene(&ctx, &scene, &options)?;

@@ -129,7 +129,6 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     };
 
     let frames = scene.frame_count();
-    let steps_per_frame = scene.steps_per_frame();
     let progress = if options.show_progress {
         ProgressBar::with_draw_target(Some(frames as u64), ProgressDrawTarget::stderr())
     } else {
@@ -146,7 +145,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     let mut pvd_entries = Vec::new();
     for frame in 0..frames {
         if frame > 0 {
-            sim.step(ctx, steps_per_frame);
+            sim.step(ctx, scene.steps_before_frame(frame));
         }
         if let Some(renderer) = &renderer {
             let rgba = renderer.render(ctx, sim.particle_buffer(), sim.particle_count())?;

@@ -95,15 +95,14 @@ struct RawTime {
 struct RawBoundary {
     #[serde(default = "default_restitution")]
     restitution: f32,
-    #[serde(default = "default_wall_density_scale")]
-    wall_density_scale: f32,
+    wall_density_scale: Option<f32>,
 }
 
 impl Default for RawBoundary {
     fn default() -> Self {
         Self {
             restitution: default_restitution(),
-            wall_density_scale: default_wall_density_scale(),
+            wall_density_scale: None,
         }
     }
 }
@@ -178,9 +177,6 @@ fn default_true() -> bool {
 fn default_restitution() -> f32 {
     0.3
 }
-fn default_wall_density_scale() -> f32 {
-    4.0
-}
 fn default_up() -> [f32; 3] {
     [0.0, 1.0, 0.0]
 }
@@ -227,7 +223,9 @@ pub struct Boundary {
     /// Fraction of the normal velocity kept after a wall impulse (0 = fully damped).
     pub restitution: f32,
     /// The paper's pseudo wall particle: one particle's density per nearby wall, times this.
-    pub wall_density_scale: f32,
+    /// `None`: calibrated so a lattice layer at a flat wall sits at rest density (the paper
+    /// used 4).
+    pub wall_density_scale: Option<f32>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -301,9 +299,15 @@ impl Scene {
         (self.duration * self.frame_rate + 1e-4).floor() as u32 + 1
     }
 
-    /// Simulation steps between two output frames.
-    pub fn steps_per_frame(&self) -> u32 {
-        ((1.0 / self.frame_rate) / self.dt).round().max(1.0) as u32
+    /// Steps from the start to output frame `frame`, rounded so that frame times follow
+    /// `frame / frame_rate` without drift.
+    pub fn steps_until_frame(&self, frame: u32) -> u64 {
+        (frame as f64 / self.frame_rate as f64 / self.dt as f64).round() as u64
+    }
+
+    /// Steps between output frames `frame - 1` and `frame`.
+    pub fn steps_before_frame(&self, frame: u32) -> u32 {
+        (self.steps_until_frame(frame) - self.steps_until_frame(frame.saturating_sub(1))) as u32
     }
 
     /// Overrides the image size (the CLI's `--size`).
@@ -508,8 +512,10 @@ impl Validator<'_> {
         }
         let boundary = Boundary {
             restitution,
-            wall_density_scale: self
-                .non_negative("boundary.wall_density_scale", raw.boundary.wall_density_scale)?,
+            wall_density_scale: match raw.boundary.wall_density_scale {
+                Some(v) => Some(self.non_negative("boundary.wall_density_scale", v)?),
+                None => None,
+            },
         };
 
         let position = self.finite3("camera.position", raw.camera.position)?;

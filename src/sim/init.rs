@@ -63,6 +63,26 @@ pub fn lattice_poly6_sum(spacing: f64, h: f64) -> f64 {
     sum
 }
 
+/// Strength of the paper's pseudo wall particle such that the first lattice layer at a flat wall
+/// (half a spacing from it) has rest density: the density the missing half-space would have
+/// given, over the density of one particle at the wall distance.
+pub fn calibrated_wall_density_scale(spacing: f64, h: f64) -> f64 {
+    let reach = (h / spacing).ceil() as i64;
+    let coef = poly6_coef(h);
+    let w = |r2: f64| if r2 < h * h { coef * (h * h - r2).powi(3) } else { 0.0 };
+    // Sites beyond the wall, seen from a particle half a spacing inside it: offsets i <= -1.
+    let mut missing = 0.0;
+    for k in -reach..=reach {
+        for j in -reach..=reach {
+            for i in -reach..=-1 {
+                missing += w(((i * i + j * j + k * k) as f64) * spacing * spacing);
+            }
+        }
+    }
+    let wall_distance = 0.5 * spacing;
+    missing / w(wall_distance * wall_distance)
+}
+
 /// Mass per particle such that an interior lattice particle has exactly the rest density.
 pub fn lattice_calibrated_mass(scene: &Scene) -> f32 {
     let sum = lattice_poly6_sum(scene.spacing as f64, scene.kernel_radius as f64);

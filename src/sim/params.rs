@@ -111,7 +111,9 @@ impl SimParams {
             stiffness: scene.material.stiffness,
             viscosity: scene.material.viscosity,
             restitution: scene.boundary.restitution,
-            wall_density_scale: scene.boundary.wall_density_scale,
+            wall_density_scale: scene.boundary.wall_density_scale.unwrap_or_else(|| {
+                super::init::calibrated_wall_density_scale(scene.spacing as f64, h) as f32
+            }),
             poly6_coef: poly6_coef(h) as f32,
             spiky_grad_coef: spiky_grad_coef(h) as f32,
             visc_laplacian_coef: visc_laplacian_coef(h) as f32,
