@@ -1,0 +1,98 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use wgsph::{GpuContext, Particle, Scene};
+
+/// The GPU, or a failure that says how to get one. GPU tests never skip silently.
+pub fn gpu() -> GpuContext {
+    GpuContext::new().unwrap_or_else(|e| {
+        panic!(
+            "no GPU adapter for the GPU tests: {e}\n\
+             install Mesa's software Vulkan driver: apt-get install -y mesa-vulkan-drivers libvulkan1"
+        )
+    })
+}
+
+pub fn scene_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(name)
+}
+
+pub fn load_scene(name: &str) -> Scene {
+    Scene::load(&scene_path(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// A small deterministic generator (xorshift64*); tests print the seed they used.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Self(seed.max(1))
+    }
+
+    /// A seed that differs per run (time-based), unless WGSPH_SEED is set.
+    pub fn seed_from_env() -> u64 {
+        std::env::var("WGSPH_SEED")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| {
+                std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map(|d| d.as_nanos() as u64)
+                    .unwrap_or(1)
+            })
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f32, hi: f32) -> f32 {
+        let unit = (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32;
+        lo + (hi - lo) * unit
+    }
+}
+
+/// Particles at uniformly random positions in `[lo, hi)` per axis, at rest.
+pub fn random_particles(rng: &mut Rng, n: usize, lo: [f32; 3], hi: [f32; 3]) -> Vec<Particle> {
+    (0..n)
+        .map(|i| {
+            let p = [0, 1, 2].map(|a| rng.range(lo[a], hi[a]));
+            Particle::new(i as u32, p, [0.0; 3])
+        })
+        .collect()
+}
+
+pub fn assert_finite_and_inside(scene: &Scene, particles: &[Particle]) {
+    for p in particles {
+        let finite = p.position.iter().chain(&p.velocity).all(|v| v.is_finite())
+            && p.density.is_finite()
+            && p.pressure.is_finite();
+        assert!(finite, "particle {} is not finite: {p:?}", p.id);
+        for a in 0..3 {
+            assert!(
+                p.position[a] >= scene.domain.min[a] && p.position[a] <= scene.domain.max[a],
+                "particle {} left the box on axis {a}: {p:?}",
+                p.id
+            );
+        }
+    }
+}
+
+/// Every id 0..n exactly once.
+pub fn assert_ids_complete(particles: &[Particle], n: usize) {
+    let mut seen = vec![false; n];
+    for p in particles {
+        assert!((p.id as usize) < n, "unknown id {}", p.id);
+        assert!(!seen[p.id as usize], "id {} appears twice", p.id);
+        seen[p.id as usize] = true;
+    }
+    assert!(seen.iter().all(|&s| s), "some particles were lost");
+}

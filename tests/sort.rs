@@ -1,0 +1,74 @@
+//! The counting sort: every particle lands in its cell, offsets and counts agree, and the output
+//! is a permutation of the input. Random configurations, seed printed.
+
+mod common;
+
+use common::*;
+use wgsph::{NeighbourSearch, Particle, Simulation};
+
+fn check_sort(sim: &Simulation, ctx: &wgsph::GpuContext, input: &[Particle], seed: u64) {
+    sim.run_recorded(ctx, |e| sim.record_sort(e));
+    let counts = sim.read_cell_counts(ctx).unwrap();
+    let starts = sim.read_cell_starts(ctx).unwrap();
+    let cells = sim.read_particle_cells(ctx).unwrap();
+    let sorted = sim.read_sorted(ctx).unwrap();
+    let n = input.len();
+
+    // Counts match a CPU count, and starts are their exclusive prefix sum.
+    let mut expected_counts = vec![0u32; counts.len()];
+    for (i, p) in input.iter().enumerate() {
+        let cell = sim.cell_of(p.position);
+        assert_eq!(cells[i], cell, "seed {seed}: particle {i} binned into the wrong cell");
+        expected_counts[cell as usize] += 1;
+    }
+    assert_eq!(counts, expected_counts, "seed {seed}: cell counts");
+    let mut running = 0u32;
+    for (c, (&start, &count)) in starts.iter().zip(&counts).enumerate() {
+        assert_eq!(start, running, "seed {seed}: start of cell {c}");
+        running += count;
+    }
+    assert_eq!(running as usize, n, "seed {seed}: counts add up to the particle count");
+
+    // Each sorted slot lies in the range of the particle's own cell, and the output is a
+    // permutation of the input.
+    for (c, (&start, &count)) in starts.iter().zip(&counts).enumerate() {
+        for slot in start..start + count {
+            let p = &sorted[slot as usize];
+            assert_eq!(sim.cell_of(p.position), c as u32, "seed {seed}: slot {slot}");
+        }
+    }
+    assert_ids_complete(&sorted, n);
+    for p in &sorted {
+        assert_eq!(p, &input[p.id as usize], "seed {seed}: particle {} changed", p.id);
+    }
+}
+
+#[test]
+fn sort_bins_random_particles_including_ones_outside_the_grid() {
+    let ctx = gpu();
+    let scene = load_scene("tests/scenes/tiny.toml");
+    let seed = Rng::seed_from_env();
+    println!("seed {seed}");
+    let mut rng = Rng::new(seed);
+    // Some particles lie outside the domain: they must be clamped into edge cells, not lost.
+    let input = random_particles(&mut rng, 3000, [-0.05, -0.05, -0.05], [0.35, 0.25, 0.15]);
+    let sim = Simulation::with_particles(&ctx, &scene, &input, NeighbourSearch::Grid).unwrap();
+    check_sort(&sim, &ctx, &input, seed);
+}
+
+#[test]
+fn sort_with_a_three_level_scan() {
+    // 100 x 40 x 20 = 80,000 cells: the scan needs three levels (80,000 -> 313 -> 2).
+    let ctx = gpu();
+    let mut scene = load_scene("tests/scenes/tiny.toml");
+    scene.domain.max = glam::Vec3::new(1.0, 0.4, 0.2);
+    scene.spacing = 0.005;
+    scene.kernel_radius = 0.01;
+    let seed = Rng::seed_from_env();
+    println!("seed {seed}");
+    let mut rng = Rng::new(seed);
+    let input = random_particles(&mut rng, 20_000, [0.0; 3], [1.0, 0.4, 0.2]);
+    let sim = Simulation::with_particles(&ctx, &scene, &input, NeighbourSearch::Grid).unwrap();
+    assert_eq!(sim.params.cell_count, 80_000);
+    check_sort(&sim, &ctx, &input, seed);
+}
