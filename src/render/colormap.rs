@@ -24,6 +24,20 @@ pub fn particle_colour(pressure: f32, speed: f32, pressure_max: f32, speed_max: 
     out
 }
 
+/// Light direction in view space, as `LIGHT` in the shader.
+pub const LIGHT: [f32; 3] = [-0.4, 0.6, 0.7];
+
+/// A sphere point's final colour for its view-space `normal`: CPU twin of the shading in
+/// `fs_main` (ambient + diffuse + a white specular highlight, clamped).
+pub fn lit_colour(base: [f32; 3], normal: [f32; 3]) -> [f32; 3] {
+    let n = glam::Vec3::from(normal);
+    let l = glam::Vec3::from(LIGHT).normalize();
+    let diffuse = n.dot(l).max(0.0);
+    let reflected = (-l) - 2.0 * n.dot(-l) * n;
+    let specular = reflected.dot(glam::Vec3::Z).max(0.0).powf(32.0);
+    base.map(|c| (c * (0.45 + 0.55 * diffuse) + 0.25 * specular).clamp(0.0, 1.0))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

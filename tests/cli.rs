@@ -1,0 +1,181 @@
+//! The CLI end to end on a tiny scene, and bad input: each a clear error, a non-zero exit and no
+//! files left behind.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use common::scene_path;
+
+fn wgsph(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wgsph"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("run wgsph")
+}
+
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                out.extend(files_under(&p));
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+fn count_ext(files: &[PathBuf], ext: &str) -> usize {
+    files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == ext))
+        .count()
+}
+
+#[test]
+fn run_writes_every_output_for_each_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let scene = scene_path("tests/scenes/tiny.toml");
+    let result = wgsph(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--frames",
+        "3",
+        "--size",
+        "81x47",
+    ]);
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(result.status.success(), "{stdout}{}", String::from_utf8_lossy(&result.stderr));
+    for field in ["adapter", "particles", "steps", "simulated time", "wall time", "particle-steps/s", "files written"] {
+        assert!(stdout.contains(field), "summary lacks {field:?}:\n{stdout}");
+    }
+    let files = files_under(&out);
+    assert_eq!(count_ext(&files, "png"), 3);
+    assert_eq!(count_ext(&files, "vtu"), 3);
+    assert_eq!(count_ext(&files, "ply"), 3);
+    assert_eq!(count_ext(&files, "pvd"), 1);
+    assert_eq!(count_ext(&files, "gif"), 1);
+    assert!(
+        files.iter().all(|f| !f.to_string_lossy().contains(".partial")),
+        "temporary files left: {files:?}"
+    );
+    let png = image::open(out.join("frames/frame_00002.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (81, 47));
+    // The GIF loops and holds one frame per output frame.
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options
+        .read_info(std::fs::File::open(out.join("tiny.gif")).unwrap())
+        .unwrap();
+    assert_eq!((decoder.width(), decoder.height()), (81, 47));
+    let mut frames = 0;
+    while decoder.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 3);
+    assert_eq!(decoder.repeat(), gif::Repeat::Infinite);
+}
+
+#[test]
+fn output_flags_choose_what_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("only_png");
+    let scene = scene_path("tests/scenes/tiny.toml");
+    let result = wgsph(&["run", scene.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap(), "--frames", "2", "--outputs", "png,ply", "--no-ply"]);
+    assert!(result.status.success());
+    let files = files_under(&out);
+    assert_eq!(count_ext(&files, "png"), 2);
+    assert_eq!(files.len(), 2, "only PNGs expected: {files:?}");
+}
+
+#[test]
+fn info_names_the_adapter() {
+    let result = wgsph(&["info"]);
+    assert!(result.status.success());
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(stdout.contains("adapter") && stdout.contains("backend") && stdout.contains("max_buffer_size"));
+}
+
+/// Runs a bad scene; asserts a non-zero exit, a message with every `needles` and no output.
+fn assert_rejected(scene_text: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("bad.toml");
+    std::fs::write(&scene, scene_text).unwrap();
+    let out = dir.path().join("out");
+    let result = wgsph(&["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(!result.status.success(), "accepted a bad scene");
+    assert_eq!(result.status.code(), Some(1));
+    assert!(!stderr.contains("panicked"), "panicked:\n{stderr}");
+    for needle in needles {
+        assert!(stderr.contains(needle), "message lacks {needle:?}:\n{stderr}");
+    }
+    assert!(!out.exists(), "output written for a bad scene");
+}
+
+fn tiny_scene_text() -> String {
+    std::fs::read_to_string(scene_path("tests/scenes/tiny.toml")).unwrap()
+}
+
+#[test]
+fn malformed_toml_is_rejected_with_its_position() {
+    let text = tiny_scene_text().replace("spacing = 0.02", "spacing = = 0.02");
+    assert_rejected(&text, &["bad.toml", "line"]);
+}
+
+#[test]
+fn unknown_key_is_rejected_by_name() {
+    let text = tiny_scene_text().replace("viscosity = 0.5", "viscosity = 0.5\nviscosty = 0.2");
+    assert_rejected(&text, &["bad.toml", "viscosty", "line"]);
+}
+
+#[test]
+fn negative_spacing_is_rejected() {
+    let text = tiny_scene_text().replace("spacing = 0.02", "spacing = -0.02");
+    assert_rejected(&text, &["bad.toml", "particles.spacing", "positive"]);
+}
+
+#[test]
+fn fluid_block_outside_the_domain_is_rejected() {
+    let text = tiny_scene_text().replace("max = [0.1, 0.16, 0.1]", "max = [0.1, 0.16, 0.5]");
+    assert_rejected(&text, &["bad.toml", "fluid[0]", "outside the domain"]);
+}
+
+#[test]
+fn missing_scene_file_is_rejected() {
+    let result = wgsph(&["run", "/nonexistent/scene.toml"]);
+    assert!(!result.status.success());
+    assert!(String::from_utf8_lossy(&result.stderr).contains("/nonexistent/scene.toml"));
+}
+
+#[test]
+fn unwritable_output_folder_is_rejected_without_partial_files() {
+    let dir = tempfile::tempdir().unwrap();
+    // A regular file where a folder is needed: unwritable even for root.
+    let blocker = dir.path().join("not_a_folder");
+    std::fs::write(&blocker, b"x").unwrap();
+    let out = blocker.join("out");
+    let scene = scene_path("tests/scenes/tiny.toml");
+    let result = wgsph(&["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(!result.status.success());
+    assert!(stderr.contains("output folder") && stderr.contains("not_a_folder"), "{stderr}");
+    assert_eq!(files_under(dir.path()), vec![blocker]);
+}
+
+#[test]
+fn bad_size_is_rejected() {
+    let scene = scene_path("tests/scenes/tiny.toml");
+    let result = wgsph(&["run", scene.to_str().unwrap(), "--size", "big"]);
+    assert!(!result.status.success());
+    assert!(String::from_utf8_lossy(&result.stderr).contains("--size"));
+}

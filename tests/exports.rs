@@ -1,0 +1,141 @@
+//! Exports read back equal the GPU state they were written from: `.vtu` through vtkio, `.ply`
+//! through ply-rs-bw, and the whole output folder through the real VTK 9 reader (Python).
+
+mod common;
+
+use common::*;
+use vtkio::model::{Attribute, DataSet, IOBuffer, Vtk};
+use wgsph::export::{ply::write_ply, vtk::write_vtu};
+use wgsph::{NeighbourSearch, Particle, Simulation};
+
+/// A state with real velocities, densities and pressures: the tiny dam break after some steps.
+fn simulated_state() -> Vec<Particle> {
+    let ctx = gpu();
+    let scene = load_scene("tests/scenes/tiny.toml");
+    let mut sim = Simulation::new(&ctx, &scene, NeighbourSearch::Grid).unwrap();
+    sim.step(&ctx, 40);
+    let mut particles = sim.read_particles(&ctx).unwrap();
+    particles.sort_by_key(|p| p.id);
+    assert!(particles.iter().any(|p| p.pressure > 0.0 && p.speed() > 0.0));
+    particles
+}
+
+fn f32_array(buffer: &IOBuffer) -> &[f32] {
+    match buffer {
+        IOBuffer::F32(v) => v,
+        other => panic!("expected Float32, got {:?}", other.scalar_type()),
+    }
+}
+
+#[test]
+fn vtu_reads_back_equal_through_vtkio() {
+    let particles = simulated_state();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("state.vtu");
+    write_vtu(&path, &particles, "test").unwrap();
+
+    let vtk = Vtk::import(&path).unwrap();
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!("not an unstructured grid")
+    };
+    let piece = pieces[0].load_piece_data(None).unwrap();
+    let points = f32_array(&piece.points);
+    assert_eq!(points.len(), particles.len() * 3);
+    let array = |name: &str| -> IOBuffer {
+        piece
+            .data
+            .point
+            .iter()
+            .find_map(|a| match a {
+                Attribute::DataArray(d) if d.name == name => Some(d.data.clone()),
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("no point array {name}"))
+    };
+    let ids = match array("id") {
+        IOBuffer::U32(v) => v,
+        other => panic!("id should be UInt32, got {:?}", other.scalar_type()),
+    };
+    let velocity = array("velocity");
+    let speed = array("speed");
+    let density = array("density");
+    let pressure = array("pressure");
+    for (i, p) in particles.iter().enumerate() {
+        assert_eq!(ids[i], p.id);
+        assert_eq!(&points[3 * i..3 * i + 3], &p.position);
+        assert_eq!(&f32_array(&velocity)[3 * i..3 * i + 3], &p.velocity);
+        assert_eq!(f32_array(&speed)[i], p.speed());
+        assert_eq!(f32_array(&density)[i], p.density);
+        assert_eq!(f32_array(&pressure)[i], p.pressure);
+    }
+    // One vertex cell per particle.
+    assert_eq!(piece.cells.types.len(), particles.len());
+}
+
+#[test]
+fn ply_reads_back_equal_through_ply_rs() {
+    use ply_rs_bw::ply::{DefaultElement, Encoding, Property};
+    let particles = simulated_state();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("state.ply");
+    write_ply(&path, &particles).unwrap();
+
+    let mut file = std::fs::File::open(&path).unwrap();
+    let ply = ply_rs_bw::parser::Parser::<DefaultElement>::new()
+        .read_ply(&mut file)
+        .unwrap();
+    assert_eq!(ply.header.encoding, Encoding::BinaryLittleEndian);
+    let vertices = &ply.payload["vertex"];
+    assert_eq!(vertices.len(), particles.len());
+    let float = |v: &DefaultElement, k: &str| match v[k] {
+        Property::Float(x) => x,
+        ref other => panic!("{k} should be float, got {other:?}"),
+    };
+    for (v, p) in vertices.iter().zip(&particles) {
+        assert_eq!(v["id"], Property::UInt(p.id));
+        assert_eq!([float(v, "x"), float(v, "y"), float(v, "z")], p.position);
+        assert_eq!([float(v, "vx"), float(v, "vy"), float(v, "vz")], p.velocity);
+        assert_eq!(float(v, "speed"), p.speed());
+        assert_eq!(float(v, "density"), p.density);
+        assert_eq!(float(v, "pressure"), p.pressure);
+    }
+}
+
+/// The CLI's whole output folder opened by the real VTK 9 reader: the `.pvd` parsed, every file
+/// it names opened, arrays and times checked, and the PLY files read with plyfile.
+#[test]
+fn output_folder_opens_in_the_real_vtk_reader() {
+    let python = std::env::var("WGSPH_PYTHON").unwrap_or_else(|_| "python3".to_string());
+    let probe = std::process::Command::new(&python)
+        .args(["-c", "import vtk, plyfile"])
+        .output();
+    match probe {
+        Ok(out) if out.status.success() => {}
+        _ => panic!(
+            "{python} cannot import vtk and plyfile; run the README's test command \
+             (scripts/test.sh sets up .venv), or `pip install vtk plyfile`"
+        ),
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tiny");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_wgsph"))
+        .args(["run", "--quiet", "--frames", "4", "--outputs", "vtk,ply", "--out"])
+        .arg(&out)
+        .arg(scene_path("tests/scenes/tiny.toml"))
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let check = std::process::Command::new(&python)
+        .arg(scene_path("tests/vtk_reader_check.py"))
+        .arg(out.join("tiny.pvd"))
+        .arg("4")
+        .output()
+        .unwrap();
+    let report = format!(
+        "{}{}",
+        String::from_utf8_lossy(&check.stdout),
+        String::from_utf8_lossy(&check.stderr)
+    );
+    println!("{report}");
+    assert!(check.status.success(), "the VTK reader check failed:\n{report}");
+}

@@ -1,0 +1,79 @@
+//! Off-screen rendering: particles show the colour map's colours where they are, background
+//! elsewhere, for image widths that need row padding.
+
+mod common;
+
+use common::*;
+use glam::Vec3;
+use wgsph::render::camera::project_to_pixel;
+use wgsph::render::colormap::{lit_colour, particle_colour};
+use wgsph::render::Renderer;
+use wgsph::{NeighbourSearch, Particle, Simulation};
+
+fn pixel(rgba: &[u8], width: u32, x: u32, y: u32) -> [u8; 3] {
+    let i = ((y * width + x) * 4) as usize;
+    [rgba[i], rgba[i + 1], rgba[i + 2]]
+}
+
+fn to_u8(c: [f32; 3]) -> [u8; 3] {
+    c.map(|v| (v * 255.0).round() as u8)
+}
+
+fn close(a: [u8; 3], b: [u8; 3], tolerance: u8) -> bool {
+    a.iter().zip(&b).all(|(x, y)| x.abs_diff(*y) <= tolerance)
+}
+
+#[test]
+fn frame_shows_particle_colours_where_particles_are_and_background_elsewhere() {
+    let ctx = gpu();
+    let mut scene = load_scene("tests/scenes/tiny.toml");
+    // 203 x 101: 812-byte rows are not a multiple of 256, so read-back must drop padding.
+    scene.set_image_size(203, 101).unwrap();
+    scene.render.radius_factor = 1.5;
+    // Three particles with different speeds (pressure is 0 away from the fluid): colours differ.
+    let speeds = [0.0, 0.5 * scene.render.speed_max, 2.0 * scene.render.speed_max];
+    let positions = [[0.06, 0.07, 0.05], [0.15, 0.07, 0.05], [0.24, 0.07, 0.05]];
+    let particles: Vec<Particle> = positions
+        .iter()
+        .zip(speeds)
+        .enumerate()
+        .map(|(i, (p, s))| Particle::new(i as u32, *p, [s, 0.0, 0.0]))
+        .collect();
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    let renderer = Renderer::new(&ctx, &scene);
+    let rgba = renderer
+        .render(&ctx, sim.particle_buffer(), sim.particle_count())
+        .unwrap();
+    assert_eq!(rgba.len(), 203 * 101 * 4);
+
+    let camera = &scene.camera;
+    for (p, speed) in positions.iter().zip(speeds) {
+        let (x, y) = project_to_pixel(camera, Vec3::from(*p)).unwrap();
+        let base = particle_colour(0.0, speed, scene.render.pressure_max, scene.render.speed_max);
+        let expected = to_u8(lit_colour(base, [0.0, 0.0, 1.0]));
+        let got = pixel(&rgba, 203, x as u32, y as u32);
+        assert!(
+            close(got, expected, 6),
+            "particle at {p:?} (pixel {x:.0},{y:.0}): got {got:?}, expected {expected:?}"
+        );
+    }
+    let background = to_u8(scene.render.background.into());
+    for (x, y) in [(0, 0), (202, 0), (0, 100), (202, 100), (101, 5)] {
+        assert_eq!(pixel(&rgba, 203, x, y), background, "pixel {x},{y}");
+    }
+    // Depth test: the nearer of two overlapping particles wins although it is drawn first.
+    let near = [0.15, 0.07, 0.09];
+    let far = [0.15, 0.07, 0.01];
+    let overlap = vec![
+        Particle::new(0, near, [0.0; 3]),
+        Particle::new(1, far, [10.0, 0.0, 0.0]),
+    ];
+    let sim = Simulation::with_particles(&ctx, &scene, &overlap, NeighbourSearch::Grid).unwrap();
+    let rgba = renderer.render(&ctx, sim.particle_buffer(), 2).unwrap();
+    let (x, y) = project_to_pixel(camera, Vec3::from(near)).unwrap();
+    let slow = to_u8(lit_colour(
+        particle_colour(0.0, 0.0, scene.render.pressure_max, scene.render.speed_max),
+        [0.0, 0.0, 1.0],
+    ));
+    assert!(close(pixel(&rgba, 203, x as u32, y as u32), slow, 6), "the far particle was drawn over the near one");
+}
