@@ -49,7 +49,9 @@ pub fn bench_scene(
 /// A markdown table of results, with the speed-up of the grid over all-pairs per scene.
 pub fn markdown_table(adapter: &str, results: &[BenchResult]) -> String {
     let mut out = format!("Adapter: {adapter}\n\n");
-    out.push_str("| scene | particles | search | steps | seconds | particle-steps/s | grid speed-up |\n");
+    out.push_str(
+        "| scene | particles | search | steps | seconds | particle-steps/s | grid speed-up |\n",
+    );
     out.push_str("|---|---:|---|---:|---:|---:|---:|\n");
     for r in results {
         let speedup = match r.search {

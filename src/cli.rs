@@ -13,7 +13,11 @@ use crate::scene::{Outputs, Scene};
 use crate::sim::NeighbourSearch;
 
 #[derive(Debug, Parser)]
-#[command(name = "wgsph", version, about = "Headless SPH fluid simulation and rendering on the GPU")]
+#[command(
+    name = "wgsph",
+    version,
+    about = "Headless SPH fluid simulation and rendering on the GPU"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -81,6 +85,11 @@ pub struct BenchArgs {
 }
 
 pub fn main() -> ExitCode {
+    // Mesa's Vulkan loader prints an alarming "error:" line when this is unset; any writable
+    // folder silences it. Set before any thread exists.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
     let cli = Cli::parse();
     match execute(cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -132,7 +141,9 @@ pub fn choose_outputs(scene: Outputs, args: &RunArgs) -> anyhow::Result<Outputs>
                 "vtk" => outputs.vtk = true,
                 "ply" => outputs.ply = true,
                 "none" => {}
-                other => bail!("--outputs: unknown output {other:?}; valid: png, gif, vtk, ply, none"),
+                other => {
+                    bail!("--outputs: unknown output {other:?}; valid: png, gif, vtk, ply, none")
+                }
             }
         }
     }
@@ -181,7 +192,10 @@ fn info() -> anyhow::Result<()> {
     println!("driver    {} {}", a.driver, a.driver_info);
     let l = &ctx.limits;
     println!("limits");
-    println!("  max_buffer_size                      {}", l.max_buffer_size);
+    println!(
+        "  max_buffer_size                      {}",
+        l.max_buffer_size
+    );
     println!(
         "  max_storage_buffer_binding_size      {}",
         l.max_storage_buffer_binding_size
@@ -198,7 +212,10 @@ fn info() -> anyhow::Result<()> {
         "  max_compute_invocations_per_workgroup {}",
         l.max_compute_invocations_per_workgroup
     );
-    println!("  max_texture_dimension_2d             {}", l.max_texture_dimension_2d);
+    println!(
+        "  max_texture_dimension_2d             {}",
+        l.max_texture_dimension_2d
+    );
     Ok(())
 }
 
@@ -215,7 +232,13 @@ fn bench(args: BenchArgs) -> anyhow::Result<()> {
     let mut results = Vec::new();
     for scene in &scenes {
         eprintln!("bench: {} (grid)", scene.name);
-        results.push(bench_scene(&ctx, scene, NeighbourSearch::Grid, args.warmup, args.steps)?);
+        results.push(bench_scene(
+            &ctx,
+            scene,
+            NeighbourSearch::Grid,
+            args.warmup,
+            args.steps,
+        )?);
         if args.all_pairs {
             eprintln!("bench: {} (all-pairs)", scene.name);
             let steps = args.all_pairs_steps.unwrap_or(args.steps);

@@ -151,7 +151,12 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             let rgba = renderer.render(ctx, sim.particle_buffer(), sim.particle_count())?;
             if outputs.png {
                 let path = out.join("frames").join(frame_file(frame, "png"));
-                files.push(png::write_png(&path, &rgba, renderer.width, renderer.height)?);
+                files.push(png::write_png(
+                    &path,
+                    &rgba,
+                    renderer.width,
+                    renderer.height,
+                )?);
             }
             if let Some(gif) = gif.as_mut() {
                 gif.add_frame(&rgba)?;
@@ -162,7 +167,11 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             if outputs.vtk {
                 let name = frame_file(frame, "vtu");
                 let title = format!("{} t={:.5}", scene.name, sim.simulated_time());
-                files.push(vtk::write_vtu(&out.join("vtk").join(&name), &particles, &title)?);
+                files.push(vtk::write_vtu(
+                    &out.join("vtk").join(&name),
+                    &particles,
+                    &title,
+                )?);
                 pvd_entries.push(vtk::PvdEntry {
                     time: sim.simulated_time(),
                     file: format!("vtk/{name}"),

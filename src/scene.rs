@@ -526,10 +526,7 @@ impl Validator<'_> {
             return Err(self.invalid("camera.target", "must differ from camera.position"));
         }
         if forward.normalize().cross(up).length() < 1e-4 {
-            return Err(self.invalid(
-                "camera.up",
-                "must not be parallel to the viewing direction",
-            ));
+            return Err(self.invalid("camera.up", "must not be parallel to the viewing direction"));
         }
         let fov = raw.camera.fov_degrees;
         if !(fov > 1.0 && fov < 179.0) {

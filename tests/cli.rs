@@ -54,8 +54,20 @@ fn run_writes_every_output_for_each_frame() {
         "81x47",
     ]);
     let stdout = String::from_utf8_lossy(&result.stdout);
-    assert!(result.status.success(), "{stdout}{}", String::from_utf8_lossy(&result.stderr));
-    for field in ["adapter", "particles", "steps", "simulated time", "wall time", "particle-steps/s", "files written"] {
+    assert!(
+        result.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    for field in [
+        "adapter",
+        "particles",
+        "steps",
+        "simulated time",
+        "wall time",
+        "particle-steps/s",
+        "files written",
+    ] {
         assert!(stdout.contains(field), "summary lacks {field:?}:\n{stdout}");
     }
     let files = files_under(&out);
@@ -65,7 +77,9 @@ fn run_writes_every_output_for_each_frame() {
     assert_eq!(count_ext(&files, "pvd"), 1);
     assert_eq!(count_ext(&files, "gif"), 1);
     assert!(
-        files.iter().all(|f| !f.to_string_lossy().contains(".partial")),
+        files
+            .iter()
+            .all(|f| !f.to_string_lossy().contains(".partial")),
         "temporary files left: {files:?}"
     );
     let png = image::open(out.join("frames/frame_00002.png")).unwrap();
@@ -90,7 +104,18 @@ fn output_flags_choose_what_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("only_png");
     let scene = scene_path("tests/scenes/tiny.toml");
-    let result = wgsph(&["run", scene.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap(), "--frames", "2", "--outputs", "png,ply", "--no-ply"]);
+    let result = wgsph(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+        "--frames",
+        "2",
+        "--outputs",
+        "png,ply",
+        "--no-ply",
+    ]);
     assert!(result.status.success());
     let files = files_under(&out);
     assert_eq!(count_ext(&files, "png"), 2);
@@ -102,7 +127,11 @@ fn info_names_the_adapter() {
     let result = wgsph(&["info"]);
     assert!(result.status.success());
     let stdout = String::from_utf8_lossy(&result.stdout);
-    assert!(stdout.contains("adapter") && stdout.contains("backend") && stdout.contains("max_buffer_size"));
+    assert!(
+        stdout.contains("adapter")
+            && stdout.contains("backend")
+            && stdout.contains("max_buffer_size")
+    );
 }
 
 /// Runs a bad scene; asserts a non-zero exit, a message with every `needles` and no output.
@@ -111,13 +140,21 @@ fn assert_rejected(scene_text: &str, needles: &[&str]) {
     let scene = dir.path().join("bad.toml");
     std::fs::write(&scene, scene_text).unwrap();
     let out = dir.path().join("out");
-    let result = wgsph(&["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let result = wgsph(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(!result.status.success(), "accepted a bad scene");
     assert_eq!(result.status.code(), Some(1));
     assert!(!stderr.contains("panicked"), "panicked:\n{stderr}");
     for needle in needles {
-        assert!(stderr.contains(needle), "message lacks {needle:?}:\n{stderr}");
+        assert!(
+            stderr.contains(needle),
+            "message lacks {needle:?}:\n{stderr}"
+        );
     }
     assert!(!out.exists(), "output written for a bad scene");
 }
@@ -165,10 +202,18 @@ fn unwritable_output_folder_is_rejected_without_partial_files() {
     std::fs::write(&blocker, b"x").unwrap();
     let out = blocker.join("out");
     let scene = scene_path("tests/scenes/tiny.toml");
-    let result = wgsph(&["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let result = wgsph(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(!result.status.success());
-    assert!(stderr.contains("output folder") && stderr.contains("not_a_folder"), "{stderr}");
+    assert!(
+        stderr.contains("output folder") && stderr.contains("not_a_folder"),
+        "{stderr}"
+    );
     assert_eq!(files_under(dir.path()), vec![blocker]);
 }
 

@@ -16,7 +16,9 @@ fn simulated_state() -> Vec<Particle> {
     sim.step(&ctx, 40);
     let mut particles = sim.read_particles(&ctx).unwrap();
     particles.sort_by_key(|p| p.id);
-    assert!(particles.iter().any(|p| p.pressure > 0.0 && p.speed() > 0.0));
+    assert!(particles
+        .iter()
+        .any(|p| p.pressure > 0.0 && p.speed() > 0.0));
     particles
 }
 
@@ -119,7 +121,15 @@ fn output_folder_opens_in_the_real_vtk_reader() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tiny");
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_wgsph"))
-        .args(["run", "--quiet", "--frames", "4", "--outputs", "vtk,ply", "--out"])
+        .args([
+            "run",
+            "--quiet",
+            "--frames",
+            "4",
+            "--outputs",
+            "vtk,ply",
+            "--out",
+        ])
         .arg(&out)
         .arg(scene_path("tests/scenes/tiny.toml"))
         .status()
@@ -137,5 +147,8 @@ fn output_folder_opens_in_the_real_vtk_reader() {
         String::from_utf8_lossy(&check.stderr)
     );
     println!("{report}");
-    assert!(check.status.success(), "the VTK reader check failed:\n{report}");
+    assert!(
+        check.status.success(),
+        "the VTK reader check failed:\n{report}"
+    );
 }

@@ -36,7 +36,12 @@ fn interior_lattice_density_equals_the_analytic_poly6_sum() {
         let depth = 0.1 - (Vec3::from(p.position) - centre).abs().max_element();
         if depth as f64 > h {
             let rel = (p.density as f64 - analytic).abs() / analytic;
-            assert!(rel < 1e-4, "particle {}: density {} vs analytic {analytic}, rel {rel:e}", p.id, p.density);
+            assert!(
+                rel < 1e-4,
+                "particle {}: density {} vs analytic {analytic}, rel {rel:e}",
+                p.id,
+                p.density
+            );
             interior += 1;
         }
     }
@@ -54,7 +59,12 @@ fn interior_lattice_density_equals_the_analytic_poly6_sum() {
             .sum();
         let expected = sim.params.mass as f64 * sum;
         let rel = (p.density as f64 - expected).abs() / expected;
-        assert!(rel < 1e-4, "particle {}: density {} vs all-pairs {expected}", p.id, p.density);
+        assert!(
+            rel < 1e-4,
+            "particle {}: density {} vs all-pairs {expected}",
+            p.id,
+            p.density
+        );
         lightest = lightest.min(expected);
     }
     // Surface particles miss neighbours: the check covered non-uniform densities too.
@@ -84,9 +94,18 @@ fn short_dam_break_stays_finite_and_inside_the_box() {
     assert_finite_and_inside(&scene, &particles);
     assert_ids_complete(&particles, n);
     // The column collapses: it moved and spread along the floor, and nothing shot far up.
-    let front = particles.iter().map(|p| p.position[0]).fold(0.0f32, f32::max);
-    assert!(front > 0.3, "the front should have run along the floor, at x = {front}");
-    let top = particles.iter().map(|p| p.position[1]).fold(0.0f32, f32::max);
+    let front = particles
+        .iter()
+        .map(|p| p.position[0])
+        .fold(0.0f32, f32::max);
+    assert!(
+        front > 0.3,
+        "the front should have run along the floor, at x = {front}"
+    );
+    let top = particles
+        .iter()
+        .map(|p| p.position[1])
+        .fold(0.0f32, f32::max);
     assert!(top < initial_height * 1.5, "particles rose to {top}");
     let mean_density = particles.iter().map(|p| p.density).sum::<f32>() / n as f32;
     let rho0 = scene.material.rest_density;
@@ -118,20 +137,29 @@ fn coincident_particles_separate_without_nan() {
     for &i in &pair {
         particles.push(Particle::new(i as u32, [0.25, 0.01, 0.05], [0.0; 3]));
     }
-    let mut sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    let mut sim =
+        Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
     sim.step(&ctx, 20);
     let mut after = sim.read_particles(&ctx).unwrap();
     assert_finite_and_inside(&scene, &after);
     assert_ids_complete(&after, particles.len());
     after.sort_by_key(|p| p.id);
-    let gap = |a: usize, b: usize| (Vec3::from(after[a].position) - Vec3::from(after[b].position)).length();
-    assert!(gap(inside.id as usize, twin) > 1e-4, "the duplicate inside the fluid did not separate");
+    let gap = |a: usize, b: usize| {
+        (Vec3::from(after[a].position) - Vec3::from(after[b].position)).length()
+    };
+    assert!(
+        gap(inside.id as usize, twin) > 1e-4,
+        "the duplicate inside the fluid did not separate"
+    );
     let closest_in_stack = stack
         .iter()
         .flat_map(|&a| stack.iter().filter(move |&&b| b > a).map(move |&b| (a, b)))
         .map(|(a, b)| gap(a, b))
         .fold(f32::INFINITY, f32::min);
-    assert!(closest_in_stack > 1e-4, "the stack did not separate (closest pair {closest_in_stack} m)");
+    assert!(
+        closest_in_stack > 1e-4,
+        "the stack did not separate (closest pair {closest_in_stack} m)"
+    );
     assert!(after[pair[0]].density > 0.0 && after[pair[1]].density > 0.0);
 }
 
@@ -145,7 +173,8 @@ fn particles_outside_the_grid_are_kept_and_put_back_in_the_box() {
         Particle::new(2, [0.15, 0.1, -3.0], [1.0, 0.0, -1.0]),
         Particle::new(3, [0.15, 0.1, 0.05], [0.0; 3]),
     ];
-    let mut sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    let mut sim =
+        Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
     sim.step(&ctx, 2);
     let after = sim.read_particles(&ctx).unwrap();
     assert_ids_complete(&after, particles.len());

@@ -31,7 +31,11 @@ fn frame_shows_particle_colours_where_particles_are_and_background_elsewhere() {
     scene.set_image_size(203, 101).unwrap();
     scene.render.radius_factor = 1.5;
     // Three particles with different speeds (pressure is 0 away from the fluid): colours differ.
-    let speeds = [0.0, 0.5 * scene.render.speed_max, 2.0 * scene.render.speed_max];
+    let speeds = [
+        0.0,
+        0.5 * scene.render.speed_max,
+        2.0 * scene.render.speed_max,
+    ];
     let positions = [[0.06, 0.07, 0.05], [0.15, 0.07, 0.05], [0.24, 0.07, 0.05]];
     let particles: Vec<Particle> = positions
         .iter()
@@ -49,7 +53,12 @@ fn frame_shows_particle_colours_where_particles_are_and_background_elsewhere() {
     let camera = &scene.camera;
     for (p, speed) in positions.iter().zip(speeds) {
         let (x, y) = project_to_pixel(camera, Vec3::from(*p)).unwrap();
-        let base = particle_colour(0.0, speed, scene.render.pressure_max, scene.render.speed_max);
+        let base = particle_colour(
+            0.0,
+            speed,
+            scene.render.pressure_max,
+            scene.render.speed_max,
+        );
         let expected = to_u8(lit_colour(base, [0.0, 0.0, 1.0]));
         let got = pixel(&rgba, 203, x as u32, y as u32);
         assert!(
@@ -75,5 +84,8 @@ fn frame_shows_particle_colours_where_particles_are_and_background_elsewhere() {
         particle_colour(0.0, 0.0, scene.render.pressure_max, scene.render.speed_max),
         [0.0, 0.0, 1.0],
     ));
-    assert!(close(pixel(&rgba, 203, x as u32, y as u32), slow, 6), "the far particle was drawn over the near one");
+    assert!(
+        close(pixel(&rgba, 203, x as u32, y as u32), slow, 6),
+        "the far particle was drawn over the near one"
+    );
 }

@@ -18,7 +18,10 @@ fn check_sort(sim: &Simulation, ctx: &wgsph::GpuContext, input: &[Particle], see
     let mut expected_counts = vec![0u32; counts.len()];
     for (i, p) in input.iter().enumerate() {
         let cell = sim.cell_of(p.position);
-        assert_eq!(cells[i], cell, "seed {seed}: particle {i} binned into the wrong cell");
+        assert_eq!(
+            cells[i], cell,
+            "seed {seed}: particle {i} binned into the wrong cell"
+        );
         expected_counts[cell as usize] += 1;
     }
     assert_eq!(counts, expected_counts, "seed {seed}: cell counts");
@@ -27,19 +30,30 @@ fn check_sort(sim: &Simulation, ctx: &wgsph::GpuContext, input: &[Particle], see
         assert_eq!(start, running, "seed {seed}: start of cell {c}");
         running += count;
     }
-    assert_eq!(running as usize, n, "seed {seed}: counts add up to the particle count");
+    assert_eq!(
+        running as usize, n,
+        "seed {seed}: counts add up to the particle count"
+    );
 
     // Each sorted slot lies in the range of the particle's own cell, and the output is a
     // permutation of the input.
     for (c, (&start, &count)) in starts.iter().zip(&counts).enumerate() {
         for slot in start..start + count {
             let p = &sorted[slot as usize];
-            assert_eq!(sim.cell_of(p.position), c as u32, "seed {seed}: slot {slot}");
+            assert_eq!(
+                sim.cell_of(p.position),
+                c as u32,
+                "seed {seed}: slot {slot}"
+            );
         }
     }
     assert_ids_complete(&sorted, n);
     for p in &sorted {
-        assert_eq!(p, &input[p.id as usize], "seed {seed}: particle {} changed", p.id);
+        assert_eq!(
+            p, &input[p.id as usize],
+            "seed {seed}: particle {} changed",
+            p.id
+        );
     }
 }
 

@@ -17,8 +17,10 @@ pub struct GifWriter {
 impl GifWriter {
     pub fn create(path: &Path, width: u32, height: u32, frame_rate: f32) -> Result<Self> {
         let (w, h) = (
-            u16::try_from(width).map_err(|_| io_error(path, "GIF images are at most 65535 wide"))?,
-            u16::try_from(height).map_err(|_| io_error(path, "GIF images are at most 65535 high"))?,
+            u16::try_from(width)
+                .map_err(|_| io_error(path, "GIF images are at most 65535 wide"))?,
+            u16::try_from(height)
+                .map_err(|_| io_error(path, "GIF images are at most 65535 high"))?,
         );
         let mut atomic = AtomicFile::create(path)?;
         let stream = atomic.take_writer();

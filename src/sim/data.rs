@@ -56,7 +56,10 @@ pub fn scan_level_lengths(len: u32) -> Vec<u32> {
 
 /// Checks that every buffer fits the adapter before anything is allocated.
 pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result<()> {
-    let max = (ctx.limits.max_storage_buffer_binding_size as u64).min(ctx.limits.max_buffer_size);
+    let max = ctx
+        .limits
+        .max_storage_buffer_binding_size
+        .min(ctx.limits.max_buffer_size);
     let particle_bytes = particle_count * std::mem::size_of::<Particle>() as u64;
     if particle_bytes > max {
         return Err(Error::TooLarge {

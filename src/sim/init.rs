@@ -69,7 +69,13 @@ pub fn lattice_poly6_sum(spacing: f64, h: f64) -> f64 {
 pub fn calibrated_wall_density_scale(spacing: f64, h: f64) -> f64 {
     let reach = (h / spacing).ceil() as i64;
     let coef = poly6_coef(h);
-    let w = |r2: f64| if r2 < h * h { coef * (h * h - r2).powi(3) } else { 0.0 };
+    let w = |r2: f64| {
+        if r2 < h * h {
+            coef * (h * h - r2).powi(3)
+        } else {
+            0.0
+        }
+    };
     // Sites beyond the wall, seen from a particle half a spacing inside it: offsets i <= -1.
     let mut missing = 0.0;
     for k in -reach..=reach {

@@ -55,7 +55,11 @@ pub struct Simulation {
 impl Simulation {
     /// The scene's initial lattice on the GPU.
     pub fn new(ctx: &GpuContext, scene: &Scene, search: NeighbourSearch) -> Result<Self> {
-        data::check_limits(ctx, init::lattice_particle_count(scene), Grid::for_scene(scene))?;
+        data::check_limits(
+            ctx,
+            init::lattice_particle_count(scene),
+            Grid::for_scene(scene),
+        )?;
         let particles = init::lattice_particles(scene);
         Self::with_particles(ctx, scene, &particles, search)
     }

@@ -16,7 +16,13 @@ impl GridCount {
             device,
             "grid_count",
             &sph_source(include_str!("../../../shaders/grid_count.wgsl")),
-            &[Uniform, StorageRead, StorageReadWrite, StorageReadWrite, StorageReadWrite],
+            &[
+                Uniform,
+                StorageRead,
+                StorageReadWrite,
+                StorageReadWrite,
+                StorageReadWrite,
+            ],
             &[],
         );
         let bind_group = kernel.bind(
