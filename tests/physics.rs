@@ -180,3 +180,50 @@ fn particles_outside_the_grid_are_kept_and_put_back_in_the_box() {
     assert_ids_complete(&after, particles.len());
     assert_finite_and_inside(&scene, &after);
 }
+
+#[test]
+fn pressure_follows_the_selected_equation_of_state() {
+    use wgsph::scene::EquationOfState;
+    let ctx = gpu();
+    for eos in [EquationOfState::Yan, EquationOfState::IdealGas] {
+        for clamp in [true, false] {
+            let mut scene = load_scene("tests/scenes/tiny.toml");
+            scene.material.equation_of_state = eos;
+            scene.material.clamp_negative_pressure = clamp;
+            let sim = Simulation::new(&ctx, &scene, NeighbourSearch::Grid).unwrap();
+            sim.run_recorded(&ctx, |e| {
+                sim.record_sort(e);
+                sim.record_density(e);
+            });
+            let sorted = sim.read_sorted(&ctx).unwrap();
+            let (k, rho0) = (
+                scene.material.stiffness as f64,
+                scene.material.rest_density as f64,
+            );
+            let (mut below, mut above) = (0, 0);
+            for p in &sorted {
+                let rho = p.density as f64;
+                let mut expected = match eos {
+                    EquationOfState::Yan => k * ((rho / rho0).powi(3) - 1.0),
+                    EquationOfState::IdealGas => k * (rho - rho0),
+                };
+                if clamp {
+                    expected = expected.max(0.0);
+                }
+                let tolerance = 1e-4 * k.max(expected.abs()) * (rho / rho0).max(1.0);
+                assert!(
+                    (p.pressure as f64 - expected).abs() < tolerance,
+                    "{eos:?} clamp={clamp}: density {rho} gave pressure {} instead of {expected}",
+                    p.pressure
+                );
+                if rho < rho0 * 0.999 {
+                    below += 1
+                } else if rho > rho0 * 1.001 {
+                    above += 1
+                }
+            }
+            // The block has light surface particles and (wall-corner) dense ones: both branches ran.
+            assert!(below > 0 && above > 0, "below {below}, above {above}");
+        }
+    }
+}
