@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use wgsph::{NeighbourSearch, Particle, Simulation};
+use wgsph::{CellOrder, NeighbourSearch, Particle, Simulation};
 
 fn check_sort(sim: &Simulation, ctx: &wgsph::GpuContext, input: &[Particle], seed: u64) {
     sim.run_recorded(ctx, |e| sim.record_sort(e));
@@ -48,6 +48,12 @@ fn check_sort(sim: &Simulation, ctx: &wgsph::GpuContext, input: &[Particle], see
         }
     }
     assert_ids_complete(&sorted, n);
+    if sim.cell_order == CellOrder::ById {
+        for (c, (&start, &count)) in starts.iter().zip(&counts).enumerate() {
+            let ids: Vec<u32> = (start..start + count).map(|k| sorted[k as usize].id).collect();
+            assert!(ids.windows(2).all(|w| w[0] < w[1]), "seed {seed}: cell {c} not ordered by id: {ids:?}");
+        }
+    }
     for p in &sorted {
         assert_eq!(
             p, &input[p.id as usize],
@@ -66,8 +72,11 @@ fn sort_bins_random_particles_including_ones_outside_the_grid() {
     let mut rng = Rng::new(seed);
     // Some particles lie outside the domain: they must be clamped into edge cells, not lost.
     let input = random_particles(&mut rng, 3000, [-0.05, -0.05, -0.05], [0.35, 0.25, 0.15]);
-    let sim = Simulation::with_particles(&ctx, &scene, &input, NeighbourSearch::Grid).unwrap();
-    check_sort(&sim, &ctx, &input, seed);
+    let mut sim = Simulation::with_particles(&ctx, &scene, &input, NeighbourSearch::Grid).unwrap();
+    for order in [CellOrder::ById, CellOrder::Arbitrary] {
+        sim.cell_order = order;
+        check_sort(&sim, &ctx, &input, seed);
+    }
 }
 
 #[test]

@@ -13,7 +13,7 @@ use data::SimData;
 use params::{Grid, Particle, SimParams};
 use passes::{
     density::Density, forces::Forces, grid_count::GridCount, integrate::Integrate,
-    reorder::Reorder, scan::Scan,
+    reorder::Reorder, scan::Scan, sort_cells::SortCells,
 };
 
 /// How density and forces find neighbours.
@@ -35,6 +35,17 @@ impl NeighbourSearch {
     }
 }
 
+/// The order of particles inside a grid cell after the sort.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CellOrder {
+    /// By particle id: float sums, hence whole runs, are bit-reproducible on one adapter.
+    #[default]
+    ById,
+    /// Whatever order the atomic count produced (the paper's sort): a little cheaper, but runs
+    /// of one scene may differ in the last bits and then diverge.
+    Arbitrary,
+}
+
 /// Steps recorded into one command buffer; bounds the work in flight per submission.
 const STEPS_PER_SUBMIT: u32 = 25;
 
@@ -42,10 +53,12 @@ pub struct Simulation {
     pub params: SimParams,
     pub grid: Grid,
     pub search: NeighbourSearch,
+    pub cell_order: CellOrder,
     data: SimData,
     grid_count: GridCount,
     scan: Scan,
     reorder: Reorder,
+    sort_cells: SortCells,
     density: Density,
     forces: Forces,
     integrate: Integrate,
@@ -81,12 +94,14 @@ impl Simulation {
             grid_count: GridCount::new(device, &data),
             scan: Scan::new(device, &data),
             reorder: Reorder::new(device, &data),
+            sort_cells: SortCells::new(device, &data),
             density: Density::new(device, &data, scene.material.equation_of_state, search),
             forces: Forces::new(device, &data, search),
             integrate: Integrate::new(device, &data),
             params,
             grid,
             search,
+            cell_order: CellOrder::ById,
             data,
             steps_done: 0,
         })
@@ -109,8 +124,9 @@ impl Simulation {
         &self.data.particles
     }
 
-    /// Sort `particles` into `sorted` by cell: count, scan, reorder. With the all-pairs search
-    /// there is nothing to sort and the state is copied as it is.
+    /// Sort `particles` into `sorted` by cell: count, scan, reorder, and (for `CellOrder::ById`)
+    /// order each cell by id. With the all-pairs search there is nothing to sort and the state is
+    /// copied as it is.
     pub fn record_sort(&self, encoder: &mut wgpu::CommandEncoder) {
         let n = self.particle_count();
         match self.search {
@@ -118,6 +134,9 @@ impl Simulation {
                 self.grid_count.record(encoder, &self.data, n);
                 self.scan.record(encoder);
                 self.reorder.record(encoder, n);
+                if self.cell_order == CellOrder::ById {
+                    self.sort_cells.record(encoder, self.params.cell_count);
+                }
             }
             NeighbourSearch::AllPairs => {
                 encoder.copy_buffer_to_buffer(
@@ -222,6 +241,57 @@ impl Simulation {
     pub fn read_acceleration(&self, ctx: &GpuContext) -> Result<Vec<[f32; 4]>> {
         read_buffer_as(&ctx.device, &ctx.queue, &self.data.acceleration)
             .map(|v| truncate(v, self.particle_count()))
+    }
+
+    /// For each particle of `sorted`, the ids of its neighbours within h as the grid finds them
+    /// (diagnostic: builds its pass and buffers on demand). Lists longer than `max` come back
+    /// truncated, with their true length in the second vector.
+    pub fn neighbour_lists(&self, ctx: &GpuContext, max: u32) -> Result<(Vec<Vec<u32>>, Vec<u32>)> {
+        use crate::gpu::{Binding::*, Kernel};
+        let device = &ctx.device;
+        let n = self.particle_count() as u64;
+        let buffer = |label, size: u64| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size.max(16),
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            })
+        };
+        let counts = buffer("neighbour count", n * 4);
+        let ids = buffer("neighbour ids", n * max as u64 * 4);
+        let kernel = Kernel::new(
+            device,
+            "neighbour_list",
+            &passes::neighbour_source(include_str!("../../shaders/neighbour_list.wgsl")),
+            &[Uniform, StorageRead, StorageRead, StorageRead, StorageReadWrite, StorageReadWrite],
+            &[("MAX_NEIGHBOURS", max as f64)],
+        );
+        let bind_group = kernel.bind(
+            device,
+            &[
+                &self.data.params,
+                &self.data.sorted,
+                &self.data.cell_start,
+                &self.data.cell_count,
+                &counts,
+                &ids,
+            ],
+        );
+        self.run_recorded(ctx, |e| {
+            kernel.dispatch(e, &bind_group, self.particle_count(), crate::gpu::WORKGROUP_SIZE)
+        });
+        let counts: Vec<u32> = truncate(read_buffer_as(device, &ctx.queue, &counts)?, self.particle_count());
+        let ids: Vec<u32> = read_buffer_as(device, &ctx.queue, &ids)?;
+        let lists = counts
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| {
+                let start = i * max as usize;
+                ids[start..start + c.min(max) as usize].to_vec()
+            })
+            .collect();
+        Ok((lists, counts))
     }
 
     /// The cell a position falls in, computed as the shaders do (the test oracle for the sort).

@@ -7,6 +7,7 @@ pub mod grid_count;
 pub mod integrate;
 pub mod reorder;
 pub mod scan;
+pub mod sort_cells;
 
 use crate::gpu::COMMON_WGSL;
 

@@ -1,0 +1,24 @@
+// Deterministic order: the atomic count leaves particles in arbitrary order inside a cell, which
+// changes float sums from run to run. One thread per cell insertion-sorts its run of the sorted
+// buffer by particle id (cells hold a few dozen particles at most).
+
+@group(0) @binding(1) var<storage, read_write> sorted: array<Particle>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let cell = linear_index(gid, nwg);
+    if (cell >= params.cell_count) {
+        return;
+    }
+    let start = cell_start[cell];
+    let end = start + cell_count[cell];
+    for (var k = start + 1u; k < end; k++) {
+        let p = sorted[k];
+        var m = k;
+        while (m > start && sorted[m - 1u].id > p.id) {
+            sorted[m] = sorted[m - 1u];
+            m = m - 1u;
+        }
+        sorted[m] = p;
+    }
+}

@@ -1,0 +1,326 @@
+//! The CPU f64 reference solver: the spec the GPU code is held to. Each stage has the name of its
+//! GPU pass (`grid_count`, `scan`, `reorder`, `sort_cells`, `density`, `forces`, `integrate`) and
+//! is written for clarity, not speed, so a GPU mismatch can be pinned to one stage by feeding
+//! both the same input.
+//!
+//! Physics runs in f64 from the same f32 parameters the GPU gets (`SimParams`). Binning into grid
+//! cells is done in f32 exactly as the shaders do, so the sort is comparable element by element;
+//! binning is bookkeeping, not physics.
+
+pub mod neighbours;
+
+use glam::DVec3;
+
+use crate::sim::params::{Particle, SimParams};
+
+/// A particle in f64.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefParticle {
+    pub id: u32,
+    pub position: DVec3,
+    pub velocity: DVec3,
+    pub density: f64,
+    pub pressure: f64,
+}
+
+impl From<&Particle> for RefParticle {
+    fn from(p: &Particle) -> Self {
+        Self {
+            id: p.id,
+            position: glam::Vec3::from(p.position).as_dvec3(),
+            velocity: glam::Vec3::from(p.velocity).as_dvec3(),
+            density: p.density as f64,
+            pressure: p.pressure as f64,
+        }
+    }
+}
+
+/// The reference's state, stage by stage, mirroring the GPU buffers of the same names.
+pub struct ReferenceSolver {
+    pub params: SimParams,
+    pub eos_ideal_gas: bool,
+    /// The state between steps.
+    pub particles: Vec<RefParticle>,
+    pub particle_cell: Vec<u32>,
+    pub cell_count: Vec<u32>,
+    pub cell_start: Vec<u32>,
+    /// The state sorted by cell, then by id inside each cell.
+    pub sorted: Vec<RefParticle>,
+    /// Pressure + viscosity acceleration of each sorted particle.
+    pub acceleration: Vec<DVec3>,
+    /// For each sorted particle, the sum of the magnitudes of its acceleration terms: the scale
+    /// against which float32 round-off in the (cancelling) force sum is judged.
+    pub acceleration_scale: Vec<f64>,
+}
+
+impl ReferenceSolver {
+    pub fn new(params: SimParams, eos_ideal_gas: bool, particles: &[Particle]) -> Self {
+        let cells = params.cell_count as usize;
+        Self {
+            params,
+            eos_ideal_gas,
+            particles: particles.iter().map(RefParticle::from).collect(),
+            particle_cell: vec![],
+            cell_count: vec![0; cells],
+            cell_start: vec![0; cells],
+            sorted: vec![],
+            acceleration: vec![],
+            acceleration_scale: vec![],
+        }
+    }
+
+    /// The cell of a position, in f32 exactly as `cell_coord` / `cell_index` in common.wgsl.
+    pub fn cell_of(&self, position: DVec3) -> u32 {
+        let p = &self.params;
+        let pos = position.as_vec3();
+        let mut c = [0u32; 3];
+        for axis in 0..3 {
+            let f = ((pos[axis] - p.domain_min[axis]) / p.cell_size).floor();
+            let max = p.grid_dims[axis] as i64 - 1;
+            c[axis] = (f as i64).clamp(0, max) as u32;
+        }
+        c[0] + p.grid_dims[0] * (c[1] + p.grid_dims[1] * c[2])
+    }
+
+    fn cell_coord(&self, cell: u32) -> [i64; 3] {
+        let d = self.params.grid_dims;
+        let x = cell % d[0];
+        let y = (cell / d[0]) % d[1];
+        let z = cell / (d[0] * d[1]);
+        [x as i64, y as i64, z as i64]
+    }
+
+    pub fn grid_count(&mut self) {
+        self.cell_count.iter_mut().for_each(|c| *c = 0);
+        self.particle_cell = self.particles.iter().map(|p| self.cell_of(p.position)).collect();
+        for &cell in &self.particle_cell {
+            self.cell_count[cell as usize] += 1;
+        }
+    }
+
+    /// Serial exclusive prefix sum: the naive twin of the parallel scan.
+    pub fn scan(&mut self) {
+        let mut running = 0;
+        for (start, &count) in self.cell_start.iter_mut().zip(&self.cell_count) {
+            *start = running;
+            running += count;
+        }
+    }
+
+    /// Scatter by cell. The reference places particles by (cell, id) directly, which is also
+    /// what `sort_cells` makes of the GPU's arbitrary in-cell order.
+    pub fn reorder(&mut self) {
+        let mut order: Vec<usize> = (0..self.particles.len()).collect();
+        order.sort_by_key(|&i| (self.particle_cell[i], self.particles[i].id));
+        self.sorted = order.iter().map(|&i| self.particles[i]).collect();
+    }
+
+    pub fn sort(&mut self) {
+        self.grid_count();
+        self.scan();
+        self.reorder();
+    }
+
+    /// Indices into `sorted` of the candidates in the 27 cells around `position`.
+    pub fn candidates(&self, position: DVec3) -> Vec<usize> {
+        let home = self.cell_coord(self.cell_of(position));
+        let d = self.params.grid_dims.map(|v| v as i64);
+        let mut out = Vec::new();
+        for dz in -1..=1 {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let c = [home[0] + dx, home[1] + dy, home[2] + dz];
+                    if (0..3).any(|a| c[a] < 0 || c[a] >= d[a]) {
+                        continue;
+                    }
+                    let cell = (c[0] + d[0] * (c[1] + d[1] * c[2])) as usize;
+                    let start = self.cell_start[cell] as usize;
+                    out.extend(start..start + self.cell_count[cell] as usize);
+                }
+            }
+        }
+        out
+    }
+
+    fn h(&self) -> f64 {
+        self.params.h as f64
+    }
+
+    pub fn w_poly6(&self, r2: f64) -> f64 {
+        let h2 = self.h() * self.h();
+        if r2 >= h2 {
+            0.0
+        } else {
+            crate::sim::params::poly6_coef(self.h()) * (h2 - r2).powi(3)
+        }
+    }
+
+    /// The paper's pseudo wall particle: one particle's density per wall within h, scaled.
+    pub fn wall_density(&self, x: DVec3) -> f64 {
+        let min = glam::Vec3::from(self.params.domain_min).as_dvec3();
+        let max = glam::Vec3::from(self.params.domain_max).as_dvec3();
+        let mut w = 0.0;
+        for axis in 0..3 {
+            let to_min = x[axis] - min[axis];
+            let to_max = max[axis] - x[axis];
+            w += self.w_poly6(to_min * to_min) + self.w_poly6(to_max * to_max);
+        }
+        self.params.wall_density_scale as f64 * self.params.mass as f64 * w
+    }
+
+    pub fn pressure_of(&self, density: f64) -> f64 {
+        let k = self.params.stiffness as f64;
+        let rho0 = self.params.rest_density as f64;
+        let p = if self.eos_ideal_gas {
+            k * (density - rho0)
+        } else {
+            k * ((density / rho0).powi(3) - 1.0)
+        };
+        if self.params.clamp_negative_pressure != 0 {
+            p.max(0.0)
+        } else {
+            p
+        }
+    }
+
+    /// Density and pressure of every sorted particle.
+    pub fn density(&mut self) {
+        let mass = self.params.mass as f64;
+        let densities: Vec<f64> = self
+            .sorted
+            .iter()
+            .map(|pi| {
+                let sum: f64 = self
+                    .candidates(pi.position)
+                    .into_iter()
+                    .map(|j| self.w_poly6((pi.position - self.sorted[j].position).length_squared()))
+                    .sum();
+                mass * sum + self.wall_density(pi.position)
+            })
+            .collect();
+        for (p, rho) in self.sorted.iter_mut().zip(densities) {
+            p.density = rho;
+        }
+        for i in 0..self.sorted.len() {
+            self.sorted[i].pressure = self.pressure_of(self.sorted[i].density);
+        }
+    }
+
+    /// Pressure (spiky gradient) and viscosity (viscosity laplacian) accelerations.
+    pub fn forces(&mut self) {
+        let h = self.h();
+        let mass = self.params.mass as f64;
+        let mu = self.params.viscosity as f64;
+        let spiky = crate::sim::params::spiky_grad_coef(h);
+        let lap = crate::sim::params::visc_laplacian_coef(h);
+        let mut acceleration = Vec::with_capacity(self.sorted.len());
+        let mut scale = Vec::with_capacity(self.sorted.len());
+        for (i, pi) in self.sorted.iter().enumerate() {
+            let mut pressure = DVec3::ZERO;
+            let mut viscous = DVec3::ZERO;
+            let mut magnitude = 0.0;
+            for j in self.candidates(pi.position) {
+                if j == i {
+                    continue;
+                }
+                let pj = &self.sorted[j];
+                let r = pi.position - pj.position;
+                let dist = r.length();
+                if dist >= h {
+                    continue;
+                }
+                let dir = if dist > 1e-6 * h {
+                    r / dist
+                } else {
+                    coincident_direction(pi.id, pj.id)
+                };
+                let m_over_rho = mass / pj.density;
+                let fp = m_over_rho * 0.5 * (pi.pressure + pj.pressure) * spiky * (h - dist).powi(2) * dir;
+                let fv = m_over_rho * (pj.velocity - pi.velocity) * lap * (h - dist);
+                pressure += fp;
+                viscous += fv;
+                magnitude += fp.length() + mu * fv.length();
+            }
+            acceleration.push((pressure + mu * viscous) / pi.density);
+            scale.push(magnitude / pi.density);
+        }
+        self.acceleration = acceleration;
+        self.acceleration_scale = scale;
+    }
+
+    /// Gravity, symplectic Euler and the impulse box boundary; the result becomes the state.
+    pub fn integrate(&mut self) {
+        let p = &self.params;
+        let dt = p.dt as f64;
+        let g = glam::Vec3::from(p.gravity).as_dvec3();
+        let margin = p.wall_margin as f64;
+        let lo = glam::Vec3::from(p.domain_min).as_dvec3() + DVec3::splat(margin);
+        let hi = glam::Vec3::from(p.domain_max).as_dvec3() - DVec3::splat(margin);
+        let restitution = p.restitution as f64;
+        self.particles = self
+            .sorted
+            .iter()
+            .zip(&self.acceleration)
+            .map(|(q, a)| {
+                let mut v = q.velocity + dt * (*a + g);
+                let mut x = q.position + dt * v;
+                for axis in 0..3 {
+                    let outward =
+                        (x[axis] < lo[axis] && v[axis] < 0.0) || (x[axis] > hi[axis] && v[axis] > 0.0);
+                    if outward {
+                        v[axis] *= -restitution;
+                    }
+                    x[axis] = x[axis].clamp(lo[axis], hi[axis]);
+                }
+                RefParticle {
+                    position: x,
+                    velocity: v,
+                    ..*q
+                }
+            })
+            .collect();
+    }
+
+    /// One whole step, the same list of stages as the GPU's.
+    pub fn step(&mut self) {
+        self.sort();
+        self.density();
+        self.forces();
+        self.integrate();
+    }
+
+    /// Density and pressure of the initial state, as `Simulation::prime`.
+    pub fn prime(&mut self) {
+        self.sort();
+        self.density();
+        self.particles = self.sorted.clone();
+    }
+}
+
+/// Twin of `hash_u32` in common.wgsl.
+fn hash_u32(x: u32) -> u32 {
+    let mut v = x;
+    v ^= v >> 16;
+    v = v.wrapping_mul(0x7feb352d);
+    v ^= v >> 15;
+    v = v.wrapping_mul(0x846ca68b);
+    v ^= v >> 16;
+    v
+}
+
+/// Twin of `coincident_direction` in common.wgsl.
+pub fn coincident_direction(a: u32, b: u32) -> DVec3 {
+    let (lo, hi) = (a.min(b), a.max(b));
+    let h = hash_u32(lo.wrapping_mul(0x9e3779b9) ^ hash_u32(hi));
+    let u = (h & 0xffff) as f64 / 65535.0;
+    let v = (h >> 16) as f64 / 65535.0;
+    let z = 2.0 * u - 1.0;
+    let phi = 6.2831853 * v;
+    let s = (1.0 - z * z).max(0.0).sqrt();
+    let dir = DVec3::new(s * phi.cos(), s * phi.sin(), z);
+    if a < b {
+        dir
+    } else {
+        -dir
+    }
+}

@@ -1,0 +1,42 @@
+//! Counting sort step 4 (for deterministic runs): order each cell's particles by id.
+
+use crate::gpu::{Binding, Kernel};
+use crate::sim::data::SimData;
+use crate::sim::passes::neighbour_source;
+
+pub struct SortCells {
+    kernel: Kernel,
+    bind_group: wgpu::BindGroup,
+}
+
+impl SortCells {
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
+        use Binding::*;
+        let kernel = Kernel::new(
+            device,
+            "sort_cells",
+            &neighbour_source(include_str!("../../../shaders/sort_cells.wgsl")),
+            &[Uniform, StorageReadWrite, StorageRead, StorageRead],
+            &[],
+        );
+        let bind_group = kernel.bind(
+            device,
+            &[
+                &data.params,
+                &data.sorted,
+                &data.cell_start,
+                &data.cell_count,
+            ],
+        );
+        Self { kernel, bind_group }
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, cells: u32) {
+        self.kernel.dispatch(
+            encoder,
+            &self.bind_group,
+            cells,
+            crate::gpu::WORKGROUP_SIZE,
+        );
+    }
+}

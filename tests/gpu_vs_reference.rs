@@ -1,0 +1,225 @@
+//! Each GPU stage against the CPU f64 reference on fresh random configurations (the seed is
+//! printed; set WGSPH_SEED to replay one), stage by stage with the same input, and a short run
+//! whose trajectories agree.
+//!
+//! Bounds, with f32's unit round-off u = 2^-24 = 6e-8:
+//! - neighbour sets: identical, except pairs within 1e-5 h^2 of the cut-off, where f32 and f64
+//!   may legitimately disagree on r^2 < h^2;
+//! - density: relative 1e-5. A position difference loses about |x| / r = 15 bits of u (|x| up to
+//!   0.3, r up to h = 0.02), so r^2 carries ~30u relative error, (h^2 - r^2)^3 ~90u relative to
+//!   h^6, plus ~33u of summation: ~1e-5 in all;
+//! - pressure: |dp| <= 3 k (rho/rho0)^3 * 1e-5 + 1e-6 k, the density bound through dp/drho;
+//! - acceleration: the force sum cancels (an interior particle's net force is near zero), so its
+//!   error is judged against the sum of term magnitudes: 1e-5 of it (each term's relative error is
+//!   bounded like a density term's);
+//! - integration: 1e-6 of the domain size in position and of |v| + dt |a| in velocity.
+
+mod common;
+
+use common::*;
+use glam::{DVec3, Vec3};
+use wgsph::reference::{neighbours, RefParticle, ReferenceSolver};
+use wgsph::scene::EquationOfState;
+use wgsph::{NeighbourSearch, Particle, Scene, Simulation};
+
+fn random_scene_and_particles(seed: u64) -> (Scene, Vec<Particle>) {
+    let mut scene = load_scene("tests/scenes/tiny.toml");
+    scene.spacing = 0.01;
+    scene.kernel_radius = 0.02;
+    let mut rng = Rng::new(seed);
+    let m = 0.5 * scene.spacing;
+    let lo = (scene.domain.min + m).to_array();
+    let hi = (scene.domain.max - m).to_array();
+    let volume = scene.domain.size().element_product();
+    let n = (volume / scene.spacing.powi(3)) as usize;
+    let mut particles = random_particles(&mut rng, n, lo, hi);
+    for p in &mut particles {
+        p.velocity = [0, 1, 2].map(|_| rng.range(-0.5, 0.5));
+    }
+    (scene, particles)
+}
+
+fn reference_for(sim: &Simulation, scene: &Scene, particles: &[Particle]) -> ReferenceSolver {
+    let ideal = scene.material.equation_of_state == EquationOfState::IdealGas;
+    ReferenceSolver::new(sim.params, ideal, particles)
+}
+
+fn seed() -> u64 {
+    let seed = Rng::seed_from_env();
+    println!("seed {seed} (rerun with WGSPH_SEED={seed})");
+    seed
+}
+
+#[test]
+fn sort_matches_the_reference_exactly() {
+    let ctx = gpu();
+    let seed = seed();
+    let (scene, particles) = random_scene_and_particles(seed);
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    sim.run_recorded(&ctx, |e| sim.record_sort(e));
+    let mut reference = reference_for(&sim, &scene, &particles);
+    reference.sort();
+    assert_eq!(sim.read_cell_counts(&ctx).unwrap(), reference.cell_count, "seed {seed}");
+    assert_eq!(sim.read_cell_starts(&ctx).unwrap(), reference.cell_start, "seed {seed}");
+    let gpu_sorted = sim.read_sorted(&ctx).unwrap();
+    for (g, r) in gpu_sorted.iter().zip(&reference.sorted) {
+        assert_eq!(g.id, r.id, "seed {seed}: sorted order differs");
+        assert_eq!(RefParticle::from(g).position, r.position);
+    }
+}
+
+#[test]
+fn grid_neighbours_equal_the_all_pairs_search() {
+    let ctx = gpu();
+    let seed = seed();
+    let (scene, particles) = random_scene_and_particles(seed);
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    sim.run_recorded(&ctx, |e| sim.record_sort(e));
+    let sorted = sim.read_sorted(&ctx).unwrap();
+    let (lists, counts) = sim.neighbour_lists(&ctx, 256).unwrap();
+    let positions: Vec<DVec3> = sorted.iter().map(|p| RefParticle::from(p).position).collect();
+    let h = scene.kernel_radius as f64;
+    let oracle = neighbours::all_pairs(&positions, h);
+    let mut compared = 0;
+    for i in 0..sorted.len() {
+        assert!(counts[i] <= 256, "seed {seed}: more neighbours than the list holds");
+        let near_cutoff = |j: usize| ((positions[i] - positions[j]).length_squared() - h * h).abs() < 1e-5 * h * h;
+        let mut expected: Vec<u32> = oracle[i].iter().filter(|&&j| !near_cutoff(j)).map(|&j| sorted[j].id).collect();
+        let by_id: std::collections::HashMap<u32, usize> = sorted.iter().enumerate().map(|(k, p)| (p.id, k)).collect();
+        let mut got: Vec<u32> = lists[i].iter().copied().filter(|id| !near_cutoff(by_id[id])).collect();
+        expected.sort_unstable();
+        got.sort_unstable();
+        assert_eq!(got, expected, "seed {seed}: neighbours of particle {}", sorted[i].id);
+        compared += expected.len();
+    }
+    assert!(compared > 10 * sorted.len(), "too few neighbours compared: {compared}");
+}
+
+#[test]
+fn density_and_pressure_match_the_reference() {
+    let ctx = gpu();
+    let seed = seed();
+    for eos in [EquationOfState::Yan, EquationOfState::IdealGas] {
+        let (mut scene, particles) = random_scene_and_particles(seed);
+        scene.material.equation_of_state = eos;
+        scene.material.clamp_negative_pressure = false;
+        let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+        sim.run_recorded(&ctx, |e| {
+            sim.record_sort(e);
+            sim.record_density(e);
+        });
+        let mut reference = reference_for(&sim, &scene, &particles);
+        reference.sort();
+        reference.density();
+        let k = scene.material.stiffness as f64;
+        let rho0 = scene.material.rest_density as f64;
+        let (mut worst_rho, mut worst_p) = (0.0f64, 0.0f64);
+        for (g, r) in sim.read_sorted(&ctx).unwrap().iter().zip(&reference.sorted) {
+            let rel = (g.density as f64 - r.density).abs() / r.density;
+            assert!(rel < 1e-5, "seed {seed}: density of {} off by {rel:e}", g.id);
+            let bound = match eos {
+                EquationOfState::Yan => 3.0 * k * (r.density / rho0).powi(3) * 1e-5 + 1e-6 * k,
+                EquationOfState::IdealGas => k * r.density * 1e-5 + 1e-6 * k,
+            };
+            let dp = (g.pressure as f64 - r.pressure).abs();
+            assert!(dp < bound, "seed {seed}: {eos:?} pressure of {} off by {dp} (bound {bound})", g.id);
+            worst_rho = worst_rho.max(rel);
+            worst_p = worst_p.max(dp / bound);
+        }
+        println!("{eos:?}: worst density error {worst_rho:.2e}, worst pressure error {worst_p:.2e} of bound");
+    }
+}
+
+#[test]
+fn forces_match_the_reference_on_the_same_input() {
+    let ctx = gpu();
+    let seed = seed();
+    let (scene, particles) = random_scene_and_particles(seed);
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    sim.run_recorded(&ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+        sim.record_forces(e);
+    });
+    let gpu_sorted = sim.read_sorted(&ctx).unwrap();
+    let gpu_accel = sim.read_acceleration(&ctx).unwrap();
+    let mut reference = reference_for(&sim, &scene, &particles);
+    reference.sort();
+    // The GPU's own density and pressure go in, so only the force stage is compared.
+    reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
+    reference.forces();
+    let mut worst = 0.0f64;
+    for (i, (g, r)) in gpu_accel.iter().zip(&reference.acceleration).enumerate() {
+        let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
+        let scale = reference.acceleration_scale[i].max(1e-12);
+        let err = (g - *r).length() / scale;
+        assert!(err < 1e-5, "seed {seed}: acceleration of {} off by {err:e} of its scale", gpu_sorted[i].id);
+        worst = worst.max(err);
+    }
+    println!("worst acceleration error {worst:.2e} of the term-magnitude scale");
+}
+
+#[test]
+fn integration_matches_the_reference_on_the_same_input() {
+    let ctx = gpu();
+    let seed = seed();
+    let (scene, particles) = random_scene_and_particles(seed);
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    sim.run_recorded(&ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+        sim.record_forces(e);
+    });
+    let gpu_sorted = sim.read_sorted(&ctx).unwrap();
+    let gpu_accel = sim.read_acceleration(&ctx).unwrap();
+    sim.run_recorded(&ctx, |e| sim.record_integrate(e));
+    let gpu_next = sim.read_particles(&ctx).unwrap();
+    let mut reference = reference_for(&sim, &scene, &particles);
+    reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
+    reference.acceleration = gpu_accel.iter().map(|a| Vec3::new(a[0], a[1], a[2]).as_dvec3()).collect();
+    reference.integrate();
+    let size = scene.domain.size().max_element() as f64;
+    let dt = scene.dt as f64;
+    for ((g, r), a) in gpu_next.iter().zip(&reference.particles).zip(&reference.acceleration) {
+        let g = RefParticle::from(g);
+        assert_eq!(g.id, r.id);
+        assert!((g.position - r.position).length() < 1e-6 * size, "seed {seed}: position of {}", g.id);
+        let vscale = r.velocity.length() + dt * a.length() + 1e-9;
+        assert!((g.velocity - r.velocity).length() < 1e-6 * vscale.max(1.0), "seed {seed}: velocity of {}", g.id);
+    }
+}
+
+/// A short dam break, GPU f32 against reference f64 from the same lattice: over 100 steps
+/// (7 cm of motion) the trajectories stay within 1e-5 of the domain size, 3 micrometres (measured
+/// 5e-7 m, printed). Round-off grows chaotically in a longer run, which is why the bound is for a
+/// short one.
+#[test]
+fn short_run_trajectories_agree_with_the_reference() {
+    let ctx = gpu();
+    let scene = load_scene("tests/scenes/tiny.toml");
+    let mut sim = Simulation::new(&ctx, &scene, NeighbourSearch::Grid).unwrap();
+    let initial = sim.read_particles(&ctx).unwrap();
+    let mut reference = reference_for(&sim, &scene, &initial);
+    sim.prime(&ctx);
+    reference.prime();
+    let steps = 100;
+    sim.step(&ctx, steps);
+    for _ in 0..steps {
+        reference.step();
+    }
+    let mut gpu_state = sim.read_particles(&ctx).unwrap();
+    gpu_state.sort_by_key(|p| p.id);
+    let mut ref_state = reference.particles.clone();
+    ref_state.sort_by_key(|p| p.id);
+    let size = scene.domain.size().max_element() as f64;
+    let mut worst = 0.0f64;
+    let mut moved = 0.0f64;
+    for ((g, r), start) in gpu_state.iter().zip(&ref_state).zip(&initial) {
+        let g = RefParticle::from(g);
+        worst = worst.max((g.position - r.position).length());
+        moved = moved.max((r.position - RefParticle::from(start).position).length());
+    }
+    println!("after {steps} steps: largest GPU-reference distance {worst:.3e} m, largest displacement {moved:.3e} m");
+    assert!(moved > 0.01, "the fluid should have moved");
+    assert!(worst < 1e-5 * size, "trajectories diverged: {worst} m");
+}
