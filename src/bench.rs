@@ -6,13 +6,14 @@ use std::time::Instant;
 use crate::error::Result;
 use crate::gpu::GpuContext;
 use crate::scene::Scene;
-use crate::sim::{NeighbourSearch, Simulation};
+use crate::sim::{CellOrder, NeighbourSearch, Simulation};
 
 #[derive(Debug, Clone)]
 pub struct BenchResult {
     pub scene: String,
     pub particles: u32,
     pub search: NeighbourSearch,
+    pub cell_order: CellOrder,
     pub steps: u32,
     pub seconds: f64,
 }
@@ -28,10 +29,12 @@ pub fn bench_scene(
     ctx: &GpuContext,
     scene: &Scene,
     search: NeighbourSearch,
+    cell_order: CellOrder,
     warmup: u32,
     steps: u32,
 ) -> Result<BenchResult> {
     let mut sim = Simulation::new(ctx, scene, search)?;
+    sim.cell_order = cell_order;
     sim.step(ctx, warmup);
     ctx.wait_idle();
     let start = Instant::now();
@@ -41,44 +44,52 @@ pub fn bench_scene(
         scene: scene.name.clone(),
         particles: sim.particle_count(),
         search,
+        cell_order,
         steps,
         seconds: start.elapsed().as_secs_f64(),
     })
 }
 
-/// A markdown table of results, with the speed-up of the grid over all-pairs per scene.
+fn label(r: &BenchResult) -> &'static str {
+    match (r.search, r.cell_order) {
+        (NeighbourSearch::AllPairs, _) => "all-pairs",
+        (NeighbourSearch::Grid, CellOrder::ById) => "grid, cells by id",
+        (NeighbourSearch::Grid, CellOrder::Arbitrary) => "grid, arbitrary in-cell order",
+    }
+}
+
+/// A markdown table of results, with the speed-up of the deterministic grid search over the
+/// others of the same scene.
 pub fn markdown_table(adapter: &str, results: &[BenchResult]) -> String {
     let mut out = format!("Adapter: {adapter}\n\n");
     out.push_str(
-        "| scene | particles | search | steps | seconds | particle-steps/s | grid speed-up |\n",
+        "| scene | particles | search | steps | seconds | particle-steps/s | relative to grid by id |\n",
     );
     out.push_str("|---|---:|---|---:|---:|---:|---:|\n");
     for r in results {
-        let speedup = match r.search {
-            NeighbourSearch::Grid => results
-                .iter()
-                .find(|o| o.scene == r.scene && o.search == NeighbourSearch::AllPairs)
-                .map(|o| {
-                    format!(
-                        "{:.1}x",
-                        r.particle_steps_per_second() / o.particle_steps_per_second()
-                    )
-                })
-                .unwrap_or_default(),
-            NeighbourSearch::AllPairs => String::new(),
-        };
+        let relative = results
+            .iter()
+            .find(|o| {
+                o.scene == r.scene
+                    && o.search == NeighbourSearch::Grid
+                    && o.cell_order == CellOrder::ById
+            })
+            .map(|o| {
+                format!(
+                    "{:.3}x",
+                    r.particle_steps_per_second() / o.particle_steps_per_second()
+                )
+            })
+            .unwrap_or_default();
         out.push_str(&format!(
             "| {} | {} | {} | {} | {:.3} | {:.3e} | {} |\n",
             r.scene,
             r.particles,
-            match r.search {
-                NeighbourSearch::Grid => "grid",
-                NeighbourSearch::AllPairs => "all-pairs",
-            },
+            label(r),
             r.steps,
             r.seconds,
             r.particle_steps_per_second(),
-            speedup
+            relative
         ));
     }
     out

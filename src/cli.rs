@@ -7,10 +7,11 @@ use anyhow::{bail, Context};
 use clap::{Args, Parser, Subcommand};
 
 use crate::bench::{bench_scene, markdown_table};
+use crate::golden::{check_scene, Tolerance};
 use crate::gpu::GpuContext;
 use crate::run::{run_scene, RunOptions};
 use crate::scene::{Outputs, Scene};
-use crate::sim::NeighbourSearch;
+use crate::sim::{CellOrder, NeighbourSearch};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -27,6 +28,8 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a scene and write PNG frames, a GIF, VTK (.vtu + .pvd) and PLY files.
     Run(RunArgs),
+    /// Render a scene's frames and compare them with golden images (exit 1 on a mismatch).
+    Check(CheckArgs),
     /// Print the GPU adapter, backend and limits.
     Info,
     /// Measure simulation throughput (particle-steps/s), grid search against all-pairs.
@@ -67,6 +70,33 @@ pub struct RunArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Scene file (TOML).
+    pub scene: PathBuf,
+    /// Folder of golden images frame_00000.png, frame_00001.png, ...
+    #[arg(long, value_name = "DIR")]
+    pub golden: PathBuf,
+    /// Check exactly N frames (frame 0 is the initial state); sets the duration.
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
+    /// Image size, e.g. 160x90.
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+    /// (Re)write the golden images from this run instead of comparing.
+    #[arg(long)]
+    pub bless: bool,
+    /// A pixel differs when a channel is off by more than this (0-255).
+    #[arg(long, default_value_t = Tolerance::default().pixel_threshold)]
+    pub pixel_threshold: u8,
+    /// A frame fails when more than this percentage of its pixels differ.
+    #[arg(long, default_value_t = 100.0 * Tolerance::default().max_differing_fraction)]
+    pub max_differing_percent: f64,
+    /// Hide the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
 pub struct BenchArgs {
     /// Scene files to measure [default: the bundled dam break].
     pub scenes: Vec<PathBuf>,
@@ -82,6 +112,9 @@ pub struct BenchArgs {
     /// Steps for the all-pairs measurement [default: --steps].
     #[arg(long)]
     pub all_pairs_steps: Option<u32>,
+    /// Also measure the grid search without the per-cell id order (the cost of determinism).
+    #[arg(long)]
+    pub arbitrary_order: bool,
 }
 
 pub fn main() -> ExitCode {
@@ -103,6 +136,7 @@ pub fn main() -> ExitCode {
 pub fn execute(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(args) => run(args),
+        Command::Check(args) => check(args),
         Command::Info => info(),
         Command::Bench(args) => bench(args),
     }
@@ -156,13 +190,7 @@ pub fn choose_outputs(scene: Outputs, args: &RunArgs) -> anyhow::Result<Outputs>
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
     let mut scene = load_scene(args.scene.as_ref())?;
-    if let Some(frames) = args.frames {
-        scene.set_frame_count(frames)?;
-    }
-    if let Some(size) = &args.size {
-        let (w, h) = parse_size(size)?;
-        scene.set_image_size(w, h)?;
-    }
+    apply_frames_and_size(&mut scene, args.frames, args.size.as_ref())?;
     let mut options = RunOptions::for_scene(&scene);
     options.outputs = choose_outputs(scene.outputs, &args)?;
     options.show_progress = !args.quiet;
@@ -180,6 +208,47 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     );
     let summary = run_scene(&ctx, &scene, &options)?;
     println!("{summary}");
+    Ok(())
+}
+
+/// Applies `--frames` and `--size` to a scene.
+fn apply_frames_and_size(
+    scene: &mut Scene,
+    frames: Option<u32>,
+    size: Option<&String>,
+) -> anyhow::Result<()> {
+    if let Some(frames) = frames {
+        scene.set_frame_count(frames)?;
+    }
+    if let Some(size) = size {
+        let (w, h) = parse_size(size)?;
+        scene.set_image_size(w, h)?;
+    }
+    Ok(())
+}
+
+fn check(args: CheckArgs) -> anyhow::Result<()> {
+    let mut scene = Scene::load(&args.scene)?;
+    apply_frames_and_size(&mut scene, args.frames, args.size.as_ref())?;
+    if !(0.0..=100.0).contains(&args.max_differing_percent) {
+        bail!("--max-differing-percent must be between 0 and 100, got {}", args.max_differing_percent);
+    }
+    let tolerance = Tolerance {
+        pixel_threshold: args.pixel_threshold,
+        max_differing_fraction: args.max_differing_percent / 100.0,
+    };
+    let ctx = GpuContext::new()?;
+    let report = check_scene(&ctx, &scene, &args.golden, tolerance, args.bless, !args.quiet)?;
+    println!("{report}");
+    if !report.passed() {
+        bail!(
+            "{} of {} frames differ from the goldens in {}; actual and difference images are \
+             beside each failing golden",
+            report.failures(),
+            report.frames.len(),
+            args.golden.display()
+        );
+    }
     Ok(())
 }
 
@@ -236,9 +305,21 @@ fn bench(args: BenchArgs) -> anyhow::Result<()> {
             &ctx,
             scene,
             NeighbourSearch::Grid,
+            CellOrder::ById,
             args.warmup,
             args.steps,
         )?);
+        if args.arbitrary_order {
+            eprintln!("bench: {} (grid, arbitrary in-cell order)", scene.name);
+            results.push(bench_scene(
+                &ctx,
+                scene,
+                NeighbourSearch::Grid,
+                CellOrder::Arbitrary,
+                args.warmup,
+                args.steps,
+            )?);
+        }
         if args.all_pairs {
             eprintln!("bench: {} (all-pairs)", scene.name);
             let steps = args.all_pairs_steps.unwrap_or(args.steps);
@@ -246,6 +327,7 @@ fn bench(args: BenchArgs) -> anyhow::Result<()> {
                 &ctx,
                 scene,
                 NeighbourSearch::AllPairs,
+                CellOrder::Arbitrary,
                 args.warmup.min(1),
                 steps,
             )?);

@@ -8,6 +8,7 @@ pub mod bench;
 pub mod cli;
 pub mod error;
 pub mod export;
+pub mod golden;
 pub mod gpu;
 pub mod reference;
 pub mod render;

@@ -99,6 +99,55 @@ pub fn frame_file(frame: u32, ext: &str) -> String {
     format!("frame_{frame:05}.{ext}")
 }
 
+/// A progress bar over `frames` output frames on stderr, or a hidden one.
+pub fn frame_progress(show: bool, frames: u32) -> ProgressBar {
+    let progress = if show {
+        ProgressBar::with_draw_target(Some(frames as u64), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    progress.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} frame {pos}/{len} (ETA {eta}) {msg}",
+        )
+        .expect("valid template"),
+    );
+    progress
+}
+
+/// Steps a scene's simulation from one output frame to the next; frame 0 is the initial state
+/// with its density and pressure computed.
+pub struct FrameStepper {
+    pub sim: Simulation,
+    next_frame: u32,
+    frames: u32,
+}
+
+impl FrameStepper {
+    pub fn new(ctx: &GpuContext, scene: &Scene) -> Result<Self> {
+        let sim = Simulation::new(ctx, scene, NeighbourSearch::Grid)?;
+        sim.prime(ctx);
+        Ok(Self {
+            sim,
+            next_frame: 0,
+            frames: scene.frame_count(),
+        })
+    }
+
+    /// Advances to the next output frame and returns its index, or None after the last.
+    pub fn advance(&mut self, ctx: &GpuContext, scene: &Scene) -> Option<u32> {
+        if self.next_frame >= self.frames {
+            return None;
+        }
+        let frame = self.next_frame;
+        if frame > 0 {
+            self.sim.step(ctx, scene.steps_before_frame(frame));
+        }
+        self.next_frame += 1;
+        Some(frame)
+    }
+}
+
 /// Runs `scene` on `ctx` and writes the chosen outputs into `options.out_dir`.
 pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
     let outputs = options.outputs;
@@ -115,8 +164,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     }
 
     let start = Instant::now();
-    let mut sim = Simulation::new(ctx, scene, NeighbourSearch::Grid)?;
-    sim.prime(ctx);
+    let mut stepper = FrameStepper::new(ctx, scene)?;
     let renderer = outputs.any_image().then(|| Renderer::new(ctx, scene));
     let mut gif = match outputs.gif {
         true => Some(GifWriter::create(
@@ -129,24 +177,12 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     };
 
     let frames = scene.frame_count();
-    let progress = if options.show_progress {
-        ProgressBar::with_draw_target(Some(frames as u64), ProgressDrawTarget::stderr())
-    } else {
-        ProgressBar::hidden()
-    };
-    progress.set_style(
-        ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:40} frame {pos}/{len} (ETA {eta}) {msg}",
-        )
-        .expect("valid template"),
-    );
+    let progress = frame_progress(options.show_progress, frames);
 
     let mut files = Vec::new();
     let mut pvd_entries = Vec::new();
-    for frame in 0..frames {
-        if frame > 0 {
-            sim.step(ctx, scene.steps_before_frame(frame));
-        }
+    while let Some(frame) = stepper.advance(ctx, scene) {
+        let sim = &stepper.sim;
         if let Some(renderer) = &renderer {
             let rgba = renderer.render(ctx, sim.particle_buffer(), sim.particle_count())?;
             if outputs.png {
@@ -196,6 +232,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     }
     progress.finish_and_clear();
 
+    let sim = &stepper.sim;
     Ok(RunSummary {
         adapter: ctx.adapter_summary(),
         particles: sim.particle_count(),
