@@ -69,7 +69,12 @@ impl std::fmt::Display for CheckReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let t = &self.tolerance;
         if self.blessed {
-            writeln!(f, "blessed {} golden frames of {}", self.frames.len(), self.scene)?;
+            writeln!(
+                f,
+                "blessed {} golden frames of {}",
+                self.frames.len(),
+                self.scene
+            )?;
             for frame in &self.frames {
                 writeln!(f, "  wrote {}", frame.golden.display())?;
             }
@@ -177,7 +182,11 @@ pub fn check_scene(
     let (w, h) = (renderer.width, renderer.height);
     let mut frames = Vec::new();
     while let Some(frame) = stepper.advance(ctx, scene) {
-        let actual = renderer.render(ctx, stepper.sim.particle_buffer(), stepper.sim.particle_count())?;
+        let actual = renderer.render(
+            ctx,
+            stepper.sim.particle_buffer(),
+            stepper.sim.particle_count(),
+        )?;
         let golden = dir.join(frame_file(frame, "png"));
         let (actual_path, diff_path) = (sibling(&golden, "actual"), sibling(&golden, "diff"));
         let mut report = FrameReport {
@@ -193,13 +202,16 @@ pub fn check_scene(
         } else {
             match load_rgba(&golden) {
                 Err(e) => {
-                    report.problem = Some(format!("cannot read the golden image ({e}); make it with --bless"));
+                    report.problem = Some(format!(
+                        "cannot read the golden image ({e}); make it with --bless"
+                    ));
                 }
                 Ok((gw, gh, _)) if (gw, gh) != (w, h) => {
                     report.problem = Some(format!("golden is {gw}x{gh}, rendered {w}x{h}"));
                 }
                 Ok((_, _, golden_rgba)) => {
-                    let (fraction, max, differs) = compare(&actual, &golden_rgba, tolerance.pixel_threshold);
+                    let (fraction, max, differs) =
+                        compare(&actual, &golden_rgba, tolerance.pixel_threshold);
                     report.differing_fraction = fraction;
                     report.max_channel_difference = max;
                     report.passed = fraction <= tolerance.max_differing_fraction;

@@ -10,7 +10,9 @@ use common::scene_path;
 
 fn run_into(out: &Path) {
     let status = Command::new(env!("CARGO_BIN_EXE_wgsph"))
-        .args(["run", "--quiet", "--frames", "6", "--size", "96x64", "--out"])
+        .args([
+            "run", "--quiet", "--frames", "6", "--size", "96x64", "--out",
+        ])
         .arg(out)
         .arg(scene_path("scenes/dam_break.toml"))
         .status()
@@ -45,7 +47,11 @@ fn two_runs_write_byte_identical_files() {
     for (fa, fb) in files_a.iter().zip(&files_b) {
         assert_eq!(fa.strip_prefix(&a).unwrap(), fb.strip_prefix(&b).unwrap());
         let (bytes_a, bytes_b) = (std::fs::read(fa).unwrap(), std::fs::read(fb).unwrap());
-        assert!(bytes_a == bytes_b, "{} differs between two runs", fa.strip_prefix(&a).unwrap().display());
+        assert!(
+            bytes_a == bytes_b,
+            "{} differs between two runs",
+            fa.strip_prefix(&a).unwrap().display()
+        );
     }
     // The run really moved: the last frame's state differs from the first.
     let first = std::fs::read(a.join("ply/frame_00000.ply")).unwrap();

@@ -32,7 +32,10 @@ fn golden_copy(name: &str) -> (tempfile::TempDir, PathBuf) {
     std::fs::create_dir(&dir).unwrap();
     for entry in std::fs::read_dir(golden_dir(name)).unwrap().flatten() {
         let path = entry.path();
-        if path.extension().is_some_and(|e| e == "png") && !path.to_string_lossy().contains(".actual.") && !path.to_string_lossy().contains(".diff.") {
+        if path.extension().is_some_and(|e| e == "png")
+            && !path.to_string_lossy().contains(".actual.")
+            && !path.to_string_lossy().contains(".diff.")
+        {
             std::fs::copy(&path, dir.join(path.file_name().unwrap())).unwrap();
         }
     }
@@ -41,7 +44,15 @@ fn golden_copy(name: &str) -> (tempfile::TempDir, PathBuf) {
 
 fn assert_matches_goldens(name: &str) {
     let ctx = gpu();
-    let report = check_scene(&ctx, &golden_scene(name), &golden_dir(name), Tolerance::default(), false, false).unwrap();
+    let report = check_scene(
+        &ctx,
+        &golden_scene(name),
+        &golden_dir(name),
+        Tolerance::default(),
+        false,
+        false,
+    )
+    .unwrap();
     println!("{report}");
     assert_eq!(report.frames.len(), FRAMES as usize);
     assert!(report.passed(), "{report}");
@@ -69,7 +80,12 @@ fn assert_caught(name: &str, scene: Scene, what: &str) {
     println!("{what}:\n{report}");
     assert!(!report.passed(), "a {what} went unnoticed:\n{report}");
     for frame in report.frames.iter().filter(|f| !f.passed) {
-        let stem = frame.golden.file_stem().unwrap().to_string_lossy().into_owned();
+        let stem = frame
+            .golden
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
         assert!(dir.join(format!("{stem}.actual.png")).exists());
         assert!(dir.join(format!("{stem}.diff.png")).exists());
     }
@@ -79,7 +95,11 @@ fn assert_caught(name: &str, scene: Scene, what: &str) {
 fn a_changed_colour_map_is_caught() {
     let mut scene = golden_scene("dam_break");
     scene.render.pressure_max *= 0.5;
-    assert_caught("dam_break", scene, "colour map with half the pressure range");
+    assert_caught(
+        "dam_break",
+        scene,
+        "colour map with half the pressure range",
+    );
 }
 
 #[test]
@@ -108,7 +128,9 @@ fn check_command_fails_on_a_changed_viscosity_with_difference_images() {
     std::fs::write(&scene_file, changed).unwrap();
     let run = |scene: &Path| {
         Command::new(env!("CARGO_BIN_EXE_wgsph"))
-            .args(["check", "--quiet", "--frames", "7", "--size", "160x96", "--golden"])
+            .args([
+                "check", "--quiet", "--frames", "7", "--size", "160x96", "--golden",
+            ])
             .arg(&dir)
             .arg(scene)
             .output()
@@ -117,10 +139,21 @@ fn check_command_fails_on_a_changed_viscosity_with_difference_images() {
     let out = run(&scene_file);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{stdout}");
-    assert!(stdout.contains("frame_00006.png") && stdout.contains("FAIL") && stdout.contains("threshold"), "{stdout}");
-    assert!(dir.join("frame_00006.diff.png").exists() && dir.join("frame_00006.actual.png").exists());
+    assert!(
+        stdout.contains("frame_00006.png")
+            && stdout.contains("FAIL")
+            && stdout.contains("threshold"),
+        "{stdout}"
+    );
+    assert!(
+        dir.join("frame_00006.diff.png").exists() && dir.join("frame_00006.actual.png").exists()
+    );
     // The unchanged scene passes against the same copy and clears the stale difference images.
     let out = run(&scene_path("scenes/dam_break.toml"));
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     assert!(!dir.join("frame_00006.diff.png").exists());
 }

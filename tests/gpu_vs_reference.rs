@@ -59,8 +59,16 @@ fn sort_matches_the_reference_exactly() {
     sim.run_recorded(&ctx, |e| sim.record_sort(e));
     let mut reference = reference_for(&sim, &scene, &particles);
     reference.sort();
-    assert_eq!(sim.read_cell_counts(&ctx).unwrap(), reference.cell_count, "seed {seed}");
-    assert_eq!(sim.read_cell_starts(&ctx).unwrap(), reference.cell_start, "seed {seed}");
+    assert_eq!(
+        sim.read_cell_counts(&ctx).unwrap(),
+        reference.cell_count,
+        "seed {seed}"
+    );
+    assert_eq!(
+        sim.read_cell_starts(&ctx).unwrap(),
+        reference.cell_start,
+        "seed {seed}"
+    );
     let gpu_sorted = sim.read_sorted(&ctx).unwrap();
     for (g, r) in gpu_sorted.iter().zip(&reference.sorted) {
         assert_eq!(g.id, r.id, "seed {seed}: sorted order differs");
@@ -77,22 +85,46 @@ fn grid_neighbours_equal_the_all_pairs_search() {
     sim.run_recorded(&ctx, |e| sim.record_sort(e));
     let sorted = sim.read_sorted(&ctx).unwrap();
     let (lists, counts) = sim.neighbour_lists(&ctx, 256).unwrap();
-    let positions: Vec<DVec3> = sorted.iter().map(|p| RefParticle::from(p).position).collect();
+    let positions: Vec<DVec3> = sorted
+        .iter()
+        .map(|p| RefParticle::from(p).position)
+        .collect();
     let h = scene.kernel_radius as f64;
     let oracle = neighbours::all_pairs(&positions, h);
     let mut compared = 0;
     for i in 0..sorted.len() {
-        assert!(counts[i] <= 256, "seed {seed}: more neighbours than the list holds");
-        let near_cutoff = |j: usize| ((positions[i] - positions[j]).length_squared() - h * h).abs() < 1e-5 * h * h;
-        let mut expected: Vec<u32> = oracle[i].iter().filter(|&&j| !near_cutoff(j)).map(|&j| sorted[j].id).collect();
-        let by_id: std::collections::HashMap<u32, usize> = sorted.iter().enumerate().map(|(k, p)| (p.id, k)).collect();
-        let mut got: Vec<u32> = lists[i].iter().copied().filter(|id| !near_cutoff(by_id[id])).collect();
+        assert!(
+            counts[i] <= 256,
+            "seed {seed}: more neighbours than the list holds"
+        );
+        let near_cutoff = |j: usize| {
+            ((positions[i] - positions[j]).length_squared() - h * h).abs() < 1e-5 * h * h
+        };
+        let mut expected: Vec<u32> = oracle[i]
+            .iter()
+            .filter(|&&j| !near_cutoff(j))
+            .map(|&j| sorted[j].id)
+            .collect();
+        let by_id: std::collections::HashMap<u32, usize> =
+            sorted.iter().enumerate().map(|(k, p)| (p.id, k)).collect();
+        let mut got: Vec<u32> = lists[i]
+            .iter()
+            .copied()
+            .filter(|id| !near_cutoff(by_id[id]))
+            .collect();
         expected.sort_unstable();
         got.sort_unstable();
-        assert_eq!(got, expected, "seed {seed}: neighbours of particle {}", sorted[i].id);
+        assert_eq!(
+            got, expected,
+            "seed {seed}: neighbours of particle {}",
+            sorted[i].id
+        );
         compared += expected.len();
     }
-    assert!(compared > 10 * sorted.len(), "too few neighbours compared: {compared}");
+    assert!(
+        compared > 10 * sorted.len(),
+        "too few neighbours compared: {compared}"
+    );
 }
 
 #[test]
@@ -103,7 +135,8 @@ fn density_and_pressure_match_the_reference() {
         let (mut scene, particles) = random_scene_and_particles(seed);
         scene.material.equation_of_state = eos;
         scene.material.clamp_negative_pressure = false;
-        let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+        let sim =
+            Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
         sim.run_recorded(&ctx, |e| {
             sim.record_sort(e);
             sim.record_density(e);
@@ -116,13 +149,21 @@ fn density_and_pressure_match_the_reference() {
         let (mut worst_rho, mut worst_p) = (0.0f64, 0.0f64);
         for (g, r) in sim.read_sorted(&ctx).unwrap().iter().zip(&reference.sorted) {
             let rel = (g.density as f64 - r.density).abs() / r.density;
-            assert!(rel < 1e-5, "seed {seed}: density of {} off by {rel:e}", g.id);
+            assert!(
+                rel < 1e-5,
+                "seed {seed}: density of {} off by {rel:e}",
+                g.id
+            );
             let bound = match eos {
                 EquationOfState::Yan => 3.0 * k * (r.density / rho0).powi(3) * 1e-5 + 1e-6 * k,
                 EquationOfState::IdealGas => k * r.density * 1e-5 + 1e-6 * k,
             };
             let dp = (g.pressure as f64 - r.pressure).abs();
-            assert!(dp < bound, "seed {seed}: {eos:?} pressure of {} off by {dp} (bound {bound})", g.id);
+            assert!(
+                dp < bound,
+                "seed {seed}: {eos:?} pressure of {} off by {dp} (bound {bound})",
+                g.id
+            );
             worst_rho = worst_rho.max(rel);
             worst_p = worst_p.max(dp / bound);
         }
@@ -153,7 +194,11 @@ fn forces_match_the_reference_on_the_same_input() {
         let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
         let scale = reference.acceleration_scale[i].max(1e-12);
         let err = (g - *r).length() / scale;
-        assert!(err < 1e-5, "seed {seed}: acceleration of {} off by {err:e} of its scale", gpu_sorted[i].id);
+        assert!(
+            err < 1e-5,
+            "seed {seed}: acceleration of {} off by {err:e} of its scale",
+            gpu_sorted[i].id
+        );
         worst = worst.max(err);
     }
     println!("worst acceleration error {worst:.2e} of the term-magnitude scale");
@@ -176,16 +221,31 @@ fn integration_matches_the_reference_on_the_same_input() {
     let gpu_next = sim.read_particles(&ctx).unwrap();
     let mut reference = reference_for(&sim, &scene, &particles);
     reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
-    reference.acceleration = gpu_accel.iter().map(|a| Vec3::new(a[0], a[1], a[2]).as_dvec3()).collect();
+    reference.acceleration = gpu_accel
+        .iter()
+        .map(|a| Vec3::new(a[0], a[1], a[2]).as_dvec3())
+        .collect();
     reference.integrate();
     let size = scene.domain.size().max_element() as f64;
     let dt = scene.dt as f64;
-    for ((g, r), a) in gpu_next.iter().zip(&reference.particles).zip(&reference.acceleration) {
+    for ((g, r), a) in gpu_next
+        .iter()
+        .zip(&reference.particles)
+        .zip(&reference.acceleration)
+    {
         let g = RefParticle::from(g);
         assert_eq!(g.id, r.id);
-        assert!((g.position - r.position).length() < 1e-6 * size, "seed {seed}: position of {}", g.id);
+        assert!(
+            (g.position - r.position).length() < 1e-6 * size,
+            "seed {seed}: position of {}",
+            g.id
+        );
         let vscale = r.velocity.length() + dt * a.length() + 1e-9;
-        assert!((g.velocity - r.velocity).length() < 1e-6 * vscale.max(1.0), "seed {seed}: velocity of {}", g.id);
+        assert!(
+            (g.velocity - r.velocity).length() < 1e-6 * vscale.max(1.0),
+            "seed {seed}: velocity of {}",
+            g.id
+        );
     }
 }
 

@@ -50,8 +50,13 @@ fn check_sort(sim: &Simulation, ctx: &wgsph::GpuContext, input: &[Particle], see
     assert_ids_complete(&sorted, n);
     if sim.cell_order == CellOrder::ById {
         for (c, (&start, &count)) in starts.iter().zip(&counts).enumerate() {
-            let ids: Vec<u32> = (start..start + count).map(|k| sorted[k as usize].id).collect();
-            assert!(ids.windows(2).all(|w| w[0] < w[1]), "seed {seed}: cell {c} not ordered by id: {ids:?}");
+            let ids: Vec<u32> = (start..start + count)
+                .map(|k| sorted[k as usize].id)
+                .collect();
+            assert!(
+                ids.windows(2).all(|w| w[0] < w[1]),
+                "seed {seed}: cell {c} not ordered by id: {ids:?}"
+            );
         }
     }
     for p in &sorted {

@@ -92,7 +92,11 @@ impl ReferenceSolver {
 
     pub fn grid_count(&mut self) {
         self.cell_count.iter_mut().for_each(|c| *c = 0);
-        self.particle_cell = self.particles.iter().map(|p| self.cell_of(p.position)).collect();
+        self.particle_cell = self
+            .particles
+            .iter()
+            .map(|p| self.cell_of(p.position))
+            .collect();
         for &cell in &self.particle_cell {
             self.cell_count[cell as usize] += 1;
         }
@@ -235,7 +239,12 @@ impl ReferenceSolver {
                     coincident_direction(pi.id, pj.id)
                 };
                 let m_over_rho = mass / pj.density;
-                let fp = m_over_rho * 0.5 * (pi.pressure + pj.pressure) * spiky * (h - dist).powi(2) * dir;
+                let fp = m_over_rho
+                    * 0.5
+                    * (pi.pressure + pj.pressure)
+                    * spiky
+                    * (h - dist).powi(2)
+                    * dir;
                 let fv = m_over_rho * (pj.velocity - pi.velocity) * lap * (h - dist);
                 pressure += fp;
                 viscous += fv;
@@ -265,8 +274,8 @@ impl ReferenceSolver {
                 let mut v = q.velocity + dt * (*a + g);
                 let mut x = q.position + dt * v;
                 for axis in 0..3 {
-                    let outward =
-                        (x[axis] < lo[axis] && v[axis] < 0.0) || (x[axis] > hi[axis] && v[axis] > 0.0);
+                    let outward = (x[axis] < lo[axis] && v[axis] < 0.0)
+                        || (x[axis] > hi[axis] && v[axis] > 0.0);
                     if outward {
                         v[axis] *= -restitution;
                     }
@@ -315,7 +324,7 @@ pub fn coincident_direction(a: u32, b: u32) -> DVec3 {
     let u = (h & 0xffff) as f64 / 65535.0;
     let v = (h >> 16) as f64 / 65535.0;
     let z = 2.0 * u - 1.0;
-    let phi = 6.2831853 * v;
+    let phi = std::f64::consts::TAU * v;
     let s = (1.0 - z * z).max(0.0).sqrt();
     let dir = DVec3::new(s * phi.cos(), s * phi.sin(), z);
     if a < b {

@@ -264,7 +264,14 @@ impl Simulation {
             device,
             "neighbour_list",
             &passes::neighbour_source(include_str!("../../shaders/neighbour_list.wgsl")),
-            &[Uniform, StorageRead, StorageRead, StorageRead, StorageReadWrite, StorageReadWrite],
+            &[
+                Uniform,
+                StorageRead,
+                StorageRead,
+                StorageRead,
+                StorageReadWrite,
+                StorageReadWrite,
+            ],
             &[("MAX_NEIGHBOURS", max as f64)],
         );
         let bind_group = kernel.bind(
@@ -279,9 +286,17 @@ impl Simulation {
             ],
         );
         self.run_recorded(ctx, |e| {
-            kernel.dispatch(e, &bind_group, self.particle_count(), crate::gpu::WORKGROUP_SIZE)
+            kernel.dispatch(
+                e,
+                &bind_group,
+                self.particle_count(),
+                crate::gpu::WORKGROUP_SIZE,
+            )
         });
-        let counts: Vec<u32> = truncate(read_buffer_as(device, &ctx.queue, &counts)?, self.particle_count());
+        let counts: Vec<u32> = truncate(
+            read_buffer_as(device, &ctx.queue, &counts)?,
+            self.particle_count(),
+        );
         let ids: Vec<u32> = read_buffer_as(device, &ctx.queue, &ids)?;
         let lists = counts
             .iter()

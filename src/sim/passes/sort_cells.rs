@@ -32,11 +32,7 @@ impl SortCells {
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, cells: u32) {
-        self.kernel.dispatch(
-            encoder,
-            &self.bind_group,
-            cells,
-            crate::gpu::WORKGROUP_SIZE,
-        );
+        self.kernel
+            .dispatch(encoder, &self.bind_group, cells, crate::gpu::WORKGROUP_SIZE);
     }
 }
