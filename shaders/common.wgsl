@@ -28,7 +28,7 @@ struct SimParams {
     mass: f32,
     rest_density: f32,
     stiffness: f32,
-    viscosity: f32,
+    viscosity_strength: f32,
     restitution: f32,
     wall_density_scale: f32,
     poly6_coef: f32,
@@ -36,9 +36,9 @@ struct SimParams {
     visc_laplacian_coef: f32,
     wall_margin: f32,
     clamp_negative_pressure: u32,
+    speed_of_sound: f32,
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: SimParams;

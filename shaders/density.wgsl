@@ -1,10 +1,13 @@
 // Density (paper eq. 4, W_poly6) over the 27 surrounding cells, plus the paper's pseudo wall
-// particle (section 3.1.4); then pressure from the selected equation of state.
+// particle (section 3.1.4) when the boundary is the impulse one; then pressure from the selected
+// equation of state.
 
 // 0: Yan et al. 2009 (eq. 6), 1: ideal gas (eq. 5).
 override EOS: u32 = 0u;
 // The paper's ablation: search all particles instead of the grid.
 override ALL_PAIRS: bool = false;
+// The impulse boundary's pseudo wall particle.
+override WALL_DENSITY: bool = true;
 
 @group(0) @binding(1) var<storage, read_write> particles: array<Particle>;
 
@@ -59,7 +62,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             }
         }
     }
-    let density = params.mass * sum + wall_density(xi);
+    var density = params.mass * sum;
+    if (WALL_DENSITY) {
+        density += wall_density(xi);
+    }
     particles[i].density = density;
     particles[i].pressure = pressure_of(density);
 }

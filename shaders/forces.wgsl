@@ -1,7 +1,10 @@
-// Pressure force (paper eq. 7, spiky gradient) and viscosity force (eq. 8, viscosity laplacian),
-// summed over the 27 surrounding cells and divided by density into an acceleration.
+// Pressure force (paper eq. 7, spiky gradient) and the scene's viscosity method, summed over the
+// 27 surrounding cells into an acceleration.
 
 override ALL_PAIRS: bool = false;
+// 0: no viscosity (compiled out), 1: Müller (eq. 8, viscosity laplacian), 2: XSPH, 3: Monaghan's
+// artificial viscosity.
+override VISCOSITY: u32 = 1u;
 
 @group(0) @binding(1) var<storage, read> particles: array<Particle>;
 @group(0) @binding(4) var<storage, read_write> acceleration: array<vec4<f32>>;
@@ -28,7 +31,36 @@ fn add_pair(sum: ptr<function, ForceSum>, pi: Particle, j: u32) {
     }
     let m_over_rho = params.mass / pj.density;
     (*sum).pressure += m_over_rho * 0.5 * (pi.pressure + pj.pressure) * spiky_grad_magnitude(dist) * dir;
-    (*sum).viscous += m_over_rho * (pj.velocity - pi.velocity) * visc_laplacian(dist);
+    if (VISCOSITY == 1u) {
+        (*sum).viscous += m_over_rho * (pj.velocity - pi.velocity) * visc_laplacian(dist);
+    } else if (VISCOSITY == 2u) {
+        let rho_mean = 0.5 * (pi.density + pj.density);
+        (*sum).viscous += params.mass / rho_mean * (pj.velocity - pi.velocity) * w_poly6(r2);
+    } else if (VISCOSITY == 3u) {
+        // Only approaching pairs: Pi_ij = -c mu_ij / rho_ij (alpha applied below), pushing i
+        // away from j along the spiky gradient.
+        let approach = dot(pi.velocity - pj.velocity, r);
+        if (approach < 0.0) {
+            let mu_ij = params.h * approach / (r2 + 0.01 * params.h2);
+            let rho_mean = 0.5 * (pi.density + pj.density);
+            let pi_ij = -params.speed_of_sound * mu_ij / rho_mean;
+            (*sum).viscous += params.mass * pi_ij * spiky_grad_magnitude(dist) * dir;
+        }
+    }
+}
+
+// Pressure and viscous sums as an acceleration: mu / rho_i scales Müller's sum, epsilon / dt
+// XSPH's (the velocity blend spread over one step), alpha the artificial viscosity's.
+fn total_acceleration(sum: ForceSum, density: f32) -> vec3<f32> {
+    let strength = params.viscosity_strength;
+    if (VISCOSITY == 1u) {
+        return (sum.pressure + strength * sum.viscous) / density;
+    } else if (VISCOSITY == 2u) {
+        return sum.pressure / density + strength / params.dt * sum.viscous;
+    } else if (VISCOSITY == 3u) {
+        return sum.pressure / density + strength * sum.viscous;
+    }
+    return sum.pressure / density;
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -58,6 +90,5 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             }
         }
     }
-    let force = sum.pressure + params.viscosity * sum.viscous;
-    acceleration[i] = vec4<f32>(force / pi.density, 0.0);
+    acceleration[i] = vec4<f32>(total_acceleration(sum, pi.density), 0.0);
 }

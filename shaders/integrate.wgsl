@@ -1,5 +1,7 @@
-// Gravity, symplectic Euler integration and the paper's box boundary: a particle that leaves the
+// Gravity (when the scene has it), symplectic Euler integration and the paper's box boundary: a particle that leaves the
 // box (shrunk by wall_margin) is put back on it and its outward velocity reflected with damping.
+
+override GRAVITY: bool = true;
 
 @group(0) @binding(1) var<storage, read> sorted: array<Particle>;
 @group(0) @binding(2) var<storage, read> acceleration: array<vec4<f32>>;
@@ -12,7 +14,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         return;
     }
     var p = sorted[i];
-    let a = acceleration[i].xyz + params.gravity;
+    var a = acceleration[i].xyz;
+    if (GRAVITY) {
+        a += params.gravity;
+    }
     var v = p.velocity + params.dt * a;
     var x = p.position + params.dt * v;
 

@@ -6,7 +6,7 @@ use std::time::Instant;
 use crate::error::Result;
 use crate::gpu::GpuContext;
 use crate::scene::Scene;
-use crate::sim::{CellOrder, NeighbourSearch, Simulation};
+use crate::sim::{CellOrder, NeighbourSearch, SimOptions, Simulation};
 
 #[derive(Debug, Clone)]
 pub struct BenchResult {
@@ -33,8 +33,7 @@ pub fn bench_scene(
     warmup: u32,
     steps: u32,
 ) -> Result<BenchResult> {
-    let mut sim = Simulation::new(ctx, scene, search)?;
-    sim.cell_order = cell_order;
+    let mut sim = Simulation::new(ctx, scene, SimOptions { search, cell_order })?;
     sim.step(ctx, warmup);
     ctx.wait_idle();
     let start = Instant::now();

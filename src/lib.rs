@@ -19,4 +19,4 @@ pub mod sim;
 pub use error::{Error, Result};
 pub use gpu::GpuContext;
 pub use scene::Scene;
-pub use sim::{params::Particle, CellOrder, NeighbourSearch, Simulation};
+pub use sim::{params::Particle, CellOrder, NeighbourSearch, SimOptions, Simulation};

@@ -171,8 +171,11 @@ fn malformed_toml_is_rejected_with_its_position() {
 
 #[test]
 fn unknown_key_is_rejected_by_name() {
-    let text = tiny_scene_text().replace("viscosity = 0.5", "viscosity = 0.5\nviscosty = 0.2");
-    assert_rejected(&text, &["bad.toml", "viscosty", "line"]);
+    let text = tiny_scene_text().replace(
+        "rest_density = 1000.0",
+        "rest_density = 1000.0\nrest_densty = 0.2",
+    );
+    assert_rejected(&text, &["bad.toml", "rest_densty", "line"]);
 }
 
 #[test]

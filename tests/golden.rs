@@ -112,7 +112,7 @@ fn a_moved_camera_is_caught() {
 #[test]
 fn a_changed_physics_parameter_is_caught() {
     let mut scene = golden_scene("hydrostatic_tank");
-    scene.material.stiffness *= 1.1;
+    scene.effects.pressure.params_mut().stiffness *= 1.1;
     assert_caught("hydrostatic_tank", scene, "stiffness raised by 10%");
 }
 
@@ -122,7 +122,7 @@ fn a_changed_physics_parameter_is_caught() {
 fn check_command_fails_on_a_changed_viscosity_with_difference_images() {
     let (temp, dir) = golden_copy("dam_break");
     let text = std::fs::read_to_string(scene_path("scenes/dam_break.toml")).unwrap();
-    let changed = text.replace("viscosity = 0.5", "viscosity = 0.6");
+    let changed = text.replace("mu = 0.5", "mu = 0.6");
     assert_ne!(text, changed);
     let scene_file = temp.path().join("dam_break.toml");
     std::fs::write(&scene_file, changed).unwrap();

@@ -19,7 +19,7 @@ mod common;
 use common::*;
 use glam::{DVec3, Vec3};
 use wgsph::reference::{neighbours, RefParticle, ReferenceSolver};
-use wgsph::scene::EquationOfState;
+use wgsph::scene::{EquationOfStateParams, PressureModel};
 use wgsph::{NeighbourSearch, Particle, Scene, Simulation};
 
 fn random_scene_and_particles(seed: u64) -> (Scene, Vec<Particle>) {
@@ -39,9 +39,8 @@ fn random_scene_and_particles(seed: u64) -> (Scene, Vec<Particle>) {
     (scene, particles)
 }
 
-fn reference_for(sim: &Simulation, scene: &Scene, particles: &[Particle]) -> ReferenceSolver {
-    let ideal = scene.material.equation_of_state == EquationOfState::IdealGas;
-    ReferenceSolver::new(sim.params, ideal, particles)
+fn reference_for(sim: &Simulation, particles: &[Particle]) -> ReferenceSolver {
+    ReferenceSolver::new(sim.params, sim.plan.specialisation, particles)
 }
 
 fn seed() -> u64 {
@@ -57,7 +56,7 @@ fn sort_matches_the_reference_exactly() {
     let (scene, particles) = random_scene_and_particles(seed);
     let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
     sim.run_recorded(&ctx, |e| sim.record_sort(e));
-    let mut reference = reference_for(&sim, &scene, &particles);
+    let mut reference = reference_for(&sim, &particles);
     reference.sort();
     assert_eq!(
         sim.read_cell_counts(&ctx).unwrap(),
@@ -131,20 +130,28 @@ fn grid_neighbours_equal_the_all_pairs_search() {
 fn density_and_pressure_match_the_reference() {
     let ctx = gpu();
     let seed = seed();
-    for eos in [EquationOfState::Yan, EquationOfState::IdealGas] {
+    for ideal_gas in [false, true] {
         let (mut scene, particles) = random_scene_and_particles(seed);
-        scene.material.equation_of_state = eos;
-        scene.material.clamp_negative_pressure = false;
+        let params = EquationOfStateParams {
+            stiffness: scene.effects.pressure.params().stiffness,
+            clamp_negative: false,
+        };
+        scene.effects.pressure = if ideal_gas {
+            PressureModel::IdealGas(params)
+        } else {
+            PressureModel::Yan(params)
+        };
+        let eos = scene.effects.pressure;
         let sim =
             Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
         sim.run_recorded(&ctx, |e| {
             sim.record_sort(e);
             sim.record_density(e);
         });
-        let mut reference = reference_for(&sim, &scene, &particles);
+        let mut reference = reference_for(&sim, &particles);
         reference.sort();
         reference.density();
-        let k = scene.material.stiffness as f64;
+        let k = params.stiffness as f64;
         let rho0 = scene.material.rest_density as f64;
         let (mut worst_rho, mut worst_p) = (0.0f64, 0.0f64);
         for (g, r) in sim.read_sorted(&ctx).unwrap().iter().zip(&reference.sorted) {
@@ -155,19 +162,23 @@ fn density_and_pressure_match_the_reference() {
                 g.id
             );
             let bound = match eos {
-                EquationOfState::Yan => 3.0 * k * (r.density / rho0).powi(3) * 1e-5 + 1e-6 * k,
-                EquationOfState::IdealGas => k * r.density * 1e-5 + 1e-6 * k,
+                PressureModel::Yan(_) => 3.0 * k * (r.density / rho0).powi(3) * 1e-5 + 1e-6 * k,
+                PressureModel::IdealGas(_) => k * r.density * 1e-5 + 1e-6 * k,
             };
             let dp = (g.pressure as f64 - r.pressure).abs();
             assert!(
                 dp < bound,
-                "seed {seed}: {eos:?} pressure of {} off by {dp} (bound {bound})",
+                "seed {seed}: {} pressure of {} off by {dp} (bound {bound})",
+                eos.method(),
                 g.id
             );
             worst_rho = worst_rho.max(rel);
             worst_p = worst_p.max(dp / bound);
         }
-        println!("{eos:?}: worst density error {worst_rho:.2e}, worst pressure error {worst_p:.2e} of bound");
+        println!(
+            "{}: worst density error {worst_rho:.2e}, worst pressure error {worst_p:.2e} of bound",
+            eos.method()
+        );
     }
 }
 
@@ -184,7 +195,7 @@ fn forces_match_the_reference_on_the_same_input() {
     });
     let gpu_sorted = sim.read_sorted(&ctx).unwrap();
     let gpu_accel = sim.read_acceleration(&ctx).unwrap();
-    let mut reference = reference_for(&sim, &scene, &particles);
+    let mut reference = reference_for(&sim, &particles);
     reference.sort();
     // The GPU's own density and pressure go in, so only the force stage is compared.
     reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
@@ -219,7 +230,7 @@ fn integration_matches_the_reference_on_the_same_input() {
     let gpu_accel = sim.read_acceleration(&ctx).unwrap();
     sim.run_recorded(&ctx, |e| sim.record_integrate(e));
     let gpu_next = sim.read_particles(&ctx).unwrap();
-    let mut reference = reference_for(&sim, &scene, &particles);
+    let mut reference = reference_for(&sim, &particles);
     reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
     reference.acceleration = gpu_accel
         .iter()
@@ -259,7 +270,7 @@ fn short_run_trajectories_agree_with_the_reference() {
     let scene = load_scene("tests/scenes/tiny.toml");
     let mut sim = Simulation::new(&ctx, &scene, NeighbourSearch::Grid).unwrap();
     let initial = sim.read_particles(&ctx).unwrap();
-    let mut reference = reference_for(&sim, &scene, &initial);
+    let mut reference = reference_for(&sim, &initial);
     sim.prime(&ctx);
     reference.prime();
     let steps = 100;

@@ -183,29 +183,34 @@ fn particles_outside_the_grid_are_kept_and_put_back_in_the_box() {
 
 #[test]
 fn pressure_follows_the_selected_equation_of_state() {
-    use wgsph::scene::EquationOfState;
+    use wgsph::scene::{EquationOfStateParams, PressureModel};
     let ctx = gpu();
-    for eos in [EquationOfState::Yan, EquationOfState::IdealGas] {
+    for ideal_gas in [false, true] {
         for clamp in [true, false] {
             let mut scene = load_scene("tests/scenes/tiny.toml");
-            scene.material.equation_of_state = eos;
-            scene.material.clamp_negative_pressure = clamp;
+            let params = EquationOfStateParams {
+                stiffness: scene.effects.pressure.params().stiffness,
+                clamp_negative: clamp,
+            };
+            scene.effects.pressure = if ideal_gas {
+                PressureModel::IdealGas(params)
+            } else {
+                PressureModel::Yan(params)
+            };
+            let eos = scene.effects.pressure;
             let sim = Simulation::new(&ctx, &scene, NeighbourSearch::Grid).unwrap();
             sim.run_recorded(&ctx, |e| {
                 sim.record_sort(e);
                 sim.record_density(e);
             });
             let sorted = sim.read_sorted(&ctx).unwrap();
-            let (k, rho0) = (
-                scene.material.stiffness as f64,
-                scene.material.rest_density as f64,
-            );
+            let (k, rho0) = (params.stiffness as f64, scene.material.rest_density as f64);
             let (mut below, mut above) = (0, 0);
             for p in &sorted {
                 let rho = p.density as f64;
                 let mut expected = match eos {
-                    EquationOfState::Yan => k * ((rho / rho0).powi(3) - 1.0),
-                    EquationOfState::IdealGas => k * (rho - rho0),
+                    PressureModel::Yan(_) => k * ((rho / rho0).powi(3) - 1.0),
+                    PressureModel::IdealGas(_) => k * (rho - rho0),
                 };
                 if clamp {
                     expected = expected.max(0.0);

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use wgsph::{CellOrder, NeighbourSearch, Particle, Simulation};
+use wgsph::{CellOrder, NeighbourSearch, Particle, SimOptions, Simulation};
 
 fn check_sort(sim: &Simulation, ctx: &wgsph::GpuContext, input: &[Particle], seed: u64) {
     sim.run_recorded(ctx, |e| sim.record_sort(e));
@@ -48,7 +48,7 @@ fn check_sort(sim: &Simulation, ctx: &wgsph::GpuContext, input: &[Particle], see
         }
     }
     assert_ids_complete(&sorted, n);
-    if sim.cell_order == CellOrder::ById {
+    if sim.cell_order() == CellOrder::ById {
         for (c, (&start, &count)) in starts.iter().zip(&counts).enumerate() {
             let ids: Vec<u32> = (start..start + count)
                 .map(|k| sorted[k as usize].id)
@@ -77,9 +77,12 @@ fn sort_bins_random_particles_including_ones_outside_the_grid() {
     let mut rng = Rng::new(seed);
     // Some particles lie outside the domain: they must be clamped into edge cells, not lost.
     let input = random_particles(&mut rng, 3000, [-0.05, -0.05, -0.05], [0.35, 0.25, 0.15]);
-    let mut sim = Simulation::with_particles(&ctx, &scene, &input, NeighbourSearch::Grid).unwrap();
-    for order in [CellOrder::ById, CellOrder::Arbitrary] {
-        sim.cell_order = order;
+    for cell_order in [CellOrder::ById, CellOrder::Arbitrary] {
+        let options = SimOptions {
+            search: NeighbourSearch::Grid,
+            cell_order,
+        };
+        let sim = Simulation::with_particles(&ctx, &scene, &input, options).unwrap();
         check_sort(&sim, &ctx, &input, seed);
     }
 }

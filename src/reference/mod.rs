@@ -11,7 +11,7 @@ pub mod neighbours;
 
 use glam::DVec3;
 
-use crate::sim::params::{Particle, SimParams};
+use crate::sim::params::{Particle, SimParams, Specialisation};
 
 /// A particle in f64.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,7 +38,8 @@ impl From<&Particle> for RefParticle {
 /// The reference's state, stage by stage, mirroring the GPU buffers of the same names.
 pub struct ReferenceSolver {
     pub params: SimParams,
-    pub eos_ideal_gas: bool,
+    /// The same effect variants the GPU passes are compiled with.
+    pub spec: Specialisation,
     /// The state between steps.
     pub particles: Vec<RefParticle>,
     pub particle_cell: Vec<u32>,
@@ -54,11 +55,11 @@ pub struct ReferenceSolver {
 }
 
 impl ReferenceSolver {
-    pub fn new(params: SimParams, eos_ideal_gas: bool, particles: &[Particle]) -> Self {
+    pub fn new(params: SimParams, spec: Specialisation, particles: &[Particle]) -> Self {
         let cells = params.cell_count as usize;
         Self {
             params,
-            eos_ideal_gas,
+            spec,
             particles: particles.iter().map(RefParticle::from).collect(),
             particle_cell: vec![],
             cell_count: vec![0; cells],
@@ -175,7 +176,7 @@ impl ReferenceSolver {
     pub fn pressure_of(&self, density: f64) -> f64 {
         let k = self.params.stiffness as f64;
         let rho0 = self.params.rest_density as f64;
-        let p = if self.eos_ideal_gas {
+        let p = if self.spec.eos == 1 {
             k * (density - rho0)
         } else {
             k * ((density / rho0).powi(3) - 1.0)
@@ -199,7 +200,12 @@ impl ReferenceSolver {
                     .into_iter()
                     .map(|j| self.w_poly6((pi.position - self.sorted[j].position).length_squared()))
                     .sum();
-                mass * sum + self.wall_density(pi.position)
+                let wall = if self.spec.wall_density {
+                    self.wall_density(pi.position)
+                } else {
+                    0.0
+                };
+                mass * sum + wall
             })
             .collect();
         for (p, rho) in self.sorted.iter_mut().zip(densities) {
@@ -210,11 +216,13 @@ impl ReferenceSolver {
         }
     }
 
-    /// Pressure (spiky gradient) and viscosity (viscosity laplacian) accelerations.
+    /// Pressure (spiky gradient) and the scene's viscosity method as accelerations.
     pub fn forces(&mut self) {
         let h = self.h();
         let mass = self.params.mass as f64;
-        let mu = self.params.viscosity as f64;
+        let strength = self.params.viscosity_strength as f64;
+        let dt = self.params.dt as f64;
+        let c = self.params.speed_of_sound as f64;
         let spiky = crate::sim::params::spiky_grad_coef(h);
         let lap = crate::sim::params::visc_laplacian_coef(h);
         let mut acceleration = Vec::with_capacity(self.sorted.len());
@@ -245,13 +253,36 @@ impl ReferenceSolver {
                     * spiky
                     * (h - dist).powi(2)
                     * dir;
-                let fv = m_over_rho * (pj.velocity - pi.velocity) * lap * (h - dist);
+                let rho_mean = 0.5 * (pi.density + pj.density);
+                // Each viscous term as an acceleration, as `total_acceleration` in forces.wgsl.
+                let av = match self.spec.viscosity {
+                    1 => {
+                        strength * m_over_rho * (pj.velocity - pi.velocity) * lap * (h - dist)
+                            / pi.density
+                    }
+                    2 => {
+                        strength / dt * mass / rho_mean
+                            * (pj.velocity - pi.velocity)
+                            * self.w_poly6(dist * dist)
+                    }
+                    3 => {
+                        let approach = (pi.velocity - pj.velocity).dot(r);
+                        if approach < 0.0 {
+                            let mu_ij = h * approach / (dist * dist + 0.01 * h * h);
+                            let pi_ij = -c * mu_ij / rho_mean;
+                            strength * mass * pi_ij * spiky * (h - dist).powi(2) * dir
+                        } else {
+                            DVec3::ZERO
+                        }
+                    }
+                    _ => DVec3::ZERO,
+                };
                 pressure += fp;
-                viscous += fv;
-                magnitude += fp.length() + mu * fv.length();
+                viscous += av;
+                magnitude += fp.length() / pi.density + av.length();
             }
-            acceleration.push((pressure + mu * viscous) / pi.density);
-            scale.push(magnitude / pi.density);
+            acceleration.push(pressure / pi.density + viscous);
+            scale.push(magnitude);
         }
         self.acceleration = acceleration;
         self.acceleration_scale = scale;
@@ -261,7 +292,11 @@ impl ReferenceSolver {
     pub fn integrate(&mut self) {
         let p = &self.params;
         let dt = p.dt as f64;
-        let g = glam::Vec3::from(p.gravity).as_dvec3();
+        let g = if self.spec.gravity {
+            glam::Vec3::from(p.gravity).as_dvec3()
+        } else {
+            DVec3::ZERO
+        };
         let margin = p.wall_margin as f64;
         let lo = glam::Vec3::from(p.domain_min).as_dvec3() + DVec3::splat(margin);
         let hi = glam::Vec3::from(p.domain_max).as_dvec3() - DVec3::splat(margin);

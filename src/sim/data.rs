@@ -6,6 +6,7 @@ use wgpu::BufferUsages as U;
 use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
 use crate::sim::params::{Grid, Particle, SimParams};
+use crate::sim::plan::Plan;
 
 /// Scan blocks hold this many values; must match `BLOCK` in the scan shaders.
 pub const SCAN_BLOCK: u32 = 256;
@@ -83,20 +84,20 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
 }
 
 impl SimData {
-    pub fn new(ctx: &GpuContext, params: &SimParams, particles: &[Particle]) -> Self {
+    /// Allocates exactly the buffers `plan` lists, at the sizes it gives.
+    pub fn new(ctx: &GpuContext, plan: &Plan, params: &SimParams, particles: &[Particle]) -> Self {
         let device = &ctx.device;
-        let n = particles.len() as u64;
-        let particle_bytes = n * std::mem::size_of::<Particle>() as u64;
-        let cells = params.cell_count as u64;
+        let size = |name| plan.buffer_bytes(name);
         let params_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("sim params"),
             contents: bytemuck::bytes_of(params),
             usage: U::UNIFORM | U::COPY_DST,
         });
-        let particle_buffer = storage(device, "particles", particle_bytes, U::VERTEX);
+        let particle_buffer = storage(device, "particles", size("particles"), U::VERTEX);
         ctx.queue
             .write_buffer(&particle_buffer, 0, bytemuck::cast_slice(particles));
 
+        debug_assert!(size("scan levels") > 0);
         let scan_levels = scan_level_lengths(params.cell_count)
             .into_iter()
             .map(|len| {
@@ -117,12 +118,17 @@ impl SimData {
         Self {
             params: params_buffer,
             particles: particle_buffer,
-            sorted: storage(device, "sorted particles", particle_bytes, U::VERTEX),
-            acceleration: storage(device, "acceleration", n * 16, U::empty()),
-            particle_cell: storage(device, "particle cell", n * 4, U::empty()),
-            particle_rank: storage(device, "particle rank", n * 4, U::empty()),
-            cell_count: storage(device, "cell count", cells * 4, U::empty()),
-            cell_start: storage(device, "cell start", cells * 4, U::empty()),
+            sorted: storage(
+                device,
+                "sorted particles",
+                size("sorted particles"),
+                U::VERTEX,
+            ),
+            acceleration: storage(device, "acceleration", size("acceleration"), U::empty()),
+            particle_cell: storage(device, "particle cell", size("particle cell"), U::empty()),
+            particle_rank: storage(device, "particle rank", size("particle rank"), U::empty()),
+            cell_count: storage(device, "cell count", size("cell count"), U::empty()),
+            cell_start: storage(device, "cell start", size("cell start"), U::empty()),
             scan_levels,
         }
     }

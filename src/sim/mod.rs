@@ -5,6 +5,7 @@ pub mod data;
 pub mod init;
 pub mod params;
 pub mod passes;
+pub mod plan;
 
 use crate::error::Result;
 use crate::gpu::{read_buffer_as, GpuContext};
@@ -15,6 +16,7 @@ use passes::{
     density::Density, forces::Forces, grid_count::GridCount, integrate::Integrate,
     reorder::Reorder, scan::Scan, sort_cells::SortCells,
 };
+use plan::{PassKind, Plan};
 
 /// How density and forces find neighbours.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -46,14 +48,29 @@ pub enum CellOrder {
     Arbitrary,
 }
 
+/// How a simulation is built beyond what its scene says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SimOptions {
+    pub search: NeighbourSearch,
+    pub cell_order: CellOrder,
+}
+
+impl From<NeighbourSearch> for SimOptions {
+    fn from(search: NeighbourSearch) -> Self {
+        Self {
+            search,
+            ..Default::default()
+        }
+    }
+}
+
 /// Steps recorded into one command buffer; bounds the work in flight per submission.
 const STEPS_PER_SUBMIT: u32 = 25;
 
 pub struct Simulation {
     pub params: SimParams,
     pub grid: Grid,
-    pub search: NeighbourSearch,
-    pub cell_order: CellOrder,
+    pub plan: Plan,
     data: SimData,
     grid_count: GridCount,
     scan: Scan,
@@ -66,15 +83,28 @@ pub struct Simulation {
 }
 
 impl Simulation {
+    /// The plan a scene's step would run, without touching the GPU.
+    pub fn plan(scene: &Scene, particles: u64, options: SimOptions) -> Plan {
+        let grid = Grid::for_scene(scene);
+        let params = SimParams::new(scene, grid, particles as u32, 0.0);
+        Plan::new(
+            scene,
+            particles,
+            options.search,
+            options.cell_order,
+            params.wall_density_scale,
+        )
+    }
+
     /// The scene's initial lattice on the GPU.
-    pub fn new(ctx: &GpuContext, scene: &Scene, search: NeighbourSearch) -> Result<Self> {
+    pub fn new(ctx: &GpuContext, scene: &Scene, options: impl Into<SimOptions>) -> Result<Self> {
         data::check_limits(
             ctx,
             init::lattice_particle_count(scene),
             Grid::for_scene(scene),
         )?;
         let particles = init::lattice_particles(scene);
-        Self::with_particles(ctx, scene, &particles, search)
+        Self::with_particles(ctx, scene, &particles, options)
     }
 
     /// A given initial state (ids as given) with the scene's physics.
@@ -82,29 +112,39 @@ impl Simulation {
         ctx: &GpuContext,
         scene: &Scene,
         particles: &[Particle],
-        search: NeighbourSearch,
+        options: impl Into<SimOptions>,
     ) -> Result<Self> {
+        let options = options.into();
         let grid = Grid::for_scene(scene);
         data::check_limits(ctx, particles.len() as u64, grid)?;
         let mass = init::lattice_calibrated_mass(scene);
         let params = SimParams::new(scene, grid, particles.len() as u32, mass);
-        let data = SimData::new(ctx, &params, particles);
+        let plan = Self::plan(scene, particles.len() as u64, options);
+        let data = SimData::new(ctx, &plan, &params, particles);
         let device = &ctx.device;
+        let spec = plan.specialisation;
         Ok(Self {
             grid_count: GridCount::new(device, &data),
             scan: Scan::new(device, &data),
             reorder: Reorder::new(device, &data),
             sort_cells: SortCells::new(device, &data),
-            density: Density::new(device, &data, scene.material.equation_of_state, search),
-            forces: Forces::new(device, &data, search),
-            integrate: Integrate::new(device, &data),
+            density: Density::new(device, &data, spec, options.search),
+            forces: Forces::new(device, &data, spec, options.search),
+            integrate: Integrate::new(device, &data, spec),
             params,
             grid,
-            search,
-            cell_order: CellOrder::ById,
+            plan,
             data,
             steps_done: 0,
         })
+    }
+
+    pub fn search(&self) -> NeighbourSearch {
+        self.plan.search
+    }
+
+    pub fn cell_order(&self) -> CellOrder {
+        self.plan.cell_order
     }
 
     pub fn particle_count(&self) -> u32 {
@@ -124,50 +164,64 @@ impl Simulation {
         &self.data.particles
     }
 
-    /// Sort `particles` into `sorted` by cell: count, scan, reorder, and (for `CellOrder::ById`)
-    /// order each cell by id. With the all-pairs search there is nothing to sort and the state is
-    /// copied as it is.
-    pub fn record_sort(&self, encoder: &mut wgpu::CommandEncoder) {
+    /// Records one planned pass.
+    pub fn record_pass(&self, encoder: &mut wgpu::CommandEncoder, kind: PassKind) {
         let n = self.particle_count();
-        match self.search {
-            NeighbourSearch::Grid => {
-                self.grid_count.record(encoder, &self.data, n);
-                self.scan.record(encoder);
-                self.reorder.record(encoder, n);
-                if self.cell_order == CellOrder::ById {
-                    self.sort_cells.record(encoder, self.params.cell_count);
-                }
-            }
-            NeighbourSearch::AllPairs => {
-                encoder.copy_buffer_to_buffer(
-                    &self.data.particles,
-                    0,
-                    &self.data.sorted,
-                    0,
-                    self.data.particles.size(),
-                );
+        match kind {
+            PassKind::GridCount => self.grid_count.record(encoder, &self.data, n),
+            PassKind::Scan => self.scan.record(encoder),
+            PassKind::Reorder => self.reorder.record(encoder, n),
+            PassKind::SortCells => self.sort_cells.record(encoder, self.params.cell_count),
+            PassKind::CopyUnsorted => encoder.copy_buffer_to_buffer(
+                &self.data.particles,
+                0,
+                &self.data.sorted,
+                0,
+                self.data.particles.size(),
+            ),
+            PassKind::Density => self.density.record(encoder, n),
+            PassKind::Forces => self.forces.record(encoder, n),
+            PassKind::Integrate => self.integrate.record(encoder, n),
+        }
+    }
+
+    fn record_planned(&self, encoder: &mut wgpu::CommandEncoder, which: impl Fn(PassKind) -> bool) {
+        for pass in &self.plan.passes {
+            if which(pass.kind) {
+                self.record_pass(encoder, pass.kind);
             }
         }
     }
 
+    /// The plan's sort passes: `particles` into `sorted` by cell.
+    pub fn record_sort(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.record_planned(encoder, |k| {
+            matches!(
+                k,
+                PassKind::GridCount
+                    | PassKind::Scan
+                    | PassKind::Reorder
+                    | PassKind::SortCells
+                    | PassKind::CopyUnsorted
+            )
+        });
+    }
+
     pub fn record_density(&self, encoder: &mut wgpu::CommandEncoder) {
-        self.density.record(encoder, self.particle_count());
+        self.record_pass(encoder, PassKind::Density);
     }
 
     pub fn record_forces(&self, encoder: &mut wgpu::CommandEncoder) {
-        self.forces.record(encoder, self.particle_count());
+        self.record_pass(encoder, PassKind::Forces);
     }
 
     pub fn record_integrate(&self, encoder: &mut wgpu::CommandEncoder) {
-        self.integrate.record(encoder, self.particle_count());
+        self.record_pass(encoder, PassKind::Integrate);
     }
 
-    /// One time step, as the list of passes it is.
+    /// One time step: the plan's passes in order.
     pub fn record_step(&self, encoder: &mut wgpu::CommandEncoder) {
-        self.record_sort(encoder);
-        self.record_density(encoder);
-        self.record_forces(encoder);
-        self.record_integrate(encoder);
+        self.record_planned(encoder, |_| true);
     }
 
     /// Computes density and pressure of the current state without moving it, so the initial

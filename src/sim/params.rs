@@ -3,7 +3,7 @@
 use bytemuck::{Pod, Zeroable};
 use std::f64::consts::PI;
 
-use crate::scene::{EquationOfState, Scene};
+use crate::scene::{BoundaryMethod, Effects, PressureModel, Scene, Viscosity};
 
 /// One particle, 48 bytes, laid out as WGSL's `Particle`.
 #[repr(C)]
@@ -70,7 +70,8 @@ pub struct SimParams {
     pub mass: f32,
     pub rest_density: f32,
     pub stiffness: f32,
-    pub viscosity: f32,
+    /// mu (Müller), epsilon (XSPH) or alpha (artificial); unused without viscosity.
+    pub viscosity_strength: f32,
     pub restitution: f32,
     pub wall_density_scale: f32,
     pub poly6_coef: f32,
@@ -78,7 +79,9 @@ pub struct SimParams {
     pub visc_laplacian_coef: f32,
     pub wall_margin: f32,
     pub clamp_negative_pressure: u32,
-    pub _pad: [u32; 3],
+    /// c of the artificial viscosity.
+    pub speed_of_sound: f32,
+    pub _pad: [u32; 2],
 }
 
 /// Kernel normalisations (Müller et al. 2003).
@@ -92,9 +95,50 @@ pub fn visc_laplacian_coef(h: f64) -> f64 {
     45.0 / (PI * h.powi(6))
 }
 
+/// Which variant of each pass a scene's effects need: the values of the pipeline-overridable
+/// constants, so an absent effect is compiled out rather than branched over.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Specialisation {
+    /// `EOS` in density.wgsl: 0 Yan, 1 ideal gas.
+    pub eos: u32,
+    /// `VISCOSITY` in forces.wgsl: 0 none, 1 Müller, 2 XSPH, 3 artificial.
+    pub viscosity: u32,
+    /// `GRAVITY` in integrate.wgsl.
+    pub gravity: bool,
+    /// `WALL_DENSITY` in density.wgsl: the impulse boundary's pseudo wall particle.
+    pub wall_density: bool,
+}
+
+impl Specialisation {
+    pub fn for_effects(effects: &Effects) -> Self {
+        Self {
+            eos: match effects.pressure {
+                PressureModel::Yan(_) => 0,
+                PressureModel::IdealGas(_) => 1,
+            },
+            viscosity: match effects.viscosity {
+                None => 0,
+                Some(Viscosity::Muller(_)) => 1,
+                Some(Viscosity::Xsph(_)) => 2,
+                Some(Viscosity::Artificial(_)) => 3,
+            },
+            gravity: effects.gravity.is_some(),
+            wall_density: matches!(effects.boundary, BoundaryMethod::Impulse(_)),
+        }
+    }
+}
+
 impl SimParams {
     pub fn new(scene: &Scene, grid: Grid, particle_count: u32, mass: f32) -> Self {
         let h = scene.kernel_radius as f64;
+        let effects = &scene.effects;
+        let eos = effects.pressure.params();
+        let BoundaryMethod::Impulse(boundary) = effects.boundary;
+        let speed_of_sound = match effects.viscosity {
+            Some(Viscosity::Artificial(a)) => a.speed_of_sound,
+            _ => None,
+        }
+        .unwrap_or_else(|| effects.pressure.speed_of_sound(scene.material.rest_density));
         Self {
             domain_min: scene.domain.min.into(),
             particle_count,
@@ -102,32 +146,25 @@ impl SimParams {
             cell_size: scene.kernel_radius,
             grid_dims: grid.dims,
             cell_count: grid.cell_count() as u32,
-            gravity: scene.gravity.into(),
+            gravity: effects.gravity_vector().into(),
             dt: scene.dt,
             h: scene.kernel_radius,
             h2: scene.kernel_radius * scene.kernel_radius,
             mass,
             rest_density: scene.material.rest_density,
-            stiffness: scene.material.stiffness,
-            viscosity: scene.material.viscosity,
-            restitution: scene.boundary.restitution,
-            wall_density_scale: scene.boundary.wall_density_scale.unwrap_or_else(|| {
+            stiffness: eos.stiffness,
+            viscosity_strength: effects.viscosity.map(|v| v.strength()).unwrap_or(0.0),
+            restitution: boundary.restitution,
+            wall_density_scale: boundary.wall_density_scale.unwrap_or_else(|| {
                 super::init::calibrated_wall_density_scale(scene.spacing as f64, h) as f32
             }),
             poly6_coef: poly6_coef(h) as f32,
             spiky_grad_coef: spiky_grad_coef(h) as f32,
             visc_laplacian_coef: visc_laplacian_coef(h) as f32,
             wall_margin: wall_margin(scene),
-            clamp_negative_pressure: scene.material.clamp_negative_pressure as u32,
-            _pad: [0; 3],
-        }
-    }
-
-    /// The value of WGSL's `EOS` override constant.
-    pub fn eos_constant(eos: EquationOfState) -> f64 {
-        match eos {
-            EquationOfState::Yan => 0.0,
-            EquationOfState::IdealGas => 1.0,
+            clamp_negative_pressure: eos.clamp_negative as u32,
+            speed_of_sound,
+            _pad: [0; 2],
         }
     }
 }

@@ -1,9 +1,8 @@
 //! Density (W_poly6 + pseudo wall particle) and pressure from the equation of state.
 
 use crate::gpu::{Binding, Kernel};
-use crate::scene::EquationOfState;
 use crate::sim::data::SimData;
-use crate::sim::params::SimParams;
+use crate::sim::params::Specialisation;
 use crate::sim::passes::neighbour_source;
 use crate::sim::NeighbourSearch;
 
@@ -16,7 +15,7 @@ impl Density {
     pub fn new(
         device: &wgpu::Device,
         data: &SimData,
-        eos: EquationOfState,
+        spec: Specialisation,
         search: NeighbourSearch,
     ) -> Self {
         use Binding::*;
@@ -26,8 +25,9 @@ impl Density {
             &neighbour_source(include_str!("../../../shaders/density.wgsl")),
             &[Uniform, StorageReadWrite, StorageRead, StorageRead],
             &[
-                ("EOS", SimParams::eos_constant(eos)),
+                ("EOS", spec.eos as f64),
                 ("ALL_PAIRS", search.all_pairs_constant()),
+                ("WALL_DENSITY", spec.wall_density as u32 as f64),
             ],
         );
         let bind_group = kernel.bind(

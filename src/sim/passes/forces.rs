@@ -2,6 +2,7 @@
 
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
+use crate::sim::params::Specialisation;
 use crate::sim::passes::neighbour_source;
 use crate::sim::NeighbourSearch;
 
@@ -11,7 +12,12 @@ pub struct Forces {
 }
 
 impl Forces {
-    pub fn new(device: &wgpu::Device, data: &SimData, search: NeighbourSearch) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        data: &SimData,
+        spec: Specialisation,
+        search: NeighbourSearch,
+    ) -> Self {
         use Binding::*;
         let kernel = Kernel::new(
             device,
@@ -24,7 +30,10 @@ impl Forces {
                 StorageRead,
                 StorageReadWrite,
             ],
-            &[("ALL_PAIRS", search.all_pairs_constant())],
+            &[
+                ("ALL_PAIRS", search.all_pairs_constant()),
+                ("VISCOSITY", spec.viscosity as f64),
+            ],
         );
         let bind_group = kernel.bind(
             device,

@@ -2,6 +2,7 @@
 
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
+use crate::sim::params::Specialisation;
 use crate::sim::passes::sph_source;
 
 pub struct Integrate {
@@ -10,14 +11,14 @@ pub struct Integrate {
 }
 
 impl Integrate {
-    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Self {
         use Binding::*;
         let kernel = Kernel::new(
             device,
             "integrate",
             &sph_source(include_str!("../../../shaders/integrate.wgsl")),
             &[Uniform, StorageRead, StorageRead, StorageReadWrite],
-            &[],
+            &[("GRAVITY", spec.gravity as u32 as f64)],
         );
         let bind_group = kernel.bind(
             device,

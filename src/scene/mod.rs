@@ -3,15 +3,21 @@
 //! Parsing is strict: unknown keys are errors (the TOML parser names key, line and column), and
 //! every value is checked with a message that names the file, the key and what would be valid.
 
+pub mod effects;
+
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+pub use effects::{
+    ArtificialViscosity, BoundaryMethod, Effects, EquationOfStateParams, Gravity, ImpulseBoundary,
+    MullerViscosity, PressureModel, Viscosity, XsphViscosity,
+};
 
 /// The bundled default scene, so `wgsph run` works from any folder.
-pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/dam_break.toml");
+pub const DEFAULT_SCENE_TOML: &str = include_str!("../../scenes/dam_break.toml");
 pub const DEFAULT_SCENE_NAME: &str = "scenes/dam_break.toml";
 
 #[derive(Debug, Clone, Deserialize)]
@@ -23,11 +29,12 @@ struct RawScene {
     #[serde(rename = "fluid")]
     fluids: Vec<RawFluid>,
     material: RawMaterial,
-    #[serde(default = "default_gravity")]
-    gravity: [f32; 3],
+    // Effect tables are typed in a second step, so errors can name the method.
+    pressure: Option<toml::Value>,
+    viscosity: Option<toml::Value>,
+    gravity: Option<toml::Value>,
+    boundary: Option<toml::Value>,
     time: RawTime,
-    #[serde(default)]
-    boundary: RawBoundary,
     camera: RawCamera,
     #[serde(default)]
     render: RawRender,
@@ -61,25 +68,10 @@ struct RawFluid {
     velocity: [f32; 3],
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EquationOfState {
-    /// Yan et al. 2009, the paper's eq. 6: p = k((rho/rho0)^3 - 1).
-    Yan,
-    /// The ideal-gas form, the paper's eq. 5: p = k(rho - rho0).
-    IdealGas,
-}
-
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawMaterial {
     rest_density: f32,
-    stiffness: f32,
-    viscosity: f32,
-    #[serde(default = "default_eos")]
-    equation_of_state: EquationOfState,
-    #[serde(default = "default_true")]
-    clamp_negative_pressure: bool,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -88,23 +80,6 @@ struct RawTime {
     dt: f32,
     duration: f32,
     frame_rate: f32,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawBoundary {
-    #[serde(default = "default_restitution")]
-    restitution: f32,
-    wall_density_scale: Option<f32>,
-}
-
-impl Default for RawBoundary {
-    fn default() -> Self {
-        Self {
-            restitution: default_restitution(),
-            wall_density_scale: None,
-        }
-    }
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -165,17 +140,8 @@ impl Outputs {
     }
 }
 
-fn default_gravity() -> [f32; 3] {
-    [0.0, -9.81, 0.0]
-}
-fn default_eos() -> EquationOfState {
-    EquationOfState::Yan
-}
 fn default_true() -> bool {
     true
-}
-fn default_restitution() -> f32 {
-    0.3
 }
 fn default_up() -> [f32; 3] {
     [0.0, 1.0, 0.0]
@@ -212,20 +178,6 @@ pub struct FluidBlock {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
     pub rest_density: f32,
-    pub stiffness: f32,
-    pub viscosity: f32,
-    pub equation_of_state: EquationOfState,
-    pub clamp_negative_pressure: bool,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct Boundary {
-    /// Fraction of the normal velocity kept after a wall impulse (0 = fully damped).
-    pub restitution: f32,
-    /// The paper's pseudo wall particle: one particle's density per nearby wall, times this.
-    /// `None`: calibrated so a lattice layer at a flat wall sits at rest density (the paper
-    /// used 4).
-    pub wall_density_scale: Option<f32>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -256,11 +208,10 @@ pub struct Scene {
     pub kernel_radius: f32,
     pub fluids: Vec<FluidBlock>,
     pub material: Material,
-    pub gravity: Vec3,
+    pub effects: Effects,
     pub dt: f32,
     pub duration: f32,
     pub frame_rate: f32,
-    pub boundary: Boundary,
     pub camera: Camera,
     pub render: RenderSettings,
     pub outputs: Outputs,
@@ -291,7 +242,7 @@ impl Scene {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        Validator { path }.scene(raw)
+        Validator { path, text }.scene(raw)
     }
 
     /// Number of output frames for the scene's duration (frame 0 is the initial state).
@@ -312,7 +263,10 @@ impl Scene {
 
     /// Overrides the image size (the CLI's `--size`).
     pub fn set_image_size(&mut self, width: u32, height: u32) -> Result<()> {
-        let validator = Validator { path: &self.source };
+        let validator = Validator {
+            path: &self.source,
+            text: "",
+        };
         validator.image_side("camera.width", width)?;
         validator.image_side("camera.height", height)?;
         self.camera.width = width;
@@ -335,6 +289,7 @@ impl Scene {
 
 struct Validator<'a> {
     path: &'a Path,
+    text: &'a str,
 }
 
 impl Validator<'_> {
@@ -381,6 +336,107 @@ impl Validator<'_> {
         }
     }
 
+    /// Types an effect table; errors name the effect, its method and the table's line.
+    fn effect<T: serde::de::DeserializeOwned>(
+        &self,
+        key: &str,
+        value: toml::Value,
+        methods: &str,
+    ) -> Result<T> {
+        let method = value
+            .get("method")
+            .and_then(|m| m.as_str())
+            .map(str::to_string);
+        T::deserialize(value).map_err(|e| {
+            let message = e.to_string().trim_end().to_string();
+            let at = self
+                .text
+                .lines()
+                .position(|l| l.trim_start().starts_with(&format!("[{key}]")))
+                .map(|line| format!(" (table at line {})", line + 1))
+                .unwrap_or_default();
+            let problem = match method {
+                Some(m) if !message.contains("unknown variant") => {
+                    format!("with method \"{m}\": {message}{at}")
+                }
+                _ => format!("{message}{at}; `method` must be one of {methods}"),
+            };
+            self.invalid(key, problem)
+        })
+    }
+
+    fn effects(&self, raw: &RawScene) -> Result<Effects> {
+        let pressure: PressureModel = match raw.pressure.clone() {
+            Some(v) => self.effect("pressure", v, "yan, ideal_gas")?,
+            None => {
+                return Err(self.invalid(
+                    "pressure",
+                    "is missing: add a [pressure] table with method = \"yan\" or \"ideal_gas\" and a stiffness",
+                ))
+            }
+        };
+        self.positive("pressure.stiffness", pressure.params().stiffness)?;
+        let viscosity: Option<Viscosity> = match raw.viscosity.clone() {
+            Some(v) => Some(self.effect("viscosity", v, "muller, xsph, artificial")?),
+            None => None,
+        };
+        match viscosity {
+            Some(Viscosity::Muller(v)) => {
+                self.non_negative("viscosity.mu", v.mu)?;
+            }
+            Some(Viscosity::Xsph(v)) => {
+                if !(0.0..=1.0).contains(&v.epsilon) {
+                    return Err(self.invalid(
+                        "viscosity.epsilon",
+                        format!("must be between 0 and 1, got {}", v.epsilon),
+                    ));
+                }
+            }
+            Some(Viscosity::Artificial(v)) => {
+                self.non_negative("viscosity.alpha", v.alpha)?;
+                if let Some(c) = v.speed_of_sound {
+                    self.positive("viscosity.speed_of_sound", c)?;
+                }
+            }
+            None => {}
+        }
+        let gravity: Option<Gravity> = match raw.gravity.clone() {
+            Some(v) => Some(self.effect("gravity", v, "(none: give `acceleration`)")?),
+            None => None,
+        };
+        if let Some(g) = gravity {
+            self.finite3("gravity.acceleration", g.acceleration)?;
+        }
+        let boundary: BoundaryMethod = match raw.boundary.clone() {
+            Some(v) => self.effect("boundary", v, "impulse")?,
+            None => {
+                return Err(self.invalid(
+                    "boundary",
+                    "is missing: add a [boundary] table with method = \"impulse\"",
+                ))
+            }
+        };
+        match boundary {
+            BoundaryMethod::Impulse(b) => {
+                if !(0.0..=1.0).contains(&b.restitution) {
+                    return Err(self.invalid(
+                        "boundary.restitution",
+                        format!("must be between 0 and 1, got {}", b.restitution),
+                    ));
+                }
+                if let Some(scale) = b.wall_density_scale {
+                    self.non_negative("boundary.wall_density_scale", scale)?;
+                }
+            }
+        }
+        Ok(Effects {
+            pressure,
+            viscosity,
+            gravity,
+            boundary,
+        })
+    }
+
     fn aabb(&self, key: &str, raw: &RawBox) -> Result<Aabb> {
         let min = self.finite3(&format!("{key}.min"), raw.min)?;
         let max = self.finite3(&format!("{key}.max"), raw.max)?;
@@ -394,7 +450,7 @@ impl Validator<'_> {
     }
 
     fn scene(&self, raw: RawScene) -> Result<Scene> {
-        let name = match raw.name {
+        let name = match raw.name.clone() {
             Some(name) => {
                 let valid = !name.is_empty()
                     && name
@@ -483,12 +539,8 @@ impl Validator<'_> {
 
         let material = Material {
             rest_density: self.positive("material.rest_density", raw.material.rest_density)?,
-            stiffness: self.positive("material.stiffness", raw.material.stiffness)?,
-            viscosity: self.non_negative("material.viscosity", raw.material.viscosity)?,
-            equation_of_state: raw.material.equation_of_state,
-            clamp_negative_pressure: raw.material.clamp_negative_pressure,
         };
-        let gravity = self.finite3("gravity", raw.gravity)?;
+        let effects = self.effects(&raw)?;
 
         let dt = self.positive("time.dt", raw.time.dt)?;
         let duration = self.non_negative("time.duration", raw.time.duration)?;
@@ -502,21 +554,6 @@ impl Validator<'_> {
                 ),
             ));
         }
-
-        let restitution = raw.boundary.restitution;
-        if !(0.0..=1.0).contains(&restitution) {
-            return Err(self.invalid(
-                "boundary.restitution",
-                format!("must be between 0 and 1, got {restitution}"),
-            ));
-        }
-        let boundary = Boundary {
-            restitution,
-            wall_density_scale: match raw.boundary.wall_density_scale {
-                Some(v) => Some(self.non_negative("boundary.wall_density_scale", v)?),
-                None => None,
-            },
-        };
 
         let position = self.finite3("camera.position", raw.camera.position)?;
         let target = self.finite3("camera.target", raw.camera.target)?;
@@ -550,7 +587,15 @@ impl Validator<'_> {
             .map(|f| f.region.size().y)
             .fold(0.0f32, f32::max)
             .max(spacing);
-        let g = gravity.length().max(1.0);
+        let g = effects.gravity_vector().length();
+        let fastest_block = fluids
+            .iter()
+            .map(|f| f.velocity.length())
+            .fold(0.0f32, f32::max);
+        let default_speed_max = (2.0 * g * fluid_height)
+            .sqrt()
+            .max(1.5 * fastest_block)
+            .max(0.1);
         let render = RenderSettings {
             background: match raw.render.background {
                 Some(b) => {
@@ -567,11 +612,14 @@ impl Validator<'_> {
             },
             pressure_max: match raw.render.pressure_max {
                 Some(p) => self.positive("render.pressure_max", p)?,
-                None => material.rest_density * g * fluid_height,
+                // Hydrostatic pressure of the tallest block, or without gravity the dynamic
+                // pressure of the fastest motion.
+                None if g > 0.0 => material.rest_density * g * fluid_height,
+                None => material.rest_density * default_speed_max * default_speed_max,
             },
             speed_max: match raw.render.speed_max {
                 Some(s) => self.positive("render.speed_max", s)?,
-                None => (2.0 * g * fluid_height).sqrt(),
+                None => default_speed_max,
             },
             radius_factor: match raw.render.radius_factor {
                 Some(r) => self.positive("render.radius_factor", r)?,
@@ -587,11 +635,10 @@ impl Validator<'_> {
             kernel_radius,
             fluids,
             material,
-            gravity,
+            effects,
             dt,
             duration,
             frame_rate,
-            boundary,
             camera,
             render,
             outputs: raw.output,

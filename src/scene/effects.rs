@@ -1,0 +1,171 @@
+//! The effects a scene names, each a method with its own parameter block (SPlisHSPlasH style).
+//! An optional effect that a scene does not name is off: no pass, no branch, no buffer.
+
+use serde::Deserialize;
+
+fn default_true() -> bool {
+    true
+}
+
+fn default_restitution() -> f32 {
+    0.3
+}
+
+/// `[pressure]`: the equation of state of the weakly compressible solver (required).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case")]
+pub enum PressureModel {
+    /// Yan et al. 2009, the paper's eq. 6: p = k((rho/rho0)^3 - 1).
+    Yan(EquationOfStateParams),
+    /// The ideal-gas form, the paper's eq. 5: p = k(rho - rho0).
+    IdealGas(EquationOfStateParams),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EquationOfStateParams {
+    /// k, Pa.
+    pub stiffness: f32,
+    /// Drop negative pressures (no tension at the free surface); default true.
+    #[serde(default = "default_true")]
+    pub clamp_negative: bool,
+}
+
+impl PressureModel {
+    pub fn params(&self) -> &EquationOfStateParams {
+        match self {
+            PressureModel::Yan(p) | PressureModel::IdealGas(p) => p,
+        }
+    }
+
+    pub fn params_mut(&mut self) -> &mut EquationOfStateParams {
+        match self {
+            PressureModel::Yan(p) | PressureModel::IdealGas(p) => p,
+        }
+    }
+
+    pub fn method(&self) -> &'static str {
+        match self {
+            PressureModel::Yan(_) => "yan",
+            PressureModel::IdealGas(_) => "ideal_gas",
+        }
+    }
+
+    /// Speed of sound at rest density, sqrt(dp/drho): sqrt(3k/rho0) for Yan, sqrt(k) for the
+    /// ideal gas.
+    pub fn speed_of_sound(&self, rest_density: f32) -> f32 {
+        match self {
+            PressureModel::Yan(p) => (3.0 * p.stiffness / rest_density).sqrt(),
+            PressureModel::IdealGas(p) => p.stiffness.sqrt(),
+        }
+    }
+}
+
+/// `[viscosity]` (optional).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case")]
+pub enum Viscosity {
+    /// Müller et al. 2003, the paper's eq. 8: mu * sum m (v_j - v_i) / rho_j * lap W_visc.
+    Muller(MullerViscosity),
+    /// XSPH velocity smoothing (Monaghan 1989): v_i += epsilon * sum m / rho_ij (v_j - v_i) W.
+    Xsph(XsphViscosity),
+    /// Monaghan 1992 artificial viscosity: Pi_ij = -alpha c h v_ij.r_ij / ((r^2 + 0.01 h^2) rho_ij)
+    /// for approaching pairs.
+    Artificial(ArtificialViscosity),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MullerViscosity {
+    /// mu, the viscosity coefficient of eq. 8.
+    pub mu: f32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct XsphViscosity {
+    /// Fraction of the neighbourhood's relative velocity blended in per step, 0..1.
+    pub epsilon: f32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArtificialViscosity {
+    /// alpha, typically 0.01 to 0.1.
+    pub alpha: f32,
+    /// c in m/s; default: the pressure model's speed of sound at rest density.
+    pub speed_of_sound: Option<f32>,
+}
+
+impl Viscosity {
+    pub fn method(&self) -> &'static str {
+        match self {
+            Viscosity::Muller(_) => "muller",
+            Viscosity::Xsph(_) => "xsph",
+            Viscosity::Artificial(_) => "artificial",
+        }
+    }
+
+    /// The method's strength: mu, epsilon or alpha.
+    pub fn strength(&self) -> f32 {
+        match self {
+            Viscosity::Muller(v) => v.mu,
+            Viscosity::Xsph(v) => v.epsilon,
+            Viscosity::Artificial(v) => v.alpha,
+        }
+    }
+}
+
+/// `[gravity]` (optional): a uniform acceleration.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gravity {
+    /// m/s^2.
+    pub acceleration: [f32; 3],
+}
+
+/// `[boundary]`: how the domain box holds the fluid (required).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case")]
+pub enum BoundaryMethod {
+    /// The paper's: impulse collisions with damping plus a pseudo wall particle in the density.
+    Impulse(ImpulseBoundary),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImpulseBoundary {
+    /// Fraction of the normal velocity kept after a wall impulse (0 = fully damped); default 0.3.
+    #[serde(default = "default_restitution")]
+    pub restitution: f32,
+    /// The pseudo wall particle's strength: one particle's density per wall within h, times
+    /// this. Default: calibrated so a lattice layer at a flat wall has rest density (the paper
+    /// used 4).
+    pub wall_density_scale: Option<f32>,
+}
+
+impl BoundaryMethod {
+    pub fn method(&self) -> &'static str {
+        match self {
+            BoundaryMethod::Impulse(_) => "impulse",
+        }
+    }
+}
+
+/// Every effect of a scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Effects {
+    pub pressure: PressureModel,
+    pub viscosity: Option<Viscosity>,
+    pub gravity: Option<Gravity>,
+    pub boundary: BoundaryMethod,
+}
+
+impl Effects {
+    /// Gravity's acceleration, zero when the scene has none.
+    pub fn gravity_vector(&self) -> glam::Vec3 {
+        self.gravity
+            .map(|g| glam::Vec3::from(g.acceleration))
+            .unwrap_or(glam::Vec3::ZERO)
+    }
+}

@@ -1,0 +1,299 @@
+//! Scene -> plan: the ordered list of passes one time step runs, each with the effects it
+//! applies, and the buffers the step needs. The simulation is built from the plan and records
+//! exactly its passes, so the printed plan (`wgsph run SCENE --plan`, and every run log) is what
+//! runs.
+//!
+//! The order is fixed: sort (grid_count, scan, reorder, sort_cells), density (with the pressure
+//! model and the boundary's density term), forces (pressure force, then the viscosity method),
+//! integrate (gravity, symplectic Euler, the boundary's collision response). An optional effect a
+//! scene does not name appears in no pass: its code is compiled out through pipeline-overridable
+//! constants (`Specialisation`), and it has no buffer.
+
+use std::fmt;
+
+use crate::scene::{BoundaryMethod, Scene, Viscosity};
+use crate::sim::data::scan_level_lengths;
+use crate::sim::params::{Grid, Particle, Specialisation};
+use crate::sim::{CellOrder, NeighbourSearch};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PassKind {
+    GridCount,
+    Scan,
+    Reorder,
+    SortCells,
+    /// The all-pairs ablation has no sort: the state is copied as it is.
+    CopyUnsorted,
+    Density,
+    Forces,
+    Integrate,
+}
+
+impl PassKind {
+    /// The pass's name: its shader file, Rust module and wgpu label.
+    pub fn name(self) -> &'static str {
+        match self {
+            PassKind::GridCount => "grid_count",
+            PassKind::Scan => "scan",
+            PassKind::Reorder => "reorder",
+            PassKind::SortCells => "sort_cells",
+            PassKind::CopyUnsorted => "copy",
+            PassKind::Density => "density",
+            PassKind::Forces => "forces",
+            PassKind::Integrate => "integrate",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedPass {
+    pub kind: PassKind,
+    /// "per particle", "per cell", ...
+    pub over: &'static str,
+    /// What the pass computes, one entry per effect or stage it applies.
+    pub applies: Vec<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct BufferSpec {
+    pub name: &'static str,
+    pub bytes: u64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub scene: String,
+    pub particles: u64,
+    pub grid: Grid,
+    pub search: NeighbourSearch,
+    pub cell_order: CellOrder,
+    pub specialisation: Specialisation,
+    pub passes: Vec<PlannedPass>,
+    pub buffers: Vec<BufferSpec>,
+}
+
+fn pass(kind: PassKind, over: &'static str, applies: Vec<String>) -> PlannedPass {
+    PlannedPass {
+        kind,
+        over,
+        applies,
+    }
+}
+
+impl Plan {
+    pub fn new(
+        scene: &Scene,
+        particles: u64,
+        search: NeighbourSearch,
+        cell_order: CellOrder,
+        wall_density_scale: f32,
+    ) -> Self {
+        let grid = Grid::for_scene(scene);
+        let effects = &scene.effects;
+        let mut passes = Vec::new();
+        match search {
+            NeighbourSearch::Grid => {
+                let levels = scan_level_lengths(grid.cell_count() as u32).len();
+                passes.push(pass(
+                    PassKind::GridCount,
+                    "per particle",
+                    vec!["bin into cells one kernel radius wide (atomic count)".into()],
+                ));
+                passes.push(pass(
+                    PassKind::Scan,
+                    "per cell",
+                    vec![format!(
+                        "parallel exclusive prefix sum of the cell counts ({levels} level{})",
+                        if levels == 1 { "" } else { "s" }
+                    )],
+                ));
+                passes.push(pass(
+                    PassKind::Reorder,
+                    "per particle",
+                    vec!["scatter into cell order".into()],
+                ));
+                if cell_order == CellOrder::ById {
+                    passes.push(pass(
+                        PassKind::SortCells,
+                        "per cell",
+                        vec!["order each cell by particle id (bit-reproducible runs)".into()],
+                    ));
+                }
+            }
+            NeighbourSearch::AllPairs => passes.push(pass(
+                PassKind::CopyUnsorted,
+                "buffer copy",
+                vec!["no sort: every particle against every other".into()],
+            )),
+        }
+
+        let eos = effects.pressure.params();
+        let mut density = vec![
+            "density (W_poly6 over the neighbours)".to_string(),
+            format!(
+                "pressure: {} (k = {} Pa{})",
+                effects.pressure.method(),
+                eos.stiffness,
+                if eos.clamp_negative {
+                    ", negative pressure clamped"
+                } else {
+                    ""
+                }
+            ),
+        ];
+        let mut forces = vec!["pressure force (spiky gradient)".to_string()];
+        if let Some(v) = effects.viscosity {
+            forces.push(match v {
+                Viscosity::Muller(m) => format!("viscosity: muller (mu = {})", m.mu),
+                Viscosity::Xsph(x) => format!("viscosity: xsph (epsilon = {})", x.epsilon),
+                Viscosity::Artificial(a) => format!(
+                    "viscosity: artificial (alpha = {}, c = {} m/s)",
+                    a.alpha,
+                    a.speed_of_sound.unwrap_or_else(|| effects
+                        .pressure
+                        .speed_of_sound(scene.material.rest_density))
+                ),
+            });
+        }
+        let mut integrate = Vec::new();
+        if let Some(g) = effects.gravity {
+            integrate.push(format!("gravity {:?} m/s^2", g.acceleration));
+        }
+        integrate.push(format!("symplectic Euler (dt = {} s)", scene.dt));
+        match effects.boundary {
+            BoundaryMethod::Impulse(b) => {
+                density.push(format!(
+                    "boundary impulse: pseudo wall particle (scale {wall_density_scale:.3})"
+                ));
+                integrate.push(format!(
+                    "boundary impulse: collision with restitution {}",
+                    b.restitution
+                ));
+            }
+        }
+        passes.push(pass(PassKind::Density, "per particle", density));
+        passes.push(pass(PassKind::Forces, "per particle", forces));
+        passes.push(pass(PassKind::Integrate, "per particle", integrate));
+
+        let n = particles;
+        let cells = grid.cell_count();
+        let particle_bytes = n * std::mem::size_of::<Particle>() as u64;
+        let mut buffers = vec![
+            BufferSpec {
+                name: "sim params",
+                bytes: std::mem::size_of::<crate::sim::params::SimParams>() as u64,
+            },
+            BufferSpec {
+                name: "particles",
+                bytes: particle_bytes,
+            },
+            BufferSpec {
+                name: "sorted particles",
+                bytes: particle_bytes,
+            },
+            BufferSpec {
+                name: "acceleration",
+                bytes: n * 16,
+            },
+            BufferSpec {
+                name: "particle cell",
+                bytes: n * 4,
+            },
+            BufferSpec {
+                name: "particle rank",
+                bytes: n * 4,
+            },
+            BufferSpec {
+                name: "cell count",
+                bytes: cells * 4,
+            },
+            BufferSpec {
+                name: "cell start",
+                bytes: cells * 4,
+            },
+        ];
+        let scan_bytes: u64 = scan_level_lengths(cells as u32)
+            .iter()
+            .map(|&len| 16 + 2 * (len.div_ceil(crate::sim::data::SCAN_BLOCK) as u64 * 4).max(16))
+            .sum();
+        buffers.push(BufferSpec {
+            name: "scan levels",
+            bytes: scan_bytes,
+        });
+
+        Plan {
+            scene: scene.name.clone(),
+            particles,
+            grid,
+            search,
+            cell_order,
+            specialisation: Specialisation::for_effects(effects),
+            passes,
+            buffers,
+        }
+    }
+
+    pub fn has_pass(&self, kind: PassKind) -> bool {
+        self.passes.iter().any(|p| p.kind == kind)
+    }
+
+    /// Whether any pass applies something whose description contains `word`.
+    pub fn applies(&self, word: &str) -> bool {
+        self.passes
+            .iter()
+            .flat_map(|p| &p.applies)
+            .any(|a| a.contains(word))
+    }
+
+    pub fn total_buffer_bytes(&self) -> u64 {
+        self.buffers.iter().map(|b| b.bytes).sum()
+    }
+
+    /// Bytes of the buffer called `name`; panics on a buffer the plan does not hold, so nothing
+    /// is allocated that the plan does not list.
+    pub fn buffer_bytes(&self, name: &str) -> u64 {
+        self.buffers
+            .iter()
+            .find(|b| b.name == name)
+            .unwrap_or_else(|| panic!("the plan has no buffer {name:?}"))
+            .bytes
+    }
+}
+
+impl fmt::Display for Plan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let d = self.grid.dims;
+        writeln!(
+            f,
+            "plan for {}: {} particles, grid {} x {} x {} = {} cells",
+            self.scene,
+            self.particles,
+            d[0],
+            d[1],
+            d[2],
+            self.grid.cell_count()
+        )?;
+        for (i, p) in self.passes.iter().enumerate() {
+            writeln!(
+                f,
+                "  {:>2}. {:<11} {:<13} {}",
+                i + 1,
+                p.kind.name(),
+                p.over,
+                p.applies.join("; ")
+            )?;
+        }
+        let total = self.total_buffer_bytes();
+        write!(
+            f,
+            "  buffers: {}; {} bytes in all ({:.1} per particle)",
+            self.buffers
+                .iter()
+                .map(|b| format!("{} {} B", b.name, b.bytes))
+                .collect::<Vec<_>>()
+                .join(", "),
+            total,
+            total as f64 / self.particles.max(1) as f64
+        )
+    }
+}
