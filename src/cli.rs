@@ -6,12 +6,13 @@ use std::process::ExitCode;
 use anyhow::{bail, Context};
 use clap::{Args, Parser, Subcommand};
 
-use crate::bench::{bench_scene, markdown_table};
+use crate::bench::{bench_scene, effect_variants, markdown_table, pass_cost_table, pass_costs};
 use crate::golden::{check_scene, Tolerance};
 use crate::gpu::GpuContext;
 use crate::run::{run_scene, RunOptions};
 use crate::scene::{Outputs, Scene};
-use crate::sim::{CellOrder, NeighbourSearch};
+use crate::sim::init::lattice_particle_count;
+use crate::sim::{CellOrder, NeighbourSearch, SimOptions, Simulation};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -67,6 +68,10 @@ pub struct RunArgs {
     /// Hide the progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Print the step's plan (its passes, the effects each applies, its buffers) and exit
+    /// without simulating.
+    #[arg(long)]
+    pub plan: bool,
 }
 
 #[derive(Debug, Args)]
@@ -115,6 +120,10 @@ pub struct BenchArgs {
     /// Also measure the grid search without the per-cell id order (the cost of determinism).
     #[arg(long)]
     pub arbitrary_order: bool,
+    /// Instead of throughput, time each pass of the plan for the scene and for variants of its
+    /// effects (viscosity methods, no viscosity, no gravity): the cost of each effect.
+    #[arg(long)]
+    pub per_pass: bool,
 }
 
 pub fn main() -> ExitCode {
@@ -197,7 +206,17 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     if let Some(out) = args.out {
         options.out_dir = out;
     }
+    let plan = Simulation::plan(
+        &scene,
+        lattice_particle_count(&scene),
+        SimOptions::default(),
+    );
+    if args.plan {
+        println!("{plan}");
+        return Ok(());
+    }
     let ctx = GpuContext::new()?;
+    eprintln!("{plan}");
     eprintln!(
         "wgsph: {} on {}: {} frames, {} steps of {} s",
         scene.source.display(),
@@ -269,6 +288,7 @@ fn info() -> anyhow::Result<()> {
     println!("backend   {:?}", a.backend);
     println!("type      {:?}", a.device_type);
     println!("driver    {} {}", a.driver, a.driver_info);
+    println!("features  {:?}", ctx.device.features());
     let l = &ctx.limits;
     println!("limits");
     println!(
@@ -308,6 +328,30 @@ fn bench(args: BenchArgs) -> anyhow::Result<()> {
             .collect::<Result<Vec<_>, _>>()?
     };
     let ctx = GpuContext::new()?;
+    if args.per_pass {
+        for scene in &scenes {
+            let mut columns = Vec::new();
+            let mut variants = vec![("as written".to_string(), scene.clone())];
+            variants.extend(effect_variants(scene));
+            for (label, variant) in variants {
+                eprintln!("bench: {} per pass, {label}", scene.name);
+                let mut sim = Simulation::new(&ctx, &variant, SimOptions::default())?;
+                sim.step(&ctx, args.warmup);
+                ctx.wait_idle();
+                // One untimed round first: the first run of each pipeline pays for its setup.
+                pass_costs(&ctx, &sim, 1)?;
+                columns.push((label, pass_costs(&ctx, &sim, args.steps)?));
+            }
+            println!(
+                "### {} ({} particles)\n",
+                scene.name,
+                lattice_particle_count(scene)
+            );
+            print!("{}", pass_cost_table(&ctx.adapter_summary(), &columns));
+            println!();
+        }
+        return Ok(());
+    }
     let mut results = Vec::new();
     for scene in &scenes {
         eprintln!("bench: {} (grid)", scene.name);

@@ -227,3 +227,77 @@ fn bad_size_is_rejected() {
     assert!(!result.status.success());
     assert!(String::from_utf8_lossy(&result.stderr).contains("--size"));
 }
+
+#[test]
+fn unknown_method_parameter_is_rejected_naming_the_method() {
+    let text = tiny_scene_text().replace("mu = 0.5", "mux = 0.5");
+    assert_rejected(
+        &text,
+        &["bad.toml", "viscosity", "\"muller\"", "mux", "line"],
+    );
+}
+
+#[test]
+fn unknown_method_is_rejected_with_the_valid_ones() {
+    let text = tiny_scene_text().replace("method = \"muller\"", "method = \"mueller\"");
+    assert_rejected(
+        &text,
+        &["bad.toml", "viscosity", "mueller", "xsph", "artificial"],
+    );
+}
+
+#[test]
+fn missing_pressure_model_is_rejected() {
+    let text = tiny_scene_text().replace("[pressure]\nmethod = \"yan\"\nstiffness = 20000.0\n", "");
+    assert_rejected(&text, &["bad.toml", "pressure", "yan"]);
+}
+
+#[test]
+fn plan_is_printed_without_simulating_and_in_every_run_log() {
+    let scene = scene_path("scenes/hydrostatic_tank.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("never");
+    let result = wgsph(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--plan",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(result.status.success());
+    let plan = String::from_utf8_lossy(&result.stdout);
+    for pass in [
+        "grid_count",
+        "scan",
+        "reorder",
+        "sort_cells",
+        "density",
+        "forces",
+        "integrate",
+    ] {
+        assert!(plan.contains(pass), "plan lacks {pass}:\n{plan}");
+    }
+    assert!(
+        plan.contains("gravity") && !plan.contains("viscosity"),
+        "{plan}"
+    );
+    assert!(!out.exists(), "--plan simulated and wrote output");
+    let tiny = scene_path("tests/scenes/tiny.toml");
+    let result = wgsph(&[
+        "run",
+        tiny.to_str().unwrap(),
+        "--quiet",
+        "--frames",
+        "1",
+        "--outputs",
+        "none",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(result.status.success());
+    let log = String::from_utf8_lossy(&result.stderr);
+    assert!(
+        log.contains("plan for tiny") && log.contains("viscosity: muller"),
+        "{log}"
+    );
+}

@@ -10,8 +10,9 @@
 //!   h^6, plus ~33u of summation: ~1e-5 in all;
 //! - pressure: |dp| <= 3 k (rho/rho0)^3 * 1e-5 + 1e-6 k, the density bound through dp/drho;
 //! - acceleration: the force sum cancels (an interior particle's net force is near zero), so its
-//!   error is judged against the sum of term magnitudes: 1e-5 of it (each term's relative error is
-//!   bounded like a density term's);
+//!   error is judged against the sum of term magnitudes, each weighted by its conditioning
+//!   1 + 2h / (h - r) (position round-off is amplified by the (h - r) factors near the cut-off).
+//!   Against that scale the error is a few u; the bound is 1e-6 (16u; measured 3e-8 to 8e-8);
 //! - integration: 1e-6 of the domain size in position and of |v| + dt |a| in velocity.
 
 mod common;
@@ -184,35 +185,50 @@ fn density_and_pressure_match_the_reference() {
 
 #[test]
 fn forces_match_the_reference_on_the_same_input() {
+    use wgsph::scene::{ArtificialViscosity, MullerViscosity, Viscosity, XsphViscosity};
     let ctx = gpu();
     let seed = seed();
-    let (scene, particles) = random_scene_and_particles(seed);
-    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
-    sim.run_recorded(&ctx, |e| {
-        sim.record_sort(e);
-        sim.record_density(e);
-        sim.record_forces(e);
-    });
-    let gpu_sorted = sim.read_sorted(&ctx).unwrap();
-    let gpu_accel = sim.read_acceleration(&ctx).unwrap();
-    let mut reference = reference_for(&sim, &particles);
-    reference.sort();
-    // The GPU's own density and pressure go in, so only the force stage is compared.
-    reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
-    reference.forces();
-    let mut worst = 0.0f64;
-    for (i, (g, r)) in gpu_accel.iter().zip(&reference.acceleration).enumerate() {
-        let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
-        let scale = reference.acceleration_scale[i].max(1e-12);
-        let err = (g - *r).length() / scale;
-        assert!(
-            err < 1e-5,
-            "seed {seed}: acceleration of {} off by {err:e} of its scale",
-            gpu_sorted[i].id
-        );
-        worst = worst.max(err);
+    let methods = [
+        None,
+        Some(Viscosity::Muller(MullerViscosity { mu: 0.5 })),
+        Some(Viscosity::Xsph(XsphViscosity { epsilon: 0.1 })),
+        Some(Viscosity::Artificial(ArtificialViscosity {
+            alpha: 0.1,
+            speed_of_sound: None,
+        })),
+    ];
+    for viscosity in methods {
+        let (mut scene, particles) = random_scene_and_particles(seed);
+        scene.effects.viscosity = viscosity;
+        let label = viscosity.map(|v| v.method()).unwrap_or("no viscosity");
+        let sim =
+            Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+        sim.run_recorded(&ctx, |e| {
+            sim.record_sort(e);
+            sim.record_density(e);
+            sim.record_forces(e);
+        });
+        let gpu_sorted = sim.read_sorted(&ctx).unwrap();
+        let gpu_accel = sim.read_acceleration(&ctx).unwrap();
+        let mut reference = reference_for(&sim, &particles);
+        reference.sort();
+        // The GPU's own density and pressure go in, so only the force stage is compared.
+        reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
+        reference.forces();
+        let mut worst = 0.0f64;
+        for (i, (g, r)) in gpu_accel.iter().zip(&reference.acceleration).enumerate() {
+            let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
+            let scale = reference.acceleration_scale[i].max(1e-12);
+            let err = (g - *r).length() / scale;
+            assert!(
+                err < 1e-6,
+                "seed {seed}: {label}: acceleration of {} off by {err:e} of its scale",
+                gpu_sorted[i].id
+            );
+            worst = worst.max(err);
+        }
+        println!("{label}: worst acceleration error {worst:.2e} of the term-magnitude scale");
     }
-    println!("worst acceleration error {worst:.2e} of the term-magnitude scale");
 }
 
 #[test]

@@ -32,7 +32,8 @@ impl GpuContext {
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("wgsph"),
-                required_features: wgpu::Features::empty(),
+                // Timestamps, where the adapter has them, time each pass in `wgsph bench`.
+                required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
                 required_limits: limits.clone(),
                 ..Default::default()
             })

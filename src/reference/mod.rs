@@ -49,8 +49,10 @@ pub struct ReferenceSolver {
     pub sorted: Vec<RefParticle>,
     /// Pressure + viscosity acceleration of each sorted particle.
     pub acceleration: Vec<DVec3>,
-    /// For each sorted particle, the sum of the magnitudes of its acceleration terms: the scale
-    /// against which float32 round-off in the (cancelling) force sum is judged.
+    /// For each sorted particle, the sum of the magnitudes of its acceleration terms, each
+    /// weighted by its conditioning 1 + 2h / (h - r) (a position's round-off is amplified by the
+    /// kernel's (h - r) factors near the cut-off): the scale against which float32 round-off in
+    /// the (cancelling) force sum is judged.
     pub acceleration_scale: Vec<f64>,
 }
 
@@ -279,7 +281,8 @@ impl ReferenceSolver {
                 };
                 pressure += fp;
                 viscous += av;
-                magnitude += fp.length() / pi.density + av.length();
+                let conditioning = 1.0 + 2.0 * h / (h - dist);
+                magnitude += (fp.length() / pi.density + av.length()) * conditioning;
             }
             acceleration.push(pressure / pi.density + viscous);
             scale.push(magnitude);

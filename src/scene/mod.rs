@@ -348,7 +348,7 @@ impl Validator<'_> {
             .and_then(|m| m.as_str())
             .map(str::to_string);
         T::deserialize(value).map_err(|e| {
-            let message = e.to_string().trim_end().to_string();
+            let message = e.to_string().trim_end().replace('\n', " ");
             let at = self
                 .text
                 .lines()
@@ -384,13 +384,11 @@ impl Validator<'_> {
             Some(Viscosity::Muller(v)) => {
                 self.non_negative("viscosity.mu", v.mu)?;
             }
-            Some(Viscosity::Xsph(v)) => {
-                if !(0.0..=1.0).contains(&v.epsilon) {
-                    return Err(self.invalid(
-                        "viscosity.epsilon",
-                        format!("must be between 0 and 1, got {}", v.epsilon),
-                    ));
-                }
+            Some(Viscosity::Xsph(v)) if !(0.0..=1.0).contains(&v.epsilon) => {
+                return Err(self.invalid(
+                    "viscosity.epsilon",
+                    format!("must be between 0 and 1, got {}", v.epsilon),
+                ));
             }
             Some(Viscosity::Artificial(v)) => {
                 self.non_negative("viscosity.alpha", v.alpha)?;
@@ -398,7 +396,7 @@ impl Validator<'_> {
                     self.positive("viscosity.speed_of_sound", c)?;
                 }
             }
-            None => {}
+            Some(Viscosity::Xsph(_)) | None => {}
         }
         let gravity: Option<Gravity> = match raw.gravity.clone() {
             Some(v) => Some(self.effect("gravity", v, "(none: give `acceleration`)")?),

@@ -286,14 +286,12 @@ impl fmt::Display for Plan {
         let total = self.total_buffer_bytes();
         write!(
             f,
-            "  buffers: {}; {} bytes in all ({:.1} per particle)",
-            self.buffers
-                .iter()
-                .map(|b| format!("{} {} B", b.name, b.bytes))
-                .collect::<Vec<_>>()
-                .join(", "),
-            total,
+            "  buffers: {total} bytes in all, {:.1} per particle:",
             total as f64 / self.particles.max(1) as f64
-        )
+        )?;
+        for b in &self.buffers {
+            write!(f, "\n    {:<17} {:>12} B", b.name, b.bytes)?;
+        }
+        Ok(())
     }
 }

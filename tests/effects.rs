@@ -1,0 +1,173 @@
+//! Simulate only the effects a scene calls for: the plan of each scene lists exactly the passes
+//! and effect terms its effects need, an absent effect has no term and no buffer, an effect at
+//! zero strength gives what its absence gives, and each present effect changes the result.
+
+mod common;
+
+use common::*;
+use wgsph::scene::{ArtificialViscosity, Gravity, MullerViscosity, Viscosity, XsphViscosity};
+use wgsph::sim::init::lattice_particle_count;
+use wgsph::sim::plan::{PassKind, Plan};
+use wgsph::{Particle, Scene, SimOptions, Simulation};
+
+fn plan_of(scene: &Scene) -> Plan {
+    Simulation::plan(scene, lattice_particle_count(scene), SimOptions::default())
+}
+
+fn buffer_named(plan: &Plan, word: &str) -> bool {
+    plan.buffers.iter().any(|b| b.name.contains(word))
+}
+
+#[test]
+fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
+    let mut checked = 0;
+    for entry in std::fs::read_dir(scene_path("scenes")).unwrap().flatten() {
+        let path = entry.path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let scene = Scene::load(&path).unwrap();
+        let plan = plan_of(&scene);
+        let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
+        use PassKind::*;
+        assert_eq!(
+            kinds,
+            vec![GridCount, Scan, Reorder, SortCells, Density, Forces, Integrate],
+            "{}",
+            path.display()
+        );
+        let e = &scene.effects;
+        assert_eq!(
+            plan.applies("viscosity"),
+            e.viscosity.is_some(),
+            "{}",
+            path.display()
+        );
+        if let Some(v) = e.viscosity {
+            assert!(
+                plan.applies(&format!("viscosity: {}", v.method())),
+                "{plan}"
+            );
+        }
+        assert_eq!(
+            plan.applies("gravity"),
+            e.gravity.is_some(),
+            "{}",
+            path.display()
+        );
+        assert!(plan.applies(&format!("pressure: {}", e.pressure.method())));
+        assert!(plan.applies(&format!("boundary {}", e.boundary.method())));
+        checked += 1;
+    }
+    assert!(checked >= 5, "only {checked} scenes found");
+}
+
+#[test]
+fn a_scene_without_viscosity_plans_no_viscosity_and_no_buffer_for_it() {
+    let scene = load_scene("scenes/hydrostatic_tank.toml");
+    assert!(scene.effects.viscosity.is_none());
+    let plan = plan_of(&scene);
+    assert!(!plan.applies("viscosity"), "{plan}");
+    assert_eq!(
+        plan.specialisation.viscosity, 0,
+        "the viscosity code is compiled in"
+    );
+    assert!(!buffer_named(&plan, "viscosity"));
+    // The same scene with viscosity plans it, with the same buffers: viscosity needs none.
+    let mut viscous = scene.clone();
+    viscous.effects.viscosity = Some(Viscosity::Muller(MullerViscosity { mu: 0.5 }));
+    let viscous_plan = plan_of(&viscous);
+    assert!(viscous_plan.applies("viscosity: muller"));
+    assert_eq!(viscous_plan.buffers, plan.buffers);
+}
+
+#[test]
+fn a_scene_without_gravity_plans_no_gravity_and_no_buffer_for_it() {
+    let scene = load_scene("scenes/zero_gravity_collision.toml");
+    assert!(scene.effects.gravity.is_none());
+    let plan = plan_of(&scene);
+    assert!(!plan.applies("gravity"), "{plan}");
+    assert!(
+        !plan.specialisation.gravity,
+        "the gravity term is compiled in"
+    );
+    assert!(!buffer_named(&plan, "gravity"));
+}
+
+fn run(scene: &Scene, steps: u32) -> Vec<Particle> {
+    let ctx = gpu();
+    let mut sim = Simulation::new(&ctx, scene, SimOptions::default()).unwrap();
+    sim.step(&ctx, steps);
+    let mut particles = sim.read_particles(&ctx).unwrap();
+    particles.sort_by_key(|p| p.id);
+    particles
+}
+
+fn largest_difference(a: &[Particle], b: &[Particle]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (glam::Vec3::from(p.position) - glam::Vec3::from(q.position)).length())
+        .fold(0.0, f32::max)
+}
+
+const STEPS: u32 = 60;
+
+#[test]
+fn zero_strength_effects_equal_absent_ones_and_present_ones_matter() {
+    let mut base = load_scene("tests/scenes/tiny.toml");
+    base.effects.viscosity = None;
+    let absent = run(&base, STEPS);
+    let methods: [(Viscosity, Viscosity); 3] = [
+        (
+            Viscosity::Muller(MullerViscosity { mu: 0.0 }),
+            Viscosity::Muller(MullerViscosity { mu: 2.0 }),
+        ),
+        (
+            Viscosity::Xsph(XsphViscosity { epsilon: 0.0 }),
+            Viscosity::Xsph(XsphViscosity { epsilon: 0.3 }),
+        ),
+        (
+            Viscosity::Artificial(ArtificialViscosity {
+                alpha: 0.0,
+                speed_of_sound: None,
+            }),
+            Viscosity::Artificial(ArtificialViscosity {
+                alpha: 0.5,
+                speed_of_sound: None,
+            }),
+        ),
+    ];
+    for (zero, strong) in methods {
+        let mut scene = base.clone();
+        scene.effects.viscosity = Some(zero);
+        let d = largest_difference(&run(&scene, STEPS), &absent);
+        assert!(
+            d < 1e-6,
+            "{} at zero strength moved particles by {d} m",
+            zero.method()
+        );
+        scene.effects.viscosity = Some(strong);
+        let d = largest_difference(&run(&scene, STEPS), &absent);
+        assert!(
+            d > 1e-4,
+            "{} at full strength changed nothing ({d} m)",
+            strong.method()
+        );
+    }
+    let mut zero_g = base.clone();
+    zero_g.effects.gravity = Some(Gravity {
+        acceleration: [0.0; 3],
+    });
+    let mut no_g = base.clone();
+    no_g.effects.gravity = None;
+    let without = run(&no_g, STEPS);
+    let d = largest_difference(&run(&zero_g, STEPS), &without);
+    assert!(
+        d < 1e-6,
+        "zero gravity moved particles by {d} m against no gravity"
+    );
+    assert!(
+        largest_difference(&absent, &without) > 1e-3,
+        "gravity changed nothing"
+    );
+}
