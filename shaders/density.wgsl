@@ -2,7 +2,7 @@
 // particle (section 3.1.4) when the boundary is the impulse one; then pressure from the selected
 // equation of state.
 
-// 0: Yan et al. 2009 (eq. 6), 1: ideal gas (eq. 5).
+// 0: Yan et al. 2009 (eq. 6), 1: ideal gas (eq. 5), 2: Tait, p = B((rho/rho0)^7 - 1).
 override EOS: u32 = 0u;
 // The paper's ablation: search all particles instead of the grid.
 override ALL_PAIRS: bool = false;
@@ -27,6 +27,10 @@ fn pressure_of(density: f32) -> f32 {
     var p: f32;
     if (EOS == 1u) {
         p = params.stiffness * (density - params.rest_density);
+    } else if (EOS == 2u) {
+        let ratio = density / params.rest_density;
+        let r2 = ratio * ratio;
+        p = params.stiffness * (r2 * r2 * r2 * ratio - 1.0);
     } else {
         let ratio = density / params.rest_density;
         p = params.stiffness * (ratio * ratio * ratio - 1.0);

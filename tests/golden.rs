@@ -112,7 +112,7 @@ fn a_moved_camera_is_caught() {
 #[test]
 fn a_changed_physics_parameter_is_caught() {
     let mut scene = golden_scene("hydrostatic_tank");
-    scene.effects.pressure.params_mut().stiffness *= 1.1;
+    scene.effects.pressure.scale_stiffness(1.1);
     assert_caught("hydrostatic_tank", scene, "stiffness raised by 10%");
 }
 

@@ -8,7 +8,8 @@
 //! - density: relative 1e-5. A position difference loses about |x| / r = 15 bits of u (|x| up to
 //!   0.3, r up to h = 0.02), so r^2 carries ~30u relative error, (h^2 - r^2)^3 ~90u relative to
 //!   h^6, plus ~33u of summation: ~1e-5 in all;
-//! - pressure: |dp| <= 3 k (rho/rho0)^3 * 1e-5 + 1e-6 k, the density bound through dp/drho;
+//! - pressure: |dp| <= 3 k (rho/rho0)^3 * 1e-5 + 1e-6 k (Yan; 7 B (rho/rho0)^7 for Tait), the
+//!   density bound through dp/drho;
 //! - acceleration: the force sum cancels (an interior particle's net force is near zero), so its
 //!   error is judged against the sum of term magnitudes, each weighted by its conditioning
 //!   1 + 2h / (h - r) (position round-off is amplified by the (h - r) factors near the cut-off).
@@ -20,7 +21,7 @@ mod common;
 use common::*;
 use glam::{DVec3, Vec3};
 use wgsph::reference::{neighbours, RefParticle, ReferenceSolver};
-use wgsph::scene::{EquationOfStateParams, PressureModel};
+use wgsph::scene::{EquationOfStateParams, PressureModel, TaitParams};
 use wgsph::{NeighbourSearch, Particle, Scene, Simulation};
 
 fn random_scene_and_particles(seed: u64) -> (Scene, Vec<Particle>) {
@@ -131,18 +132,22 @@ fn grid_neighbours_equal_the_all_pairs_search() {
 fn density_and_pressure_match_the_reference() {
     let ctx = gpu();
     let seed = seed();
-    for ideal_gas in [false, true] {
-        let (mut scene, particles) = random_scene_and_particles(seed);
-        let params = EquationOfStateParams {
-            stiffness: scene.effects.pressure.params().stiffness,
+    let params = EquationOfStateParams {
+        stiffness: 20000.0,
+        clamp_negative: false,
+    };
+    let models = [
+        PressureModel::Yan(params),
+        PressureModel::IdealGas(params),
+        PressureModel::Tait(TaitParams {
+            speed_of_sound: 10.0,
             clamp_negative: false,
-        };
-        scene.effects.pressure = if ideal_gas {
-            PressureModel::IdealGas(params)
-        } else {
-            PressureModel::Yan(params)
-        };
-        let eos = scene.effects.pressure;
+        }),
+    ];
+    for eos in models {
+        let (mut scene, particles) = random_scene_and_particles(seed);
+        scene.effects.pressure = eos;
+        let k = eos.stiffness(scene.material.rest_density) as f64;
         let sim =
             Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
         sim.run_recorded(&ctx, |e| {
@@ -152,7 +157,6 @@ fn density_and_pressure_match_the_reference() {
         let mut reference = reference_for(&sim, &particles);
         reference.sort();
         reference.density();
-        let k = params.stiffness as f64;
         let rho0 = scene.material.rest_density as f64;
         let (mut worst_rho, mut worst_p) = (0.0f64, 0.0f64);
         for (g, r) in sim.read_sorted(&ctx).unwrap().iter().zip(&reference.sorted) {
@@ -165,6 +169,7 @@ fn density_and_pressure_match_the_reference() {
             let bound = match eos {
                 PressureModel::Yan(_) => 3.0 * k * (r.density / rho0).powi(3) * 1e-5 + 1e-6 * k,
                 PressureModel::IdealGas(_) => k * r.density * 1e-5 + 1e-6 * k,
+                PressureModel::Tait(_) => 7.0 * k * (r.density / rho0).powi(7) * 1e-5 + 1e-6 * k,
             };
             let dp = (g.pressure as f64 - r.pressure).abs();
             assert!(

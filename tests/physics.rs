@@ -189,7 +189,10 @@ fn pressure_follows_the_selected_equation_of_state() {
         for clamp in [true, false] {
             let mut scene = load_scene("tests/scenes/tiny.toml");
             let params = EquationOfStateParams {
-                stiffness: scene.effects.pressure.params().stiffness,
+                stiffness: scene
+                    .effects
+                    .pressure
+                    .stiffness(scene.material.rest_density),
                 clamp_negative: clamp,
             };
             scene.effects.pressure = if ideal_gas {
@@ -211,6 +214,7 @@ fn pressure_follows_the_selected_equation_of_state() {
                 let mut expected = match eos {
                     PressureModel::Yan(_) => k * ((rho / rho0).powi(3) - 1.0),
                     PressureModel::IdealGas(_) => k * (rho - rho0),
+                    PressureModel::Tait(_) => unreachable!("not among the models tested here"),
                 };
                 if clamp {
                     expected = expected.max(0.0);

@@ -178,10 +178,10 @@ impl ReferenceSolver {
     pub fn pressure_of(&self, density: f64) -> f64 {
         let k = self.params.stiffness as f64;
         let rho0 = self.params.rest_density as f64;
-        let p = if self.spec.eos == 1 {
-            k * (density - rho0)
-        } else {
-            k * ((density / rho0).powi(3) - 1.0)
+        let p = match self.spec.eos {
+            1 => k * (density - rho0),
+            2 => k * ((density / rho0).powi(7) - 1.0),
+            _ => k * ((density / rho0).powi(3) - 1.0),
         };
         if self.params.clamp_negative_pressure != 0 {
             p.max(0.0)

@@ -19,6 +19,19 @@ pub enum PressureModel {
     Yan(EquationOfStateParams),
     /// The ideal-gas form, the paper's eq. 5: p = k(rho - rho0).
     IdealGas(EquationOfStateParams),
+    /// Tait (Monaghan 1994, Becker & Teschner 2007): p = B((rho/rho0)^7 - 1) with
+    /// B = rho0 c^2 / 7 from a speed of sound c.
+    Tait(TaitParams),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaitParams {
+    /// c, m/s; about ten times the flow's peak speed keeps density within about 1%.
+    pub speed_of_sound: f32,
+    /// Drop negative pressures (no tension at the free surface); default true.
+    #[serde(default = "default_true")]
+    pub clamp_negative: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -32,31 +45,45 @@ pub struct EquationOfStateParams {
 }
 
 impl PressureModel {
-    pub fn params(&self) -> &EquationOfStateParams {
-        match self {
-            PressureModel::Yan(p) | PressureModel::IdealGas(p) => p,
-        }
-    }
-
-    pub fn params_mut(&mut self) -> &mut EquationOfStateParams {
-        match self {
-            PressureModel::Yan(p) | PressureModel::IdealGas(p) => p,
-        }
-    }
-
     pub fn method(&self) -> &'static str {
         match self {
             PressureModel::Yan(_) => "yan",
             PressureModel::IdealGas(_) => "ideal_gas",
+            PressureModel::Tait(_) => "tait",
+        }
+    }
+
+    /// The factor in front of the equation of state: k for Yan and the ideal gas,
+    /// B = rho0 c^2 / 7 for Tait.
+    pub fn stiffness(&self, rest_density: f32) -> f32 {
+        match self {
+            PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.stiffness,
+            PressureModel::Tait(t) => rest_density * t.speed_of_sound * t.speed_of_sound / 7.0,
+        }
+    }
+
+    /// Scales the stiffness (k, or B through c), keeping the method.
+    pub fn scale_stiffness(&mut self, factor: f32) {
+        match self {
+            PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.stiffness *= factor,
+            PressureModel::Tait(t) => t.speed_of_sound *= factor.sqrt(),
+        }
+    }
+
+    pub fn clamp_negative(&self) -> bool {
+        match self {
+            PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.clamp_negative,
+            PressureModel::Tait(t) => t.clamp_negative,
         }
     }
 
     /// Speed of sound at rest density, sqrt(dp/drho): sqrt(3k/rho0) for Yan, sqrt(k) for the
-    /// ideal gas.
+    /// ideal gas, c for Tait.
     pub fn speed_of_sound(&self, rest_density: f32) -> f32 {
         match self {
             PressureModel::Yan(p) => (3.0 * p.stiffness / rest_density).sqrt(),
             PressureModel::IdealGas(p) => p.stiffness.sqrt(),
+            PressureModel::Tait(t) => t.speed_of_sound,
         }
     }
 }

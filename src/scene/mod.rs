@@ -13,7 +13,7 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 pub use effects::{
     ArtificialViscosity, BoundaryMethod, Effects, EquationOfStateParams, Gravity, ImpulseBoundary,
-    MullerViscosity, PressureModel, Viscosity, XsphViscosity,
+    MullerViscosity, PressureModel, TaitParams, Viscosity, XsphViscosity,
 };
 
 /// The bundled default scene, so `wgsph run` works from any folder.
@@ -367,7 +367,7 @@ impl Validator<'_> {
 
     fn effects(&self, raw: &RawScene) -> Result<Effects> {
         let pressure: PressureModel = match raw.pressure.clone() {
-            Some(v) => self.effect("pressure", v, "yan, ideal_gas")?,
+            Some(v) => self.effect("pressure", v, "yan, ideal_gas, tait")?,
             None => {
                 return Err(self.invalid(
                     "pressure",
@@ -375,7 +375,14 @@ impl Validator<'_> {
                 ))
             }
         };
-        self.positive("pressure.stiffness", pressure.params().stiffness)?;
+        match pressure {
+            PressureModel::Yan(p) | PressureModel::IdealGas(p) => {
+                self.positive("pressure.stiffness", p.stiffness)?;
+            }
+            PressureModel::Tait(t) => {
+                self.positive("pressure.speed_of_sound", t.speed_of_sound)?;
+            }
+        }
         let viscosity: Option<Viscosity> = match raw.viscosity.clone() {
             Some(v) => Some(self.effect("viscosity", v, "muller, xsph, artificial")?),
             None => None,

@@ -99,7 +99,7 @@ pub fn visc_laplacian_coef(h: f64) -> f64 {
 /// constants, so an absent effect is compiled out rather than branched over.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Specialisation {
-    /// `EOS` in density.wgsl: 0 Yan, 1 ideal gas.
+    /// `EOS` in density.wgsl: 0 Yan, 1 ideal gas, 2 Tait.
     pub eos: u32,
     /// `VISCOSITY` in forces.wgsl: 0 none, 1 Müller, 2 XSPH, 3 artificial.
     pub viscosity: u32,
@@ -115,6 +115,7 @@ impl Specialisation {
             eos: match effects.pressure {
                 PressureModel::Yan(_) => 0,
                 PressureModel::IdealGas(_) => 1,
+                PressureModel::Tait(_) => 2,
             },
             viscosity: match effects.viscosity {
                 None => 0,
@@ -132,7 +133,6 @@ impl SimParams {
     pub fn new(scene: &Scene, grid: Grid, particle_count: u32, mass: f32) -> Self {
         let h = scene.kernel_radius as f64;
         let effects = &scene.effects;
-        let eos = effects.pressure.params();
         let BoundaryMethod::Impulse(boundary) = effects.boundary;
         let speed_of_sound = match effects.viscosity {
             Some(Viscosity::Artificial(a)) => a.speed_of_sound,
@@ -152,7 +152,7 @@ impl SimParams {
             h2: scene.kernel_radius * scene.kernel_radius,
             mass,
             rest_density: scene.material.rest_density,
-            stiffness: eos.stiffness,
+            stiffness: effects.pressure.stiffness(scene.material.rest_density),
             viscosity_strength: effects.viscosity.map(|v| v.strength()).unwrap_or(0.0),
             restitution: boundary.restitution,
             wall_density_scale: boundary.wall_density_scale.unwrap_or_else(|| {
@@ -162,7 +162,7 @@ impl SimParams {
             spiky_grad_coef: spiky_grad_coef(h) as f32,
             visc_laplacian_coef: visc_laplacian_coef(h) as f32,
             wall_margin: wall_margin(scene),
-            clamp_negative_pressure: eos.clamp_negative as u32,
+            clamp_negative_pressure: effects.pressure.clamp_negative() as u32,
             speed_of_sound,
             _pad: [0; 2],
         }

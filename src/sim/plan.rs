@@ -127,14 +127,15 @@ impl Plan {
             )),
         }
 
-        let eos = effects.pressure.params();
+        let pressure = &effects.pressure;
         let mut density = vec![
             "density (W_poly6 over the neighbours)".to_string(),
             format!(
-                "pressure: {} (k = {} Pa{})",
-                effects.pressure.method(),
-                eos.stiffness,
-                if eos.clamp_negative {
+                "pressure: {} (k = {} Pa, c = {:.2} m/s{})",
+                pressure.method(),
+                pressure.stiffness(scene.material.rest_density),
+                pressure.speed_of_sound(scene.material.rest_density),
+                if pressure.clamp_negative() {
                     ", negative pressure clamped"
                 } else {
                     ""
