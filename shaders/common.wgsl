@@ -37,8 +37,8 @@ struct SimParams {
     wall_margin: f32,
     clamp_negative_pressure: u32,
     speed_of_sound: f32,
+    boundary_friction: f32,
     _pad0: u32,
-    _pad1: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: SimParams;

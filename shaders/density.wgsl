@@ -1,5 +1,6 @@
 // Density (paper eq. 4, W_poly6) over the 27 surrounding cells, plus the paper's pseudo wall
-// particle (section 3.1.4) when the boundary is the impulse one; then pressure from the selected
+// particle (section 3.1.4) when the boundary is the impulse one, or the boundary particles'
+// density; then pressure from the selected
 // equation of state.
 
 // 0: Yan et al. 2009 (eq. 6), 1: ideal gas (eq. 5), 2: Tait, p = B((rho/rho0)^7 - 1).
@@ -66,7 +67,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             }
         }
     }
-    var density = params.mass * sum;
+    var density = params.mass * sum + boundary_density(xi);
     if (WALL_DENSITY) {
         density += wall_density(xi);
     }

@@ -90,5 +90,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             }
         }
     }
-    acceleration[i] = vec4<f32>(total_acceleration(sum, pi.density), 0.0);
+    let a = total_acceleration(sum, pi.density)
+        + boundary_acceleration(pi.position, pi.velocity, pi.density, pi.pressure);
+    acceleration[i] = vec4<f32>(a, 0.0);
 }

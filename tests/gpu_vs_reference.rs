@@ -315,3 +315,57 @@ fn short_run_trajectories_agree_with_the_reference() {
     assert!(moved > 0.01, "the fluid should have moved");
     assert!(worst < 1e-5 * size, "trajectories diverged: {worst} m");
 }
+
+/// Boundary particles (Akinci 2012): their density share and their pressure and friction forces
+/// against the reference, which sums over every sample naively.
+#[test]
+fn boundary_particles_match_the_reference() {
+    use wgsph::scene::{BoundaryMethod, ParticleBoundary};
+    use wgsph::sim::boundary::boundary_samples;
+    let ctx = gpu();
+    let seed = seed();
+    let (mut scene, particles) = random_scene_and_particles(seed);
+    scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
+        friction: 0.3,
+        volume_scale: None,
+    });
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    sim.run_recorded(&ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+    });
+    let gpu_density = sim.read_sorted(&ctx).unwrap();
+    let samples = boundary_samples(&scene, sim.grid).unwrap();
+    let mut reference = reference_for(&sim, &particles).with_boundary(&samples.samples);
+    reference.sort();
+    reference.density();
+    let mut near_wall = 0;
+    for (g, r) in gpu_density.iter().zip(&reference.sorted) {
+        let rel = (g.density as f64 - r.density).abs() / r.density;
+        assert!(
+            rel < 1e-5,
+            "seed {seed}: density of {} off by {rel:e}",
+            g.id
+        );
+        if reference.boundary_density(r.position) > 0.0 {
+            near_wall += 1;
+        }
+    }
+    assert!(
+        near_wall > 50,
+        "too few particles near the boundary: {near_wall}"
+    );
+    sim.run_recorded(&ctx, |e| sim.record_forces(e));
+    let gpu_accel = sim.read_acceleration(&ctx).unwrap();
+    reference.sorted = gpu_density.iter().map(RefParticle::from).collect();
+    reference.forces();
+    for (i, (g, r)) in gpu_accel.iter().zip(&reference.acceleration).enumerate() {
+        let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
+        let err = (g - *r).length() / reference.acceleration_scale[i].max(1e-12);
+        assert!(
+            err < 1e-6,
+            "seed {seed}: acceleration of {} off by {err:e}",
+            gpu_density[i].id
+        );
+    }
+}

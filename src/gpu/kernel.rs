@@ -1,4 +1,4 @@
-/// How a pass sees one of its buffers; the index in the slice is the binding number.
+/// How a pass sees one of its buffers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Binding {
     Uniform,
@@ -26,15 +26,30 @@ impl Kernel {
         bindings: &[Binding],
         constants: &[(&str, f64)],
     ) -> Self {
+        let numbered: Vec<(u32, Binding)> = bindings
+            .iter()
+            .enumerate()
+            .map(|(i, &b)| (i as u32, b))
+            .collect();
+        Self::with_bindings(device, label, source, &numbered, constants)
+    }
+
+    /// As `new`, with explicit binding numbers (for optional bindings of a variant).
+    pub fn with_bindings(
+        device: &wgpu::Device,
+        label: &'static str,
+        source: &str,
+        bindings: &[(u32, Binding)],
+        constants: &[(&str, f64)],
+    ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(label),
             source: wgpu::ShaderSource::Wgsl(source.into()),
         });
         let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
             .iter()
-            .enumerate()
-            .map(|(i, b)| wgpu::BindGroupLayoutEntry {
-                binding: i as u32,
+            .map(|&(i, b)| wgpu::BindGroupLayoutEntry {
+                binding: i,
                 visibility: wgpu::ShaderStages::COMPUTE,
                 ty: wgpu::BindingType::Buffer {
                     ty: match b {
@@ -81,11 +96,24 @@ impl Kernel {
 
     /// A bind group with `buffers` at bindings 0, 1, 2, ... in order.
     pub fn bind(&self, device: &wgpu::Device, buffers: &[&wgpu::Buffer]) -> wgpu::BindGroup {
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
+        let numbered: Vec<(u32, &wgpu::Buffer)> = buffers
             .iter()
             .enumerate()
-            .map(|(i, b)| wgpu::BindGroupEntry {
-                binding: i as u32,
+            .map(|(i, &b)| (i as u32, b))
+            .collect();
+        self.bind_numbered(device, &numbered)
+    }
+
+    /// A bind group with each buffer at its given binding number.
+    pub fn bind_numbered(
+        &self,
+        device: &wgpu::Device,
+        buffers: &[(u32, &wgpu::Buffer)],
+    ) -> wgpu::BindGroup {
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .map(|&(i, b)| wgpu::BindGroupEntry {
+                binding: i,
                 resource: b.as_entire_binding(),
             })
             .collect();

@@ -49,6 +49,8 @@ pub struct ReferenceSolver {
     pub sorted: Vec<RefParticle>,
     /// Pressure + viscosity acceleration of each sorted particle.
     pub acceleration: Vec<DVec3>,
+    /// Boundary particles: (position, psi_b), when the scene's boundary is made of them.
+    pub boundary: Vec<(DVec3, f64)>,
     /// For each sorted particle, the sum of the magnitudes of its acceleration terms, each
     /// weighted by its conditioning 1 + 2h / (h - r) (a position's round-off is amplified by the
     /// kernel's (h - r) factors near the cut-off): the scale against which float32 round-off in
@@ -69,7 +71,50 @@ impl ReferenceSolver {
             sorted: vec![],
             acceleration: vec![],
             acceleration_scale: vec![],
+            boundary: vec![],
         }
+    }
+
+    /// Adds the boundary particles the GPU uses (xyz, psi).
+    pub fn with_boundary(mut self, samples: &[[f32; 4]]) -> Self {
+        self.boundary = samples
+            .iter()
+            .map(|s| (glam::Vec3::new(s[0], s[1], s[2]).as_dvec3(), s[3] as f64))
+            .collect();
+        self
+    }
+
+    /// sum_b psi_b W(x - x_b), over every boundary particle (naive: clarity over speed).
+    pub fn boundary_density(&self, x: DVec3) -> f64 {
+        self.boundary
+            .iter()
+            .map(|&(b, psi)| psi * self.w_poly6((x - b).length_squared()))
+            .sum()
+    }
+
+    /// Akinci's pressure force and the boundary friction on a particle, with the magnitude of
+    /// each term for the error scale.
+    fn boundary_acceleration(&self, p: &RefParticle) -> (DVec3, f64) {
+        let h = self.h();
+        let spiky = crate::sim::params::spiky_grad_coef(h);
+        let lap = crate::sim::params::visc_laplacian_coef(h);
+        let rho0 = self.params.rest_density as f64;
+        let friction = self.params.boundary_friction as f64;
+        let mut a = DVec3::ZERO;
+        let mut magnitude = 0.0;
+        for &(b, psi) in &self.boundary {
+            let r = p.position - b;
+            let dist = r.length();
+            if dist >= h || dist * dist < 1e-12 * h * h {
+                continue;
+            }
+            let ap =
+                psi * p.pressure / (p.density * p.density) * spiky * (h - dist).powi(2) * r / dist;
+            let af = friction * psi / rho0 * (-p.velocity) * lap * (h - dist) / p.density;
+            a += ap + af;
+            magnitude += (ap.length() + af.length()) * (1.0 + 2.0 * h / (h - dist));
+        }
+        (a, magnitude)
     }
 
     /// The cell of a position, in f32 exactly as `cell_coord` / `cell_index` in common.wgsl.
@@ -207,7 +252,7 @@ impl ReferenceSolver {
                 } else {
                     0.0
                 };
-                mass * sum + wall
+                mass * sum + wall + self.boundary_density(pi.position)
             })
             .collect();
         for (p, rho) in self.sorted.iter_mut().zip(densities) {
@@ -284,8 +329,9 @@ impl ReferenceSolver {
                 let conditioning = 1.0 + 2.0 * h / (h - dist);
                 magnitude += (fp.length() / pi.density + av.length()) * conditioning;
             }
-            acceleration.push(pressure / pi.density + viscous);
-            scale.push(magnitude);
+            let (boundary, boundary_magnitude) = self.boundary_acceleration(pi);
+            acceleration.push(pressure / pi.density + viscous + boundary);
+            scale.push(magnitude + boundary_magnitude);
         }
         self.acceleration = acceleration;
         self.acceleration_scale = scale;

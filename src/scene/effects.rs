@@ -157,6 +157,23 @@ pub struct Gravity {
 pub enum BoundaryMethod {
     /// The paper's: impulse collisions with damping plus a pseudo wall particle in the density.
     Impulse(ImpulseBoundary),
+    /// Akinci et al. 2012: the walls (and `[[obstacle]]` boxes) sampled with boundary particles,
+    /// each with its own volume, contributing to density and pressure force, with friction
+    /// through a viscosity term.
+    Particles(ParticleBoundary),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleBoundary {
+    /// Viscosity coefficient between fluid and walls (as the Müller mu; 0 = free slip, the
+    /// default).
+    #[serde(default)]
+    pub friction: f32,
+    /// Factor on Akinci's per-sample volume psi_b = rho0 / sum_k W_bk. Default: calibrated so a
+    /// lattice layer at a flat wall has rest density (1.0 is Akinci's plain volume, which
+    /// over-counts a single layer of samples at a flat wall).
+    pub volume_scale: Option<f32>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -175,6 +192,7 @@ impl BoundaryMethod {
     pub fn method(&self) -> &'static str {
         match self {
             BoundaryMethod::Impulse(_) => "impulse",
+            BoundaryMethod::Particles(_) => "particles",
         }
     }
 }

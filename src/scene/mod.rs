@@ -13,7 +13,7 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 pub use effects::{
     ArtificialViscosity, BoundaryMethod, Effects, EquationOfStateParams, Gravity, ImpulseBoundary,
-    MullerViscosity, PressureModel, TaitParams, Viscosity, XsphViscosity,
+    MullerViscosity, ParticleBoundary, PressureModel, TaitParams, Viscosity, XsphViscosity,
 };
 
 /// The bundled default scene, so `wgsph run` works from any folder.
@@ -28,6 +28,9 @@ struct RawScene {
     particles: RawParticles,
     #[serde(rename = "fluid")]
     fluids: Vec<RawFluid>,
+    /// Static boxes inside the domain (need `[boundary] method = "particles"`).
+    #[serde(rename = "obstacle", default)]
+    obstacles: Vec<RawBox>,
     material: RawMaterial,
     // Effect tables are typed in a second step, so errors can name the method.
     pressure: Option<toml::Value>,
@@ -207,6 +210,8 @@ pub struct Scene {
     pub spacing: f32,
     pub kernel_radius: f32,
     pub fluids: Vec<FluidBlock>,
+    /// Static boxes sampled with boundary particles; fluid inside them is not created.
+    pub obstacles: Vec<Aabb>,
     pub material: Material,
     pub effects: Effects,
     pub dt: f32,
@@ -412,15 +417,14 @@ impl Validator<'_> {
         if let Some(g) = gravity {
             self.finite3("gravity.acceleration", g.acceleration)?;
         }
-        let boundary: BoundaryMethod = match raw.boundary.clone() {
-            Some(v) => self.effect("boundary", v, "impulse")?,
-            None => {
-                return Err(self.invalid(
+        let boundary: BoundaryMethod =
+            match raw.boundary.clone() {
+                Some(v) => self.effect("boundary", v, "impulse, particles")?,
+                None => return Err(self.invalid(
                     "boundary",
-                    "is missing: add a [boundary] table with method = \"impulse\"",
-                ))
-            }
-        };
+                    "is missing: add a [boundary] table with method = \"impulse\" or \"particles\"",
+                )),
+            };
         match boundary {
             BoundaryMethod::Impulse(b) => {
                 if !(0.0..=1.0).contains(&b.restitution) {
@@ -431,6 +435,12 @@ impl Validator<'_> {
                 }
                 if let Some(scale) = b.wall_density_scale {
                     self.non_negative("boundary.wall_density_scale", scale)?;
+                }
+            }
+            BoundaryMethod::Particles(b) => {
+                self.non_negative("boundary.friction", b.friction)?;
+                if let Some(scale) = b.volume_scale {
+                    self.positive("boundary.volume_scale", scale)?;
                 }
             }
         }
@@ -546,6 +556,21 @@ impl Validator<'_> {
             rest_density: self.positive("material.rest_density", raw.material.rest_density)?,
         };
         let effects = self.effects(&raw)?;
+        let mut obstacles = Vec::new();
+        for (i, raw_box) in raw.obstacles.iter().enumerate() {
+            let key = format!("obstacle[{i}]");
+            let b = self.aabb(&key, raw_box)?;
+            if !(b.min.cmpge(domain.min).all() && b.max.cmple(domain.max).all()) {
+                return Err(self.invalid(&key, "lies outside the domain"));
+            }
+            if !matches!(effects.boundary, BoundaryMethod::Particles(_)) {
+                return Err(self.invalid(
+                    &key,
+                    "needs boundary particles: set [boundary] method = \"particles\"",
+                ));
+            }
+            obstacles.push(b);
+        }
 
         let dt = self.positive("time.dt", raw.time.dt)?;
         let duration = self.non_negative("time.duration", raw.time.duration)?;
@@ -639,6 +664,7 @@ impl Validator<'_> {
             spacing,
             kernel_radius,
             fluids,
+            obstacles,
             material,
             effects,
             dt,

@@ -25,6 +25,15 @@ pub struct SimData {
     pub cell_start: wgpu::Buffer,
     /// The scan's upper levels: block sums and their scans.
     pub scan_levels: Vec<ScanLevel>,
+    /// Boundary particles, when the scene's boundary is made of them.
+    pub boundary: Option<BoundaryBuffers>,
+}
+
+/// Static boundary samples (xyz, psi) sorted by cell, with their own cell starts and counts.
+pub struct BoundaryBuffers {
+    pub samples: wgpu::Buffer,
+    pub cell_start: wgpu::Buffer,
+    pub cell_count: wgpu::Buffer,
 }
 
 /// One level of the multi-level scan: `values` scanned into `prefix`, block totals to `sums`.
@@ -85,7 +94,13 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
 
 impl SimData {
     /// Allocates exactly the buffers `plan` lists, at the sizes it gives.
-    pub fn new(ctx: &GpuContext, plan: &Plan, params: &SimParams, particles: &[Particle]) -> Self {
+    pub fn new(
+        ctx: &GpuContext,
+        plan: &Plan,
+        params: &SimParams,
+        particles: &[Particle],
+        boundary: Option<&crate::sim::boundary::BoundarySamples>,
+    ) -> Self {
         let device = &ctx.device;
         let size = |name| plan.buffer_bytes(name);
         let params_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -130,6 +145,19 @@ impl SimData {
             cell_count: storage(device, "cell count", size("cell count"), U::empty()),
             cell_start: storage(device, "cell start", size("cell start"), U::empty()),
             scan_levels,
+            boundary: boundary.map(|b| {
+                let upload = |name: &'static str, bytes: &[u8]| {
+                    debug_assert_eq!(bytes.len() as u64, size(name));
+                    let buffer = storage(device, name, size(name), U::empty());
+                    ctx.queue.write_buffer(&buffer, 0, bytes);
+                    buffer
+                };
+                BoundaryBuffers {
+                    samples: upload("boundary samples", bytemuck::cast_slice(&b.samples)),
+                    cell_start: upload("boundary cell start", bytemuck::cast_slice(&b.cell_start)),
+                    cell_count: upload("boundary cell count", bytemuck::cast_slice(&b.cell_count)),
+                }
+            }),
         }
     }
 }

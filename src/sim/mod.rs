@@ -1,6 +1,7 @@
 //! The GPU simulation: data (buffers) apart from passes (pipelines), and a step that reads as a
 //! list of passes.
 
+pub mod boundary;
 pub mod data;
 pub mod init;
 pub mod params;
@@ -16,7 +17,7 @@ use passes::{
     density::Density, forces::Forces, grid_count::GridCount, integrate::Integrate,
     reorder::Reorder, scan::Scan, sort_cells::SortCells,
 };
-use plan::{PassKind, Plan};
+use plan::{BoundaryInfo, PassKind, Plan};
 
 /// How density and forces find neighbours.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -86,14 +87,24 @@ impl Simulation {
     /// The plan a scene's step would run, without touching the GPU.
     pub fn plan(scene: &Scene, particles: u64, options: SimOptions) -> Plan {
         let grid = Grid::for_scene(scene);
+        let samples = boundary::boundary_samples(scene, grid);
+        Self::plan_with(scene, particles, options, samples.as_ref())
+    }
+
+    fn plan_with(
+        scene: &Scene,
+        particles: u64,
+        options: SimOptions,
+        samples: Option<&boundary::BoundarySamples>,
+    ) -> Plan {
+        let grid = Grid::for_scene(scene);
         let params = SimParams::new(scene, grid, particles as u32, 0.0);
-        Plan::new(
-            scene,
-            particles,
-            options.search,
-            options.cell_order,
-            params.wall_density_scale,
-        )
+        let info = BoundaryInfo {
+            wall_density_scale: params.wall_density_scale,
+            samples: samples.map(|s| s.samples.len()).unwrap_or(0),
+            volume_scale: samples.map(|s| s.volume_scale).unwrap_or(0.0),
+        };
+        Plan::new(scene, particles, options.search, options.cell_order, &info)
     }
 
     /// The scene's initial lattice on the GPU.
@@ -119,8 +130,9 @@ impl Simulation {
         data::check_limits(ctx, particles.len() as u64, grid)?;
         let mass = init::lattice_calibrated_mass(scene);
         let params = SimParams::new(scene, grid, particles.len() as u32, mass);
-        let plan = Self::plan(scene, particles.len() as u64, options);
-        let data = SimData::new(ctx, &plan, &params, particles);
+        let samples = boundary::boundary_samples(scene, grid);
+        let plan = Self::plan_with(scene, particles.len() as u64, options, samples.as_ref());
+        let data = SimData::new(ctx, &plan, &params, particles, samples.as_ref());
         let device = &ctx.device;
         let spec = plan.specialisation;
         Ok(Self {

@@ -81,7 +81,9 @@ pub struct SimParams {
     pub clamp_negative_pressure: u32,
     /// c of the artificial viscosity.
     pub speed_of_sound: f32,
-    pub _pad: [u32; 2],
+    /// Friction (viscosity coefficient) between fluid and boundary particles.
+    pub boundary_friction: f32,
+    pub _pad: u32,
 }
 
 /// Kernel normalisations (Müller et al. 2003).
@@ -107,6 +109,8 @@ pub struct Specialisation {
     pub gravity: bool,
     /// `WALL_DENSITY` in density.wgsl: the impulse boundary's pseudo wall particle.
     pub wall_density: bool,
+    /// Boundary particles: density and forces are composed with boundary_particles.wgsl.
+    pub boundary_particles: bool,
 }
 
 impl Specialisation {
@@ -125,6 +129,7 @@ impl Specialisation {
             },
             gravity: effects.gravity.is_some(),
             wall_density: matches!(effects.boundary, BoundaryMethod::Impulse(_)),
+            boundary_particles: matches!(effects.boundary, BoundaryMethod::Particles(_)),
         }
     }
 }
@@ -133,7 +138,18 @@ impl SimParams {
     pub fn new(scene: &Scene, grid: Grid, particle_count: u32, mass: f32) -> Self {
         let h = scene.kernel_radius as f64;
         let effects = &scene.effects;
-        let BoundaryMethod::Impulse(boundary) = effects.boundary;
+        // The impulse boundary's response; with boundary particles the same clamp is only a
+        // guard that stops (restitution 0) a particle that got through.
+        let (restitution, wall_density_scale, boundary_friction) = match effects.boundary {
+            BoundaryMethod::Impulse(b) => (
+                b.restitution,
+                b.wall_density_scale.unwrap_or_else(|| {
+                    super::init::calibrated_wall_density_scale(scene.spacing as f64, h) as f32
+                }),
+                0.0,
+            ),
+            BoundaryMethod::Particles(b) => (0.0, 0.0, b.friction),
+        };
         let speed_of_sound = match effects.viscosity {
             Some(Viscosity::Artificial(a)) => a.speed_of_sound,
             _ => None,
@@ -154,17 +170,16 @@ impl SimParams {
             rest_density: scene.material.rest_density,
             stiffness: effects.pressure.stiffness(scene.material.rest_density),
             viscosity_strength: effects.viscosity.map(|v| v.strength()).unwrap_or(0.0),
-            restitution: boundary.restitution,
-            wall_density_scale: boundary.wall_density_scale.unwrap_or_else(|| {
-                super::init::calibrated_wall_density_scale(scene.spacing as f64, h) as f32
-            }),
+            restitution,
+            wall_density_scale,
             poly6_coef: poly6_coef(h) as f32,
             spiky_grad_coef: spiky_grad_coef(h) as f32,
             visc_laplacian_coef: visc_laplacian_coef(h) as f32,
             wall_margin: wall_margin(scene),
             clamp_negative_pressure: effects.pressure.clamp_negative() as u32,
             speed_of_sound,
-            _pad: [0; 2],
+            boundary_friction,
+            _pad: 0,
         }
     }
 }

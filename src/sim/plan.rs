@@ -60,6 +60,16 @@ pub struct BufferSpec {
     pub bytes: u64,
 }
 
+/// What the plan says about the boundary beyond the scene's own numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BoundaryInfo {
+    /// The pseudo wall particle's strength (impulse boundary).
+    pub wall_density_scale: f32,
+    /// Boundary particles: how many samples, and the factor on Akinci's volumes.
+    pub samples: usize,
+    pub volume_scale: f32,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
     pub scene: String,
@@ -86,7 +96,7 @@ impl Plan {
         particles: u64,
         search: NeighbourSearch,
         cell_order: CellOrder,
-        wall_density_scale: f32,
+        boundary: &BoundaryInfo,
     ) -> Self {
         let grid = Grid::for_scene(scene);
         let effects = &scene.effects;
@@ -164,12 +174,28 @@ impl Plan {
         match effects.boundary {
             BoundaryMethod::Impulse(b) => {
                 density.push(format!(
-                    "boundary impulse: pseudo wall particle (scale {wall_density_scale:.3})"
+                    "boundary impulse: pseudo wall particle (scale {:.3})",
+                    boundary.wall_density_scale
                 ));
                 integrate.push(format!(
                     "boundary impulse: collision with restitution {}",
                     b.restitution
                 ));
+            }
+            BoundaryMethod::Particles(b) => {
+                density.push(format!(
+                    "boundary particles: density of {} samples (Akinci volumes x {:.3})",
+                    boundary.samples, boundary.volume_scale
+                ));
+                forces.push(format!(
+                    "boundary particles: pressure force{}",
+                    if b.friction > 0.0 {
+                        format!(", friction {}", b.friction)
+                    } else {
+                        String::new()
+                    }
+                ));
+                integrate.push("boundary particles: guard clamp into the box".to_string());
             }
         }
         passes.push(pass(PassKind::Density, "per particle", density));
@@ -221,6 +247,20 @@ impl Plan {
             name: "scan levels",
             bytes: scan_bytes,
         });
+        if boundary.samples > 0 {
+            buffers.push(BufferSpec {
+                name: "boundary samples",
+                bytes: boundary.samples as u64 * 16,
+            });
+            buffers.push(BufferSpec {
+                name: "boundary cell start",
+                bytes: cells * 4,
+            });
+            buffers.push(BufferSpec {
+                name: "boundary cell count",
+                bytes: cells * 4,
+            });
+        }
 
         Plan {
             scene: scene.name.clone(),

@@ -1,9 +1,10 @@
-//! Density (W_poly6 + pseudo wall particle) and pressure from the equation of state.
+//! Density (W_poly6, plus the boundary's share: pseudo wall particle or boundary particles) and
+//! pressure from the equation of state.
 
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::neighbour_source;
+use crate::sim::passes::{boundary_bindings, boundary_source};
 use crate::sim::NeighbourSearch;
 
 pub struct Density {
@@ -19,26 +20,36 @@ impl Density {
         search: NeighbourSearch,
     ) -> Self {
         use Binding::*;
-        let kernel = Kernel::new(
+        let mut bindings = vec![
+            (0, Uniform),
+            (1, StorageReadWrite),
+            (2, StorageRead),
+            (3, StorageRead),
+        ];
+        let extra = boundary_bindings(data);
+        bindings.extend(extra.iter().map(|&(i, _)| (i, StorageRead)));
+        let kernel = Kernel::with_bindings(
             device,
             "density",
-            &neighbour_source(include_str!("../../../shaders/density.wgsl")),
-            &[Uniform, StorageReadWrite, StorageRead, StorageRead],
+            &boundary_source(
+                include_str!("../../../shaders/density.wgsl"),
+                spec.boundary_particles,
+            ),
+            &bindings,
             &[
                 ("EOS", spec.eos as f64),
                 ("ALL_PAIRS", search.all_pairs_constant()),
                 ("WALL_DENSITY", spec.wall_density as u32 as f64),
             ],
         );
-        let bind_group = kernel.bind(
-            device,
-            &[
-                &data.params,
-                &data.sorted,
-                &data.cell_start,
-                &data.cell_count,
-            ],
-        );
+        let mut buffers = vec![
+            (0, &data.params),
+            (1, &data.sorted),
+            (2, &data.cell_start),
+            (3, &data.cell_count),
+        ];
+        buffers.extend(extra);
+        let bind_group = kernel.bind_numbered(device, &buffers);
         Self { kernel, bind_group }
     }
 

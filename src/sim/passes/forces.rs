@@ -1,9 +1,10 @@
-//! Pressure and viscosity forces into a per-particle acceleration.
+//! Pressure force, the viscosity method and the boundary particles' forces into a per-particle
+//! acceleration.
 
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::neighbour_source;
+use crate::sim::passes::{boundary_bindings, boundary_source};
 use crate::sim::NeighbourSearch;
 
 pub struct Forces {
@@ -19,32 +20,37 @@ impl Forces {
         search: NeighbourSearch,
     ) -> Self {
         use Binding::*;
-        let kernel = Kernel::new(
+        let mut bindings = vec![
+            (0, Uniform),
+            (1, StorageRead),
+            (2, StorageRead),
+            (3, StorageRead),
+            (4, StorageReadWrite),
+        ];
+        let extra = boundary_bindings(data);
+        bindings.extend(extra.iter().map(|&(i, _)| (i, StorageRead)));
+        let kernel = Kernel::with_bindings(
             device,
             "forces",
-            &neighbour_source(include_str!("../../../shaders/forces.wgsl")),
-            &[
-                Uniform,
-                StorageRead,
-                StorageRead,
-                StorageRead,
-                StorageReadWrite,
-            ],
+            &boundary_source(
+                include_str!("../../../shaders/forces.wgsl"),
+                spec.boundary_particles,
+            ),
+            &bindings,
             &[
                 ("ALL_PAIRS", search.all_pairs_constant()),
                 ("VISCOSITY", spec.viscosity as f64),
             ],
         );
-        let bind_group = kernel.bind(
-            device,
-            &[
-                &data.params,
-                &data.sorted,
-                &data.cell_start,
-                &data.cell_count,
-                &data.acceleration,
-            ],
-        );
+        let mut buffers = vec![
+            (0, &data.params),
+            (1, &data.sorted),
+            (2, &data.cell_start),
+            (3, &data.cell_count),
+            (4, &data.acceleration),
+        ];
+        buffers.extend(extra);
+        let bind_group = kernel.bind_numbered(device, &buffers);
         Self { kernel, bind_group }
     }
 

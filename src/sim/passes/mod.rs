@@ -23,3 +23,22 @@ const NEIGHBOURS_WGSL: &str = include_str!("../../../shaders/neighbours.wgsl");
 pub(crate) fn neighbour_source(pass: &str) -> String {
     format!("{COMMON_WGSL}\n{NEIGHBOURS_WGSL}\n{pass}")
 }
+
+/// A pass that also sums over the boundary: with boundary particles it gets their lookup and
+/// bindings 6-8, otherwise functions that add nothing.
+pub(crate) fn boundary_source(pass: &str, boundary_particles: bool) -> String {
+    let boundary = if boundary_particles {
+        include_str!("../../../shaders/boundary_particles.wgsl")
+    } else {
+        include_str!("../../../shaders/boundary_none.wgsl")
+    };
+    format!("{COMMON_WGSL}\n{NEIGHBOURS_WGSL}\n{boundary}\n{pass}")
+}
+
+/// The boundary particles' bindings (6: cell start, 7: cell count, 8: samples), when present.
+pub(crate) fn boundary_bindings(data: &crate::sim::data::SimData) -> Vec<(u32, &wgpu::Buffer)> {
+    match &data.boundary {
+        Some(b) => vec![(6, &b.cell_start), (7, &b.cell_count), (8, &b.samples)],
+        None => vec![],
+    }
+}

@@ -1,0 +1,9 @@
+// Composed into density and forces when the boundary has no particles: nothing to add.
+
+fn boundary_density(x: vec3<f32>) -> f32 {
+    return 0.0;
+}
+
+fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32) -> vec3<f32> {
+    return vec3<f32>(0.0);
+}
