@@ -38,7 +38,23 @@ struct SimParams {
     clamp_negative_pressure: u32,
     speed_of_sound: f32,
     boundary_friction: f32,
+    eos_speed_of_sound: f32,
+    cfl: f32,
+    force_factor: f32,
+    viscous_dt_limit: f32,
+    min_dt: f32,
+}
+
+// The clock of an adaptive run (src/sim/params.rs `Clock`).
+struct Clock {
+    time: f32,
+    dt: f32,
+    frame_end: f32,
+    steps: u32,
+    dt_min: f32,
+    dt_max: f32,
     _pad0: u32,
+    _pad1: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: SimParams;

@@ -2,6 +2,8 @@
 // box (shrunk by wall_margin) is put back on it and its outward velocity reflected with damping.
 
 override GRAVITY: bool = true;
+// Adaptive runs take the step size from the GPU clock (binding 4).
+override ADAPTIVE: bool = false;
 
 @group(0) @binding(1) var<storage, read> sorted: array<Particle>;
 @group(0) @binding(2) var<storage, read> acceleration: array<vec4<f32>>;
@@ -13,13 +15,17 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if (i >= params.particle_count) {
         return;
     }
+    var dt = params.dt;
+    if (ADAPTIVE) {
+        dt = clock_dt();
+    }
     var p = sorted[i];
     var a = acceleration[i].xyz;
     if (GRAVITY) {
         a += params.gravity;
     }
-    var v = p.velocity + params.dt * a;
-    var x = p.position + params.dt * v;
+    var v = p.velocity + dt * a;
+    var x = p.position + dt * v;
 
     let lo = params.domain_min + vec3<f32>(params.wall_margin);
     let hi = params.domain_max - vec3<f32>(params.wall_margin);

@@ -181,7 +181,7 @@ pub fn check_scene(
     let progress = frame_progress(show_progress, scene.frame_count());
     let (w, h) = (renderer.width, renderer.height);
     let mut frames = Vec::new();
-    while let Some(frame) = stepper.advance(ctx, scene) {
+    while let Some((frame, _)) = stepper.advance(ctx, scene)? {
         let actual = renderer.render(
             ctx,
             stepper.sim.particle_buffer(),

@@ -134,17 +134,22 @@ impl FrameStepper {
         })
     }
 
-    /// Advances to the next output frame and returns its index, or None after the last.
-    pub fn advance(&mut self, ctx: &GpuContext, scene: &Scene) -> Option<u32> {
+    /// Advances to the next output frame and returns its index with what the steps took, or
+    /// None after the last.
+    pub fn advance(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &Scene,
+    ) -> Result<Option<(u32, crate::sim::FrameStats)>> {
         if self.next_frame >= self.frames {
-            return None;
+            return Ok(None);
         }
         let frame = self.next_frame;
-        if frame > 0 {
-            self.sim.step(ctx, scene.steps_before_frame(frame));
-        }
+        let stats = self
+            .sim
+            .advance_to(ctx, frame as f64 / scene.frame_rate as f64)?;
         self.next_frame += 1;
-        Some(frame)
+        Ok(Some((frame, stats)))
     }
 }
 
@@ -181,8 +186,22 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
 
     let mut files = Vec::new();
     let mut pvd_entries = Vec::new();
-    while let Some(frame) = stepper.advance(ctx, scene) {
+    while let Some((frame, stats)) = stepper.advance(ctx, scene)? {
         let sim = &stepper.sim;
+        if scene.adaptive.is_some() && frame > 0 {
+            let line = format!(
+                "frame {frame}: t = {:.4} s, {} steps, dt {:.3e} .. {:.3e} s",
+                sim.simulated_time(),
+                stats.steps,
+                stats.dt_min,
+                stats.dt_max
+            );
+            if progress.is_hidden() {
+                eprintln!("{line}");
+            } else {
+                progress.println(line);
+            }
+        }
         if let Some(renderer) = &renderer {
             let rgba = renderer.render(ctx, sim.particle_buffer(), sim.particle_count())?;
             if outputs.png {

@@ -83,6 +83,38 @@ struct RawTime {
     dt: f32,
     duration: f32,
     frame_rate: f32,
+    adaptive: Option<AdaptiveTimeStep>,
+}
+
+/// `[time.adaptive]`: the step follows the CFL condition, with `time.dt` as its largest size.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptiveTimeStep {
+    /// lambda in dt <= lambda h / (c + v_max); default 0.4.
+    #[serde(default = "default_cfl")]
+    pub cfl: f32,
+    /// dt <= force_factor sqrt(h / a_max); default 0.25.
+    #[serde(default = "default_force_factor")]
+    pub force_factor: f32,
+    /// dt <= viscous_factor h^2 / nu for the Müller viscosity (nu = mu / rho0); default 0.125.
+    #[serde(default = "default_viscous_factor")]
+    pub viscous_factor: f32,
+    /// The step never falls below this, s; default 1e-6.
+    #[serde(default = "default_min_dt")]
+    pub min_dt: f32,
+}
+
+fn default_cfl() -> f32 {
+    0.4
+}
+fn default_force_factor() -> f32 {
+    0.25
+}
+fn default_viscous_factor() -> f32 {
+    0.125
+}
+fn default_min_dt() -> f32 {
+    1e-6
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -214,7 +246,9 @@ pub struct Scene {
     pub obstacles: Vec<Aabb>,
     pub material: Material,
     pub effects: Effects,
+    /// The fixed step, or with `adaptive` the largest step.
     pub dt: f32,
+    pub adaptive: Option<AdaptiveTimeStep>,
     pub duration: f32,
     pub frame_rate: f32,
     pub camera: Camera,
@@ -585,6 +619,25 @@ impl Validator<'_> {
             ));
         }
 
+        if let Some(a) = raw.time.adaptive {
+            for (key, v) in [
+                ("time.adaptive.cfl", a.cfl),
+                ("time.adaptive.force_factor", a.force_factor),
+                ("time.adaptive.viscous_factor", a.viscous_factor),
+            ] {
+                if !(v > 0.0 && v <= 1.0) {
+                    return Err(self.invalid(key, format!("must be in (0, 1], got {v}")));
+                }
+            }
+            let min_dt = self.positive("time.adaptive.min_dt", a.min_dt)?;
+            if min_dt > dt {
+                return Err(self.invalid(
+                    "time.adaptive.min_dt",
+                    format!("must not exceed time.dt ({dt}), got {min_dt}"),
+                ));
+            }
+        }
+
         let position = self.finite3("camera.position", raw.camera.position)?;
         let target = self.finite3("camera.target", raw.camera.target)?;
         let up = self.finite3("camera.up", raw.camera.up)?;
@@ -668,6 +721,7 @@ impl Validator<'_> {
             material,
             effects,
             dt,
+            adaptive: raw.time.adaptive,
             duration,
             frame_rate,
             camera,

@@ -27,6 +27,15 @@ pub struct SimData {
     pub scan_levels: Vec<ScanLevel>,
     /// Boundary particles, when the scene's boundary is made of them.
     pub boundary: Option<BoundaryBuffers>,
+    /// The adaptive time step's reduction target and clock, when the scene's step adapts.
+    pub adaptive: Option<AdaptiveBuffers>,
+}
+
+pub struct AdaptiveBuffers {
+    /// Bit patterns of the largest speed and acceleration of the current step.
+    pub stats: wgpu::Buffer,
+    /// `Clock`: simulated time, current dt, the frame being stepped to, step count, dt range.
+    pub clock: wgpu::Buffer,
 }
 
 /// Static boundary samples (xyz, psi) sorted by cell, with their own cell starts and counts.
@@ -145,6 +154,10 @@ impl SimData {
             cell_count: storage(device, "cell count", size("cell count"), U::empty()),
             cell_start: storage(device, "cell start", size("cell start"), U::empty()),
             scan_levels,
+            adaptive: plan.specialisation.adaptive.then(|| AdaptiveBuffers {
+                stats: storage(device, "step stats", size("step stats"), U::empty()),
+                clock: storage(device, "clock", size("clock"), U::empty()),
+            }),
             boundary: boundary.map(|b| {
                 let upload = |name: &'static str, bytes: &[u8]| {
                     debug_assert_eq!(bytes.len() as u64, size(name));

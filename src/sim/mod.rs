@@ -15,7 +15,8 @@ use data::SimData;
 use params::{Grid, Particle, SimParams};
 use passes::{
     density::Density, forces::Forces, grid_count::GridCount, integrate::Integrate,
-    reorder::Reorder, scan::Scan, sort_cells::SortCells,
+    reorder::Reorder, scan::Scan, sort_cells::SortCells, step_stats::StepStats,
+    time_step::TimeStep,
 };
 use plan::{BoundaryInfo, PassKind, Plan};
 
@@ -79,8 +80,20 @@ pub struct Simulation {
     sort_cells: SortCells,
     density: Density,
     forces: Forces,
+    step_stats: Option<StepStats>,
+    time_step: Option<TimeStep>,
     integrate: Integrate,
     steps_done: u64,
+    /// Adaptive runs: the GPU clock as last read.
+    clock: Option<params::Clock>,
+}
+
+/// What advancing to one output frame took.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameStats {
+    pub steps: u64,
+    pub dt_min: f32,
+    pub dt_max: f32,
 }
 
 impl Simulation {
@@ -142,7 +155,23 @@ impl Simulation {
             sort_cells: SortCells::new(device, &data),
             density: Density::new(device, &data, spec, options.search),
             forces: Forces::new(device, &data, spec, options.search),
+            step_stats: StepStats::new(device, &data),
+            time_step: TimeStep::new(device, &data),
             integrate: Integrate::new(device, &data, spec),
+            clock: data.adaptive.as_ref().map(|a| {
+                let clock = params::Clock {
+                    time: 0.0,
+                    dt: scene.dt,
+                    frame_end: 0.0,
+                    steps: 0,
+                    dt_min: f32::MAX,
+                    dt_max: 0.0,
+                    _pad: [0; 2],
+                };
+                ctx.queue
+                    .write_buffer(&a.clock, 0, bytemuck::bytes_of(&clock));
+                clock
+            }),
             params,
             grid,
             plan,
@@ -164,11 +193,82 @@ impl Simulation {
     }
 
     pub fn steps_done(&self) -> u64 {
-        self.steps_done
+        match &self.clock {
+            Some(c) => c.steps as u64,
+            None => self.steps_done,
+        }
     }
 
     pub fn simulated_time(&self) -> f64 {
-        self.steps_done as f64 * self.params.dt as f64
+        match &self.clock {
+            Some(c) => c.time as f64,
+            None => self.steps_done as f64 * self.params.dt as f64,
+        }
+    }
+
+    /// The GPU clock of an adaptive run, read back now.
+    pub fn read_clock(&self, ctx: &GpuContext) -> Result<Option<params::Clock>> {
+        match &self.data.adaptive {
+            Some(a) => Ok(Some(
+                read_buffer_as::<params::Clock>(&ctx.device, &ctx.queue, &a.clock)?[0],
+            )),
+            None => Ok(None),
+        }
+    }
+
+    /// Steps until simulated time `time`. Fixed steps: as many as land nearest to it. Adaptive
+    /// steps: batches sized from the last step until the GPU clock reports the time reached (the
+    /// last step is shortened to land on it; a batch's surplus steps stand still).
+    pub fn advance_to(&mut self, ctx: &GpuContext, time: f64) -> Result<FrameStats> {
+        let Some(mut clock) = self.clock else {
+            let target = (time / self.params.dt as f64).round() as u64;
+            let steps = target.saturating_sub(self.steps_done);
+            self.step(ctx, steps as u32);
+            let dt = self.params.dt;
+            return Ok(FrameStats {
+                steps,
+                dt_min: dt,
+                dt_max: dt,
+            });
+        };
+        let adaptive = self.data.adaptive.as_ref().expect("adaptive buffers");
+        let start_steps = clock.steps;
+        // The largest step of the last frame estimates the next steps (the last step of a
+        // frame is shortened to land on it, so it is no estimate).
+        let mut estimate = if clock.dt_max > 0.0 {
+            clock.dt_max
+        } else {
+            self.params.dt
+        } as f64;
+        clock.frame_end = time as f32;
+        clock.dt_min = f32::MAX;
+        clock.dt_max = 0.0;
+        ctx.queue
+            .write_buffer(&adaptive.clock, 0, bytemuck::bytes_of(&clock));
+        let mut guard = 0u64;
+        while clock.time < clock.frame_end {
+            let remaining = (clock.frame_end - clock.time) as f64;
+            let batch = ((remaining / estimate).ceil() as u32).clamp(1, 200);
+            self.step(ctx, batch);
+            clock = self.read_clock(ctx)?.expect("adaptive clock");
+            if clock.dt_max > 0.0 {
+                estimate = clock.dt_min.max(self.params.min_dt) as f64;
+            }
+            guard += batch as u64;
+            if guard > 100_000_000 {
+                break;
+            }
+        }
+        self.clock = Some(clock);
+        Ok(FrameStats {
+            steps: (clock.steps - start_steps) as u64,
+            dt_min: if clock.dt_min == f32::MAX {
+                0.0
+            } else {
+                clock.dt_min
+            },
+            dt_max: clock.dt_max,
+        })
     }
 
     /// The current state, in the layout the renderer draws as instances.
@@ -193,6 +293,16 @@ impl Simulation {
             ),
             PassKind::Density => self.density.record(encoder, n),
             PassKind::Forces => self.forces.record(encoder, n),
+            PassKind::StepStats => {
+                if let Some(p) = &self.step_stats {
+                    p.record(encoder, &self.data, n)
+                }
+            }
+            PassKind::TimeStep => {
+                if let Some(p) = &self.time_step {
+                    p.record(encoder)
+                }
+            }
             PassKind::Integrate => self.integrate.record(encoder, n),
         }
     }

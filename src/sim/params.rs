@@ -53,7 +53,7 @@ impl Grid {
     }
 }
 
-/// Simulation constants, laid out as WGSL's `SimParams` (128 bytes).
+/// Simulation constants, laid out as WGSL's `SimParams` (144 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct SimParams {
@@ -83,7 +83,14 @@ pub struct SimParams {
     pub speed_of_sound: f32,
     /// Friction (viscosity coefficient) between fluid and boundary particles.
     pub boundary_friction: f32,
-    pub _pad: u32,
+    /// The pressure model's speed of sound, for the CFL condition.
+    pub eos_speed_of_sound: f32,
+    /// Adaptive time step: CFL factor, force factor, the viscous limit h^2 nu^-1 times its
+    /// factor (or f32::MAX), and the smallest step.
+    pub cfl: f32,
+    pub force_factor: f32,
+    pub viscous_dt_limit: f32,
+    pub min_dt: f32,
 }
 
 /// Kernel normalisations (Müller et al. 2003).
@@ -111,6 +118,8 @@ pub struct Specialisation {
     pub wall_density: bool,
     /// Boundary particles: density and forces are composed with boundary_particles.wgsl.
     pub boundary_particles: bool,
+    /// `ADAPTIVE` in integrate.wgsl: the step size comes from the GPU clock.
+    pub adaptive: bool,
 }
 
 impl Specialisation {
@@ -130,8 +139,23 @@ impl Specialisation {
             gravity: effects.gravity.is_some(),
             wall_density: matches!(effects.boundary, BoundaryMethod::Impulse(_)),
             boundary_particles: matches!(effects.boundary, BoundaryMethod::Particles(_)),
+            adaptive: false,
         }
     }
+}
+
+/// The GPU clock of an adaptive run, laid out as WGSL's `Clock`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Clock {
+    pub time: f32,
+    pub dt: f32,
+    pub frame_end: f32,
+    pub steps: u32,
+    /// Smallest and largest step since the frame began.
+    pub dt_min: f32,
+    pub dt_max: f32,
+    pub _pad: [u32; 2],
 }
 
 impl SimParams {
@@ -179,7 +203,17 @@ impl SimParams {
             clamp_negative_pressure: effects.pressure.clamp_negative() as u32,
             speed_of_sound,
             boundary_friction,
-            _pad: 0,
+            eos_speed_of_sound: effects.pressure.speed_of_sound(scene.material.rest_density),
+            cfl: scene.adaptive.map(|a| a.cfl).unwrap_or(0.0),
+            force_factor: scene.adaptive.map(|a| a.force_factor).unwrap_or(0.0),
+            viscous_dt_limit: match (scene.adaptive, effects.viscosity) {
+                (Some(a), Some(Viscosity::Muller(m))) if m.mu > 0.0 => {
+                    let nu = m.mu / scene.material.rest_density;
+                    a.viscous_factor * scene.kernel_radius * scene.kernel_radius / nu
+                }
+                _ => f32::MAX,
+            },
+            min_dt: scene.adaptive.map(|a| a.min_dt).unwrap_or(scene.dt),
         }
     }
 }
@@ -197,6 +231,6 @@ mod tests {
     #[test]
     fn layouts_match_wgsl() {
         assert_eq!(std::mem::size_of::<Particle>(), 48);
-        assert_eq!(std::mem::size_of::<SimParams>(), 128);
+        assert_eq!(std::mem::size_of::<SimParams>(), 144);
     }
 }

@@ -26,6 +26,8 @@ pub enum PassKind {
     CopyUnsorted,
     Density,
     Forces,
+    StepStats,
+    TimeStep,
     Integrate,
 }
 
@@ -40,6 +42,8 @@ impl PassKind {
             PassKind::CopyUnsorted => "copy",
             PassKind::Density => "density",
             PassKind::Forces => "forces",
+            PassKind::StepStats => "step_stats",
+            PassKind::TimeStep => "time_step",
             PassKind::Integrate => "integrate",
         }
     }
@@ -170,7 +174,10 @@ impl Plan {
         if let Some(g) = effects.gravity {
             integrate.push(format!("gravity {:?} m/s^2", g.acceleration));
         }
-        integrate.push(format!("symplectic Euler (dt = {} s)", scene.dt));
+        match scene.adaptive {
+            Some(_) => integrate.push("symplectic Euler (dt from the clock)".to_string()),
+            None => integrate.push(format!("symplectic Euler (dt = {} s)", scene.dt)),
+        }
         match effects.boundary {
             BoundaryMethod::Impulse(b) => {
                 density.push(format!(
@@ -200,6 +207,21 @@ impl Plan {
         }
         passes.push(pass(PassKind::Density, "per particle", density));
         passes.push(pass(PassKind::Forces, "per particle", forces));
+        if let Some(a) = scene.adaptive {
+            passes.push(pass(
+                PassKind::StepStats,
+                "per particle",
+                vec!["largest speed and acceleration (workgroup reduction)".into()],
+            ));
+            passes.push(pass(
+                PassKind::TimeStep,
+                "one thread",
+                vec![format!(
+                    "adaptive dt = min(cfl {} h / (c + v_max), {} sqrt(h / a_max), viscous limit, {} s), at least {} s, landing on each frame",
+                    a.cfl, a.force_factor, scene.dt, a.min_dt
+                )],
+            ));
+        }
         passes.push(pass(PassKind::Integrate, "per particle", integrate));
 
         let n = particles;
@@ -247,6 +269,16 @@ impl Plan {
             name: "scan levels",
             bytes: scan_bytes,
         });
+        if scene.adaptive.is_some() {
+            buffers.push(BufferSpec {
+                name: "step stats",
+                bytes: 8,
+            });
+            buffers.push(BufferSpec {
+                name: "clock",
+                bytes: std::mem::size_of::<crate::sim::params::Clock>() as u64,
+            });
+        }
         if boundary.samples > 0 {
             buffers.push(BufferSpec {
                 name: "boundary samples",
@@ -268,7 +300,10 @@ impl Plan {
             grid,
             search,
             cell_order,
-            specialisation: Specialisation::for_effects(effects),
+            specialisation: Specialisation {
+                adaptive: scene.adaptive.is_some(),
+                ..Specialisation::for_effects(effects)
+            },
             passes,
             buffers,
         }

@@ -1,9 +1,9 @@
 //! Gravity, symplectic Euler and the impulse box boundary; writes the next state.
 
+use crate::gpu::COMMON_WGSL;
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::sph_source;
 
 pub struct Integrate {
     kernel: Kernel,
@@ -13,22 +13,43 @@ pub struct Integrate {
 impl Integrate {
     pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Self {
         use Binding::*;
-        let kernel = Kernel::new(
+        // Adaptive runs read their step from the clock; fixed ones never bind it.
+        let clock = data.adaptive.as_ref().map(|a| &a.clock);
+        let clock_source = match clock {
+            Some(_) => include_str!("../../../shaders/clock_binding.wgsl"),
+            None => include_str!("../../../shaders/clock_none.wgsl"),
+        };
+        let source = format!(
+            "{COMMON_WGSL}\n{clock_source}\n{}",
+            include_str!("../../../shaders/integrate.wgsl")
+        );
+        let mut bindings = vec![
+            (0, Uniform),
+            (1, StorageRead),
+            (2, StorageRead),
+            (3, StorageReadWrite),
+        ];
+        let mut buffers = vec![
+            (0, &data.params),
+            (1, &data.sorted),
+            (2, &data.acceleration),
+            (3, &data.particles),
+        ];
+        if let Some(clock) = clock {
+            bindings.push((4, StorageRead));
+            buffers.push((4, clock));
+        }
+        let kernel = Kernel::with_bindings(
             device,
             "integrate",
-            &sph_source(include_str!("../../../shaders/integrate.wgsl")),
-            &[Uniform, StorageRead, StorageRead, StorageReadWrite],
-            &[("GRAVITY", spec.gravity as u32 as f64)],
-        );
-        let bind_group = kernel.bind(
-            device,
+            &source,
+            &bindings,
             &[
-                &data.params,
-                &data.sorted,
-                &data.acceleration,
-                &data.particles,
+                ("GRAVITY", spec.gravity as u32 as f64),
+                ("ADAPTIVE", clock.is_some() as u32 as f64),
             ],
         );
+        let bind_group = kernel.bind_numbered(device, &buffers);
         Self { kernel, bind_group }
     }
 

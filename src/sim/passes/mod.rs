@@ -8,6 +8,8 @@ pub mod integrate;
 pub mod reorder;
 pub mod scan;
 pub mod sort_cells;
+pub mod step_stats;
+pub mod time_step;
 
 use crate::gpu::COMMON_WGSL;
 

@@ -1,0 +1,7 @@
+// Composed into integrate for adaptive runs: the step size the time_step pass chose.
+
+@group(0) @binding(4) var<storage, read> clock: Clock;
+
+fn clock_dt() -> f32 {
+    return clock.dt;
+}

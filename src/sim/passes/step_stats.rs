@@ -1,0 +1,46 @@
+//! Adaptive time step, step 1: the largest speed and acceleration over all particles.
+
+use crate::gpu::{Binding, Kernel};
+use crate::sim::data::SimData;
+use crate::sim::passes::sph_source;
+
+pub struct StepStats {
+    kernel: Kernel,
+    bind_group: wgpu::BindGroup,
+}
+
+impl StepStats {
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Option<Self> {
+        use Binding::*;
+        let adaptive = data.adaptive.as_ref()?;
+        let kernel = Kernel::new(
+            device,
+            "step_stats",
+            &sph_source(include_str!("../../../shaders/step_stats.wgsl")),
+            &[Uniform, StorageRead, StorageRead, StorageReadWrite],
+            &[],
+        );
+        let bind_group = kernel.bind(
+            device,
+            &[
+                &data.params,
+                &data.sorted,
+                &data.acceleration,
+                &adaptive.stats,
+            ],
+        );
+        Some(Self { kernel, bind_group })
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, data: &SimData, particles: u32) {
+        if let Some(adaptive) = &data.adaptive {
+            encoder.clear_buffer(&adaptive.stats, 0, None);
+        }
+        self.kernel.dispatch(
+            encoder,
+            &self.bind_group,
+            particles,
+            crate::gpu::WORKGROUP_SIZE,
+        );
+    }
+}
