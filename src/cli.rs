@@ -31,6 +31,8 @@ pub enum Command {
     Run(RunArgs),
     /// Render a scene's frames and compare them with golden images (exit 1 on a mismatch).
     Check(CheckArgs),
+    /// Validate against Martin & Moyce (1952): surge front and residual column of a dam break.
+    Validate(ValidateArgs),
     /// Print the GPU adapter, backend and limits.
     Info,
     /// Measure simulation throughput (particle-steps/s), grid search against all-pairs.
@@ -102,6 +104,19 @@ pub struct CheckArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// The dam-break scene; its first fluid block is the column.
+    #[arg(default_value = "scenes/martin_moyce.toml")]
+    pub scene: PathBuf,
+    /// Measured front positions, T,Z.
+    #[arg(long, default_value = "validation/martin_moyce_1952_front_n2_2.csv")]
+    pub data: PathBuf,
+    /// Where the CSV, table and plot go.
+    #[arg(long, default_value = "out/validation")]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Args)]
 pub struct BenchArgs {
     /// Scene files to measure [default: the bundled dam break].
     pub scenes: Vec<PathBuf>,
@@ -146,6 +161,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(args) => run(args),
         Command::Check(args) => check(args),
+        Command::Validate(args) => validate(args),
         Command::Info => info(),
         Command::Bench(args) => bench(args),
     }
@@ -278,6 +294,46 @@ fn check(args: CheckArgs) -> anyhow::Result<()> {
             args.golden.display()
         );
     }
+    Ok(())
+}
+
+fn validate(args: ValidateArgs) -> anyhow::Result<()> {
+    let scene = Scene::load(&args.scene)?;
+    let data = crate::validation::load_front_data(&args.data)?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("output folder {}", args.out.display()))?;
+    let ctx = GpuContext::new()?;
+    eprintln!("{} on {}", scene.source.display(), ctx.adapter_summary());
+    let result = crate::validation::surge_front(&ctx, &scene, &data)?;
+    let csv = args.out.join("martin_moyce.csv");
+    crate::export::write_atomically(&csv, |w| {
+        use std::io::Write;
+        w.write_all(result.samples_csv().as_bytes())
+            .map_err(|e| crate::Error::Write {
+                path: csv.clone(),
+                message: e.to_string(),
+            })
+    })?;
+    let png = args.out.join("martin_moyce.png");
+    crate::export::png::write_png(&png, &result.plot_rgba(640, 480), 640, 480)?;
+    let table = result.markdown();
+    let md = args.out.join("martin_moyce.md");
+    crate::export::write_atomically(&md, |w| {
+        use std::io::Write;
+        w.write_all(table.as_bytes())
+            .map_err(|e| crate::Error::Write {
+                path: md.clone(),
+                message: e.to_string(),
+            })
+    })?;
+    println!("{table}");
+    println!(
+        "column a = {} m; wrote {}, {} and {}",
+        result.a,
+        csv.display(),
+        png.display(),
+        md.display()
+    );
     Ok(())
 }
 

@@ -28,13 +28,22 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         }
         let scene = Scene::load(&path).unwrap();
         let plan = plan_of(&scene);
+        let e = &scene.effects;
         let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
         use PassKind::*;
+        let mut expected = vec![GridCount, Scan, Reorder, SortCells, Density, Forces];
+        if scene.adaptive.is_some() {
+            expected.extend([StepStats, TimeStep]);
+        }
+        expected.push(Integrate);
+        assert_eq!(kinds, expected, "{}", path.display());
         assert_eq!(
-            kinds,
-            vec![GridCount, Scan, Reorder, SortCells, Density, Forces, Integrate],
-            "{}",
-            path.display()
+            plan.buffers.iter().any(|b| b.name == "clock"),
+            scene.adaptive.is_some()
+        );
+        assert_eq!(
+            plan.buffers.iter().any(|b| b.name == "boundary samples"),
+            e.boundary.method() == "particles"
         );
         let e = &scene.effects;
         assert_eq!(

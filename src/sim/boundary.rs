@@ -1,6 +1,5 @@
-//! Boundary particles (Akinci et al. 2012): the domain's walls and the scene's obstacle boxes
-//! sampled with one layer of static particles, each with its own volume, sorted once into the
-//! simulation's grid.
+//! Boundary particles (Akinci et al. 2012): the domain's walls sampled with one layer of static
+//! particles, each with its own volume, sorted once into the simulation's grid.
 //!
 //! Akinci's per-sample "mass" is psi_b = rho0 V_b with V_b = 1 / sum_k W(x_b - x_k) over the
 //! boundary samples k: where samples crowd (edges, corners) each counts for less. One flat layer
@@ -65,16 +64,13 @@ fn sample_box_faces(b: &Aabb, spacing: f64, extend: f64, out: &mut Vec<DVec3>) {
     }
 }
 
-/// All boundary sample positions of a scene: the domain walls (extended by one kernel radius
-/// so edges and corners are covered) and the obstacles' faces.
+/// All boundary sample positions of a scene: the domain walls, extended by one kernel radius
+/// so edges and corners are covered.
 pub fn sample_positions(scene: &Scene) -> Vec<DVec3> {
     let s = scene.spacing as f64;
     let h = scene.kernel_radius as f64;
     let mut out = Vec::new();
     sample_box_faces(&scene.domain, s, h, &mut out);
-    for obstacle in &scene.obstacles {
-        sample_box_faces(obstacle, s, 0.0, &mut out);
-    }
     // Faces meeting at an edge share the samples on it: keep one of each.
     out.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
     out.dedup_by(|a, b| (*a - *b).length() < 1e-6 * s);
@@ -191,14 +187,6 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
         cell_count,
         volume_scale: scale as f32,
     })
-}
-
-/// Whether a point lies inside an obstacle or closer than `margin` to one.
-pub fn in_obstacle(scene: &Scene, p: Vec3, margin: f32) -> bool {
-    scene
-        .obstacles
-        .iter()
-        .any(|b| p.cmpgt(b.min - margin).all() && p.cmplt(b.max + margin).all())
 }
 
 #[cfg(test)]
