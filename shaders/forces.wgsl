@@ -5,6 +5,9 @@ override ALL_PAIRS: bool = false;
 // 0: no viscosity (compiled out), 1: Müller (eq. 8, viscosity laplacian), 2: XSPH, 3: Monaghan's
 // artificial viscosity.
 override VISCOSITY: u32 = 1u;
+// 0: Harada 2007 (the paper's eq. 7), 1: Monaghan's symmetric form. Both sums are kept times
+// rho_i, so dividing by the density gives the acceleration.
+override PRESSURE_FORM: u32 = 0u;
 
 @group(0) @binding(1) var<storage, read> particles: array<Particle>;
 @group(0) @binding(4) var<storage, read_write> acceleration: array<vec4<f32>>;
@@ -30,7 +33,13 @@ fn add_pair(sum: ptr<function, ForceSum>, pi: Particle, j: u32) {
         dir = coincident_direction(pi.id, pj.id);
     }
     let m_over_rho = params.mass / pj.density;
-    (*sum).pressure += m_over_rho * 0.5 * (pi.pressure + pj.pressure) * spiky_grad_magnitude(dist) * dir;
+    if (PRESSURE_FORM == 1u) {
+        let weight = params.mass
+            * (pi.pressure / pi.density + pi.density * pj.pressure / (pj.density * pj.density));
+        (*sum).pressure += weight * spiky_grad_magnitude(dist) * dir;
+    } else {
+        (*sum).pressure += m_over_rho * 0.5 * (pi.pressure + pj.pressure) * spiky_grad_magnitude(dist) * dir;
+    }
     if (VISCOSITY == 1u) {
         (*sum).viscous += m_over_rho * (pj.velocity - pi.velocity) * visc_laplacian(dist);
     } else if (VISCOSITY == 2u) {

@@ -59,6 +59,7 @@ fn a_very_stiff_equation_of_state_is_stable_with_the_adaptive_step() {
     scene.effects.pressure = PressureModel::Tait(TaitParams {
         speed_of_sound: 80.0,
         clamp_negative: true,
+        force: None,
     });
     scene.dt = 0.001;
     scene.adaptive = Some(adaptive(0.4));

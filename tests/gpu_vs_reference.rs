@@ -135,6 +135,7 @@ fn density_and_pressure_match_the_reference() {
     let params = EquationOfStateParams {
         stiffness: 20000.0,
         clamp_negative: false,
+        force: None,
     };
     let models = [
         PressureModel::Yan(params),
@@ -142,6 +143,7 @@ fn density_and_pressure_match_the_reference() {
         PressureModel::Tait(TaitParams {
             speed_of_sound: 10.0,
             clamp_negative: false,
+            force: None,
         }),
     ];
     for eos in models {
@@ -202,10 +204,23 @@ fn forces_match_the_reference_on_the_same_input() {
             speed_of_sound: None,
         })),
     ];
-    for viscosity in methods {
+    let forms = [
+        wgsph::scene::PressureForce::Harada,
+        wgsph::scene::PressureForce::Monaghan,
+    ];
+    for (viscosity, form) in methods
+        .iter()
+        .flat_map(|v| forms.iter().map(move |f| (*v, *f)))
+    {
         let (mut scene, particles) = random_scene_and_particles(seed);
         scene.effects.viscosity = viscosity;
-        let label = viscosity.map(|v| v.method()).unwrap_or("no viscosity");
+        if let PressureModel::Yan(p) = &mut scene.effects.pressure {
+            p.force = Some(form);
+        }
+        let label = format!(
+            "{} with the {form:?} pressure force",
+            viscosity.map(|v| v.method()).unwrap_or("no viscosity")
+        );
         let sim =
             Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
         sim.run_recorded(&ctx, |e| {

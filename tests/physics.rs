@@ -194,6 +194,7 @@ fn pressure_follows_the_selected_equation_of_state() {
                     .pressure
                     .stiffness(scene.material.rest_density),
                 clamp_negative: clamp,
+                force: None,
             };
             scene.effects.pressure = if ideal_gas {
                 PressureModel::IdealGas(params)

@@ -294,12 +294,14 @@ impl ReferenceSolver {
                     coincident_direction(pi.id, pj.id)
                 };
                 let m_over_rho = mass / pj.density;
-                let fp = m_over_rho
-                    * 0.5
-                    * (pi.pressure + pj.pressure)
-                    * spiky
-                    * (h - dist).powi(2)
-                    * dir;
+                // Both forms times rho_i, as in forces.wgsl.
+                let weight = if self.spec.pressure_form == 1 {
+                    mass * (pi.pressure / pi.density
+                        + pi.density * pj.pressure / (pj.density * pj.density))
+                } else {
+                    m_over_rho * 0.5 * (pi.pressure + pj.pressure)
+                };
+                let fp = weight * spiky * (h - dist).powi(2) * dir;
                 let rho_mean = 0.5 * (pi.density + pj.density);
                 // Each viscous term as an acceleration, as `total_acceleration` in forces.wgsl.
                 let av = match self.spec.viscosity {

@@ -32,6 +32,8 @@ pub struct TaitParams {
     /// Drop negative pressures (no tension at the free surface); default true.
     #[serde(default = "default_true")]
     pub clamp_negative: bool,
+    /// The discrete pressure gradient; default `monaghan`, as with Tait in the literature.
+    pub force: Option<PressureForce>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -42,6 +44,21 @@ pub struct EquationOfStateParams {
     /// Drop negative pressures (no tension at the free surface); default true.
     #[serde(default = "default_true")]
     pub clamp_negative: bool,
+    /// The discrete pressure gradient; default `harada`, the paper's.
+    pub force: Option<PressureForce>,
+}
+
+/// How the pressure force is discretised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PressureForce {
+    /// Harada 2007, the paper's eq. 7: -sum m (p_i + p_j) / (2 rho_j) grad W, over rho_i. For a
+    /// linear pressure field it gives half the gradient, so at rest the pressure grows twice as
+    /// fast with depth as rho0 g; the flow is that of a fluid with half the stiffness.
+    Harada,
+    /// Monaghan's symmetric form: -sum m (p_i / rho_i^2 + p_j / rho_j^2) grad W. Consistent for
+    /// a linear field, momentum-conserving; hydrostatic pressure is rho0 g depth.
+    Monaghan,
 }
 
 impl PressureModel {
@@ -67,6 +84,15 @@ impl PressureModel {
         match self {
             PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.stiffness *= factor,
             PressureModel::Tait(t) => t.speed_of_sound *= factor.sqrt(),
+        }
+    }
+
+    pub fn force(&self) -> PressureForce {
+        match self {
+            PressureModel::Yan(p) | PressureModel::IdealGas(p) => {
+                p.force.unwrap_or(PressureForce::Harada)
+            }
+            PressureModel::Tait(t) => t.force.unwrap_or(PressureForce::Monaghan),
         }
     }
 

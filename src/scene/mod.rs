@@ -13,7 +13,8 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 pub use effects::{
     ArtificialViscosity, BoundaryMethod, Effects, EquationOfStateParams, Gravity, ImpulseBoundary,
-    MullerViscosity, ParticleBoundary, PressureModel, TaitParams, Viscosity, XsphViscosity,
+    MullerViscosity, ParticleBoundary, PressureForce, PressureModel, TaitParams, Viscosity,
+    XsphViscosity,
 };
 
 /// The bundled default scene, so `wgsph run` works from any folder.

@@ -112,6 +112,8 @@ pub struct Specialisation {
     pub eos: u32,
     /// `VISCOSITY` in forces.wgsl: 0 none, 1 Müller, 2 XSPH, 3 artificial.
     pub viscosity: u32,
+    /// `PRESSURE_FORM` in forces.wgsl: 0 Harada (the paper's), 1 Monaghan's symmetric form.
+    pub pressure_form: u32,
     /// `GRAVITY` in integrate.wgsl.
     pub gravity: bool,
     /// `WALL_DENSITY` in density.wgsl: the impulse boundary's pseudo wall particle.
@@ -135,6 +137,10 @@ impl Specialisation {
                 Some(Viscosity::Muller(_)) => 1,
                 Some(Viscosity::Xsph(_)) => 2,
                 Some(Viscosity::Artificial(_)) => 3,
+            },
+            pressure_form: match effects.pressure.force() {
+                crate::scene::PressureForce::Harada => 0,
+                crate::scene::PressureForce::Monaghan => 1,
             },
             gravity: effects.gravity.is_some(),
             wall_density: matches!(effects.boundary, BoundaryMethod::Impulse(_)),

@@ -156,7 +156,13 @@ impl Plan {
                 }
             ),
         ];
-        let mut forces = vec!["pressure force (spiky gradient)".to_string()];
+        let mut forces = vec![format!(
+            "pressure force ({} form, spiky gradient)",
+            match effects.pressure.force() {
+                crate::scene::PressureForce::Harada => "harada",
+                crate::scene::PressureForce::Monaghan => "monaghan",
+            }
+        )];
         if let Some(v) = effects.viscosity {
             forces.push(match v {
                 Viscosity::Muller(m) => format!("viscosity: muller (mu = {})", m.mu),

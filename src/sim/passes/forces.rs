@@ -40,6 +40,7 @@ impl Forces {
             &[
                 ("ALL_PAIRS", search.all_pairs_constant()),
                 ("VISCOSITY", spec.viscosity as f64),
+                ("PRESSURE_FORM", spec.pressure_form as f64),
             ],
         );
         let mut buffers = vec![
