@@ -43,6 +43,10 @@ struct SimParams {
     force_factor: f32,
     viscous_dt_limit: f32,
     min_dt: f32,
+    surface_tension: f32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 // The clock of an adaptive run (src/sim/params.rs `Clock`).

@@ -15,9 +15,11 @@ override PRESSURE_FORM: u32 = 0u;
 struct ForceSum {
     pressure: vec3<f32>,
     viscous: vec3<f32>,
+    // Terms that are accelerations already (surface tension).
+    direct: vec3<f32>,
 }
 
-fn add_pair(sum: ptr<function, ForceSum>, pi: Particle, j: u32) {
+fn add_pair(sum: ptr<function, ForceSum>, i: u32, pi: Particle, j: u32) {
     // Position first: most candidates are out of range and need nothing else.
     let r = pi.position - particles[j].position;
     let r2 = dot(r, r);
@@ -33,6 +35,7 @@ fn add_pair(sum: ptr<function, ForceSum>, pi: Particle, j: u32) {
         dir = coincident_direction(pi.id, pj.id);
     }
     let m_over_rho = params.mass / pj.density;
+    (*sum).direct += surface_tension_pair(i, j, pi, pj, r, max(dist, 1e-6 * params.h));
     if (PRESSURE_FORM == 1u) {
         let weight = params.mass
             * (pi.pressure / pi.density + pi.density * pj.pressure / (pj.density * pj.density));
@@ -79,11 +82,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         return;
     }
     let pi = particles[i];
-    var sum = ForceSum(vec3<f32>(0.0), vec3<f32>(0.0));
+    var sum = ForceSum(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     if (ALL_PAIRS) {
         for (var j = 0u; j < params.particle_count; j++) {
             if (j != i) {
-                add_pair(&sum, pi, j);
+                add_pair(&sum, i, pi, j);
             }
         }
     } else {
@@ -93,13 +96,14 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
                 let range = row_range(home, dy, dz);
                 for (var j = range.start; j < range.end; j++) {
                     if (j != i) {
-                        add_pair(&sum, pi, j);
+                        add_pair(&sum, i, pi, j);
                     }
                 }
             }
         }
     }
     let a = total_acceleration(sum, pi.density)
-        + boundary_acceleration(pi.position, pi.velocity, pi.density, pi.pressure);
+        + boundary_acceleration(pi.position, pi.velocity, pi.density, pi.pressure)
+        + sum.direct;
     acceleration[i] = vec4<f32>(a, 0.0);
 }

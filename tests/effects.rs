@@ -31,7 +31,11 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         let e = &scene.effects;
         let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
         use PassKind::*;
-        let mut expected = vec![GridCount, Scan, Reorder, SortCells, Density, Forces];
+        let mut expected = vec![GridCount, Scan, Reorder, SortCells, Density];
+        if e.surface_tension.is_some() {
+            expected.push(SurfaceNormals);
+        }
+        expected.push(Forces);
         if scene.adaptive.is_some() {
             expected.extend([StepStats, TimeStep]);
         }

@@ -384,3 +384,54 @@ fn boundary_particles_match_the_reference() {
         );
     }
 }
+
+/// Surface tension (Akinci 2013): the normals and the cohesion and curvature terms against the
+/// reference on the same input.
+#[test]
+fn surface_tension_matches_the_reference() {
+    use wgsph::scene::{AkinciSurfaceTension, SurfaceTension};
+    let ctx = gpu();
+    let seed = seed();
+    let (mut scene, particles) = random_scene_and_particles(seed);
+    scene.effects.surface_tension =
+        Some(SurfaceTension::Akinci(AkinciSurfaceTension { gamma: 2.0 }));
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    sim.run_recorded(&ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+        sim.record_forces(e);
+    });
+    let gpu_sorted = sim.read_sorted(&ctx).unwrap();
+    let gpu_accel = sim.read_acceleration(&ctx).unwrap();
+    let mut reference = reference_for(&sim, &particles);
+    reference.sort();
+    reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
+    reference.surface_normals();
+    let gpu_normals = sim.read_normals(&ctx).unwrap().unwrap();
+    for (i, (g, r)) in gpu_normals.iter().zip(&reference.normals).enumerate() {
+        let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
+        assert!(
+            (g - *r).length() < 1e-5 * (1.0 + r.length()),
+            "seed {seed}: normal of {}: {g} vs {r}",
+            gpu_sorted[i].id
+        );
+    }
+    // The GPU's own normals go in, so only the force stage is compared.
+    reference.normals = gpu_normals
+        .iter()
+        .map(|n| Vec3::new(n[0], n[1], n[2]).as_dvec3())
+        .collect();
+    reference.forces();
+    let mut worst = 0.0f64;
+    for (i, (g, r)) in gpu_accel.iter().zip(&reference.acceleration).enumerate() {
+        let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
+        let err = (g - *r).length() / reference.acceleration_scale[i].max(1e-12);
+        worst = worst.max(err);
+        assert!(
+            err < 1e-6,
+            "seed {seed}: acceleration of {} off by {err:e}",
+            gpu_sorted[i].id
+        );
+    }
+    println!("surface tension: worst acceleration error {worst:.2e} of the term-magnitude scale");
+}

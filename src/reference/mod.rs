@@ -51,6 +51,8 @@ pub struct ReferenceSolver {
     pub acceleration: Vec<DVec3>,
     /// Boundary particles: (position, psi_b), when the scene's boundary is made of them.
     pub boundary: Vec<(DVec3, f64)>,
+    /// Surface normals of the sorted particles (surface tension only).
+    pub normals: Vec<DVec3>,
     /// For each sorted particle, the sum of the magnitudes of its acceleration terms, each
     /// weighted by its conditioning 1 + 2h / (h - r) (a position's round-off is amplified by the
     /// kernel's (h - r) factors near the cut-off): the scale against which float32 round-off in
@@ -72,6 +74,41 @@ impl ReferenceSolver {
             acceleration: vec![],
             acceleration_scale: vec![],
             boundary: vec![],
+            normals: vec![],
+        }
+    }
+
+    /// Twin of surface_normals.wgsl: n_i = -h sum_j m / rho_j grad W_poly6(x_i - x_j).
+    pub fn surface_normals(&mut self) {
+        let h = self.h();
+        let mass = self.params.mass as f64;
+        let coef = crate::sim::params::poly6_coef(h);
+        self.normals = (0..self.sorted.len())
+            .map(|i| {
+                let xi = self.sorted[i].position;
+                let mut n = DVec3::ZERO;
+                for j in self.candidates(xi) {
+                    let r = xi - self.sorted[j].position;
+                    let r2 = r.length_squared();
+                    if j == i || r2 >= h * h {
+                        continue;
+                    }
+                    n += mass / self.sorted[j].density * (-6.0 * coef * (h * h - r2).powi(2)) * r;
+                }
+                -h * n
+            })
+            .collect();
+    }
+
+    /// Twin of `cohesion_kernel` in surface_tension.wgsl (Akinci 2013).
+    fn cohesion_kernel(&self, r: f64) -> f64 {
+        let h = self.h();
+        let coef = 32.0 / (std::f64::consts::PI * h.powi(9));
+        let a = (h - r).powi(3) * r.powi(3);
+        if 2.0 * r > h {
+            coef * a
+        } else {
+            coef * (2.0 * a - h.powi(6) / 64.0)
         }
     }
 
@@ -326,10 +363,21 @@ impl ReferenceSolver {
                     }
                     _ => DVec3::ZERO,
                 };
+                // Surface tension, as `surface_tension_pair` in surface_tension.wgsl.
+                let tension = if self.spec.surface_tension {
+                    let k = 2.0 * self.params.rest_density as f64 / (pi.density + pj.density);
+                    let cohesion = mass * self.cohesion_kernel(dist) * r / dist.max(1e-6 * h);
+                    -(self.params.surface_tension as f64)
+                        * k
+                        * (cohesion + self.normals[i] - self.normals[j])
+                } else {
+                    DVec3::ZERO
+                };
                 pressure += fp;
-                viscous += av;
+                viscous += av + tension;
                 let conditioning = 1.0 + 2.0 * h / (h - dist);
-                magnitude += (fp.length() / pi.density + av.length()) * conditioning;
+                magnitude +=
+                    (fp.length() / pi.density + av.length() + tension.length()) * conditioning;
             }
             let (boundary, boundary_magnitude) = self.boundary_acceleration(pi);
             acceleration.push(pressure / pi.density + viscous + boundary);

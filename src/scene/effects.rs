@@ -169,6 +169,30 @@ impl Viscosity {
     }
 }
 
+/// `[surface_tension]` (optional).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case")]
+pub enum SurfaceTension {
+    /// Akinci et al. 2013: cohesion through a spline kernel plus a curvature term from surface
+    /// normals, weighted by 2 rho0 / (rho_i + rho_j) to counter particle clustering.
+    Akinci(AkinciSurfaceTension),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AkinciSurfaceTension {
+    /// gamma, the surface tension coefficient of the model.
+    pub gamma: f32,
+}
+
+impl SurfaceTension {
+    pub fn gamma(&self) -> f32 {
+        match self {
+            SurfaceTension::Akinci(a) => a.gamma,
+        }
+    }
+}
+
 /// `[gravity]` (optional): a uniform acceleration.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -227,6 +251,7 @@ impl BoundaryMethod {
 pub struct Effects {
     pub pressure: PressureModel,
     pub viscosity: Option<Viscosity>,
+    pub surface_tension: Option<SurfaceTension>,
     pub gravity: Option<Gravity>,
     pub boundary: BoundaryMethod,
 }

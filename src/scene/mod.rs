@@ -12,9 +12,9 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 pub use effects::{
-    ArtificialViscosity, BoundaryMethod, Effects, EquationOfStateParams, Gravity, ImpulseBoundary,
-    MullerViscosity, ParticleBoundary, PressureForce, PressureModel, TaitParams, Viscosity,
-    XsphViscosity,
+    AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, Effects, EquationOfStateParams,
+    Gravity, ImpulseBoundary, MullerViscosity, ParticleBoundary, PressureForce, PressureModel,
+    SurfaceTension, TaitParams, Viscosity, XsphViscosity,
 };
 
 /// The bundled default scene, so `wgsph run` works from any folder.
@@ -33,6 +33,7 @@ struct RawScene {
     // Effect tables are typed in a second step, so errors can name the method.
     pressure: Option<toml::Value>,
     viscosity: Option<toml::Value>,
+    surface_tension: Option<toml::Value>,
     gravity: Option<toml::Value>,
     boundary: Option<toml::Value>,
     time: RawTime,
@@ -440,6 +441,13 @@ impl Validator<'_> {
             }
             Some(Viscosity::Xsph(_)) | None => {}
         }
+        let surface_tension: Option<SurfaceTension> = match raw.surface_tension.clone() {
+            Some(v) => Some(self.effect("surface_tension", v, "akinci")?),
+            None => None,
+        };
+        if let Some(t) = surface_tension {
+            self.non_negative("surface_tension.gamma", t.gamma())?;
+        }
         let gravity: Option<Gravity> = match raw.gravity.clone() {
             Some(v) => Some(self.effect("gravity", v, "(none: give `acceleration`)")?),
             None => None,
@@ -477,6 +485,7 @@ impl Validator<'_> {
         Ok(Effects {
             pressure,
             viscosity,
+            surface_tension,
             gravity,
             boundary,
         })

@@ -29,6 +29,8 @@ pub struct SimData {
     pub boundary: Option<BoundaryBuffers>,
     /// The adaptive time step's reduction target and clock, when the scene's step adapts.
     pub adaptive: Option<AdaptiveBuffers>,
+    /// Surface normals, when the scene has surface tension.
+    pub normals: Option<wgpu::Buffer>,
 }
 
 pub struct AdaptiveBuffers {
@@ -154,6 +156,14 @@ impl SimData {
             cell_count: storage(device, "cell count", size("cell count"), U::empty()),
             cell_start: storage(device, "cell start", size("cell start"), U::empty()),
             scan_levels,
+            normals: plan.specialisation.surface_tension.then(|| {
+                storage(
+                    device,
+                    "surface normals",
+                    size("surface normals"),
+                    U::empty(),
+                )
+            }),
             adaptive: plan.specialisation.adaptive.then(|| AdaptiveBuffers {
                 stats: storage(device, "step stats", size("step stats"), U::empty()),
                 clock: storage(device, "clock", size("clock"), U::empty()),

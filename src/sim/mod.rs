@@ -16,7 +16,7 @@ use params::{Grid, Particle, SimParams};
 use passes::{
     density::Density, forces::Forces, grid_count::GridCount, integrate::Integrate,
     reorder::Reorder, scan::Scan, sort_cells::SortCells, step_stats::StepStats,
-    time_step::TimeStep,
+    surface_normals::SurfaceNormals, time_step::TimeStep,
 };
 use plan::{BoundaryInfo, PassKind, Plan};
 
@@ -79,6 +79,7 @@ pub struct Simulation {
     reorder: Reorder,
     sort_cells: SortCells,
     density: Density,
+    surface_normals: Option<SurfaceNormals>,
     forces: Forces,
     step_stats: Option<StepStats>,
     time_step: Option<TimeStep>,
@@ -154,6 +155,7 @@ impl Simulation {
             reorder: Reorder::new(device, &data),
             sort_cells: SortCells::new(device, &data),
             density: Density::new(device, &data, spec, options.search),
+            surface_normals: SurfaceNormals::new(device, &data),
             forces: Forces::new(device, &data, spec, options.search),
             step_stats: StepStats::new(device, &data),
             time_step: TimeStep::new(device, &data),
@@ -292,6 +294,11 @@ impl Simulation {
                 self.data.particles.size(),
             ),
             PassKind::Density => self.density.record(encoder, n),
+            PassKind::SurfaceNormals => {
+                if let Some(p) = &self.surface_normals {
+                    p.record(encoder, n)
+                }
+            }
             PassKind::Forces => self.forces.record(encoder, n),
             PassKind::StepStats => {
                 if let Some(p) = &self.step_stats {
@@ -333,8 +340,12 @@ impl Simulation {
         self.record_pass(encoder, PassKind::Density);
     }
 
+    /// The forces pass, preceded by the surface normals it reads when the scene has surface
+    /// tension.
     pub fn record_forces(&self, encoder: &mut wgpu::CommandEncoder) {
-        self.record_pass(encoder, PassKind::Forces);
+        self.record_planned(encoder, |k| {
+            matches!(k, PassKind::SurfaceNormals | PassKind::Forces)
+        });
     }
 
     pub fn record_integrate(&self, encoder: &mut wgpu::CommandEncoder) {
@@ -483,6 +494,17 @@ impl Simulation {
             })
             .collect();
         Ok((lists, counts))
+    }
+
+    /// Surface normals of the sorted particles (surface tension only).
+    pub fn read_normals(&self, ctx: &GpuContext) -> Result<Option<Vec<[f32; 4]>>> {
+        match &self.data.normals {
+            Some(b) => Ok(Some(truncate(
+                read_buffer_as(&ctx.device, &ctx.queue, b)?,
+                self.particle_count(),
+            ))),
+            None => Ok(None),
+        }
     }
 
     /// The cell a position falls in, computed as the shaders do (the test oracle for the sort).

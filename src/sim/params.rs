@@ -53,7 +53,7 @@ impl Grid {
     }
 }
 
-/// Simulation constants, laid out as WGSL's `SimParams` (144 bytes).
+/// Simulation constants, laid out as WGSL's `SimParams` (160 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct SimParams {
@@ -91,6 +91,9 @@ pub struct SimParams {
     pub force_factor: f32,
     pub viscous_dt_limit: f32,
     pub min_dt: f32,
+    /// gamma of the surface tension (0 without).
+    pub surface_tension: f32,
+    pub _pad: [u32; 3],
 }
 
 /// Kernel normalisations (Müller et al. 2003).
@@ -122,6 +125,8 @@ pub struct Specialisation {
     pub boundary_particles: bool,
     /// `ADAPTIVE` in integrate.wgsl: the step size comes from the GPU clock.
     pub adaptive: bool,
+    /// Surface tension: forces is composed with surface_tension.wgsl after surface_normals.
+    pub surface_tension: bool,
 }
 
 impl Specialisation {
@@ -146,6 +151,7 @@ impl Specialisation {
             wall_density: matches!(effects.boundary, BoundaryMethod::Impulse(_)),
             boundary_particles: matches!(effects.boundary, BoundaryMethod::Particles(_)),
             adaptive: false,
+            surface_tension: effects.surface_tension.is_some(),
         }
     }
 }
@@ -220,6 +226,8 @@ impl SimParams {
                 _ => f32::MAX,
             },
             min_dt: scene.adaptive.map(|a| a.min_dt).unwrap_or(scene.dt),
+            surface_tension: effects.surface_tension.map(|t| t.gamma()).unwrap_or(0.0),
+            _pad: [0; 3],
         }
     }
 }
@@ -237,6 +245,6 @@ mod tests {
     #[test]
     fn layouts_match_wgsl() {
         assert_eq!(std::mem::size_of::<Particle>(), 48);
-        assert_eq!(std::mem::size_of::<SimParams>(), 144);
+        assert_eq!(std::mem::size_of::<SimParams>(), 160);
     }
 }

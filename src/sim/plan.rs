@@ -25,6 +25,7 @@ pub enum PassKind {
     /// The all-pairs ablation has no sort: the state is copied as it is.
     CopyUnsorted,
     Density,
+    SurfaceNormals,
     Forces,
     StepStats,
     TimeStep,
@@ -41,6 +42,7 @@ impl PassKind {
             PassKind::SortCells => "sort_cells",
             PassKind::CopyUnsorted => "copy",
             PassKind::Density => "density",
+            PassKind::SurfaceNormals => "surface_normals",
             PassKind::Forces => "forces",
             PassKind::StepStats => "step_stats",
             PassKind::TimeStep => "time_step",
@@ -176,6 +178,12 @@ impl Plan {
                 ),
             });
         }
+        if let Some(t) = effects.surface_tension {
+            forces.push(format!(
+                "surface tension: akinci (gamma = {}; cohesion + curvature)",
+                t.gamma()
+            ));
+        }
         let mut integrate = Vec::new();
         if let Some(g) = effects.gravity {
             integrate.push(format!("gravity {:?} m/s^2", g.acceleration));
@@ -212,6 +220,13 @@ impl Plan {
             }
         }
         passes.push(pass(PassKind::Density, "per particle", density));
+        if effects.surface_tension.is_some() {
+            passes.push(pass(
+                PassKind::SurfaceNormals,
+                "per particle",
+                vec!["surface normals n = h sum m/rho grad W_poly6 (for surface tension)".into()],
+            ));
+        }
         passes.push(pass(PassKind::Forces, "per particle", forces));
         if let Some(a) = scene.adaptive {
             passes.push(pass(
@@ -275,6 +290,12 @@ impl Plan {
             name: "scan levels",
             bytes: scan_bytes,
         });
+        if effects.surface_tension.is_some() {
+            buffers.push(BufferSpec {
+                name: "surface normals",
+                bytes: n * 16,
+            });
+        }
         if scene.adaptive.is_some() {
             buffers.push(BufferSpec {
                 name: "step stats",

@@ -4,7 +4,7 @@
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_bindings, boundary_source};
+use crate::sim::passes::{boundary_bindings, forces_source};
 use crate::sim::NeighbourSearch;
 
 pub struct Forces {
@@ -27,14 +27,18 @@ impl Forces {
             (3, StorageRead),
             (4, StorageReadWrite),
         ];
-        let extra = boundary_bindings(data);
+        let mut extra = boundary_bindings(data);
+        if let Some(normals) = &data.normals {
+            extra.push((9, normals));
+        }
         bindings.extend(extra.iter().map(|&(i, _)| (i, StorageRead)));
         let kernel = Kernel::with_bindings(
             device,
             "forces",
-            &boundary_source(
+            &forces_source(
                 include_str!("../../../shaders/forces.wgsl"),
                 spec.boundary_particles,
+                spec.surface_tension,
             ),
             &bindings,
             &[

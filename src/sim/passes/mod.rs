@@ -9,6 +9,7 @@ pub mod reorder;
 pub mod scan;
 pub mod sort_cells;
 pub mod step_stats;
+pub mod surface_normals;
 pub mod time_step;
 
 use crate::gpu::COMMON_WGSL;
@@ -35,6 +36,17 @@ pub(crate) fn boundary_source(pass: &str, boundary_particles: bool) -> String {
         include_str!("../../../shaders/boundary_none.wgsl")
     };
     format!("{COMMON_WGSL}\n{NEIGHBOURS_WGSL}\n{boundary}\n{pass}")
+}
+
+/// The forces pass's source: as `boundary_source`, plus the surface tension pair term (or one
+/// that adds nothing).
+pub(crate) fn forces_source(pass: &str, boundary_particles: bool, surface_tension: bool) -> String {
+    let tension = if surface_tension {
+        include_str!("../../../shaders/surface_tension.wgsl")
+    } else {
+        include_str!("../../../shaders/surface_tension_none.wgsl")
+    };
+    format!("{tension}\n{}", boundary_source(pass, boundary_particles))
 }
 
 /// The boundary particles' bindings (6: cell start, 7: cell count, 8: samples), when present.

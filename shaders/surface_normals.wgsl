@@ -1,0 +1,34 @@
+// Surface tension (Akinci et al. 2013), step 1: each particle's surface normal, the scaled
+// gradient of the smoothed colour field, n_i = h sum_j m / rho_j grad W_poly6(x_i - x_j). It is
+// near zero inside the fluid and points outwards at the surface.
+
+@group(0) @binding(1) var<storage, read> particles: array<Particle>;
+@group(0) @binding(4) var<storage, read_write> normals: array<vec4<f32>>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = linear_index(gid, nwg);
+    if (i >= params.particle_count) {
+        return;
+    }
+    let xi = particles[i].position;
+    let home = cell_coord(xi);
+    var n = vec3<f32>(0.0);
+    for (var dz = -1; dz <= 1; dz++) {
+        for (var dy = -1; dy <= 1; dy++) {
+            let range = row_range(home, dy, dz);
+            for (var j = range.start; j < range.end; j++) {
+                let r = xi - particles[j].position;
+                let r2 = dot(r, r);
+                if (j == i || r2 >= params.h2) {
+                    continue;
+                }
+                // grad W_poly6 = -6 * (315 / (64 pi h^9)) (h^2 - r^2)^2 r
+                let d = params.h2 - r2;
+                n += params.mass / particles[j].density * (-6.0 * params.poly6_coef * d * d) * r;
+            }
+        }
+    }
+    // The colour field rises into the fluid; its negative gradient points out of it.
+    normals[i] = vec4<f32>(-params.h * n, 0.0);
+}

@@ -1,0 +1,50 @@
+//! Surface tension step 1 (Akinci 2013): surface normals from the colour-field gradient.
+
+use crate::gpu::{Binding, Kernel};
+use crate::sim::data::SimData;
+use crate::sim::passes::neighbour_source;
+
+pub struct SurfaceNormals {
+    kernel: Kernel,
+    bind_group: wgpu::BindGroup,
+}
+
+impl SurfaceNormals {
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Option<Self> {
+        use Binding::*;
+        let normals = data.normals.as_ref()?;
+        let kernel = Kernel::new(
+            device,
+            "surface_normals",
+            &neighbour_source(include_str!("../../../shaders/surface_normals.wgsl")),
+            &[
+                Uniform,
+                StorageRead,
+                StorageRead,
+                StorageRead,
+                StorageReadWrite,
+            ],
+            &[],
+        );
+        let bind_group = kernel.bind(
+            device,
+            &[
+                &data.params,
+                &data.sorted,
+                &data.cell_start,
+                &data.cell_count,
+                normals,
+            ],
+        );
+        Some(Self { kernel, bind_group })
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
+        self.kernel.dispatch(
+            encoder,
+            &self.bind_group,
+            particles,
+            crate::gpu::WORKGROUP_SIZE,
+        );
+    }
+}
