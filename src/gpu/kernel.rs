@@ -143,6 +143,20 @@ impl Kernel {
     }
 }
 
+/// One pass's kernel tied to its buffers: what each pass module holds.
+pub struct BoundKernel {
+    pub kernel: Kernel,
+    pub bind_group: wgpu::BindGroup,
+}
+
+impl BoundKernel {
+    /// One dispatch over `invocations` threads in workgroups of `WORKGROUP_SIZE`.
+    pub fn dispatch(&self, encoder: &mut wgpu::CommandEncoder, invocations: u32) {
+        self.kernel
+            .dispatch(encoder, &self.bind_group, invocations, WORKGROUP_SIZE);
+    }
+}
+
 /// Workgroup counts (x, y) covering `invocations`, folded into a second dimension past the
 /// 65535-per-dimension limit. Shaders recover the linear index with `linear_index` in common.wgsl.
 pub fn dispatch_size(invocations: u32, workgroup_size: u32) -> (u32, u32) {

@@ -6,7 +6,7 @@ mod kernel;
 mod readback;
 
 pub use context::GpuContext;
-pub use kernel::{dispatch_size, Binding, Kernel, WORKGROUP_SIZE};
+pub use kernel::{dispatch_size, Binding, BoundKernel, Kernel, WORKGROUP_SIZE};
 pub use readback::{read_buffer, read_buffer_as, read_texture_rgba8};
 
 /// Shared WGSL: SPH kernels, the parameter block and grid helpers. Every pass is compiled with it.

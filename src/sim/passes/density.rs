@@ -1,15 +1,14 @@
 //! Density (W_poly6, plus the boundary's share: pseudo wall particle or boundary particles) and
 //! pressure from the equation of state.
 
-use crate::gpu::{Binding, Kernel};
+use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
 use crate::sim::passes::{boundary_bindings, boundary_source};
 use crate::sim::NeighbourSearch;
 
 pub struct Density {
-    kernel: Kernel,
-    bind_group: wgpu::BindGroup,
+    pass: BoundKernel,
 }
 
 impl Density {
@@ -50,15 +49,12 @@ impl Density {
         ];
         buffers.extend(extra);
         let bind_group = kernel.bind_numbered(device, &buffers);
-        Self { kernel, bind_group }
+        Self {
+            pass: BoundKernel { kernel, bind_group },
+        }
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
-        self.kernel.dispatch(
-            encoder,
-            &self.bind_group,
-            particles,
-            crate::gpu::WORKGROUP_SIZE,
-        );
+        self.pass.dispatch(encoder, particles);
     }
 }

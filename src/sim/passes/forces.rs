@@ -1,15 +1,14 @@
 //! Pressure force, the viscosity method and the boundary particles' forces into a per-particle
 //! acceleration.
 
-use crate::gpu::{Binding, Kernel};
+use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
 use crate::sim::passes::{boundary_bindings, forces_source};
 use crate::sim::NeighbourSearch;
 
 pub struct Forces {
-    kernel: Kernel,
-    bind_group: wgpu::BindGroup,
+    pass: BoundKernel,
 }
 
 impl Forces {
@@ -56,15 +55,12 @@ impl Forces {
         ];
         buffers.extend(extra);
         let bind_group = kernel.bind_numbered(device, &buffers);
-        Self { kernel, bind_group }
+        Self {
+            pass: BoundKernel { kernel, bind_group },
+        }
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
-        self.kernel.dispatch(
-            encoder,
-            &self.bind_group,
-            particles,
-            crate::gpu::WORKGROUP_SIZE,
-        );
+        self.pass.dispatch(encoder, particles);
     }
 }

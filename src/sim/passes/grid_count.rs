@@ -1,12 +1,11 @@
 //! Counting sort step 1: bin each particle into its cell with an atomic add.
 
-use crate::gpu::{Binding, Kernel};
+use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::passes::sph_source;
 
 pub struct GridCount {
-    kernel: Kernel,
-    bind_group: wgpu::BindGroup,
+    pass: BoundKernel,
 }
 
 impl GridCount {
@@ -35,17 +34,14 @@ impl GridCount {
                 &data.particle_rank,
             ],
         );
-        Self { kernel, bind_group }
+        Self {
+            pass: BoundKernel { kernel, bind_group },
+        }
     }
 
     /// Clears the per-cell counts, then counts.
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, data: &SimData, particles: u32) {
         encoder.clear_buffer(&data.cell_count, 0, None);
-        self.kernel.dispatch(
-            encoder,
-            &self.bind_group,
-            particles,
-            crate::gpu::WORKGROUP_SIZE,
-        );
+        self.pass.dispatch(encoder, particles);
     }
 }

@@ -1,13 +1,12 @@
 //! Gravity, symplectic Euler and the impulse box boundary; writes the next state.
 
 use crate::gpu::COMMON_WGSL;
-use crate::gpu::{Binding, Kernel};
+use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
 
 pub struct Integrate {
-    kernel: Kernel,
-    bind_group: wgpu::BindGroup,
+    pass: BoundKernel,
 }
 
 impl Integrate {
@@ -50,15 +49,12 @@ impl Integrate {
             ],
         );
         let bind_group = kernel.bind_numbered(device, &buffers);
-        Self { kernel, bind_group }
+        Self {
+            pass: BoundKernel { kernel, bind_group },
+        }
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
-        self.kernel.dispatch(
-            encoder,
-            &self.bind_group,
-            particles,
-            crate::gpu::WORKGROUP_SIZE,
-        );
+        self.pass.dispatch(encoder, particles);
     }
 }

@@ -1,12 +1,11 @@
 //! Counting sort step 3: scatter each particle to its cell's start plus its rank.
 
-use crate::gpu::{Binding, Kernel};
+use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::passes::sph_source;
 
 pub struct Reorder {
-    kernel: Kernel,
-    bind_group: wgpu::BindGroup,
+    pass: BoundKernel,
 }
 
 impl Reorder {
@@ -37,15 +36,12 @@ impl Reorder {
                 &data.sorted,
             ],
         );
-        Self { kernel, bind_group }
+        Self {
+            pass: BoundKernel { kernel, bind_group },
+        }
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
-        self.kernel.dispatch(
-            encoder,
-            &self.bind_group,
-            particles,
-            crate::gpu::WORKGROUP_SIZE,
-        );
+        self.pass.dispatch(encoder, particles);
     }
 }

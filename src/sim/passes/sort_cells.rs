@@ -1,12 +1,11 @@
 //! Counting sort step 4 (for deterministic runs): order each cell's particles by id.
 
-use crate::gpu::{Binding, Kernel};
+use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::passes::neighbour_source;
 
 pub struct SortCells {
-    kernel: Kernel,
-    bind_group: wgpu::BindGroup,
+    pass: BoundKernel,
 }
 
 impl SortCells {
@@ -28,11 +27,12 @@ impl SortCells {
                 &data.cell_count,
             ],
         );
-        Self { kernel, bind_group }
+        Self {
+            pass: BoundKernel { kernel, bind_group },
+        }
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, cells: u32) {
-        self.kernel
-            .dispatch(encoder, &self.bind_group, cells, crate::gpu::WORKGROUP_SIZE);
+        self.pass.dispatch(encoder, cells);
     }
 }

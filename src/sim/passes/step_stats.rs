@@ -1,12 +1,11 @@
 //! Adaptive time step, step 1: the largest speed and acceleration over all particles.
 
-use crate::gpu::{Binding, Kernel};
+use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::passes::sph_source;
 
 pub struct StepStats {
-    kernel: Kernel,
-    bind_group: wgpu::BindGroup,
+    pass: BoundKernel,
 }
 
 impl StepStats {
@@ -29,18 +28,15 @@ impl StepStats {
                 &adaptive.stats,
             ],
         );
-        Some(Self { kernel, bind_group })
+        Some(Self {
+            pass: BoundKernel { kernel, bind_group },
+        })
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, data: &SimData, particles: u32) {
         if let Some(adaptive) = &data.adaptive {
             encoder.clear_buffer(&adaptive.stats, 0, None);
         }
-        self.kernel.dispatch(
-            encoder,
-            &self.bind_group,
-            particles,
-            crate::gpu::WORKGROUP_SIZE,
-        );
+        self.pass.dispatch(encoder, particles);
     }
 }

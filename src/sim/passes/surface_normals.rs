@@ -1,12 +1,11 @@
 //! Surface tension step 1 (Akinci 2013): surface normals from the colour-field gradient.
 
-use crate::gpu::{Binding, Kernel};
+use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::passes::neighbour_source;
 
 pub struct SurfaceNormals {
-    kernel: Kernel,
-    bind_group: wgpu::BindGroup,
+    pass: BoundKernel,
 }
 
 impl SurfaceNormals {
@@ -36,15 +35,12 @@ impl SurfaceNormals {
                 normals,
             ],
         );
-        Some(Self { kernel, bind_group })
+        Some(Self {
+            pass: BoundKernel { kernel, bind_group },
+        })
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
-        self.kernel.dispatch(
-            encoder,
-            &self.bind_group,
-            particles,
-            crate::gpu::WORKGROUP_SIZE,
-        );
+        self.pass.dispatch(encoder, particles);
     }
 }
