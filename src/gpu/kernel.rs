@@ -150,6 +150,22 @@ pub struct BoundKernel {
 }
 
 impl BoundKernel {
+    /// Compiles `source` and binds each buffer at its number with its binding type: layout and
+    /// bind group from one list.
+    pub fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        source: &str,
+        entries: &[(u32, Binding, &wgpu::Buffer)],
+        constants: &[(&str, f64)],
+    ) -> Self {
+        let layout: Vec<(u32, Binding)> = entries.iter().map(|&(i, b, _)| (i, b)).collect();
+        let kernel = Kernel::with_bindings(device, label, source, &layout, constants);
+        let buffers: Vec<(u32, &wgpu::Buffer)> = entries.iter().map(|&(i, _, b)| (i, b)).collect();
+        let bind_group = kernel.bind_numbered(device, &buffers);
+        Self { kernel, bind_group }
+    }
+
     /// One dispatch over `invocations` threads in workgroups of `WORKGROUP_SIZE`.
     pub fn dispatch(&self, encoder: &mut wgpu::CommandEncoder, invocations: u32) {
         self.kernel

@@ -1,7 +1,7 @@
 //! Pressure force, the viscosity method and the boundary particles' forces into a per-particle
 //! acceleration.
 
-use crate::gpu::{Binding, BoundKernel, Kernel};
+use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
 use crate::sim::passes::{boundary_bindings, forces_source};
@@ -19,19 +19,18 @@ impl Forces {
         search: NeighbourSearch,
     ) -> Self {
         use Binding::*;
-        let mut bindings = vec![
-            (0, Uniform),
-            (1, StorageRead),
-            (2, StorageRead),
-            (3, StorageRead),
-            (4, StorageReadWrite),
+        let mut entries = vec![
+            (0, Uniform, &data.params),
+            (1, StorageRead, &data.sorted),
+            (2, StorageRead, &data.cell_start),
+            (3, StorageRead, &data.cell_count),
+            (4, StorageReadWrite, &data.acceleration),
         ];
-        let mut extra = boundary_bindings(data);
+        entries.extend(boundary_bindings(data));
         if let Some(normals) = &data.normals {
-            extra.push((9, normals));
+            entries.push((9, StorageRead, normals));
         }
-        bindings.extend(extra.iter().map(|&(i, _)| (i, StorageRead)));
-        let kernel = Kernel::with_bindings(
+        let pass = BoundKernel::new(
             device,
             "forces",
             &forces_source(
@@ -39,25 +38,14 @@ impl Forces {
                 spec.boundary_particles,
                 spec.surface_tension,
             ),
-            &bindings,
+            &entries,
             &[
                 ("ALL_PAIRS", search.all_pairs_constant()),
                 ("VISCOSITY", spec.viscosity as f64),
                 ("PRESSURE_FORM", spec.pressure_form as f64),
             ],
         );
-        let mut buffers = vec![
-            (0, &data.params),
-            (1, &data.sorted),
-            (2, &data.cell_start),
-            (3, &data.cell_count),
-            (4, &data.acceleration),
-        ];
-        buffers.extend(extra);
-        let bind_group = kernel.bind_numbered(device, &buffers);
-        Self {
-            pass: BoundKernel { kernel, bind_group },
-        }
+        Self { pass }
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {

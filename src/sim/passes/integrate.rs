@@ -1,7 +1,7 @@
 //! Gravity, symplectic Euler and the impulse box boundary; writes the next state.
 
 use crate::gpu::COMMON_WGSL;
-use crate::gpu::{Binding, BoundKernel, Kernel};
+use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
 
@@ -22,36 +22,26 @@ impl Integrate {
             "{COMMON_WGSL}\n{clock_source}\n{}",
             include_str!("../../../shaders/integrate.wgsl")
         );
-        let mut bindings = vec![
-            (0, Uniform),
-            (1, StorageRead),
-            (2, StorageRead),
-            (3, StorageReadWrite),
-        ];
-        let mut buffers = vec![
-            (0, &data.params),
-            (1, &data.sorted),
-            (2, &data.acceleration),
-            (3, &data.particles),
+        let mut entries = vec![
+            (0, Uniform, &data.params),
+            (1, StorageRead, &data.sorted),
+            (2, StorageRead, &data.acceleration),
+            (3, StorageReadWrite, &data.particles),
         ];
         if let Some(clock) = clock {
-            bindings.push((4, StorageRead));
-            buffers.push((4, clock));
+            entries.push((4, StorageRead, clock));
         }
-        let kernel = Kernel::with_bindings(
+        let pass = BoundKernel::new(
             device,
             "integrate",
             &source,
-            &bindings,
+            &entries,
             &[
                 ("GRAVITY", spec.gravity as u32 as f64),
                 ("ADAPTIVE", clock.is_some() as u32 as f64),
             ],
         );
-        let bind_group = kernel.bind_numbered(device, &buffers);
-        Self {
-            pass: BoundKernel { kernel, bind_group },
-        }
+        Self { pass }
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {

@@ -50,9 +50,16 @@ pub(crate) fn forces_source(pass: &str, boundary_particles: bool, surface_tensio
 }
 
 /// The boundary particles' bindings (6: cell start, 7: cell count, 8: samples), when present.
-pub(crate) fn boundary_bindings(data: &crate::sim::data::SimData) -> Vec<(u32, &wgpu::Buffer)> {
+pub(crate) fn boundary_bindings(
+    data: &crate::sim::data::SimData,
+) -> Vec<(u32, crate::gpu::Binding, &wgpu::Buffer)> {
+    use crate::gpu::Binding::StorageRead;
     match &data.boundary {
-        Some(b) => vec![(6, &b.cell_start), (7, &b.cell_count), (8, &b.samples)],
+        Some(b) => vec![
+            (6, StorageRead, &b.cell_start),
+            (7, StorageRead, &b.cell_count),
+            (8, StorageRead, &b.samples),
+        ],
         None => vec![],
     }
 }
