@@ -157,6 +157,9 @@ impl FrameStepper {
 pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
     let outputs = options.outputs;
     let out = &options.out_dir;
+    // The simulation first: a scene too large for the adapter fails before any file exists.
+    let start = Instant::now();
+    let mut stepper = FrameStepper::new(ctx, scene)?;
     make_dir(out)?;
     for (wanted, sub) in [
         (outputs.png, "frames"),
@@ -168,8 +171,6 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         }
     }
 
-    let start = Instant::now();
-    let mut stepper = FrameStepper::new(ctx, scene)?;
     let renderer = outputs.any_image().then(|| Renderer::new(ctx, scene));
     let mut gif = match outputs.gif {
         true => Some(GifWriter::create(

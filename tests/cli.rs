@@ -301,3 +301,27 @@ fn plan_is_printed_without_simulating_and_in_every_run_log() {
         "{log}"
     );
 }
+
+#[test]
+fn a_scene_too_large_for_the_adapter_is_rejected_before_anything_is_allocated_or_written() {
+    // 200 x 320 x 200 = 12.8 million particles: 614 MB of particle state, beyond lavapipe's
+    // 128 MiB storage-binding limit (and most GPUs').
+    let text = tiny_scene_text().replace("spacing = 0.02", "spacing = 0.0005");
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("huge.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("out");
+    let result = wgsph(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("particles fit") && stderr.contains("12800000"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "output written for a scene that cannot run");
+}
