@@ -32,6 +32,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let outward = ((x < lo) & (v < vec3<f32>(0.0))) | ((x > hi) & (v > vec3<f32>(0.0)));
     v = select(v, -params.restitution * v, outward);
     x = clamp(x, lo, hi);
+    obstacle_guard(&x, &v);
 
     p.position = x;
     p.velocity = v;

@@ -325,3 +325,12 @@ fn a_scene_too_large_for_the_adapter_is_rejected_before_anything_is_allocated_or
     );
     assert!(!out.exists(), "output written for a scene that cannot run");
 }
+
+#[test]
+fn an_obstacle_without_boundary_particles_is_rejected() {
+    let text = format!(
+        "{}\n[[obstacle]]\nmin = [0.15, 0.0, 0.0]\nmax = [0.2, 0.05, 0.1]\n",
+        tiny_scene_text()
+    );
+    assert_rejected(&text, &["bad.toml", "obstacle[0]", "particles"]);
+}

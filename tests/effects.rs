@@ -184,3 +184,64 @@ fn zero_strength_effects_equal_absent_ones_and_present_ones_matter() {
         "gravity changed nothing"
     );
 }
+
+#[test]
+fn obstacles_are_sampled_kept_free_of_fluid_and_not_entered() {
+    use wgsph::scene::{Aabb, BoundaryMethod, ParticleBoundary};
+    let mut scene = load_scene("tests/scenes/tiny.toml");
+    scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
+        friction: 0.0,
+        volume_scale: None,
+    });
+    // A block on the floor in the path of the collapsing column, and one cutting into it.
+    scene.obstacles = vec![
+        Aabb {
+            min: glam::Vec3::new(0.18, 0.0, 0.0),
+            max: glam::Vec3::new(0.22, 0.06, 0.1),
+        },
+        Aabb {
+            min: glam::Vec3::new(0.0, 0.0, 0.0),
+            max: glam::Vec3::new(0.04, 0.04, 0.1),
+        },
+    ];
+    let plan = plan_of(&scene);
+    assert!(plan.applies("obstacle"), "{plan}");
+    assert!(plan.buffers.iter().any(|b| b.name == "obstacles"));
+    let without = {
+        let mut s = scene.clone();
+        s.obstacles.clear();
+        plan_of(&s)
+    };
+    assert!(without.buffers.iter().all(|b| b.name != "obstacles"));
+    let inside = |p: &Particle| {
+        scene.obstacles.iter().any(|b| {
+            let x = glam::Vec3::from(p.position);
+            x.cmpgt(b.min).all() && x.cmplt(b.max).all()
+        })
+    };
+    let ctx = gpu();
+    let mut sim = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
+    let initial = sim.read_particles(&ctx).unwrap();
+    assert!(
+        initial.iter().all(|p| !inside(p)),
+        "fluid was created inside an obstacle"
+    );
+    assert!(
+        initial.len() < 5 * 8 * 5,
+        "the obstacle cut nothing out of the block"
+    );
+    let mut reached = false;
+    for _ in 0..6 {
+        sim.step(&ctx, 25);
+        let after = sim.read_particles(&ctx).unwrap();
+        assert_finite_and_inside(&scene, &after);
+        let through = after.iter().filter(|p| inside(p)).count();
+        assert_eq!(through, 0, "{through} particles are inside an obstacle");
+        // The front reaches the floor block (whose face, less the wall margin, is at x = 0.17)
+        // and, by the check above, does not enter it.
+        let front = after.iter().map(|p| p.position[0]).fold(0.0f32, f32::max);
+        println!("front at x = {front}");
+        reached |= front > 0.165;
+    }
+    assert!(reached, "the flow never reached the floor block");
+}

@@ -207,7 +207,8 @@ pub struct Gravity {
 pub enum BoundaryMethod {
     /// The paper's: impulse collisions with damping plus a pseudo wall particle in the density.
     Impulse(ImpulseBoundary),
-    /// Akinci et al. 2012: the walls sampled with boundary particles, each with its own volume, contributing to density and pressure force, with friction
+    /// Akinci et al. 2012: the walls (and `[[obstacle]]` boxes) sampled with boundary particles,
+    /// each with its own volume, contributing to density and pressure force, with friction
     /// through a viscosity term.
     Particles(ParticleBoundary),
 }

@@ -29,6 +29,9 @@ struct RawScene {
     particles: RawParticles,
     #[serde(rename = "fluid")]
     fluids: Vec<RawFluid>,
+    /// Static boxes inside the domain (need `[boundary] method = "particles"`).
+    #[serde(rename = "obstacle", default)]
+    obstacles: Vec<RawBox>,
     material: RawMaterial,
     // Effect tables are typed in a second step, so errors can name the method.
     pressure: Option<toml::Value>,
@@ -241,6 +244,8 @@ pub struct Scene {
     pub spacing: f32,
     pub kernel_radius: f32,
     pub fluids: Vec<FluidBlock>,
+    /// Static boxes sampled with boundary particles; no fluid is created in or next to them.
+    pub obstacles: Vec<Aabb>,
     pub material: Material,
     pub effects: Effects,
     /// The fixed step, or with `adaptive` the largest step.
@@ -252,6 +257,9 @@ pub struct Scene {
     pub render: RenderSettings,
     pub outputs: Outputs,
 }
+
+/// Obstacle boxes a scene may hold.
+pub const MAX_OBSTACLES: usize = 16;
 
 /// The largest image side we accept; larger textures exceed common adapter limits.
 pub const MAX_IMAGE_SIDE: u32 = 8192;
@@ -595,6 +603,24 @@ impl Validator<'_> {
             rest_density: self.positive("material.rest_density", raw.material.rest_density)?,
         };
         let effects = self.effects(&raw)?;
+        let mut obstacles = Vec::new();
+        for (i, raw_box) in raw.obstacles.iter().enumerate() {
+            let key = format!("obstacle[{i}]");
+            let b = self.aabb(&key, raw_box)?;
+            if !(b.min.cmpge(domain.min).all() && b.max.cmple(domain.max).all()) {
+                return Err(self.invalid(&key, "lies outside the domain"));
+            }
+            if !matches!(effects.boundary, BoundaryMethod::Particles(_)) {
+                return Err(self.invalid(
+                    &key,
+                    "needs boundary particles: set [boundary] method = \"particles\"",
+                ));
+            }
+            if obstacles.len() == MAX_OBSTACLES {
+                return Err(self.invalid(&key, format!("at most {MAX_OBSTACLES} obstacles")));
+            }
+            obstacles.push(b);
+        }
 
         let dt = self.positive("time.dt", raw.time.dt)?;
         let duration = self.non_negative("time.duration", raw.time.duration)?;
@@ -707,6 +733,7 @@ impl Validator<'_> {
             spacing,
             kernel_radius,
             fluids,
+            obstacles,
             material,
             effects,
             dt,

@@ -65,12 +65,15 @@ fn sample_box_faces(b: &Aabb, spacing: f64, extend: f64, out: &mut Vec<DVec3>) {
 }
 
 /// All boundary sample positions of a scene: the domain walls, extended by one kernel radius
-/// so edges and corners are covered.
+/// so edges and corners are covered, and the obstacle boxes' faces.
 pub fn sample_positions(scene: &Scene) -> Vec<DVec3> {
     let s = scene.spacing as f64;
     let h = scene.kernel_radius as f64;
     let mut out = Vec::new();
     sample_box_faces(&scene.domain, s, h, &mut out);
+    for obstacle in &scene.obstacles {
+        sample_box_faces(obstacle, s, 0.0, &mut out);
+    }
     // Faces meeting at an edge share the samples on it: keep one of each.
     out.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
     out.dedup_by(|a, b| (*a - *b).length() < 1e-6 * s);
@@ -187,6 +190,14 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
         cell_count,
         volume_scale: scale as f32,
     })
+}
+
+/// Whether a point lies inside an obstacle or closer than `margin` to one.
+pub fn in_obstacle(scene: &Scene, p: Vec3, margin: f32) -> bool {
+    scene
+        .obstacles
+        .iter()
+        .any(|b| p.cmpgt(b.min - margin).all() && p.cmplt(b.max + margin).all())
 }
 
 #[cfg(test)]

@@ -31,6 +31,8 @@ pub struct SimData {
     pub adaptive: Option<AdaptiveBuffers>,
     /// Surface normals, when the scene has surface tension.
     pub normals: Option<wgpu::Buffer>,
+    /// Obstacle boxes (min, max as vec4 pairs) for the integrate guard, when the scene has any.
+    pub obstacles: Option<wgpu::Buffer>,
 }
 
 pub struct AdaptiveBuffers {
@@ -111,6 +113,7 @@ impl SimData {
         params: &SimParams,
         particles: &[Particle],
         boundary: Option<&crate::sim::boundary::BoundarySamples>,
+        obstacles: &[crate::scene::Aabb],
     ) -> Self {
         let device = &ctx.device;
         let size = |name| plan.buffer_bytes(name);
@@ -156,6 +159,16 @@ impl SimData {
             cell_count: storage(device, "cell count", size("cell count"), U::empty()),
             cell_start: storage(device, "cell start", size("cell start"), U::empty()),
             scan_levels,
+            obstacles: (!obstacles.is_empty()).then(|| {
+                let boxes: Vec<[f32; 4]> = obstacles
+                    .iter()
+                    .flat_map(|b| [b.min.extend(0.0).to_array(), b.max.extend(0.0).to_array()])
+                    .collect();
+                let buffer = storage(device, "obstacles", size("obstacles"), U::empty());
+                ctx.queue
+                    .write_buffer(&buffer, 0, bytemuck::cast_slice(&boxes));
+                buffer
+            }),
             normals: plan.specialisation.surface_tension.then(|| {
                 storage(
                     device,

@@ -19,6 +19,9 @@ pub fn lattice_particles(scene: &Scene) -> Vec<Particle> {
             for j in 0..counts[1] {
                 for i in 0..counts[0] {
                     let p = block.region.min + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * s;
+                    if crate::sim::boundary::in_obstacle(scene, p, 0.25 * s) {
+                        continue;
+                    }
                     let id = particles.len() as u32;
                     particles.push(Particle::new(id, p.into(), block.velocity.into()));
                 }
@@ -28,8 +31,12 @@ pub fn lattice_particles(scene: &Scene) -> Vec<Particle> {
     particles
 }
 
-/// Number of particles the scene's blocks hold, without building them.
+/// Number of particles the scene's blocks hold, without building them (unless obstacles cut
+/// into the blocks).
 pub fn lattice_particle_count(scene: &Scene) -> u64 {
+    if !scene.obstacles.is_empty() {
+        return lattice_particles(scene).len() as u64;
+    }
     let s = scene.spacing;
     scene
         .fluids

@@ -146,7 +146,14 @@ impl Simulation {
         let params = SimParams::new(scene, grid, particles.len() as u32, mass);
         let samples = boundary::boundary_samples(scene, grid);
         let plan = Self::plan_with(scene, particles.len() as u64, options, samples.as_ref());
-        let data = SimData::new(ctx, &plan, &params, particles, samples.as_ref());
+        let data = SimData::new(
+            ctx,
+            &plan,
+            &params,
+            particles,
+            samples.as_ref(),
+            &scene.obstacles,
+        );
         let device = &ctx.device;
         let spec = plan.specialisation;
         Ok(Self {

@@ -217,6 +217,12 @@ impl Plan {
                     }
                 ));
                 integrate.push("boundary particles: guard clamp into the box".to_string());
+                if !scene.obstacles.is_empty() {
+                    integrate.push(format!(
+                        "guard clamp out of {} obstacle box(es)",
+                        scene.obstacles.len()
+                    ));
+                }
             }
         }
         passes.push(pass(PassKind::Density, "per particle", density));
@@ -290,6 +296,12 @@ impl Plan {
             name: "scan levels",
             bytes: scan_bytes,
         });
+        if !scene.obstacles.is_empty() {
+            buffers.push(BufferSpec {
+                name: "obstacles",
+                bytes: scene.obstacles.len() as u64 * 32,
+            });
+        }
         if effects.surface_tension.is_some() {
             buffers.push(BufferSpec {
                 name: "surface normals",

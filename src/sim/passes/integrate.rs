@@ -18,8 +18,12 @@ impl Integrate {
             Some(_) => include_str!("../../../shaders/clock_binding.wgsl"),
             None => include_str!("../../../shaders/clock_none.wgsl"),
         };
+        let obstacle_source = match &data.obstacles {
+            Some(_) => include_str!("../../../shaders/obstacles_guard.wgsl"),
+            None => include_str!("../../../shaders/obstacles_none.wgsl"),
+        };
         let source = format!(
-            "{COMMON_WGSL}\n{clock_source}\n{}",
+            "{COMMON_WGSL}\n{clock_source}\n{obstacle_source}\n{}",
             include_str!("../../../shaders/integrate.wgsl")
         );
         let mut entries = vec![
@@ -30,6 +34,9 @@ impl Integrate {
         ];
         if let Some(clock) = clock {
             entries.push((4, StorageRead, clock));
+        }
+        if let Some(obstacles) = &data.obstacles {
+            entries.push((5, StorageRead, obstacles));
         }
         let pass = BoundKernel::new(
             device,

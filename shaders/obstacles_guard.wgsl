@@ -1,0 +1,41 @@
+// Composed into integrate when the scene has obstacle boxes: like the box clamp, a guard that
+// puts a particle that got into an obstacle (grown by the wall margin) back on its nearest face
+// and stops its motion into the obstacle. The boundary particles do the real work.
+
+@group(0) @binding(5) var<storage, read> obstacles: array<vec4<f32>>;
+
+fn obstacle_guard(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) {
+    let count = arrayLength(&obstacles) / 2u;
+    for (var k = 0u; k < count; k++) {
+        let lo = obstacles[2u * k].xyz - vec3<f32>(params.wall_margin);
+        let hi = obstacles[2u * k + 1u].xyz + vec3<f32>(params.wall_margin);
+        let p = *x;
+        if (!(all(p > lo) && all(p < hi))) {
+            continue;
+        }
+        let to_lo = p - lo;
+        let to_hi = hi - p;
+        var axis = 0u;
+        var low_face = true;
+        var best = to_lo.x;
+        for (var a = 0u; a < 3u; a++) {
+            if (to_lo[a] < best) {
+                best = to_lo[a];
+                axis = a;
+                low_face = true;
+            }
+            if (to_hi[a] < best) {
+                best = to_hi[a];
+                axis = a;
+                low_face = false;
+            }
+        }
+        if (low_face) {
+            (*x)[axis] = lo[axis];
+            (*v)[axis] = min((*v)[axis], 0.0);
+        } else {
+            (*x)[axis] = hi[axis];
+            (*v)[axis] = max((*v)[axis], 0.0);
+        }
+    }
+}
