@@ -7,15 +7,11 @@
 @group(0) @binding(8) var<storage, read> boundary_samples: array<vec4<f32>>;
 
 fn boundary_row(home: vec3<i32>, dy: i32, dz: i32) -> CellRange {
-    let y = home.y + dy;
-    let z = home.z + dz;
-    let dims = vec3<i32>(params.grid_dims);
-    if (y < 0 || y >= dims.y || z < 0 || z >= dims.z) {
+    let row = row_cells(home, dy, dz);
+    if (!row.valid) {
         return CellRange(0u, 0u);
     }
-    let first = cell_index(vec3<i32>(max(home.x - 1, 0), y, z));
-    let last = cell_index(vec3<i32>(min(home.x + 1, dims.x - 1), y, z));
-    return CellRange(boundary_start[first], boundary_start[last] + boundary_count[last]);
+    return CellRange(boundary_start[row.first], boundary_start[row.last] + boundary_count[row.last]);
 }
 
 // rho_i += sum_b psi_b W(x_i - x_b).

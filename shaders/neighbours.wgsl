@@ -11,16 +11,30 @@ struct CellRange {
     end: u32,
 }
 
-fn row_range(home: vec3<i32>, dy: i32, dz: i32) -> CellRange {
+// The first and last cell of the row (dy, dz) around `home`, clipped to the grid; `valid` is
+// false when the row lies outside it. Shared by every grid the cells index (fluid, boundary).
+struct RowCells {
+    valid: bool,
+    first: u32,
+    last: u32,
+}
+
+fn row_cells(home: vec3<i32>, dy: i32, dz: i32) -> RowCells {
     let y = home.y + dy;
     let z = home.z + dz;
     let dims = vec3<i32>(params.grid_dims);
     if (y < 0 || y >= dims.y || z < 0 || z >= dims.z) {
+        return RowCells(false, 0u, 0u);
+    }
+    let first = cell_index(vec3<i32>(max(home.x - 1, 0), y, z));
+    let last = cell_index(vec3<i32>(min(home.x + 1, dims.x - 1), y, z));
+    return RowCells(true, first, last);
+}
+
+fn row_range(home: vec3<i32>, dy: i32, dz: i32) -> CellRange {
+    let row = row_cells(home, dy, dz);
+    if (!row.valid) {
         return CellRange(0u, 0u);
     }
-    let x0 = max(home.x - 1, 0);
-    let x1 = min(home.x + 1, dims.x - 1);
-    let first = cell_index(vec3<i32>(x0, y, z));
-    let last = cell_index(vec3<i32>(x1, y, z));
-    return CellRange(cell_start[first], cell_start[last] + cell_count[last]);
+    return CellRange(cell_start[row.first], cell_start[row.last] + cell_count[row.last]);
 }
