@@ -45,6 +45,29 @@ fn reference_for(sim: &Simulation, particles: &[Particle]) -> ReferenceSolver {
     ReferenceSolver::new(sim.params, sim.plan.specialisation, particles)
 }
 
+/// Asserts every GPU acceleration lies within 1e-6 of the reference's conditioned term scale
+/// (see the bounds above) and prints the worst ratio.
+fn assert_accelerations_match(
+    gpu_accel: &[[f32; 4]],
+    gpu_sorted: &[Particle],
+    reference: &ReferenceSolver,
+    seed: u64,
+    label: &str,
+) {
+    let mut worst = 0.0f64;
+    for (i, (g, r)) in gpu_accel.iter().zip(&reference.acceleration).enumerate() {
+        let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
+        let err = (g - *r).length() / reference.acceleration_scale[i].max(1e-12);
+        assert!(
+            err < 1e-6,
+            "seed {seed}: {label}: acceleration of {} off by {err:e} of its scale",
+            gpu_sorted[i].id
+        );
+        worst = worst.max(err);
+    }
+    println!("{label}: worst acceleration error {worst:.2e} of the term-magnitude scale");
+}
+
 fn seed() -> u64 {
     let seed = Rng::seed_from_env();
     println!("seed {seed} (rerun with WGSPH_SEED={seed})");
@@ -235,19 +258,7 @@ fn forces_match_the_reference_on_the_same_input() {
         // The GPU's own density and pressure go in, so only the force stage is compared.
         reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
         reference.forces();
-        let mut worst = 0.0f64;
-        for (i, (g, r)) in gpu_accel.iter().zip(&reference.acceleration).enumerate() {
-            let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
-            let scale = reference.acceleration_scale[i].max(1e-12);
-            let err = (g - *r).length() / scale;
-            assert!(
-                err < 1e-6,
-                "seed {seed}: {label}: acceleration of {} off by {err:e} of its scale",
-                gpu_sorted[i].id
-            );
-            worst = worst.max(err);
-        }
-        println!("{label}: worst acceleration error {worst:.2e} of the term-magnitude scale");
+        assert_accelerations_match(&gpu_accel, &gpu_sorted, &reference, seed, &label);
     }
 }
 
@@ -374,15 +385,13 @@ fn boundary_particles_match_the_reference() {
     let gpu_accel = sim.read_acceleration(&ctx).unwrap();
     reference.sorted = gpu_density.iter().map(RefParticle::from).collect();
     reference.forces();
-    for (i, (g, r)) in gpu_accel.iter().zip(&reference.acceleration).enumerate() {
-        let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
-        let err = (g - *r).length() / reference.acceleration_scale[i].max(1e-12);
-        assert!(
-            err < 1e-6,
-            "seed {seed}: acceleration of {} off by {err:e}",
-            gpu_density[i].id
-        );
-    }
+    assert_accelerations_match(
+        &gpu_accel,
+        &gpu_density,
+        &reference,
+        seed,
+        "boundary particles",
+    );
 }
 
 /// Surface tension (Akinci 2013): the normals and the cohesion and curvature terms against the
@@ -422,16 +431,5 @@ fn surface_tension_matches_the_reference() {
         .map(|n| Vec3::new(n[0], n[1], n[2]).as_dvec3())
         .collect();
     reference.forces();
-    let mut worst = 0.0f64;
-    for (i, (g, r)) in gpu_accel.iter().zip(&reference.acceleration).enumerate() {
-        let g = Vec3::new(g[0], g[1], g[2]).as_dvec3();
-        let err = (g - *r).length() / reference.acceleration_scale[i].max(1e-12);
-        worst = worst.max(err);
-        assert!(
-            err < 1e-6,
-            "seed {seed}: acceleration of {} off by {err:e}",
-            gpu_sorted[i].id
-        );
-    }
-    println!("surface tension: worst acceleration error {worst:.2e} of the term-magnitude scale");
+    assert_accelerations_match(&gpu_accel, &gpu_sorted, &reference, seed, "surface tension");
 }
