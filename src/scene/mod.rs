@@ -300,11 +300,6 @@ impl Scene {
         (frame as f64 / self.frame_rate as f64 / self.dt as f64).round() as u64
     }
 
-    /// Steps between output frames `frame - 1` and `frame`.
-    pub fn steps_before_frame(&self, frame: u32) -> u32 {
-        (self.steps_until_frame(frame) - self.steps_until_frame(frame.saturating_sub(1))) as u32
-    }
-
     /// Overrides the image size (the CLI's `--size`).
     pub fn set_image_size(&mut self, width: u32, height: u32) -> Result<()> {
         let validator = Validator {

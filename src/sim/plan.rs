@@ -348,10 +348,6 @@ impl Plan {
         }
     }
 
-    pub fn has_pass(&self, kind: PassKind) -> bool {
-        self.passes.iter().any(|p| p.kind == kind)
-    }
-
     /// Whether any pass applies something whose description contains `word`.
     pub fn applies(&self, word: &str) -> bool {
         self.passes
