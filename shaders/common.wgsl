@@ -44,9 +44,9 @@ struct SimParams {
     viscous_dt_limit: f32,
     min_dt: f32,
     surface_tension: f32,
+    damping_rate: f32,
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
 }
 
 // The clock of an adaptive run (src/sim/params.rs `Clock`).

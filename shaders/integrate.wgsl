@@ -1,9 +1,11 @@
-// Gravity (when the scene has it), symplectic Euler integration and the paper's box boundary: a particle that leaves the
+// Gravity (when the scene has it), the settling phase's damping, symplectic Euler integration and the paper's box boundary: a particle that leaves the
 // box (shrunk by wall_margin) is put back on it and its outward velocity reflected with damping.
 
 override GRAVITY: bool = true;
 // Adaptive runs take the step size from the GPU clock (binding 4).
 override ADAPTIVE: bool = false;
+// The [damping] settling phase (its rate is zero once the phase is over).
+override DAMPING: bool = false;
 
 @group(0) @binding(1) var<storage, read> sorted: array<Particle>;
 @group(0) @binding(2) var<storage, read> acceleration: array<vec4<f32>>;
@@ -25,6 +27,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         a += params.gravity;
     }
     var v = p.velocity + dt * a;
+    if (DAMPING) {
+        v *= exp(-params.damping_rate * dt);
+    }
     var x = p.position + dt * v;
 
     let lo = params.domain_min + vec3<f32>(params.wall_margin);

@@ -185,6 +185,17 @@ fn negative_spacing_is_rejected() {
 }
 
 #[test]
+fn bad_damping_is_rejected() {
+    let text = format!(
+        "{}\n[damping]\nrate = -1.0\nuntil = 0.5\n",
+        tiny_scene_text()
+    );
+    assert_rejected(&text, &["bad.toml", "damping.rate", "zero or positive"]);
+    let text = format!("{}\n[damping]\nrate = 10.0\n", tiny_scene_text());
+    assert_rejected(&text, &["bad.toml", "damping", "until"]);
+}
+
+#[test]
 fn fluid_block_outside_the_domain_is_rejected() {
     let text = tiny_scene_text().replace("max = [0.1, 0.16, 0.1]", "max = [0.1, 0.16, 0.5]");
     assert_rejected(&text, &["bad.toml", "fluid[0]", "outside the domain"]);
@@ -278,7 +289,7 @@ fn plan_is_printed_without_simulating_and_in_every_run_log() {
         assert!(plan.contains(pass), "plan lacks {pass}:\n{plan}");
     }
     assert!(
-        plan.contains("gravity") && !plan.contains("viscosity"),
+        plan.contains("gravity") && plan.contains("damping") && !plan.contains("surface tension"),
         "{plan}"
     );
     assert!(!out.exists(), "--plan simulated and wrote output");

@@ -5,7 +5,9 @@
 mod common;
 
 use common::*;
-use wgsph::scene::{ArtificialViscosity, Gravity, MullerViscosity, Viscosity, XsphViscosity};
+use wgsph::scene::{
+    ArtificialViscosity, Damping, Gravity, MullerViscosity, Viscosity, XsphViscosity,
+};
 use wgsph::sim::init::lattice_particle_count;
 use wgsph::sim::plan::{PassKind, Plan};
 use wgsph::{Particle, Scene, SimOptions, Simulation};
@@ -77,8 +79,8 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
 
 #[test]
 fn a_scene_without_viscosity_plans_no_viscosity_and_no_buffer_for_it() {
-    let scene = load_scene("scenes/hydrostatic_tank.toml");
-    assert!(scene.effects.viscosity.is_none());
+    let mut scene = load_scene("scenes/hydrostatic_tank.toml");
+    scene.effects.viscosity = None;
     let plan = plan_of(&scene);
     assert!(!plan.applies("viscosity"), "{plan}");
     assert_eq!(
@@ -183,6 +185,55 @@ fn zero_strength_effects_equal_absent_ones_and_present_ones_matter() {
         largest_difference(&absent, &without) > 1e-3,
         "gravity changed nothing"
     );
+}
+
+#[test]
+fn damping_is_planned_only_when_named_and_stops_at_its_end() {
+    let base = load_scene("tests/scenes/tiny.toml");
+    assert!(base.effects.damping.is_none());
+    let plan = plan_of(&base);
+    assert!(
+        !plan.applies("damping") && !plan.specialisation.damping,
+        "{plan}"
+    );
+    let with = |rate: f32, until: f32| {
+        let mut scene = base.clone();
+        scene.effects.damping = Some(Damping { rate, until });
+        scene
+    };
+    let damped = with(50.0, 1.0);
+    let damped_plan = plan_of(&damped);
+    assert!(
+        damped_plan.applies("damping: velocities decay at 50 /s"),
+        "{damped_plan}"
+    );
+    assert_eq!(damped_plan.buffers, plan.buffers, "damping needs no buffer");
+
+    let energy = |particles: &[Particle]| particles.iter().map(|p| p.speed().powi(2)).sum::<f32>();
+    let free = run(&base, STEPS);
+    let d = largest_difference(&run(&with(0.0, 1.0), STEPS), &free);
+    assert!(d < 1e-6, "damping at rate 0 moved particles by {d} m");
+    let d = largest_difference(&run(&with(50.0, 0.0), STEPS), &free);
+    assert!(
+        d < 1e-6,
+        "damping that ended at t = 0 moved particles by {d} m"
+    );
+    let slowed = run(&damped, STEPS);
+    assert!(
+        energy(&slowed) < 0.5 * energy(&free),
+        "damping at 50 /s did not slow the flow: {} vs {}",
+        energy(&slowed),
+        energy(&free)
+    );
+
+    // A phase that ends mid-run: the first call is damped, the second is free again.
+    let ctx = gpu();
+    let scene = with(50.0, STEPS as f32 * base.dt);
+    let mut sim = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
+    sim.step(&ctx, STEPS);
+    assert!(sim.params.damping_rate > 0.0);
+    sim.step(&ctx, 1);
+    assert_eq!(sim.params.damping_rate, 0.0, "damping outlived its phase");
 }
 
 #[test]

@@ -111,9 +111,9 @@ fn a_moved_camera_is_caught() {
 
 #[test]
 fn a_changed_physics_parameter_is_caught() {
-    let mut scene = golden_scene("hydrostatic_tank");
+    let mut scene = golden_scene("dam_break");
     scene.effects.pressure.scale_stiffness(1.1);
-    assert_caught("hydrostatic_tank", scene, "stiffness raised by 10%");
+    assert_caught("dam_break", scene, "stiffness raised by 10%");
 }
 
 /// The CLI end to end: a changed viscosity makes `wgsph check` exit 1, name each frame with its

@@ -133,7 +133,7 @@ impl ReferenceSolver {
     /// each term for the error scale.
     fn boundary_acceleration(&self, p: &RefParticle) -> (DVec3, f64) {
         let h = self.h();
-        let spiky = crate::sim::params::spiky_grad_coef(h);
+        let spiky = self.params.spiky_grad_coef as f64;
         let lap = crate::sim::params::visc_laplacian_coef(h);
         let rho0 = self.params.rest_density as f64;
         let friction = self.params.boundary_friction as f64;
@@ -307,7 +307,7 @@ impl ReferenceSolver {
         let strength = self.params.viscosity_strength as f64;
         let dt = self.params.dt as f64;
         let c = self.params.speed_of_sound as f64;
-        let spiky = crate::sim::params::spiky_grad_coef(h);
+        let spiky = self.params.spiky_grad_coef as f64;
         let lap = crate::sim::params::visc_laplacian_coef(h);
         let mut acceleration = Vec::with_capacity(self.sorted.len());
         let mut scale = Vec::with_capacity(self.sorted.len());
@@ -387,7 +387,8 @@ impl ReferenceSolver {
         self.acceleration_scale = scale;
     }
 
-    /// Gravity, symplectic Euler and the impulse box boundary; the result becomes the state.
+    /// Gravity, the settling phase's damping, symplectic Euler and the impulse box boundary; the
+    /// result becomes the state.
     pub fn integrate(&mut self) {
         let p = &self.params;
         let dt = p.dt as f64;
@@ -400,12 +401,17 @@ impl ReferenceSolver {
         let lo = glam::Vec3::from(p.domain_min).as_dvec3() + DVec3::splat(margin);
         let hi = glam::Vec3::from(p.domain_max).as_dvec3() - DVec3::splat(margin);
         let restitution = p.restitution as f64;
+        let decay = if self.spec.damping {
+            (-(p.damping_rate as f64) * dt).exp()
+        } else {
+            1.0
+        };
         self.particles = self
             .sorted
             .iter()
             .zip(&self.acceleration)
             .map(|(q, a)| {
-                let mut v = q.velocity + dt * (*a + g);
+                let mut v = (q.velocity + dt * (*a + g)) * decay;
                 let mut x = q.position + dt * v;
                 for axis in 0..3 {
                     let outward = (x[axis] < lo[axis] && v[axis] < 0.0)

@@ -201,6 +201,18 @@ pub struct Gravity {
     pub acceleration: [f32; 3],
 }
 
+/// `[damping]` (optional): a settling phase. Every velocity decays as exp(-rate t) while the
+/// simulated time is before `until`, so a tank started from a lattice reaches hydrostatic rest
+/// in a fraction of the time its waves would take to die out; after `until` the flow is free.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Damping {
+    /// 1/s.
+    pub rate: f32,
+    /// s; the damping applies to frames that begin before this time.
+    pub until: f32,
+}
+
 /// `[boundary]`: how the domain box holds the fluid (required).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(tag = "method", rename_all = "snake_case")]
@@ -254,6 +266,7 @@ pub struct Effects {
     pub viscosity: Option<Viscosity>,
     pub surface_tension: Option<SurfaceTension>,
     pub gravity: Option<Gravity>,
+    pub damping: Option<Damping>,
     pub boundary: BoundaryMethod,
 }
 

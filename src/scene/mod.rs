@@ -12,9 +12,9 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 pub use effects::{
-    AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, Effects, EquationOfStateParams,
-    Gravity, ImpulseBoundary, MullerViscosity, ParticleBoundary, PressureForce, PressureModel,
-    SurfaceTension, TaitParams, Viscosity, XsphViscosity,
+    AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, Damping, Effects,
+    EquationOfStateParams, Gravity, ImpulseBoundary, MullerViscosity, ParticleBoundary,
+    PressureForce, PressureModel, SurfaceTension, TaitParams, Viscosity, XsphViscosity,
 };
 
 /// The bundled default scene, so `wgsph run` works from any folder.
@@ -38,6 +38,7 @@ struct RawScene {
     viscosity: Option<toml::Value>,
     surface_tension: Option<toml::Value>,
     gravity: Option<toml::Value>,
+    damping: Option<toml::Value>,
     boundary: Option<toml::Value>,
     time: RawTime,
     camera: RawCamera,
@@ -458,6 +459,14 @@ impl Validator<'_> {
         if let Some(g) = gravity {
             self.finite3("gravity.acceleration", g.acceleration)?;
         }
+        let damping: Option<Damping> = match raw.damping.clone() {
+            Some(v) => Some(self.effect("damping", v, "(none: give `rate` and `until`)")?),
+            None => None,
+        };
+        if let Some(d) = damping {
+            self.non_negative("damping.rate", d.rate)?;
+            self.non_negative("damping.until", d.until)?;
+        }
         let boundary: BoundaryMethod =
             match raw.boundary.clone() {
                 Some(v) => self.effect("boundary", v, "impulse, particles")?,
@@ -490,6 +499,7 @@ impl Validator<'_> {
             viscosity,
             surface_tension,
             gravity,
+            damping,
             boundary,
         })
     }

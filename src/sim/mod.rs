@@ -87,6 +87,7 @@ pub struct Simulation {
     steps_done: u64,
     /// Adaptive runs: the GPU clock as last read.
     clock: Option<params::Clock>,
+    damping: Option<crate::scene::Damping>,
 }
 
 /// What advancing to one output frame took.
@@ -186,6 +187,7 @@ impl Simulation {
             plan,
             data,
             steps_done: 0,
+            damping: scene.effects.damping,
         })
     }
 
@@ -278,6 +280,24 @@ impl Simulation {
             },
             dt_max: clock.dt_max,
         })
+    }
+
+    /// The settling phase holds for whole calls of `step` (an adaptive frame's batches) that
+    /// begin before its end.
+    fn update_damping(&mut self, ctx: &GpuContext) {
+        let Some(damping) = self.damping else {
+            return;
+        };
+        let rate = if self.simulated_time() < damping.until as f64 - 1e-9 {
+            damping.rate
+        } else {
+            0.0
+        };
+        if rate != self.params.damping_rate {
+            self.params.damping_rate = rate;
+            ctx.queue
+                .write_buffer(&self.data.params, 0, bytemuck::bytes_of(&self.params));
+        }
     }
 
     /// The current state, in the layout the renderer draws as instances.
@@ -382,6 +402,7 @@ impl Simulation {
 
     /// Advances `steps` time steps (submitted in batches; returns without waiting).
     pub fn step(&mut self, ctx: &GpuContext, steps: u32) {
+        self.update_damping(ctx);
         let mut left = steps;
         while left > 0 {
             let batch = left.min(STEPS_PER_SUBMIT);

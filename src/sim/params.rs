@@ -93,7 +93,9 @@ pub struct SimParams {
     pub min_dt: f32,
     /// gamma of the surface tension (0 without).
     pub surface_tension: f32,
-    pub _pad: [u32; 3],
+    /// Velocity decay rate of the `[damping]` settling phase, 1/s (0 outside it).
+    pub damping_rate: f32,
+    pub _pad: [u32; 2],
 }
 
 /// Kernel normalisations (Müller et al. 2003).
@@ -127,6 +129,8 @@ pub struct Specialisation {
     pub adaptive: bool,
     /// Surface tension: forces is composed with surface_tension.wgsl after surface_normals.
     pub surface_tension: bool,
+    /// `DAMPING` in integrate.wgsl: the settling phase's velocity decay.
+    pub damping: bool,
 }
 
 impl Specialisation {
@@ -152,6 +156,7 @@ impl Specialisation {
             boundary_particles: matches!(effects.boundary, BoundaryMethod::Particles(_)),
             adaptive: false,
             surface_tension: effects.surface_tension.is_some(),
+            damping: effects.damping.is_some(),
         }
     }
 }
@@ -227,7 +232,11 @@ impl SimParams {
             },
             min_dt: scene.adaptive.map(|a| a.min_dt).unwrap_or(scene.dt),
             surface_tension: effects.surface_tension.map(|t| t.gamma()).unwrap_or(0.0),
-            _pad: [0; 3],
+            damping_rate: match effects.damping {
+                Some(d) if d.until > 0.0 => d.rate,
+                _ => 0.0,
+            },
+            _pad: [0; 2],
         }
     }
 }

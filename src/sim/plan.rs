@@ -188,6 +188,12 @@ impl Plan {
         if let Some(g) = effects.gravity {
             integrate.push(format!("gravity {:?} m/s^2", g.acceleration));
         }
+        if let Some(d) = effects.damping {
+            integrate.push(format!(
+                "damping: velocities decay at {} /s until t = {} s",
+                d.rate, d.until
+            ));
+        }
         match scene.adaptive {
             Some(_) => integrate.push("symplectic Euler (dt from the clock)".to_string()),
             None => integrate.push(format!("symplectic Euler (dt = {} s)", scene.dt)),

@@ -1,4 +1,4 @@
-//! Validation against experiment: the collapse of a water column (Martin & Moyce 1952).
+//! The dam break against experiment: the collapse of a water column (Martin & Moyce 1952).
 //!
 //! The scene's first fluid block is the column, `a` wide (x) and `n^2 a` high; the surge front
 //! Z = z / a (distance from the back wall) is compared with the measurements at

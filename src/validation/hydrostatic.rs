@@ -1,0 +1,138 @@
+//! A tank of fluid at rest under gravity, against the analytic hydrostatic state: pressure
+//! growing as rho0 g depth, density near rho0 everywhere (no gap at the walls), no motion.
+
+use glam::Vec3;
+
+use crate::scene::Scene;
+use crate::sim::params::Particle;
+
+/// What one state of a tank at rest measures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HydrostaticState {
+    /// Least-squares slope of pressure against depth over the interior, over rho0 g.
+    pub slope_ratio: f64,
+    /// Largest |rho / rho0 - 1| over the interior.
+    pub interior_density_deviation: f64,
+    /// Smallest and largest rho / rho0 of the particles next to a wall (centre within one
+    /// spacing of a side wall or the floor), below the surface layers.
+    pub wall_layer_density: (f64, f64),
+    /// Largest speed, m/s.
+    pub max_speed: f64,
+    /// Kinetic energy per unit mass, 1/2 mean |v|^2, J/kg.
+    pub kinetic_energy: f64,
+    /// Fraction of particles within half a spacing of a wall (see `wall_contact_fraction`).
+    pub wall_contact_fraction: f64,
+    /// Particles in the interior fit and in the wall layer.
+    pub interior_count: usize,
+    pub wall_layer_count: usize,
+}
+
+/// Fraction of particles whose surface (a sphere of half a spacing) is within half a spacing of
+/// a wall of the domain box: centre closer than one spacing to a face. The paper's wall
+/// sticking shows as many particles pinned there.
+pub fn wall_contact_fraction(scene: &Scene, particles: &[Particle]) -> f64 {
+    let s = scene.spacing;
+    let near = particles
+        .iter()
+        .filter(|p| wall_distance(scene, Vec3::from(p.position), true) < s)
+        .count();
+    near as f64 / particles.len().max(1) as f64
+}
+
+/// Distance from `x` to the nearest face of the domain box (the top one only if `with_top`).
+fn wall_distance(scene: &Scene, x: Vec3, with_top: bool) -> f32 {
+    let lo = x - scene.domain.min;
+    let hi = scene.domain.max - x;
+    let sides = lo.x.min(lo.z).min(hi.x).min(hi.z).min(lo.y);
+    if with_top {
+        sides.min(hi.y)
+    } else {
+        sides
+    }
+}
+
+impl HydrostaticState {
+    /// Measures a state of a tank whose gravity points down y. The interior leaves out the
+    /// particles within one kernel radius of a wall or the floor and within two of the free
+    /// surface (the highest particle), where the kernel is cut off.
+    pub fn measure(scene: &Scene, particles: &[Particle]) -> Self {
+        let rho0 = scene.material.rest_density as f64;
+        let g = scene.effects.gravity_vector().length() as f64;
+        let h = scene.kernel_radius;
+        let s = scene.spacing;
+        let top = particles
+            .iter()
+            .map(|p| p.position[1])
+            .fold(f32::MIN, f32::max);
+        let below_surface = |x: Vec3| x.y < top - 2.0 * h;
+        let interior: Vec<&Particle> = particles
+            .iter()
+            .filter(|p| {
+                let x = Vec3::from(p.position);
+                below_surface(x) && wall_distance(scene, x, false) >= h
+            })
+            .collect();
+        let wall_layer: Vec<&Particle> = particles
+            .iter()
+            .filter(|p| {
+                let x = Vec3::from(p.position);
+                below_surface(x) && wall_distance(scene, x, false) < s
+            })
+            .collect();
+
+        // p = a + b y by least squares; depth grows as y falls, so the slope is -b.
+        let n = interior.len() as f64;
+        let (mut sy, mut sp, mut syy, mut syp) = (0.0, 0.0, 0.0, 0.0);
+        for p in &interior {
+            let (y, pr) = (p.position[1] as f64, p.pressure as f64);
+            sy += y;
+            sp += pr;
+            syy += y * y;
+            syp += y * pr;
+        }
+        let b = (n * syp - sy * sp) / (n * syy - sy * sy);
+        let ratio = |p: &&Particle| p.density as f64 / rho0;
+        let interior_density_deviation = interior
+            .iter()
+            .map(|p| (ratio(p) - 1.0).abs())
+            .fold(0.0, f64::max);
+        let wall_layer_density = wall_layer
+            .iter()
+            .map(ratio)
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
+                (lo.min(r), hi.max(r))
+            });
+        let speeds = particles.iter().map(|p| p.speed() as f64);
+        let max_speed = speeds.clone().fold(0.0, f64::max);
+        let kinetic_energy =
+            0.5 * speeds.map(|v| v * v).sum::<f64>() / particles.len().max(1) as f64;
+        Self {
+            slope_ratio: if n >= 3.0 { -b / (rho0 * g) } else { f64::NAN },
+            interior_density_deviation,
+            wall_layer_density,
+            max_speed,
+            kinetic_energy,
+            wall_contact_fraction: wall_contact_fraction(scene, particles),
+            interior_count: interior.len(),
+            wall_layer_count: wall_layer.len(),
+        }
+    }
+}
+
+impl std::fmt::Display for HydrostaticState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "slope {:.4} x rho0 g ({} interior), interior density dev {:.3}%, wall layer rho/rho0 {:.4}..{:.4} ({}), v_max {:.4} m/s, KE {:.3e} J/kg, wall contact {:.1}%",
+            self.slope_ratio,
+            self.interior_count,
+            100.0 * self.interior_density_deviation,
+            self.wall_layer_density.0,
+            self.wall_layer_density.1,
+            self.wall_layer_count,
+            self.max_speed,
+            self.kinetic_energy,
+            100.0 * self.wall_contact_fraction
+        )
+    }
+}

@@ -1,0 +1,9 @@
+//! Validation: measured against experiment (the Martin & Moyce dam break) and against analytic
+//! solutions (the hydrostatic tank), with the measures shared by the tests, `wgsph validate` and
+//! the accuracy study.
+
+pub mod hydrostatic;
+pub mod martin_moyce;
+
+pub use hydrostatic::{wall_contact_fraction, HydrostaticState};
+pub use martin_moyce::{load_front_data, surge_front, SurgeComparison, SurgeSample};

@@ -1,0 +1,89 @@
+//! The hydrostatic tank (scenes/hydrostatic_tank.toml: 0.3 m deep, Tait with c about ten times
+//! sqrt(2 g H), boundary particles, a damped settling phase until 0.4 s, then free until 1 s).
+//! Over the last quarter second, the bounds of docs/validation.md:
+//! - the pressure-depth slope, averaged over the frames, within 3% of rho0 g;
+//! - every frame's interior density within 1% of rho0;
+//! - no gap at the walls: every particle next to a side wall or the floor (centre within one
+//!   spacing, below the two surface kernel radii) within 4% of rho0;
+//! - at rest: rms speed under 1% of sqrt(2 g H), and kinetic energy not growing.
+
+mod common;
+
+use common::*;
+use wgsph::scene::PressureModel;
+use wgsph::validation::HydrostaticState;
+use wgsph::{SimOptions, Simulation};
+
+#[test]
+fn tank_settles_to_the_hydrostatic_state() {
+    let ctx = gpu();
+    let scene = load_scene("scenes/hydrostatic_tank.toml");
+    let g = scene.effects.gravity_vector().length() as f64;
+    let depth = scene.fluids[0].region.size().y as f64;
+    let wave_speed = (2.0 * g * depth).sqrt();
+    let PressureModel::Tait(tait) = scene.effects.pressure else {
+        panic!("the tank is meant to use Tait");
+    };
+    let c = tait.speed_of_sound as f64;
+    assert!(
+        (8.0..=12.0).contains(&(c / wave_speed)),
+        "c = {c} m/s is not about ten times {wave_speed:.2} m/s"
+    );
+    let settle_end = scene.effects.damping.map(|d| d.until as f64).unwrap_or(0.0);
+    let duration = scene.duration as f64;
+    assert!(duration - settle_end >= 0.5, "too short a free phase");
+
+    let mut sim = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
+    sim.prime(&ctx);
+    let mut measured = Vec::new();
+    let mut energy_after_settling = None;
+    for frame in 1..scene.frame_count() {
+        let t = frame as f64 / scene.frame_rate as f64;
+        sim.advance_to(&ctx, t).unwrap();
+        let particles = sim.read_particles(&ctx).unwrap();
+        assert_finite_and_inside(&scene, &particles);
+        let state = HydrostaticState::measure(&scene, &particles);
+        println!("t = {t:.2}: {state}");
+        if energy_after_settling.is_none() && t >= settle_end - 1e-9 {
+            energy_after_settling = Some(state.kinetic_energy);
+        }
+        if t >= duration - 0.25 - 1e-9 {
+            measured.push(state);
+        }
+    }
+    assert!(
+        measured.len() >= 4,
+        "too few frames in the last quarter second"
+    );
+
+    let slope = measured.iter().map(|s| s.slope_ratio).sum::<f64>() / measured.len() as f64;
+    println!("mean slope over the last quarter second: {slope:.4} x rho0 g");
+    assert!(
+        (slope - 1.0).abs() < 0.03,
+        "pressure slope {slope:.4} x rho0 g (bound: within 3%)"
+    );
+    for s in &measured {
+        assert!(s.interior_count > 300, "interior too small: {s}");
+        assert!(
+            s.interior_density_deviation < 0.01,
+            "interior density off by more than 1%: {s}"
+        );
+        let (lo, hi) = s.wall_layer_density;
+        assert!(
+            lo > 0.96 && hi < 1.04,
+            "wall layer outside 4% of rho0 (a gap or a pile-up at the wall): {s}"
+        );
+        let rms_speed = (2.0 * s.kinetic_energy).sqrt();
+        assert!(
+            rms_speed < 0.01 * wave_speed,
+            "not at rest: rms speed {rms_speed:.4} m/s (bound {:.4}): {s}",
+            0.01 * wave_speed
+        );
+    }
+    let settled = energy_after_settling.expect("frames after the settling phase");
+    let last = measured.last().unwrap().kinetic_energy;
+    assert!(
+        last <= settled,
+        "kinetic energy grew after settling: {settled:.3e} -> {last:.3e} J/kg"
+    );
+}
