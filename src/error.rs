@@ -52,6 +52,24 @@ pub enum Error {
         source: std::io::Error,
     },
 
+    #[error(
+        "{scene}: the simulation became unstable at frame {frame} (t = {time:.4} s): {problem}. \
+         Likely cause: {cause}.{}",
+        match last_good {
+            Some(path) => format!(" The last good state is in {}", path.display()),
+            None => String::new(),
+        }
+    )]
+    Unstable {
+        scene: PathBuf,
+        frame: u32,
+        time: f64,
+        problem: String,
+        cause: String,
+        /// The VTK file holding the last good frame, once written.
+        last_good: Option<PathBuf>,
+    },
+
     #[error("writing {path} failed: {message}")]
     Write { path: PathBuf, message: String },
 }

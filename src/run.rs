@@ -38,6 +38,8 @@ pub struct RunSummary {
     pub steps: u64,
     pub simulated_time: f64,
     pub wall_time: Duration,
+    /// Frames the watchdog sent back for a smaller step (adaptive runs).
+    pub retried_frames: u32,
     pub out_dir: PathBuf,
     pub files: Vec<PathBuf>,
 }
@@ -67,6 +69,11 @@ impl std::fmt::Display for RunSummary {
             f,
             "particle-steps/s {:.3e}",
             self.particle_steps_per_second()
+        )?;
+        writeln!(
+            f,
+            "watchdog         {} frames checked, {} retried with a smaller step",
+            self.frames, self.retried_frames
         )?;
         let kinds: Vec<String> = ["png", "gif", "vtu", "pvd", "ply"]
             .iter()
@@ -115,12 +122,22 @@ pub fn frame_progress(show: bool, frames: u32) -> ProgressBar {
     progress
 }
 
+/// Retries of one frame, each with half the CFL factor and largest step, before an adaptive
+/// run gives up.
+pub const MAX_FRAME_RETRIES: u32 = 3;
+
 /// Steps a scene's simulation from one output frame to the next; frame 0 is the initial state
-/// with its density and pressure computed.
+/// with its density and pressure computed. Every frame passes the watchdog
+/// (`sim::watchdog`): a failed frame of an adaptive run is retried from its checkpoint with a
+/// smaller step; otherwise the run stops with `Error::Unstable`, the checkpoint holding the last
+/// good state.
 pub struct FrameStepper {
     pub sim: Simulation,
     next_frame: u32,
     frames: u32,
+    /// Frames retried so far, over the whole run.
+    pub retries: u32,
+    notes: Vec<String>,
 }
 
 impl FrameStepper {
@@ -131,6 +148,8 @@ impl FrameStepper {
             sim,
             next_frame: 0,
             frames: scene.frame_count(),
+            retries: 0,
+            notes: Vec::new(),
         })
     }
 
@@ -145,11 +164,84 @@ impl FrameStepper {
             return Ok(None);
         }
         let frame = self.next_frame;
-        let stats = self
-            .sim
-            .advance_to(ctx, frame as f64 / scene.frame_rate as f64)?;
-        self.next_frame += 1;
-        Ok(Some((frame, stats)))
+        let time = frame as f64 / scene.frame_rate as f64;
+        self.sim.checkpoint(ctx);
+        let mut attempts = 0;
+        loop {
+            let stats = self.sim.advance_to(ctx, time)?;
+            let health = self.sim.health(ctx, stats.dt_max)?;
+            let Some(problem) = health.problem() else {
+                self.next_frame += 1;
+                return Ok(Some((frame, stats)));
+            };
+            if scene.adaptive.is_some() && attempts < MAX_FRAME_RETRIES {
+                self.sim.restore_checkpoint(ctx);
+                let (cfl, dt) = self.sim.tighten_time_step(ctx);
+                attempts += 1;
+                self.retries += 1;
+                self.notes.push(format!(
+                    "frame {frame}: watchdog found {problem:?}; retrying the frame with cfl {cfl} and a largest step of {dt:.3e} s"
+                ));
+                continue;
+            }
+            let state = self.sim.read_particles(ctx)?;
+            let (problem, cause) =
+                health.diagnose(&self.sim.params, &self.sim.plan.specialisation, &state);
+            return Err(Error::Unstable {
+                scene: scene.source.clone(),
+                frame,
+                time: self.sim.simulated_time(),
+                problem,
+                cause,
+                last_good: None,
+            });
+        }
+    }
+
+    /// Messages about retried frames since the last call.
+    pub fn take_notes(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.notes)
+    }
+}
+
+/// After a failed frame: writes the checkpoint (the frame before it) as VTK into `out` and
+/// names it in the error.
+fn with_last_good_state(
+    ctx: &GpuContext,
+    stepper: &FrameStepper,
+    out: &Path,
+    error: Error,
+) -> Error {
+    let Error::Unstable {
+        scene,
+        frame,
+        time,
+        problem,
+        cause,
+        last_good: None,
+    } = error
+    else {
+        return error;
+    };
+    let last_good = (frame > 0)
+        .then(|| {
+            let particles = stepper.sim.read_checkpoint(ctx).ok()?;
+            let path = out.join(format!("last_good_{}", frame_file(frame - 1, "vtu")));
+            vtk::write_vtu(
+                &path,
+                &particles,
+                &format!("last good state, frame {}", frame - 1),
+            )
+            .ok()
+        })
+        .flatten();
+    Error::Unstable {
+        scene,
+        frame,
+        time,
+        problem,
+        cause,
+        last_good,
     }
 }
 
@@ -187,7 +279,22 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
 
     let mut files = Vec::new();
     let mut pvd_entries = Vec::new();
-    while let Some((frame, stats)) = stepper.advance(ctx, scene)? {
+    loop {
+        let (frame, stats) = match stepper.advance(ctx, scene) {
+            Ok(Some(next)) => next,
+            Ok(None) => break,
+            Err(error) => {
+                progress.finish_and_clear();
+                return Err(with_last_good_state(ctx, &stepper, out, error));
+            }
+        };
+        for note in stepper.take_notes() {
+            if progress.is_hidden() {
+                eprintln!("{note}");
+            } else {
+                progress.println(note);
+            }
+        }
         let sim = &stepper.sim;
         if scene.adaptive.is_some() && frame > 0 {
             let line = format!(
@@ -260,6 +367,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         steps: sim.steps_done(),
         simulated_time: sim.simulated_time(),
         wall_time: start.elapsed(),
+        retried_frames: stepper.retries,
         out_dir: out.clone(),
         files,
     })

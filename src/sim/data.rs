@@ -33,6 +33,10 @@ pub struct SimData {
     pub normals: Option<wgpu::Buffer>,
     /// Obstacle boxes (min, max as vec4 pairs) for the integrate guard, when the scene has any.
     pub obstacles: Option<wgpu::Buffer>,
+    /// The per-frame watchdog's reduced report.
+    pub watchdog_report: wgpu::Buffer,
+    /// The state at the start of the current frame: the last good state if the frame fails.
+    pub checkpoint: wgpu::Buffer,
 }
 
 pub struct AdaptiveBuffers {
@@ -159,6 +163,13 @@ impl SimData {
             cell_count: storage(device, "cell count", size("cell count"), U::empty()),
             cell_start: storage(device, "cell start", size("cell start"), U::empty()),
             scan_levels,
+            watchdog_report: storage(
+                device,
+                "watchdog report",
+                size("watchdog report"),
+                U::empty(),
+            ),
+            checkpoint: storage(device, "checkpoint", size("checkpoint"), U::empty()),
             obstacles: (!obstacles.is_empty()).then(|| {
                 let boxes: Vec<[f32; 4]> = obstacles
                     .iter()

@@ -7,6 +7,7 @@ pub mod init;
 pub mod params;
 pub mod passes;
 pub mod plan;
+pub mod watchdog;
 
 use crate::error::Result;
 use crate::gpu::{read_buffer_as, GpuContext};
@@ -16,7 +17,7 @@ use params::{Grid, Particle, SimParams};
 use passes::{
     density::Density, forces::Forces, grid_count::GridCount, integrate::Integrate,
     reorder::Reorder, scan::Scan, sort_cells::SortCells, step_stats::StepStats,
-    surface_normals::SurfaceNormals, time_step::TimeStep,
+    surface_normals::SurfaceNormals, time_step::TimeStep, watchdog::Watchdog,
 };
 use plan::{BoundaryInfo, PassKind, Plan};
 
@@ -84,6 +85,9 @@ pub struct Simulation {
     step_stats: Option<StepStats>,
     time_step: Option<TimeStep>,
     integrate: Integrate,
+    watchdog: Watchdog,
+    /// Step count and clock when the checkpoint buffer was filled.
+    saved: Option<(u64, Option<params::Clock>)>,
     steps_done: u64,
     /// Adaptive runs: the GPU clock as last read.
     clock: Option<params::Clock>,
@@ -168,6 +172,8 @@ impl Simulation {
             step_stats: StepStats::new(device, &data),
             time_step: TimeStep::new(device, &data),
             integrate: Integrate::new(device, &data, spec),
+            watchdog: Watchdog::new(device, &data),
+            saved: None,
             clock: data.adaptive.as_ref().map(|a| {
                 let clock = params::Clock {
                     time: 0.0,
@@ -280,6 +286,76 @@ impl Simulation {
             },
             dt_max: clock.dt_max,
         })
+    }
+
+    /// Copies the current state into the checkpoint buffer (on the GPU), to go back to if the
+    /// next frame fails.
+    pub fn checkpoint(&mut self, ctx: &GpuContext) {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        encoder.copy_buffer_to_buffer(
+            &self.data.particles,
+            0,
+            &self.data.checkpoint,
+            0,
+            self.data.particles.size(),
+        );
+        ctx.queue.submit([encoder.finish()]);
+        self.saved = Some((self.steps_done, self.clock));
+    }
+
+    /// Goes back to the last checkpoint: state, step count and clock. False without one.
+    pub fn restore_checkpoint(&mut self, ctx: &GpuContext) -> bool {
+        let Some((steps, clock)) = self.saved else {
+            return false;
+        };
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        encoder.copy_buffer_to_buffer(
+            &self.data.checkpoint,
+            0,
+            &self.data.particles,
+            0,
+            self.data.particles.size(),
+        );
+        ctx.queue.submit([encoder.finish()]);
+        self.steps_done = steps;
+        self.clock = clock;
+        if let (Some(clock), Some(adaptive)) = (clock, &self.data.adaptive) {
+            ctx.queue
+                .write_buffer(&adaptive.clock, 0, bytemuck::bytes_of(&clock));
+        }
+        true
+    }
+
+    /// The state of the last checkpoint.
+    pub fn read_checkpoint(&self, ctx: &GpuContext) -> Result<Vec<Particle>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.checkpoint)
+            .map(|v| truncate(v, self.particle_count()))
+    }
+
+    /// The watchdog's verdict on the current state; `dt_max` is the largest step taken since
+    /// the last check. Reads back 32 bytes.
+    pub fn health(&self, ctx: &GpuContext, dt_max: f32) -> Result<watchdog::Health> {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        self.watchdog
+            .record(&ctx.queue, &mut encoder, &self.data, self.particle_count());
+        ctx.queue.submit([encoder.finish()]);
+        let report = read_buffer_as::<watchdog::WatchdogReport>(
+            &ctx.device,
+            &ctx.queue,
+            &self.data.watchdog_report,
+        )?[0];
+        Ok(watchdog::Health::new(&report, &self.params, dt_max))
+    }
+
+    /// Halves the adaptive step's CFL factor and its largest step, for a retried frame; returns
+    /// the new (cfl, largest step).
+    pub fn tighten_time_step(&mut self, ctx: &GpuContext) -> (f32, f32) {
+        self.params.cfl *= 0.5;
+        self.params.dt *= 0.5;
+        self.params.min_dt = self.params.min_dt.min(self.params.dt);
+        ctx.queue
+            .write_buffer(&self.data.params, 0, bytemuck::bytes_of(&self.params));
+        (self.params.cfl, self.params.dt)
     }
 
     /// The settling phase holds for whole calls of `step` (an adaptive frame's batches) that

@@ -294,6 +294,15 @@ impl Plan {
                 bytes: cells * 4,
             },
         ];
+        // The run's watchdog: its report, and the last good frame's state to go back to.
+        buffers.push(BufferSpec {
+            name: "watchdog report",
+            bytes: std::mem::size_of::<crate::sim::watchdog::WatchdogReport>() as u64,
+        });
+        buffers.push(BufferSpec {
+            name: "checkpoint",
+            bytes: particle_bytes,
+        });
         let scan_bytes: u64 = scan_level_lengths(cells as u32)
             .iter()
             .map(|&len| 16 + 2 * (len.div_ceil(crate::sim::data::SCAN_BLOCK) as u64 * 4).max(16))
@@ -400,6 +409,11 @@ impl fmt::Display for Plan {
                 p.applies.join("; ")
             )?;
         }
+        writeln!(
+            f,
+            "  per frame: watchdog (non-finite values, particles a kernel radius outside the domain, Courant number above {}; a 32-byte report read back)",
+            crate::sim::watchdog::COURANT_LIMIT
+        )?;
         let total = self.total_buffer_bytes();
         write!(
             f,

@@ -96,3 +96,17 @@ pub fn assert_ids_complete(particles: &[Particle], n: usize) {
     }
     assert!(seen.iter().all(|&s| s), "some particles were lost");
 }
+
+/// The points of a `.vtu` file, read through vtkio (x, y, z per point).
+pub fn vtu_points(path: &Path) -> Vec<f32> {
+    use vtkio::model::{DataSet, IOBuffer, Vtk};
+    let vtk = Vtk::import(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!("{} is not an unstructured grid", path.display())
+    };
+    let piece = pieces[0].load_piece_data(None).unwrap();
+    match piece.points {
+        IOBuffer::F32(v) => v,
+        other => panic!("points should be Float32, got {:?}", other.scalar_type()),
+    }
+}

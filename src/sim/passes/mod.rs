@@ -11,6 +11,7 @@ pub mod sort_cells;
 pub mod step_stats;
 pub mod surface_normals;
 pub mod time_step;
+pub mod watchdog;
 
 use crate::gpu::COMMON_WGSL;
 

@@ -1,0 +1,73 @@
+// Health check after each output frame, reduced on the GPU so only a 32-byte report comes back:
+// how many particles hold a non-finite value, how many are more than a kernel radius outside
+// the domain, the smallest id among them, and the largest speed and density of the rest.
+
+struct Report {
+    non_finite: atomic<u32>,
+    outside: atomic<u32>,
+    first_bad: atomic<u32>,
+    max_speed_bits: atomic<u32>,
+    max_density_bits: atomic<u32>,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+@group(0) @binding(1) var<storage, read> particles: array<Particle>;
+@group(0) @binding(2) var<storage, read_write> report: Report;
+
+var<workgroup> speeds: array<f32, WORKGROUP_SIZE>;
+var<workgroup> densities: array<f32, WORKGROUP_SIZE>;
+
+// WGSL has no isnan/isinf, and x != x may be folded away: test the exponent bits.
+fn finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
+}
+
+fn finite3(v: vec3<f32>) -> bool {
+    return finite(v.x) && finite(v.y) && finite(v.z);
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+    @builtin(local_invocation_index) lane: u32,
+) {
+    let i = linear_index(gid, nwg);
+    var speed = 0.0;
+    var density = 0.0;
+    if (i < params.particle_count) {
+        let p = particles[i];
+        let ok = finite3(p.position) && finite3(p.velocity) && finite(p.density)
+            && finite(p.pressure);
+        let reach = vec3<f32>(params.h);
+        let outside = any(p.position < params.domain_min - reach)
+            || any(p.position > params.domain_max + reach);
+        if (!ok) {
+            atomicAdd(&report.non_finite, 1u);
+            atomicMin(&report.first_bad, p.id);
+        } else if (outside) {
+            atomicAdd(&report.outside, 1u);
+            atomicMin(&report.first_bad, p.id);
+        } else {
+            speed = length(p.velocity);
+            density = max(p.density, 0.0);
+        }
+    }
+    speeds[lane] = speed;
+    densities[lane] = density;
+    workgroupBarrier();
+    for (var stride = WORKGROUP_SIZE / 2u; stride > 0u; stride = stride / 2u) {
+        if (lane < stride) {
+            speeds[lane] = max(speeds[lane], speeds[lane + stride]);
+            densities[lane] = max(densities[lane], densities[lane + stride]);
+        }
+        workgroupBarrier();
+    }
+    if (lane == 0u) {
+        // Non-negative floats order like their bit patterns.
+        atomicMax(&report.max_speed_bits, bitcast<u32>(speeds[0]));
+        atomicMax(&report.max_density_bits, bitcast<u32>(densities[0]));
+    }
+}

@@ -1,0 +1,44 @@
+//! The per-frame health check: non-finite values, particles far outside the domain, the largest
+//! speed and density, reduced into a 32-byte report.
+
+use crate::gpu::{Binding, BoundKernel};
+use crate::sim::data::SimData;
+use crate::sim::passes::sph_source;
+use crate::sim::watchdog::WatchdogReport;
+
+pub struct Watchdog {
+    pass: BoundKernel,
+}
+
+impl Watchdog {
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
+        use Binding::*;
+        let pass = BoundKernel::new(
+            device,
+            "watchdog",
+            &sph_source(include_str!("../../../shaders/watchdog.wgsl")),
+            &[
+                (0, Uniform, &data.params),
+                (1, StorageRead, &data.particles),
+                (2, StorageReadWrite, &data.watchdog_report),
+            ],
+            &[],
+        );
+        Self { pass }
+    }
+
+    pub fn record(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        data: &SimData,
+        particles: u32,
+    ) {
+        queue.write_buffer(
+            &data.watchdog_report,
+            0,
+            bytemuck::bytes_of(&WatchdogReport::EMPTY),
+        );
+        self.pass.dispatch(encoder, particles);
+    }
+}
