@@ -35,6 +35,8 @@ pub enum Command {
     Validate(ValidateArgs),
     /// Print the GPU adapter, backend and limits.
     Info,
+    /// Summarise a written .vtu state: density, speed, energy and (with --scene) wall contact.
+    Inspect(InspectArgs),
     /// Measure simulation throughput (particle-steps/s), grid search against all-pairs.
     Bench(BenchArgs),
 }
@@ -117,6 +119,15 @@ pub struct ValidateArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct InspectArgs {
+    /// A .vtu file written by `wgsph run`.
+    pub file: PathBuf,
+    /// The scene it came from: adds density over rho0 and the fraction of particles at walls.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
 pub struct BenchArgs {
     /// Scene files to measure [default: the bundled dam break].
     pub scenes: Vec<PathBuf>,
@@ -163,6 +174,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Check(args) => check(args),
         Command::Validate(args) => validate(args),
         Command::Info => info(),
+        Command::Inspect(args) => inspect(args),
         Command::Bench(args) => bench(args),
     }
 }
@@ -292,6 +304,48 @@ fn check(args: CheckArgs) -> anyhow::Result<()> {
             report.failures(),
             report.frames.len(),
             args.golden.display()
+        );
+    }
+    Ok(())
+}
+
+fn inspect(args: InspectArgs) -> anyhow::Result<()> {
+    let particles = crate::export::vtk::read_vtu(&args.file)?;
+    let n = particles.len().max(1) as f64;
+    let (lo, hi, sum) = particles
+        .iter()
+        .fold((f32::MAX, 0.0f32, 0.0f64), |(lo, hi, sum), p| {
+            (lo.min(p.density), hi.max(p.density), sum + p.density as f64)
+        });
+    let fastest = particles.iter().map(|p| p.speed()).fold(0.0f32, f32::max);
+    let kinetic = particles
+        .iter()
+        .map(|p| 0.5 * (p.speed() as f64).powi(2))
+        .sum::<f64>()
+        / n;
+    println!("file             {}", args.file.display());
+    println!("particles        {}", particles.len());
+    println!(
+        "density          {lo:.2} .. {hi:.2} kg/m^3, mean {:.2}",
+        sum / n
+    );
+    println!("largest speed    {fastest:.4} m/s");
+    println!("kinetic energy   {kinetic:.4e} J/kg (mean per unit mass)");
+    if let Some(path) = &args.scene {
+        let scene = Scene::load(path)?;
+        let rho0 = scene.material.rest_density;
+        println!(
+            "density / rho0   {:.4} .. {:.4}, mean {:.4}",
+            lo / rho0,
+            hi / rho0,
+            sum / n / rho0 as f64
+        );
+        let contact = crate::validation::WallContact::measure(&scene, &particles);
+        println!(
+            "at a wall        {:.2}% of particles within half a spacing (floor {:.2}%, side walls and lid {:.2}%)",
+            100.0 * contact.any_wall,
+            100.0 * contact.floor,
+            100.0 * contact.sides_and_top
         );
     }
     Ok(())

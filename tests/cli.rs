@@ -97,6 +97,24 @@ fn run_writes_every_output_for_each_frame() {
     }
     assert_eq!(frames, 3);
     assert_eq!(decoder.repeat(), gif::Repeat::Infinite);
+
+    // `inspect` reads a frame back: in the initial lattice the block's bottom layer (25 of the
+    // 200 particles) is on the floor.
+    let frame0 = out.join("vtk/frame_00000.vtu");
+    let result = wgsph(&[
+        "inspect",
+        frame0.to_str().unwrap(),
+        "--scene",
+        scene.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(result.status.success(), "{stdout}");
+    assert!(stdout.contains("particles        200"), "{stdout}");
+    assert!(stdout.contains("floor 12.50%"), "{stdout}");
+    assert!(stdout.contains("largest speed    0.0000 m/s"), "{stdout}");
+    let result = wgsph(&["inspect", scene.to_str().unwrap()]);
+    assert_eq!(result.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&result.stderr).contains("tiny.toml"));
 }
 
 #[test]

@@ -5,7 +5,10 @@ mod common;
 
 use common::*;
 use vtkio::model::{Attribute, DataSet, IOBuffer, Vtk};
-use wgsph::export::{ply::write_ply, vtk::write_vtu};
+use wgsph::export::{
+    ply::write_ply,
+    vtk::{read_vtu, write_vtu},
+};
 use wgsph::{NeighbourSearch, Particle, Simulation};
 
 /// A state with real velocities, densities and pressures: the tiny dam break after some steps.
@@ -27,6 +30,20 @@ fn f32_array(buffer: &IOBuffer) -> &[f32] {
         IOBuffer::F32(v) => v,
         other => panic!("expected Float32, got {:?}", other.scalar_type()),
     }
+}
+
+#[test]
+fn read_vtu_returns_the_state_written() {
+    let particles = simulated_state();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("state.vtu");
+    write_vtu(&path, &particles, "test").unwrap();
+    assert_eq!(read_vtu(&path).unwrap(), particles);
+    std::fs::write(&path, "not xml").unwrap();
+    assert!(read_vtu(&path)
+        .unwrap_err()
+        .to_string()
+        .contains("state.vtu"));
 }
 
 #[test]

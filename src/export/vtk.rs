@@ -92,3 +92,68 @@ fn xml_escape(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
 }
+
+/// Reads a particle state back from a `.vtu` this module wrote (points, `id`, `velocity`,
+/// `density`, `pressure`), for `wgsph inspect` and analyses of finished runs.
+pub fn read_vtu(path: &Path) -> Result<Vec<Particle>> {
+    use vtkio::model::IOBuffer;
+    let bad = |message: String| io_error(path, message);
+    let vtk = Vtk::import(path).map_err(|e| bad(format!("not a readable VTK file: {e}")))?;
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        return Err(bad("not an UnstructuredGrid".into()));
+    };
+    let piece = pieces
+        .into_iter()
+        .next()
+        .ok_or_else(|| bad("holds no piece".into()))?
+        .into_loaded_piece_data(None)
+        .map_err(|e| bad(format!("cannot load its piece: {e}")))?;
+    let f32s = |buffer: &IOBuffer, what: &str| match buffer {
+        IOBuffer::F32(v) => Ok(v.clone()),
+        other => Err(bad(format!(
+            "{what} should be Float32, is {:?}",
+            other.scalar_type()
+        ))),
+    };
+    let array = |name: &str| {
+        piece
+            .data
+            .point
+            .iter()
+            .find_map(|a| match a {
+                Attribute::DataArray(d) if d.name == name => Some(d.data.clone()),
+                _ => None,
+            })
+            .ok_or_else(|| bad(format!("has no point array `{name}`")))
+    };
+    let points = f32s(&piece.points, "points")?;
+    let velocity = f32s(&array("velocity")?, "velocity")?;
+    let density = f32s(&array("density")?, "density")?;
+    let pressure = f32s(&array("pressure")?, "pressure")?;
+    let ids = match array("id")? {
+        IOBuffer::U32(v) => v,
+        other => {
+            return Err(bad(format!(
+                "id should be UInt32, is {:?}",
+                other.scalar_type()
+            )))
+        }
+    };
+    let n = ids.len();
+    if points.len() != 3 * n || velocity.len() != 3 * n || density.len() != n || pressure.len() != n
+    {
+        return Err(bad("its arrays disagree in length".into()));
+    }
+    Ok((0..n)
+        .map(|i| {
+            let mut p = Particle::new(
+                ids[i],
+                [points[3 * i], points[3 * i + 1], points[3 * i + 2]],
+                [velocity[3 * i], velocity[3 * i + 1], velocity[3 * i + 2]],
+            );
+            p.density = density[i];
+            p.pressure = pressure[i];
+            p
+        })
+        .collect())
+}

@@ -31,12 +31,39 @@ pub struct HydrostaticState {
 /// a wall of the domain box: centre closer than one spacing to a face. The paper's wall
 /// sticking shows as many particles pinned there.
 pub fn wall_contact_fraction(scene: &Scene, particles: &[Particle]) -> f64 {
-    let s = scene.spacing;
-    let near = particles
-        .iter()
-        .filter(|p| wall_distance(scene, Vec3::from(p.position), true) < s)
-        .count();
-    near as f64 / particles.len().max(1) as f64
+    WallContact::measure(scene, particles).any_wall
+}
+
+/// Wall contact (centre within one spacing of a face), as fractions of all particles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallContact {
+    pub any_wall: f64,
+    pub floor: f64,
+    /// The four side walls and the lid: where the paper's particles stuck and stacked.
+    pub sides_and_top: f64,
+}
+
+impl WallContact {
+    pub fn measure(scene: &Scene, particles: &[Particle]) -> Self {
+        let s = scene.spacing;
+        let n = particles.len().max(1) as f64;
+        let (mut any, mut floor, mut sides) = (0, 0, 0);
+        for p in particles {
+            let x = Vec3::from(p.position);
+            let on_floor = x.y - scene.domain.min.y < s;
+            let lo = x - scene.domain.min;
+            let hi = scene.domain.max - x;
+            let on_side = lo.x.min(lo.z).min(hi.x).min(hi.z).min(hi.y) < s;
+            any += (on_floor || on_side) as usize;
+            floor += on_floor as usize;
+            sides += on_side as usize;
+        }
+        Self {
+            any_wall: any as f64 / n,
+            floor: floor as f64 / n,
+            sides_and_top: sides as f64 / n,
+        }
+    }
 }
 
 /// Distance from `x` to the nearest face of the domain box (the top one only if `with_top`).

@@ -5,5 +5,5 @@
 pub mod hydrostatic;
 pub mod martin_moyce;
 
-pub use hydrostatic::{wall_contact_fraction, HydrostaticState};
+pub use hydrostatic::{wall_contact_fraction, HydrostaticState, WallContact};
 pub use martin_moyce::{load_front_data, surge_front, SurgeComparison, SurgeSample};
