@@ -35,6 +35,8 @@ pub enum Command {
     Validate(ValidateArgs),
     /// Print the GPU adapter, backend and limits.
     Info,
+    /// Sweep settings against error measures: what accuracy costs in wall time (CSV, table, plots).
+    Study(StudyArgs),
     /// Summarise a written .vtu state: density, speed, energy and (with --scene) wall contact.
     Inspect(InspectArgs),
     /// Measure simulation throughput (particle-steps/s), grid search against all-pairs.
@@ -119,6 +121,19 @@ pub struct ValidateArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// The study definition (TOML).
+    #[arg(default_value = "scenes/studies/default.toml")]
+    pub study: PathBuf,
+    /// Run each case's `quick` sweep and duration: a few minutes on a software GPU.
+    #[arg(long)]
+    pub quick: bool,
+    /// Where the CSV, table and plots go.
+    #[arg(long, default_value = "out/study")]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Args)]
 pub struct InspectArgs {
     /// A .vtu file written by `wgsph run`.
     pub file: PathBuf,
@@ -175,6 +190,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Validate(args) => validate(args),
         Command::Info => info(),
         Command::Inspect(args) => inspect(args),
+        Command::Study(args) => study(args),
         Command::Bench(args) => bench(args),
     }
 }
@@ -309,6 +325,48 @@ fn check(args: CheckArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+fn study(args: StudyArgs) -> anyhow::Result<()> {
+    let study = crate::study::Study::load(&args.study, args.quick)?;
+    let ctx = GpuContext::new()?;
+    let adapter = ctx.adapter_summary();
+    eprintln!(
+        "study {} ({} runs{}) on {adapter}",
+        study.name,
+        study.run_count(),
+        if args.quick { ", quick" } else { "" }
+    );
+    let progress = crate::run::frame_progress(true, study.run_count() as u32);
+    progress.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} run {pos}/{len} (ETA {eta}) {msg}",
+        )
+        .expect("valid template"),
+    );
+    let points = crate::study::run_study(&ctx, &study, |p| {
+        progress.println(format!(
+            "{} / {}: {:.2} s, {}",
+            p.case,
+            p.setting.label(),
+            p.wall_seconds,
+            match &p.unstable {
+                Some(_) => "unstable".to_string(),
+                None => p
+                    .errors
+                    .iter()
+                    .map(|(n, v)| format!("{n} {v:.4e}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            }
+        ));
+        progress.inc(1);
+    })?;
+    progress.finish_and_clear();
+    let files = crate::study::write_outputs(&args.out, &study, &adapter, &points)?;
+    print!("{}", crate::study::markdown(&adapter, &points));
+    println!("\nwrote {} files in {}", files.len(), args.out.display());
+    Ok(())
+}
+
 fn inspect(args: InspectArgs) -> anyhow::Result<()> {
     let particles = crate::export::vtk::read_vtu(&args.file)?;
     let n = particles.len().max(1) as f64;
@@ -360,26 +418,12 @@ fn validate(args: ValidateArgs) -> anyhow::Result<()> {
     eprintln!("{} on {}", scene.source.display(), ctx.adapter_summary());
     let result = crate::validation::surge_front(&ctx, &scene, &data)?;
     let csv = args.out.join("martin_moyce.csv");
-    crate::export::write_atomically(&csv, |w| {
-        use std::io::Write;
-        w.write_all(result.samples_csv().as_bytes())
-            .map_err(|e| crate::Error::Write {
-                path: csv.clone(),
-                message: e.to_string(),
-            })
-    })?;
+    crate::export::write_text(&csv, &result.samples_csv())?;
     let png = args.out.join("martin_moyce.png");
     crate::export::png::write_png(&png, &result.plot_rgba(640, 480), 640, 480)?;
     let table = result.markdown();
     let md = args.out.join("martin_moyce.md");
-    crate::export::write_atomically(&md, |w| {
-        use std::io::Write;
-        w.write_all(table.as_bytes())
-            .map_err(|e| crate::Error::Write {
-                path: md.clone(),
-                message: e.to_string(),
-            })
-    })?;
+    crate::export::write_text(&md, &table)?;
     println!("{table}");
     println!(
         "column a = {} m; wrote {}, {} and {}",

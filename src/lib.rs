@@ -15,6 +15,7 @@ pub mod render;
 pub mod run;
 pub mod scene;
 pub mod sim;
+pub mod study;
 pub mod validation;
 
 pub use error::{Error, Result};

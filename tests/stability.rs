@@ -11,6 +11,7 @@ use wgsph::scene::{
     Aabb, AdaptiveTimeStep, ArtificialViscosity, BoundaryMethod, FluidBlock, ImpulseBoundary,
     ParticleBoundary, PressureModel, TaitParams, Viscosity,
 };
+use wgsph::validation::energy::{kinetic_and_potential as energies, total_energy};
 use wgsph::{GpuContext, Particle, Scene, SimOptions, Simulation};
 
 const G: f32 = 9.81;
@@ -28,53 +29,6 @@ enum Kinetic {
     InitialEnergy,
     /// A tighter bound for a case meant to stay near rest, J/kg.
     AtMost(f64),
-}
-
-/// Compression energy per unit mass of the EOS p = K((rho/rho0)^gamma - 1) with negative
-/// pressure clamped (Yan: gamma 3, K = k; Tait: gamma 7, K = B): the integral of p / rho^2 from
-/// rho0, K/rho0 ((x^(gamma-1) - 1)/(gamma - 1) + 1/x - 1) for x = rho/rho0 above 1.
-fn internal_energy(scene: &Scene, particles: &[Particle]) -> f64 {
-    let rho0 = scene.material.rest_density as f64;
-    let k = scene
-        .effects
-        .pressure
-        .stiffness(scene.material.rest_density) as f64;
-    let gamma = match scene.effects.pressure {
-        PressureModel::Yan(_) => 3.0,
-        PressureModel::Tait(_) => 7.0,
-        PressureModel::IdealGas(_) => panic!("the suite's cases use Yan or Tait"),
-    };
-    particles
-        .iter()
-        .map(|p| {
-            let x = (p.density as f64 / rho0).max(1.0);
-            k / rho0 * ((x.powf(gamma - 1.0) - 1.0) / (gamma - 1.0) + 1.0 / x - 1.0)
-        })
-        .sum::<f64>()
-        / particles.len().max(1) as f64
-}
-
-fn total_energy(scene: &Scene, particles: &[Particle]) -> f64 {
-    let (ke, pe) = energies(scene, particles);
-    ke + pe + internal_energy(scene, particles)
-}
-
-/// Mean kinetic and potential (above the floor) energy per unit mass, J/kg.
-fn energies(scene: &Scene, particles: &[Particle]) -> (f64, f64) {
-    let g = scene.effects.gravity_vector().length() as f64;
-    let floor = scene.domain.min.y as f64;
-    let n = particles.len().max(1) as f64;
-    let ke = particles
-        .iter()
-        .map(|p| 0.5 * (p.speed() as f64).powi(2))
-        .sum::<f64>()
-        / n;
-    let pe = particles
-        .iter()
-        .map(|p| g * (p.position[1] as f64 - floor))
-        .sum::<f64>()
-        / n;
-    (ke, pe)
 }
 
 fn adaptive(cfl: f32) -> AdaptiveTimeStep {

@@ -93,3 +93,11 @@ pub fn write_atomically(
 pub(crate) fn io_error(path: &Path, e: impl std::fmt::Display) -> Error {
     write_error(path, e)
 }
+
+/// Writes a whole text file atomically.
+pub fn write_text(path: &Path, text: &str) -> Result<PathBuf> {
+    write_atomically(path, |w| {
+        w.write_all(text.as_bytes())
+            .map_err(|e| write_error(path, e))
+    })
+}

@@ -7,7 +7,7 @@ pub mod ply;
 pub mod png;
 pub mod vtk;
 
-pub use atomic::{write_atomically, AtomicFile};
+pub use atomic::{write_atomically, write_text, AtomicFile};
 
 use crate::sim::params::Particle;
 

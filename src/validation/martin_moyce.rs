@@ -8,8 +8,8 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
+use crate::run::FrameStepper;
 use crate::scene::Scene;
-use crate::sim::{SimOptions, Simulation};
 
 /// One simulated output frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,6 +26,8 @@ pub struct SurgeSample {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SurgeComparison {
     pub a: f64,
+    pub particles: u32,
+    pub steps: u64,
     pub samples: Vec<SurgeSample>,
     /// (T, measured Z, simulated Z interpolated at T).
     pub points: Vec<(f64, f64, f64)>,
@@ -78,13 +80,15 @@ pub fn surge_front(
     let g = scene.effects.gravity_vector().length() as f64;
     let s = scene.spacing as f64;
     let (x0, y0) = (scene.domain.min.x as f64, scene.domain.min.y as f64);
-    let mut sim = Simulation::new(ctx, scene, SimOptions::default())?;
-    sim.prime(ctx);
+    // Frame by frame under the watchdog, as a run.
+    let mut stepper = FrameStepper::new(ctx, scene)?;
     let mut samples = Vec::new();
-    for frame in 1..scene.frame_count() {
+    while let Some((frame, _)) = stepper.advance(ctx, scene)? {
+        if frame == 0 {
+            continue;
+        }
         let t = frame as f64 / scene.frame_rate as f64;
-        sim.advance_to(ctx, t)?;
-        let particles = sim.read_particles(ctx)?;
+        let particles = stepper.sim.read_particles(ctx)?;
         // The front: the third-farthest particle on the floor (a lone splash droplet is not the
         // front), plus its radius.
         let mut floor: Vec<f64> = particles
@@ -132,6 +136,8 @@ pub fn surge_front(
     };
     Ok(SurgeComparison {
         a,
+        particles: stepper.sim.particle_count(),
+        steps: stepper.sim.steps_done(),
         samples,
         points,
         rms_relative_error: rms,

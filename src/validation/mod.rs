@@ -2,6 +2,7 @@
 //! solutions (the hydrostatic tank), with the measures shared by the tests, `wgsph validate` and
 //! the accuracy study.
 
+pub mod energy;
 pub mod hydrostatic;
 pub mod martin_moyce;
 

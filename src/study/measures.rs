@@ -1,0 +1,163 @@
+//! The error measures a study case can use, each against a known answer.
+
+use std::time::Instant;
+
+use serde::Deserialize;
+
+use crate::error::Result;
+use crate::gpu::GpuContext;
+use crate::reference::ReferenceSolver;
+use crate::run::FrameStepper;
+use crate::scene::Scene;
+use crate::sim::params::Grid;
+use crate::sim::{boundary, SimOptions, Simulation};
+use crate::validation::energy::total_energy;
+use crate::validation::{load_front_data, surge_front, HydrostaticState};
+
+use super::Case;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Measure {
+    /// A tank at rest: |pressure-depth slope / rho0 g - 1| and the largest interior density
+    /// deviation, over the last quarter second (or quarter of the frames).
+    Hydrostatic,
+    /// The dam break's surge front against measurements (Martin & Moyce): RMS relative error.
+    DamBreakFront,
+    /// A closed box: the largest |E(t) - E(0)| / E(0) of the total energy (kinetic, potential,
+    /// compression) over the frames.
+    EnergyDrift,
+    /// GPU float32 against the CPU float64 reference over `steps` fixed steps from the same
+    /// lattice: the largest distance between the two trajectories, over the spacing.
+    ReferenceDivergence,
+}
+
+impl Measure {
+    pub fn name(self) -> &'static str {
+        match self {
+            Measure::Hydrostatic => "hydrostatic",
+            Measure::DamBreakFront => "dam_break_front",
+            Measure::EnergyDrift => "energy_drift",
+            Measure::ReferenceDivergence => "reference_divergence",
+        }
+    }
+
+    /// The errors it reports, the one the Pareto front is drawn for first.
+    pub fn error_names(self) -> &'static [&'static str] {
+        match self {
+            Measure::Hydrostatic => &["pressure_slope_error", "density_deviation"],
+            Measure::DamBreakFront => &["front_rms_error"],
+            Measure::EnergyDrift => &["energy_drift"],
+            Measure::ReferenceDivergence => &["divergence_over_spacing"],
+        }
+    }
+}
+
+/// What one measured run gives.
+#[derive(Debug, Clone)]
+pub struct Measured {
+    pub particles: u32,
+    pub steps: u64,
+    pub errors: Vec<(&'static str, f64)>,
+    pub notes: Vec<(&'static str, f64)>,
+}
+
+pub fn measure(ctx: &GpuContext, case: &Case, scene: &Scene) -> Result<Measured> {
+    match case.measure {
+        Measure::Hydrostatic => hydrostatic(ctx, scene),
+        Measure::DamBreakFront => {
+            let data = load_front_data(case.data.as_deref().expect("checked on load"))?;
+            let result = surge_front(ctx, scene, &data)?;
+            Ok(Measured {
+                particles: result.particles,
+                steps: result.steps,
+                errors: vec![("front_rms_error", result.rms_relative_error)],
+                notes: vec![],
+            })
+        }
+        Measure::EnergyDrift => energy_drift(ctx, scene),
+        Measure::ReferenceDivergence => reference_divergence(ctx, scene, case.steps),
+    }
+}
+
+fn hydrostatic(ctx: &GpuContext, scene: &Scene) -> Result<Measured> {
+    let from_time = (scene.duration as f64 - 0.25).max(0.75 * scene.duration as f64);
+    let mut stepper = FrameStepper::new(ctx, scene)?;
+    let (mut slopes, mut deviation) = (Vec::new(), 0.0f64);
+    while let Some((frame, _)) = stepper.advance(ctx, scene)? {
+        let t = frame as f64 / scene.frame_rate as f64;
+        if frame == 0 || t < from_time - 1e-9 {
+            continue;
+        }
+        let state = HydrostaticState::measure(scene, &stepper.sim.read_particles(ctx)?);
+        slopes.push(state.slope_ratio);
+        deviation = deviation.max(state.interior_density_deviation);
+    }
+    let slope = slopes.iter().sum::<f64>() / slopes.len().max(1) as f64;
+    Ok(Measured {
+        particles: stepper.sim.particle_count(),
+        steps: stepper.sim.steps_done(),
+        errors: vec![
+            ("pressure_slope_error", (slope - 1.0).abs()),
+            ("density_deviation", deviation),
+        ],
+        notes: vec![("mean_slope", slope)],
+    })
+}
+
+fn energy_drift(ctx: &GpuContext, scene: &Scene) -> Result<Measured> {
+    let mut stepper = FrameStepper::new(ctx, scene)?;
+    let (mut initial, mut drift) = (None, 0.0f64);
+    while stepper.advance(ctx, scene)?.is_some() {
+        let energy = total_energy(scene, &stepper.sim.read_particles(ctx)?);
+        let e0 = *initial.get_or_insert(energy);
+        drift = drift.max((energy - e0).abs() / e0.abs().max(1e-12));
+    }
+    Ok(Measured {
+        particles: stepper.sim.particle_count(),
+        steps: stepper.sim.steps_done(),
+        errors: vec![("energy_drift", drift)],
+        notes: vec![],
+    })
+}
+
+/// Fixed steps only: the reference has no adaptive clock, so an adaptive scene is run at its
+/// largest step.
+fn reference_divergence(ctx: &GpuContext, scene: &Scene, steps: u32) -> Result<Measured> {
+    let mut scene = scene.clone();
+    scene.adaptive = None;
+    let mut sim = Simulation::new(ctx, &scene, SimOptions::default())?;
+    let initial = sim.read_particles(ctx)?;
+    let mut reference = ReferenceSolver::new(sim.params, sim.plan.specialisation, &initial);
+    if let Some(samples) = boundary::boundary_samples(&scene, Grid::for_scene(&scene)) {
+        reference = reference.with_boundary(&samples.samples);
+    }
+    let gpu_start = Instant::now();
+    sim.prime(ctx);
+    sim.step(ctx, steps);
+    let mut gpu = sim.read_particles(ctx)?;
+    let gpu_seconds = gpu_start.elapsed().as_secs_f64();
+    let cpu_start = Instant::now();
+    reference.prime();
+    for _ in 0..steps {
+        reference.step();
+    }
+    let cpu_seconds = cpu_start.elapsed().as_secs_f64();
+    gpu.sort_by_key(|p| p.id);
+    let mut cpu = reference.particles.clone();
+    cpu.sort_by_key(|p| p.id);
+    let worst = gpu
+        .iter()
+        .zip(&cpu)
+        .map(|(g, r)| (glam::Vec3::from(g.position).as_dvec3() - r.position).length())
+        .fold(0.0f64, |a, b| if b.is_nan() { f64::NAN } else { a.max(b) });
+    Ok(Measured {
+        particles: sim.particle_count(),
+        steps: steps as u64,
+        errors: vec![("divergence_over_spacing", worst / scene.spacing as f64)],
+        notes: vec![
+            ("gpu_f32_seconds", gpu_seconds),
+            ("cpu_f64_reference_seconds", cpu_seconds),
+        ],
+    })
+}

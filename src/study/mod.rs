@@ -1,0 +1,488 @@
+//! `wgsph study`: what accuracy costs in time. A study definition (TOML, `scenes/studies/`) names
+//! cases, each a base scene, an error measure and the settings to sweep; every variant is run and
+//! timed in this process, and the results go out as a CSV, a markdown table and one plot of
+//! error against wall time per case and error measure, with the Pareto front marked.
+//!
+//! Settings are swept one at a time around the base scene (each listed value replaces the base's
+//! own, the others stay), so each point answers "what does changing this one thing buy".
+
+pub mod measures;
+pub mod plot;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+use crate::gpu::GpuContext;
+use crate::scene::{
+    AdaptiveTimeStep, BoundaryMethod, EquationOfStateParams, ImpulseBoundary, ParticleBoundary,
+    PressureForce, PressureModel, Scene,
+};
+use measures::Measure;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStudy {
+    name: String,
+    #[serde(rename = "case")]
+    cases: Vec<RawCase>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCase {
+    name: String,
+    /// Relative to the study file.
+    scene: PathBuf,
+    measure: Measure,
+    /// Measured data (T,Z CSV) for `dam_break_front`, relative to the study file.
+    data: Option<PathBuf>,
+    /// Simulated seconds, overriding the scene's duration.
+    duration: Option<f32>,
+    /// The same for `--quick`.
+    quick_duration: Option<f32>,
+    /// Steps of the `reference_divergence` measure.
+    steps: Option<u32>,
+    #[serde(default)]
+    sweep: Sweep,
+    /// The sweep for `--quick` (default: no sweep, the base only).
+    #[serde(default)]
+    quick: Sweep,
+}
+
+/// The settings a case may sweep; each value is one run.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sweep {
+    /// Particle spacing, m (the kernel radius keeps its ratio to it).
+    #[serde(default)]
+    pub spacing: Vec<f32>,
+    /// Fixed time step, s (the largest step when the scene's step adapts).
+    #[serde(default)]
+    pub dt: Vec<f32>,
+    /// CFL factor of the adaptive step (turns it on for a fixed-step scene).
+    #[serde(default)]
+    pub cfl: Vec<f32>,
+    /// Speed of sound, m/s (Tait's c; for Yan and the ideal gas, the stiffness giving it).
+    #[serde(default)]
+    pub speed_of_sound: Vec<f32>,
+    /// "impulse" or "particles".
+    #[serde(default)]
+    pub boundary: Vec<String>,
+    /// "harada" or "monaghan".
+    #[serde(default)]
+    pub pressure_force: Vec<String>,
+}
+
+/// One setting changed from the base scene.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Setting {
+    Base,
+    Spacing(f32),
+    Dt(f32),
+    Cfl(f32),
+    SpeedOfSound(f32),
+    Boundary(String),
+    PressureForce(String),
+}
+
+impl Setting {
+    /// The label on the plot and in the table.
+    pub fn label(&self) -> String {
+        match self {
+            Setting::Base => "base".into(),
+            Setting::Spacing(v) => format!("spacing {v}"),
+            Setting::Dt(v) => format!("dt {v}"),
+            Setting::Cfl(v) => format!("cfl {v}"),
+            Setting::SpeedOfSound(v) => format!("c {v}"),
+            Setting::Boundary(v) => format!("boundary {v}"),
+            Setting::PressureForce(v) => format!("force {v}"),
+        }
+    }
+
+    /// The base scene with this setting; the problem (for the study's error) if it cannot be.
+    pub fn apply(&self, base: &Scene) -> std::result::Result<Scene, String> {
+        let mut scene = base.clone();
+        let rho0 = scene.material.rest_density;
+        match self {
+            Setting::Base => {}
+            Setting::Spacing(s) => {
+                let ratio = scene.kernel_radius / scene.spacing;
+                scene.spacing = *s;
+                scene.kernel_radius = ratio * s;
+            }
+            Setting::Dt(dt) => scene.dt = *dt,
+            Setting::Cfl(cfl) => {
+                let adaptive = scene.adaptive.unwrap_or(AdaptiveTimeStep {
+                    cfl: 0.4,
+                    force_factor: 0.25,
+                    viscous_factor: 0.125,
+                    min_dt: 1e-6,
+                });
+                scene.adaptive = Some(AdaptiveTimeStep {
+                    cfl: *cfl,
+                    ..adaptive
+                });
+            }
+            Setting::SpeedOfSound(c) => match &mut scene.effects.pressure {
+                PressureModel::Tait(t) => t.speed_of_sound = *c,
+                PressureModel::Yan(EquationOfStateParams { stiffness, .. }) => {
+                    *stiffness = c * c * rho0 / 3.0
+                }
+                PressureModel::IdealGas(EquationOfStateParams { stiffness, .. }) => {
+                    *stiffness = c * c
+                }
+            },
+            Setting::Boundary(method) => {
+                scene.effects.boundary = match method.as_str() {
+                    "impulse" => BoundaryMethod::Impulse(ImpulseBoundary {
+                        restitution: 0.3,
+                        wall_density_scale: None,
+                    }),
+                    "particles" => BoundaryMethod::Particles(ParticleBoundary {
+                        friction: 0.0,
+                        volume_scale: None,
+                    }),
+                    other => {
+                        return Err(format!(
+                            "boundary {other:?} is not one of \"impulse\", \"particles\""
+                        ))
+                    }
+                };
+                if !scene.obstacles.is_empty() && method == "impulse" {
+                    return Err("obstacles need boundary particles".into());
+                }
+            }
+            Setting::PressureForce(form) => {
+                let force = match form.as_str() {
+                    "harada" => PressureForce::Harada,
+                    "monaghan" => PressureForce::Monaghan,
+                    other => {
+                        return Err(format!(
+                            "pressure_force {other:?} is not one of \"harada\", \"monaghan\""
+                        ))
+                    }
+                };
+                match &mut scene.effects.pressure {
+                    PressureModel::Tait(t) => t.force = Some(force),
+                    PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.force = Some(force),
+                }
+            }
+        }
+        Ok(scene)
+    }
+}
+
+impl Sweep {
+    /// The base, then every value of every setting.
+    pub fn settings(&self) -> Vec<Setting> {
+        let mut out = vec![Setting::Base];
+        out.extend(self.spacing.iter().map(|&v| Setting::Spacing(v)));
+        out.extend(self.dt.iter().map(|&v| Setting::Dt(v)));
+        out.extend(self.cfl.iter().map(|&v| Setting::Cfl(v)));
+        out.extend(
+            self.speed_of_sound
+                .iter()
+                .map(|&v| Setting::SpeedOfSound(v)),
+        );
+        out.extend(self.boundary.iter().cloned().map(Setting::Boundary));
+        out.extend(
+            self.pressure_force
+                .iter()
+                .cloned()
+                .map(Setting::PressureForce),
+        );
+        out
+    }
+}
+
+/// A validated case.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub name: String,
+    pub scene: Scene,
+    pub measure: Measure,
+    pub data: Option<PathBuf>,
+    pub steps: u32,
+    pub settings: Vec<Setting>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Study {
+    pub name: String,
+    pub source: PathBuf,
+    pub cases: Vec<Case>,
+}
+
+impl Study {
+    pub fn load(path: &Path, quick: bool) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::SceneRead {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let raw: RawStudy = toml::from_str(&text).map_err(|e| Error::SceneParse {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        let invalid = |key: String, problem: String| Error::SceneInvalid {
+            path: path.to_path_buf(),
+            key,
+            problem,
+        };
+        if raw.cases.is_empty() {
+            return Err(invalid("case".into(), "needs at least one [[case]]".into()));
+        }
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let mut cases = Vec::new();
+        for (i, raw_case) in raw.cases.into_iter().enumerate() {
+            let key = |field: &str| format!("case[{i}].{field}");
+            let mut scene = Scene::load(&dir.join(&raw_case.scene))?;
+            let duration = if quick {
+                raw_case.quick_duration.or(raw_case.duration)
+            } else {
+                raw_case.duration
+            };
+            if let Some(d) = duration {
+                if !(d.is_finite() && d > 0.0) {
+                    return Err(invalid(
+                        key("duration"),
+                        format!("must be positive, got {d}"),
+                    ));
+                }
+                scene.duration = d;
+            }
+            let data = raw_case.data.map(|d| dir.join(d));
+            if raw_case.measure == Measure::DamBreakFront && data.is_none() {
+                return Err(invalid(
+                    key("data"),
+                    "is needed by measure \"dam_break_front\": a T,Z CSV of measured fronts".into(),
+                ));
+            }
+            let sweep = if quick {
+                &raw_case.quick
+            } else {
+                &raw_case.sweep
+            };
+            let settings = sweep.settings();
+            for setting in &settings {
+                if let Some(bad) = match setting {
+                    Setting::Spacing(v)
+                    | Setting::Dt(v)
+                    | Setting::Cfl(v)
+                    | Setting::SpeedOfSound(v) => (!(v.is_finite() && *v > 0.0)).then_some(*v),
+                    _ => None,
+                } {
+                    return Err(invalid(
+                        key("sweep"),
+                        format!("{} must be positive, got {bad}", setting.label()),
+                    ));
+                }
+                setting
+                    .apply(&scene)
+                    .map_err(|problem| invalid(key("sweep"), problem))?;
+            }
+            cases.push(Case {
+                name: raw_case.name,
+                scene,
+                measure: raw_case.measure,
+                data,
+                steps: raw_case.steps.unwrap_or(100),
+                settings,
+            });
+        }
+        Ok(Self {
+            name: raw.name,
+            source: path.to_path_buf(),
+            cases,
+        })
+    }
+
+    pub fn run_count(&self) -> usize {
+        self.cases.iter().map(|c| c.settings.len()).sum()
+    }
+}
+
+/// One run of a study: its settings, the wall time it took and its errors (or why it failed).
+#[derive(Debug, Clone)]
+pub struct Point {
+    pub case: String,
+    pub measure: Measure,
+    pub setting: Setting,
+    pub particles: u32,
+    pub steps: u64,
+    pub wall_seconds: f64,
+    /// (error name, value); NaN when the run went unstable or the measure is undefined for it.
+    pub errors: Vec<(&'static str, f64)>,
+    /// Why the run failed (the watchdog's message), if it did.
+    pub unstable: Option<String>,
+    /// Extra numbers of the measure, e.g. the f64 reference's wall time.
+    pub notes: Vec<(&'static str, f64)>,
+}
+
+/// Runs every case and setting; `progress` is told after each run.
+pub fn run_study(
+    ctx: &GpuContext,
+    study: &Study,
+    mut progress: impl FnMut(&Point),
+) -> Result<Vec<Point>> {
+    let mut points = Vec::new();
+    for case in &study.cases {
+        for setting in &case.settings {
+            let scene = setting
+                .apply(&case.scene)
+                .expect("settings were checked on load");
+            let start = Instant::now();
+            let outcome = measures::measure(ctx, case, &scene);
+            let wall_seconds = start.elapsed().as_secs_f64();
+            let point = match outcome {
+                Ok(m) => Point {
+                    case: case.name.clone(),
+                    measure: case.measure,
+                    setting: setting.clone(),
+                    particles: m.particles,
+                    steps: m.steps,
+                    wall_seconds,
+                    unstable: None,
+                    errors: m.errors,
+                    notes: m.notes,
+                },
+                Err(e @ Error::Unstable { .. }) => Point {
+                    case: case.name.clone(),
+                    measure: case.measure,
+                    setting: setting.clone(),
+                    particles: 0,
+                    steps: 0,
+                    wall_seconds,
+                    errors: case
+                        .measure
+                        .error_names()
+                        .iter()
+                        .map(|&n| (n, f64::NAN))
+                        .collect(),
+                    unstable: Some(e.to_string()),
+                    notes: vec![],
+                },
+                Err(e) => return Err(e),
+            };
+            progress(&point);
+            points.push(point);
+        }
+    }
+    Ok(points)
+}
+
+/// `case,measure,setting,particles,steps,wall_s,<errors...>,unstable` with one row per run.
+pub fn csv(points: &[Point]) -> String {
+    let mut out = String::from(
+        "case,measure,setting,particles,steps,wall_s,error_name,error,error2_name,error2,note_name,note,unstable\n",
+    );
+    for p in points {
+        let error = |i: usize| {
+            p.errors
+                .get(i)
+                .map(|(n, v)| format!("{n},{v:.6e}"))
+                .unwrap_or_else(|| ",".into())
+        };
+        let note = p
+            .notes
+            .first()
+            .map(|(n, v)| format!("{n},{v:.6e}"))
+            .unwrap_or_else(|| ",".into());
+        out.push_str(&format!(
+            "{},{},{},{},{},{:.4},{},{},{},{}\n",
+            p.case,
+            p.measure.name(),
+            p.setting.label(),
+            p.particles,
+            p.steps,
+            p.wall_seconds,
+            error(0),
+            error(1),
+            note,
+            p.unstable.is_some()
+        ));
+    }
+    out
+}
+
+/// A markdown table of every run, and which runs lie on each case's Pareto front.
+pub fn markdown(adapter: &str, points: &[Point]) -> String {
+    let mut out = format!("Adapter: {adapter}\n\n");
+    out.push_str("| case | setting | particles | steps | wall time (s) | error | value | on the front |\n|---|---|---:|---:|---:|---|---:|---|\n");
+    for p in points {
+        for (k, (name, value)) in p.errors.iter().enumerate() {
+            let on_front = pareto_front(points, &p.case, k)
+                .iter()
+                .any(|q| std::ptr::eq(*q, p));
+            out.push_str(&format!(
+                "| {} | {} | {} | {} | {:.2} | {} | {} | {} |\n",
+                p.case,
+                p.setting.label(),
+                p.particles,
+                p.steps,
+                p.wall_seconds,
+                name,
+                match (&p.unstable, value.is_finite()) {
+                    (Some(_), _) => "unstable".to_string(),
+                    // e.g. a tank too small at this spacing to have an interior to fit.
+                    (None, false) => "n/a".to_string(),
+                    (None, true) => format!("{value:.4e}"),
+                },
+                if on_front { "yes" } else { "" }
+            ));
+        }
+    }
+    out
+}
+
+/// The stable runs of `case` for which no faster run has a smaller error `index`, fastest first.
+pub fn pareto_front<'a>(points: &'a [Point], case: &str, index: usize) -> Vec<&'a Point> {
+    let mut runs: Vec<&Point> = points
+        .iter()
+        .filter(|p| p.case == case && p.unstable.is_none())
+        .filter(|p| p.errors.get(index).is_some_and(|(_, e)| e.is_finite()))
+        .collect();
+    runs.sort_by(|a, b| a.wall_seconds.total_cmp(&b.wall_seconds));
+    let mut front = Vec::new();
+    let mut best = f64::INFINITY;
+    for p in runs {
+        let e = p.errors[index].1;
+        if e < best {
+            best = e;
+            front.push(p);
+        }
+    }
+    front
+}
+
+/// Writes `<name>.csv`, `<name>.md` and one PNG per case and error measure into `out`; returns
+/// the files written.
+pub fn write_outputs(
+    out: &Path,
+    study: &Study,
+    adapter: &str,
+    points: &[Point],
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out).map_err(|source| Error::OutputDir {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    let mut files = Vec::new();
+    let csv_path = out.join(format!("{}.csv", study.name));
+    files.push(crate::export::write_text(&csv_path, &csv(points))?);
+    let md_path = out.join(format!("{}.md", study.name));
+    files.push(crate::export::write_text(
+        &md_path,
+        &markdown(adapter, points),
+    )?);
+    for case in &study.cases {
+        for (index, error) in case.measure.error_names().iter().enumerate() {
+            let path = out.join(format!("{}_{}.png", case.name, error));
+            let title = format!("{}: {} against wall time ({adapter})", case.name, error);
+            files.push(plot::write_plot(&path, &title, points, &case.name, index)?);
+        }
+    }
+    Ok(files)
+}

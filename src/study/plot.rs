@@ -1,0 +1,142 @@
+//! Error against wall time, log-log, one plot per case and error measure (plotters into an RGB
+//! buffer, written as PNG by `export::png`). Every run is a labelled point; the Pareto front
+//! (no faster run is more accurate) is joined by a line; unstable runs are red crosses along the
+//! top edge.
+
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+use plotters::prelude::*;
+
+use crate::error::{Error, Result};
+
+use super::{pareto_front, Point};
+
+/// DejaVu Sans, shipped with the crate (assets/fonts/LICENSE-DejaVu.txt).
+const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The font is compiled in; it parses.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+const WIDTH: u32 = 960;
+const HEIGHT: u32 = 640;
+
+fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Write {
+        path: path.to_path_buf(),
+        message: format!("plotting failed: {e}"),
+    }
+}
+
+/// Draws error `index` of `case`'s runs against their wall time and writes it to `path`.
+pub fn write_plot(
+    path: &Path,
+    title: &str,
+    points: &[Point],
+    case: &str,
+    index: usize,
+) -> Result<PathBuf> {
+    register_font();
+    let runs: Vec<&Point> = points.iter().filter(|p| p.case == case).collect();
+    let value = |p: &Point| p.errors.get(index).map(|(_, e)| *e).unwrap_or(f64::NAN);
+    let stable: Vec<&Point> = runs
+        .iter()
+        .copied()
+        .filter(|p| p.unstable.is_none() && value(p).is_finite() && value(p) > 0.0)
+        .collect();
+    let error_name = runs
+        .first()
+        .and_then(|p| p.errors.get(index))
+        .map(|(n, _)| *n)
+        .unwrap_or("error");
+    let bounds = |values: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = values.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        if lo.is_finite() && hi > 0.0 {
+            (lo / 2.0, hi * 2.0)
+        } else {
+            (1e-3, 1.0)
+        }
+    };
+    let (t_lo, t_hi) = bounds(&mut runs.iter().map(|p| p.wall_seconds.max(1e-3)));
+    let (e_lo, e_hi) = bounds(&mut stable.iter().map(|p| value(p)));
+
+    let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(76)
+            .build_cartesian_2d((t_lo..t_hi).log_scale(), (e_lo..e_hi).log_scale())
+            .map_err(|e| plot_error(path, e))?;
+        chart
+            .configure_mesh()
+            .x_desc("wall time (s)")
+            .y_desc(error_name)
+            .x_label_formatter(&|v| format!("{v:.3}"))
+            .y_label_formatter(&|v| format!("{v:.1e}"))
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
+        let front = pareto_front(points, case, index);
+        chart
+            .draw_series(LineSeries::new(
+                front.iter().map(|p| (p.wall_seconds.max(1e-3), value(p))),
+                ShapeStyle::from(&RGBColor(230, 130, 30)).stroke_width(3),
+            ))
+            .map_err(|e| plot_error(path, e))?
+            .label("Pareto front")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RGBColor(230, 130, 30)));
+        chart
+            .draw_series(stable.iter().map(|p| {
+                let on_front = front.iter().any(|q| std::ptr::eq(*q, *p));
+                let colour = if on_front {
+                    RGBColor(200, 90, 0)
+                } else {
+                    RGBColor(30, 90, 200)
+                };
+                EmptyElement::at((p.wall_seconds.max(1e-3), value(p)))
+                    + Circle::new((0, 0), 5, colour.filled())
+                    + Text::new(p.setting.label(), (8, -6), ("sans-serif", 13))
+            }))
+            .map_err(|e| plot_error(path, e))?;
+        let unstable: Vec<&Point> = runs
+            .iter()
+            .copied()
+            .filter(|p| p.unstable.is_some())
+            .collect();
+        chart
+            .draw_series(unstable.iter().map(|p| {
+                EmptyElement::at((p.wall_seconds.max(1e-3), e_hi / 1.2))
+                    + Cross::new((0, 0), 6, RGBColor(210, 30, 30).stroke_width(2))
+                    + Text::new(
+                        format!("{} (unstable)", p.setting.label()),
+                        (8, -6),
+                        ("sans-serif", 13),
+                    )
+            }))
+            .map_err(|e| plot_error(path, e))?;
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.8))
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
+        root.present().map_err(|e| plot_error(path, e))?;
+    }
+    let rgba: Vec<u8> = rgb
+        .chunks_exact(3)
+        .flat_map(|c| [c[0], c[1], c[2], 255])
+        .collect();
+    crate::export::png::write_png(path, &rgba, WIDTH, HEIGHT)
+}

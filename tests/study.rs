@@ -1,0 +1,134 @@
+//! `wgsph study --quick` on a tiny definition (tests/studies/tiny.toml, every measure): the CSV,
+//! the table and a plot per case and error exist, with a row per run holding finite numbers.
+
+mod common;
+
+use std::process::Command;
+
+use common::*;
+
+fn wgsph(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_wgsph"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("run wgsph")
+}
+
+#[test]
+fn quick_study_writes_a_row_per_run_a_table_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("study");
+    let definition = scene_path("tests/studies/tiny.toml");
+    let result = wgsph(&[
+        "study",
+        definition.to_str().unwrap(),
+        "--quick",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(result.status.success(), "{stdout}{stderr}");
+    assert!(
+        stderr.contains("llvmpipe") || stderr.contains(" on "),
+        "{stderr}"
+    );
+
+    let study = wgsph::study::Study::load(&definition, true).unwrap();
+    let runs = study.run_count();
+    assert_eq!(runs, 7);
+    let csv = std::fs::read_to_string(out.join("tiny.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), runs, "{csv}");
+    for row in &rows {
+        assert_eq!(row.len(), header.len(), "{csv}");
+        for name in ["particles", "steps", "wall_s", "error"] {
+            let value: f64 = row[column(name)].parse().unwrap_or(f64::NAN);
+            assert!(value.is_finite() && value >= 0.0, "{name} in {row:?}");
+        }
+        assert!(row[column("wall_s")].parse::<f64>().unwrap() > 0.0);
+        assert_eq!(row[column("unstable")], "false", "{row:?}");
+    }
+    let cases: std::collections::BTreeSet<&str> = rows.iter().map(|r| r[0]).collect();
+    assert_eq!(cases.len(), 4, "every case has rows");
+
+    let table = std::fs::read_to_string(out.join("tiny.md")).unwrap();
+    assert!(table.contains("Adapter: "));
+    // One table row per run and error measure (the tank reports two).
+    let table_rows = table
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| case"))
+        .count();
+    assert_eq!(table_rows, runs + 2, "{table}");
+    assert!(
+        table.contains("| yes |"),
+        "no Pareto front marked:\n{table}"
+    );
+
+    for plot in [
+        "tank_pressure_slope_error",
+        "tank_density_deviation",
+        "front_front_rms_error",
+        "energy_energy_drift",
+        "float32_divergence_over_spacing",
+    ] {
+        let image = image::open(out.join(format!("{plot}.png"))).unwrap();
+        assert_eq!((image.width(), image.height()), (960, 640));
+        // Not blank: the plot drew points and text on its white page.
+        let rgb = image.to_rgb8();
+        let dark = rgb
+            .pixels()
+            .filter(|p| p.0.iter().all(|&c| c < 100))
+            .count();
+        assert!(dark > 500, "{plot}.png looks empty");
+    }
+}
+
+#[test]
+fn a_bad_study_definition_names_file_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    let scene = scene_path("tests/scenes/tiny.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "name = \"bad\"\n[[case]]\nname = \"x\"\nscene = \"{}\"\nmeasure = \"hydrostatic\"\n[case.sweep]\ncfl = [-1.0]\n",
+            scene.display()
+        ),
+    )
+    .unwrap();
+    let result = wgsph(&[
+        "study",
+        path.to_str().unwrap(),
+        "--out",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("bad.toml")
+            && stderr.contains("case[0].sweep")
+            && stderr.contains("positive"),
+        "{stderr}"
+    );
+    std::fs::write(
+        &path,
+        "name = \"bad\"\n[[case]]\nname = \"x\"\nscene = \"s.toml\"\nmeasure = \"speed\"\n",
+    )
+    .unwrap();
+    let result = wgsph(&["study", path.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("bad.toml") && stderr.contains("measure") && stderr.contains("hydrostatic"),
+        "{stderr}"
+    );
+    assert!(
+        !dir.path().join("o").exists(),
+        "output written for a bad definition"
+    );
+}
