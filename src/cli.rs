@@ -165,6 +165,13 @@ pub struct BenchArgs {
     /// effects (viscosity methods, no viscosity, no gravity): the cost of each effect.
     #[arg(long)]
     pub per_pass: bool,
+    /// Instead, the dam break (or the one scene given) scaled to each particle count in the same
+    /// tank, e.g. 10000,40000: whole-step and per-pass throughput, bytes per particle, a plot.
+    #[arg(long, value_delimiter = ',', value_name = "N,N,...")]
+    pub sizes: Option<Vec<u64>>,
+    /// Where --sizes writes its CSV, table and plot.
+    #[arg(long, default_value = "out/bench")]
+    pub out: PathBuf,
 }
 
 pub fn main() -> ExitCode {
@@ -321,6 +328,57 @@ fn check(args: CheckArgs) -> anyhow::Result<()> {
             report.frames.len(),
             args.golden.display()
         );
+    }
+    Ok(())
+}
+
+fn bench_sizes_command(
+    ctx: &GpuContext,
+    args: &BenchArgs,
+    scenes: &[Scene],
+    sizes: &[u64],
+) -> anyhow::Result<()> {
+    let [base] = scenes else {
+        bail!("--sizes scales one scene; give one (or none for the bundled dam break)");
+    };
+    if sizes.is_empty() || sizes.contains(&0) {
+        bail!("invalid option --sizes: give positive particle counts, e.g. 10000,40000");
+    }
+    // Every size must fit before any is run.
+    for &size in sizes {
+        let scene = crate::bench::scaled_scene(base, size);
+        crate::sim::data::check_limits(
+            ctx,
+            lattice_particle_count(&scene),
+            crate::sim::params::Grid::for_scene(&scene),
+        )?;
+    }
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("output folder {}", args.out.display()))?;
+    let adapter = ctx.adapter_summary();
+    let results = crate::bench::bench_sizes(ctx, base, sizes, args.warmup, args.steps, |r| {
+        eprintln!(
+            "bench: {} particles, {:.3} ms per step, {:.3e} particle-steps/s",
+            r.particles,
+            r.ms_per_step(),
+            r.particle_steps_per_second()
+        );
+    })?;
+    let largest = results.last().map(|r| r.particles as u64).unwrap_or(1);
+    // Large enough to leave the caches; a copy of less measures cache bandwidth.
+    let bandwidth = crate::bench::copy_bandwidth(ctx, (largest * 48).max(64 << 20));
+    let table = crate::bench::sizes_markdown(&adapter, &results, bandwidth);
+    let files = [
+        crate::export::write_text(
+            &args.out.join("sizes.csv"),
+            &crate::bench::sizes_csv(&results),
+        )?,
+        crate::export::write_text(&args.out.join("sizes.md"), &table)?,
+        crate::bench::write_sizes_plot(&args.out.join("sizes.png"), &adapter, &results)?,
+    ];
+    print!("{table}");
+    for f in files {
+        println!("wrote {}", f.display());
     }
     Ok(())
 }
@@ -482,6 +540,9 @@ fn bench(args: BenchArgs) -> anyhow::Result<()> {
             .collect::<Result<Vec<_>, _>>()?
     };
     let ctx = GpuContext::new()?;
+    if let Some(sizes) = &args.sizes {
+        return bench_sizes_command(&ctx, &args, &scenes, sizes);
+    }
     if args.per_pass {
         for scene in &scenes {
             let mut columns = Vec::new();
