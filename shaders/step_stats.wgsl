@@ -6,9 +6,6 @@
 @group(0) @binding(2) var<storage, read> acceleration: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read_write> stats: array<atomic<u32>, 2>;
 
-var<workgroup> speeds: array<f32, WORKGROUP_SIZE>;
-var<workgroup> accels: array<f32, WORKGROUP_SIZE>;
-
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(
     @builtin(global_invocation_id) gid: vec3<u32>,
@@ -22,18 +19,9 @@ fn main(
         speed = length(sorted[i].velocity);
         accel = length(acceleration[i].xyz + params.gravity);
     }
-    speeds[lane] = speed;
-    accels[lane] = accel;
-    workgroupBarrier();
-    for (var stride = WORKGROUP_SIZE / 2u; stride > 0u; stride = stride / 2u) {
-        if (lane < stride) {
-            speeds[lane] = max(speeds[lane], speeds[lane + stride]);
-            accels[lane] = max(accels[lane], accels[lane + stride]);
-        }
-        workgroupBarrier();
-    }
+    let largest = reduce_max2(lane, speed, accel);
     if (lane == 0u) {
-        atomicMax(&stats[0], bitcast<u32>(speeds[0]));
-        atomicMax(&stats[1], bitcast<u32>(accels[0]));
+        atomicMax(&stats[0], bitcast<u32>(largest.x));
+        atomicMax(&stats[1], bitcast<u32>(largest.y));
     }
 }

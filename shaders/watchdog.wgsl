@@ -16,9 +16,6 @@ struct Report {
 @group(0) @binding(1) var<storage, read> particles: array<Particle>;
 @group(0) @binding(2) var<storage, read_write> report: Report;
 
-var<workgroup> speeds: array<f32, WORKGROUP_SIZE>;
-var<workgroup> densities: array<f32, WORKGROUP_SIZE>;
-
 // WGSL has no isnan/isinf, and x != x may be folded away: test the exponent bits.
 fn finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
@@ -55,19 +52,10 @@ fn main(
             density = max(p.density, 0.0);
         }
     }
-    speeds[lane] = speed;
-    densities[lane] = density;
-    workgroupBarrier();
-    for (var stride = WORKGROUP_SIZE / 2u; stride > 0u; stride = stride / 2u) {
-        if (lane < stride) {
-            speeds[lane] = max(speeds[lane], speeds[lane + stride]);
-            densities[lane] = max(densities[lane], densities[lane + stride]);
-        }
-        workgroupBarrier();
-    }
+    let largest = reduce_max2(lane, speed, density);
     if (lane == 0u) {
         // Non-negative floats order like their bit patterns.
-        atomicMax(&report.max_speed_bits, bitcast<u32>(speeds[0]));
-        atomicMax(&report.max_density_bits, bitcast<u32>(densities[0]));
+        atomicMax(&report.max_speed_bits, bitcast<u32>(largest.x));
+        atomicMax(&report.max_density_bits, bitcast<u32>(largest.y));
     }
 }

@@ -401,7 +401,7 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
         .expect("valid template"),
     );
     let points = crate::study::run_study(&ctx, &study, |p| {
-        progress.println(format!(
+        let line = format!(
             "{} / {}: {:.2} s, {}",
             p.case,
             p.setting.label(),
@@ -415,7 +415,13 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
                     .collect::<Vec<_>>()
                     .join(", "),
             }
-        ));
+        );
+        // A hidden bar (no terminal) prints nothing, so say it plainly then.
+        if progress.is_hidden() {
+            eprintln!("{line}");
+        } else {
+            progress.println(line);
+        }
         progress.inc(1);
     })?;
     progress.finish_and_clear();

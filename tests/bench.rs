@@ -1,25 +1,25 @@
 //! `wgsph bench --sizes` on two tiny sizes writes its CSV (a row per size, finite numbers), its
 //! table (with the per-pass breakdown and the bytes-per-particle floor) and its plot.
 
+mod common;
+
+use common::wgsph;
+
 #[test]
 fn bench_sizes_writes_csv_table_and_plot() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("bench");
-    let result = std::process::Command::new(env!("CARGO_BIN_EXE_wgsph"))
-        .args([
-            "bench",
-            "--sizes",
-            "400,1200",
-            "--steps",
-            "5",
-            "--warmup",
-            "1",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .unwrap();
+    let result = wgsph(&[
+        "bench",
+        "--sizes",
+        "400,1200",
+        "--steps",
+        "5",
+        "--warmup",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     let stdout = String::from_utf8_lossy(&result.stdout);
     assert!(
         result.status.success(),

@@ -4,17 +4,8 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-use common::scene_path;
-
-fn wgsph(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wgsph"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("run wgsph")
-}
+use common::{scene_path, wgsph};
 
 fn files_under(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();

@@ -3,17 +3,7 @@
 
 mod common;
 
-use std::process::Command;
-
 use common::*;
-
-fn wgsph(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_wgsph"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("run wgsph")
-}
 
 #[test]
 fn quick_study_writes_a_row_per_run_a_table_and_plots() {

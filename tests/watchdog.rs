@@ -164,17 +164,13 @@ fn the_cli_exits_non_zero_on_an_unstable_run() {
     let scene = dir.path().join("exploding.toml");
     std::fs::write(&scene, text).unwrap();
     let out = dir.path().join("out");
-    let result = std::process::Command::new(env!("CARGO_BIN_EXE_wgsph"))
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .unwrap();
+    let result = wgsph(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert_eq!(result.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("unstable at frame 1"), "{stderr}");

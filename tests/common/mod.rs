@@ -110,3 +110,13 @@ pub fn vtu_points(path: &Path) -> Vec<f32> {
         other => panic!("points should be Float32, got {:?}", other.scalar_type()),
     }
 }
+
+/// Runs the `wgsph` binary with `args` and waits for it (Mesa's runtime-folder warning
+/// silenced).
+pub fn wgsph(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_wgsph"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("run wgsph")
+}

@@ -20,6 +20,14 @@ pub(crate) fn sph_source(pass: &str) -> String {
     format!("{COMMON_WGSL}\n{pass}")
 }
 
+/// A reducing pass's source: shared SPH code, the workgroup max reduction, then the pass.
+pub(crate) fn reduce_source(pass: &str) -> String {
+    format!(
+        "{COMMON_WGSL}\n{}\n{pass}",
+        include_str!("../../../shaders/reduce_max.wgsl")
+    )
+}
+
 /// Grid neighbour lookup, for the passes that sum over neighbours.
 const NEIGHBOURS_WGSL: &str = include_str!("../../../shaders/neighbours.wgsl");
 

@@ -2,7 +2,7 @@
 
 use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
-use crate::sim::passes::sph_source;
+use crate::sim::passes::reduce_source;
 
 pub struct StepStats {
     pass: BoundKernel,
@@ -15,7 +15,7 @@ impl StepStats {
         let kernel = Kernel::new(
             device,
             "step_stats",
-            &sph_source(include_str!("../../../shaders/step_stats.wgsl")),
+            &reduce_source(include_str!("../../../shaders/step_stats.wgsl")),
             &[Uniform, StorageRead, StorageRead, StorageReadWrite],
             &[],
         );

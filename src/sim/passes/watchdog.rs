@@ -3,7 +3,7 @@
 
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
-use crate::sim::passes::sph_source;
+use crate::sim::passes::reduce_source;
 use crate::sim::watchdog::WatchdogReport;
 
 pub struct Watchdog {
@@ -16,7 +16,7 @@ impl Watchdog {
         let pass = BoundKernel::new(
             device,
             "watchdog",
-            &sph_source(include_str!("../../../shaders/watchdog.wgsl")),
+            &reduce_source(include_str!("../../../shaders/watchdog.wgsl")),
             &[
                 (0, Uniform, &data.params),
                 (1, StorageRead, &data.particles),
