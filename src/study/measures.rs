@@ -56,6 +56,9 @@ impl Measure {
 /// What one measured run gives.
 #[derive(Debug, Clone)]
 pub struct Measured {
+    /// The wall time the point stands for, when not the whole measurement's (the f32 run
+    /// without its f64 reference).
+    pub timed_seconds: Option<f64>,
     pub particles: u32,
     pub steps: u64,
     pub errors: Vec<(&'static str, f64)>,
@@ -69,6 +72,7 @@ pub fn measure(ctx: &GpuContext, case: &Case, scene: &Scene) -> Result<Measured>
             let data = load_front_data(case.data.as_deref().expect("checked on load"))?;
             let result = surge_front(ctx, scene, &data)?;
             Ok(Measured {
+                timed_seconds: None,
                 particles: result.particles,
                 steps: result.steps,
                 errors: vec![("front_rms_error", result.rms_relative_error)],
@@ -95,6 +99,7 @@ fn hydrostatic(ctx: &GpuContext, scene: &Scene) -> Result<Measured> {
     }
     let slope = slopes.iter().sum::<f64>() / slopes.len().max(1) as f64;
     Ok(Measured {
+        timed_seconds: None,
         particles: stepper.sim.particle_count(),
         steps: stepper.sim.steps_done(),
         errors: vec![
@@ -114,6 +119,7 @@ fn energy_drift(ctx: &GpuContext, scene: &Scene) -> Result<Measured> {
         drift = drift.max((energy - e0).abs() / e0.abs().max(1e-12));
     }
     Ok(Measured {
+        timed_seconds: None,
         particles: stepper.sim.particle_count(),
         steps: stepper.sim.steps_done(),
         errors: vec![("energy_drift", drift)],
@@ -152,6 +158,7 @@ fn reference_divergence(ctx: &GpuContext, scene: &Scene, steps: u32) -> Result<M
         .map(|(g, r)| (glam::Vec3::from(g.position).as_dvec3() - r.position).length())
         .fold(0.0f64, |a, b| if b.is_nan() { f64::NAN } else { a.max(b) });
     Ok(Measured {
+        timed_seconds: Some(gpu_seconds),
         particles: sim.particle_count(),
         steps: steps as u64,
         errors: vec![("divergence_over_spacing", worst / scene.spacing as f64)],

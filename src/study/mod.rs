@@ -343,7 +343,7 @@ pub fn run_study(
                     setting: setting.clone(),
                     particles: m.particles,
                     steps: m.steps,
-                    wall_seconds,
+                    wall_seconds: m.timed_seconds.unwrap_or(wall_seconds),
                     unstable: None,
                     errors: m.errors,
                     notes: m.notes,
@@ -373,10 +373,11 @@ pub fn run_study(
     Ok(points)
 }
 
-/// `case,measure,setting,particles,steps,wall_s,<errors...>,unstable` with one row per run.
+/// `case,measure,setting,particles,steps,wall_s,<two errors>,notes,unstable`, one row per run;
+/// notes are `name=value` pairs joined by `;`.
 pub fn csv(points: &[Point]) -> String {
     let mut out = String::from(
-        "case,measure,setting,particles,steps,wall_s,error_name,error,error2_name,error2,note_name,note,unstable\n",
+        "case,measure,setting,particles,steps,wall_s,error_name,error,error2_name,error2,notes,unstable\n",
     );
     for p in points {
         let error = |i: usize| {
@@ -387,9 +388,10 @@ pub fn csv(points: &[Point]) -> String {
         };
         let note = p
             .notes
-            .first()
-            .map(|(n, v)| format!("{n},{v:.6e}"))
-            .unwrap_or_else(|| ",".into());
+            .iter()
+            .map(|(n, v)| format!("{n}={v:.6e}"))
+            .collect::<Vec<_>>()
+            .join(";");
         out.push_str(&format!(
             "{},{},{},{},{},{:.4},{},{},{},{}\n",
             p.case,
