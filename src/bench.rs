@@ -521,7 +521,7 @@ pub fn write_sizes_plot(
             ))
             .map_err(|e| fail(&e))?
             .label(format!(
-                "least squares: {:.2} ns per particle + {:.2} ms",
+                "least squares: {:.2} ns per particle {:+.2} ms",
                 slope * 1e6,
                 intercept
             ))
