@@ -122,3 +122,42 @@ fn a_bad_study_definition_names_file_and_field() {
         "output written for a bad definition"
     );
 }
+
+#[test]
+fn a_run_that_goes_unstable_is_a_marked_point() {
+    // The tiny dam break at a 50 ms fixed step breaks the CFL condition at once (Courant 9.7):
+    // the watchdog stops that run, and the study keeps it as an unstable point.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("unstable.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "name = \"unstable\"\n[[case]]\nname = \"energy\"\nscene = \"{}\"\nmeasure = \"energy_drift\"\nduration = 0.1\n[case.sweep]\ndt = [0.05]\n",
+            scene_path("tests/scenes/tiny.toml").display()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let result = wgsph(&[
+        "study",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(result.status.success(), "{stderr}");
+    let csv = std::fs::read_to_string(out.join("unstable.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{csv}");
+    assert!(rows[0].starts_with("energy,energy_drift,base,") && rows[0].ends_with(",false"));
+    assert!(
+        rows[1].starts_with("energy,energy_drift,dt 0.05,") && rows[1].ends_with(",true"),
+        "{csv}"
+    );
+    let table = std::fs::read_to_string(out.join("unstable.md")).unwrap();
+    assert!(
+        table.contains("| dt 0.05 |") && table.contains("| unstable |"),
+        "{table}"
+    );
+    assert!(out.join("energy_energy_drift.png").exists());
+}
