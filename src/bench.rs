@@ -547,9 +547,5 @@ pub fn write_sizes_plot(
             .map_err(|e| fail(&e))?;
         root.present().map_err(|e| fail(&e))?;
     }
-    let rgba: Vec<u8> = rgb
-        .chunks_exact(3)
-        .flat_map(|c| [c[0], c[1], c[2], 255])
-        .collect();
-    crate::export::png::write_png(path, &rgba, width, height)
+    crate::export::png::write_rgb_png(path, &rgb, width, height)
 }

@@ -440,11 +440,7 @@ fn inspect(args: InspectArgs) -> anyhow::Result<()> {
             (lo.min(p.density), hi.max(p.density), sum + p.density as f64)
         });
     let fastest = particles.iter().map(|p| p.speed()).fold(0.0f32, f32::max);
-    let kinetic = particles
-        .iter()
-        .map(|p| 0.5 * (p.speed() as f64).powi(2))
-        .sum::<f64>()
-        / n;
+    let kinetic = crate::validation::energy::kinetic_energy(&particles);
     println!("file             {}", args.file.display());
     println!("particles        {}", particles.len());
     println!(

@@ -210,39 +210,21 @@ fn with_last_good_state(
     ctx: &GpuContext,
     stepper: &FrameStepper,
     out: &Path,
-    error: Error,
+    mut error: Error,
 ) -> Error {
-    let Error::Unstable {
-        scene,
-        frame,
-        time,
-        problem,
-        cause,
-        last_good: None,
-    } = error
-    else {
-        return error;
-    };
-    let last_good = (frame > 0)
-        .then(|| {
-            let particles = stepper.sim.read_checkpoint(ctx).ok()?;
-            let path = out.join(format!("last_good_{}", frame_file(frame - 1, "vtu")));
-            vtk::write_vtu(
-                &path,
-                &particles,
-                &format!("last good state, frame {}", frame - 1),
-            )
-            .ok()
-        })
-        .flatten();
-    Error::Unstable {
-        scene,
-        frame,
-        time,
-        problem,
-        cause,
-        last_good,
+    if let Error::Unstable {
+        frame, last_good, ..
+    } = &mut error
+    {
+        if *frame > 0 && last_good.is_none() {
+            let good = *frame - 1;
+            let path = out.join(format!("last_good_{}", frame_file(good, "vtu")));
+            *last_good = stepper.sim.read_checkpoint(ctx).ok().and_then(|particles| {
+                vtk::write_vtu(&path, &particles, &format!("last good state, frame {good}")).ok()
+            });
+        }
     }
+    error
 }
 
 /// Runs `scene` on `ctx` and writes the chosen outputs into `options.out_dir`.

@@ -134,9 +134,5 @@ pub fn write_plot(
             .map_err(|e| plot_error(path, e))?;
         root.present().map_err(|e| plot_error(path, e))?;
     }
-    let rgba: Vec<u8> = rgb
-        .chunks_exact(3)
-        .flat_map(|c| [c[0], c[1], c[2], 255])
-        .collect();
-    crate::export::png::write_png(path, &rgba, WIDTH, HEIGHT)
+    crate::export::png::write_rgb_png(path, &rgb, WIDTH, HEIGHT)
 }

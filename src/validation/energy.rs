@@ -4,17 +4,22 @@
 use crate::scene::{PressureModel, Scene};
 use crate::sim::params::Particle;
 
+/// Mean kinetic energy per unit mass, 1/2 mean |v|^2, J/kg.
+pub fn kinetic_energy(particles: &[Particle]) -> f64 {
+    particles
+        .iter()
+        .map(|p| 0.5 * (p.speed() as f64).powi(2))
+        .sum::<f64>()
+        / particles.len().max(1) as f64
+}
+
 /// Mean kinetic and potential (above the domain floor, along gravity) energy per unit mass,
 /// J/kg.
 pub fn kinetic_and_potential(scene: &Scene, particles: &[Particle]) -> (f64, f64) {
     let g = scene.effects.gravity_vector().length() as f64;
     let floor = scene.domain.min.y as f64;
     let n = particles.len().max(1) as f64;
-    let ke = particles
-        .iter()
-        .map(|p| 0.5 * (p.speed() as f64).powi(2))
-        .sum::<f64>()
-        / n;
+    let ke = kinetic_energy(particles);
     let pe = particles
         .iter()
         .map(|p| g * (p.position[1] as f64 - floor))

@@ -51,9 +51,7 @@ impl WallContact {
         for p in particles {
             let x = Vec3::from(p.position);
             let on_floor = x.y - scene.domain.min.y < s;
-            let lo = x - scene.domain.min;
-            let hi = scene.domain.max - x;
-            let on_side = lo.x.min(lo.z).min(hi.x).min(hi.z).min(hi.y) < s;
+            let on_side = side_wall_distance(scene, x).min(scene.domain.max.y - x.y) < s;
             any += (on_floor || on_side) as usize;
             floor += on_floor as usize;
             sides += on_side as usize;
@@ -66,16 +64,16 @@ impl WallContact {
     }
 }
 
-/// Distance from `x` to the nearest face of the domain box (the top one only if `with_top`).
-fn wall_distance(scene: &Scene, x: Vec3, with_top: bool) -> f32 {
+/// Distance from `x` to the nearest of the domain box's four side walls (x and z faces).
+fn side_wall_distance(scene: &Scene, x: Vec3) -> f32 {
     let lo = x - scene.domain.min;
     let hi = scene.domain.max - x;
-    let sides = lo.x.min(lo.z).min(hi.x).min(hi.z).min(lo.y);
-    if with_top {
-        sides.min(hi.y)
-    } else {
-        sides
-    }
+    lo.x.min(lo.z).min(hi.x).min(hi.z)
+}
+
+/// Distance from `x` to the nearest side wall or the floor.
+fn wall_distance(scene: &Scene, x: Vec3) -> f32 {
+    side_wall_distance(scene, x).min(x.y - scene.domain.min.y)
 }
 
 impl HydrostaticState {
@@ -96,14 +94,14 @@ impl HydrostaticState {
             .iter()
             .filter(|p| {
                 let x = Vec3::from(p.position);
-                below_surface(x) && wall_distance(scene, x, false) >= h
+                below_surface(x) && wall_distance(scene, x) >= h
             })
             .collect();
         let wall_layer: Vec<&Particle> = particles
             .iter()
             .filter(|p| {
                 let x = Vec3::from(p.position);
-                below_surface(x) && wall_distance(scene, x, false) < s
+                below_surface(x) && wall_distance(scene, x) < s
             })
             .collect();
 
@@ -129,10 +127,11 @@ impl HydrostaticState {
             .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
                 (lo.min(r), hi.max(r))
             });
-        let speeds = particles.iter().map(|p| p.speed() as f64);
-        let max_speed = speeds.clone().fold(0.0, f64::max);
-        let kinetic_energy =
-            0.5 * speeds.map(|v| v * v).sum::<f64>() / particles.len().max(1) as f64;
+        let max_speed = particles
+            .iter()
+            .map(|p| p.speed() as f64)
+            .fold(0.0, f64::max);
+        let kinetic_energy = super::energy::kinetic_energy(particles);
         Self {
             slope_ratio: if n >= 3.0 { -b / (rho0 * g) } else { f64::NAN },
             interior_density_deviation,
