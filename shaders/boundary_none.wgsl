@@ -7,3 +7,12 @@ fn boundary_density(x: vec3<f32>) -> f32 {
 fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32) -> vec3<f32> {
     return vec3<f32>(0.0);
 }
+
+struct BoundaryGradients {
+    force: vec3<f32>,
+    density: vec3<f32>,
+}
+
+fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {
+    return BoundaryGradients(vec3<f32>(0.0), vec3<f32>(0.0));
+}

@@ -55,3 +55,32 @@ fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32
     }
     return a + params.boundary_friction * friction / density;
 }
+
+// DFSPH: sum_b psi_b (-grad W_spiky) and sum_b psi_b (-grad W_poly6) at x (dfsph_common.wgsl).
+struct BoundaryGradients {
+    force: vec3<f32>,
+    density: vec3<f32>,
+}
+
+fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {
+    let home = cell_coord(x);
+    var g = BoundaryGradients(vec3<f32>(0.0), vec3<f32>(0.0));
+    for (var dz = -1; dz <= 1; dz++) {
+        for (var dy = -1; dy <= 1; dy++) {
+            let range = boundary_row(home, dy, dz);
+            for (var b = range.start; b < range.end; b++) {
+                let s = boundary_samples[b];
+                let r = x - s.xyz;
+                let r2 = dot(r, r);
+                if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+                    continue;
+                }
+                let dist = sqrt(r2);
+                let d = params.h2 - r2;
+                g.force += s.w * spiky_grad_magnitude(dist) * (r / dist);
+                g.density += s.w * 6.0 * params.poly6_coef * d * d * r;
+            }
+        }
+    }
+    return g;
+}

@@ -5,3 +5,8 @@
 fn clock_dt() -> f32 {
     return clock.dt;
 }
+
+// Simulated time left until the frame being stepped to.
+fn clock_frame_remaining() -> f32 {
+    return clock.frame_end - clock.time;
+}

@@ -9,9 +9,11 @@ struct Particle {
     velocity: vec3<f32>,
     density: f32,
     pressure: f32,
+    // DFSPH: the pressure each solve applied in the last step (sum of its kappa), carried with
+    // the particle through the sort to warm-start the next step's solves. Zero otherwise.
+    kappa_density: f32,
+    kappa_divergence: f32,
     _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
 }
 
 struct SimParams {

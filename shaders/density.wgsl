@@ -3,7 +3,8 @@
 // density; then pressure from the selected
 // equation of state.
 
-// 0: Yan et al. 2009 (eq. 6), 1: ideal gas (eq. 5), 2: Tait, p = B((rho/rho0)^7 - 1).
+// 0: Yan et al. 2009 (eq. 6), 1: ideal gas (eq. 5), 2: Tait, p = B((rho/rho0)^7 - 1);
+// 3: DFSPH, no equation of state (its solves set the pressure).
 override EOS: u32 = 0u;
 // The paper's ablation: search all particles instead of the grid.
 override ALL_PAIRS: bool = false;
@@ -72,5 +73,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         density += wall_density(xi);
     }
     particles[i].density = density;
-    particles[i].pressure = pressure_of(density);
+    if (EOS != 3u) {
+        particles[i].pressure = pressure_of(density);
+    }
 }

@@ -6,7 +6,8 @@ override ALL_PAIRS: bool = false;
 // artificial viscosity.
 override VISCOSITY: u32 = 1u;
 // 0: Harada 2007 (the paper's eq. 7), 1: Monaghan's symmetric form. Both sums are kept times
-// rho_i, so dividing by the density gives the acceleration.
+// rho_i, so dividing by the density gives the acceleration. 2: none (DFSPH: its solves apply
+// the pressure; this pass gives the other forces).
 override PRESSURE_FORM: u32 = 0u;
 
 @group(0) @binding(1) var<storage, read> particles: array<Particle>;
@@ -36,7 +37,9 @@ fn add_pair(sum: ptr<function, ForceSum>, i: u32, pi: Particle, j: u32) {
     }
     let m_over_rho = params.mass / pj.density;
     (*sum).direct += surface_tension_pair(i, j, pi, pj, r, max(dist, 1e-6 * params.h));
-    if (PRESSURE_FORM == 1u) {
+    if (PRESSURE_FORM == 2u) {
+        // No pressure term.
+    } else if (PRESSURE_FORM == 1u) {
         let weight = params.mass
             * (pi.pressure / pi.density + pi.density * pj.pressure / (pj.density * pj.density));
         (*sum).pressure += weight * spiky_grad_magnitude(dist) * dir;
@@ -103,7 +106,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         }
     }
     let a = total_acceleration(sum, pi.density)
-        + boundary_acceleration(pi.position, pi.velocity, pi.density, pi.pressure)
+        + boundary_acceleration(pi.position, pi.velocity, pi.density, select(pi.pressure, 0.0, PRESSURE_FORM == 2u))
         + sum.direct;
     acceleration[i] = vec4<f32>(a, 0.0);
 }

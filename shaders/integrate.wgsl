@@ -6,6 +6,8 @@ override GRAVITY: bool = true;
 override ADAPTIVE: bool = false;
 // The [damping] settling phase (its rate is zero once the phase is over).
 override DAMPING: bool = false;
+// DFSPH: dfsph_predict and the solves have advanced the velocity already; only move.
+override VELOCITY_ADVANCED: bool = false;
 
 @group(0) @binding(1) var<storage, read> sorted: array<Particle>;
 @group(0) @binding(2) var<storage, read> acceleration: array<vec4<f32>>;
@@ -22,13 +24,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         dt = clock_dt();
     }
     var p = sorted[i];
-    var a = acceleration[i].xyz;
-    if (GRAVITY) {
-        a += params.gravity;
-    }
-    var v = p.velocity + dt * a;
-    if (DAMPING) {
-        v *= exp(-params.damping_rate * dt);
+    var v = p.velocity;
+    if (!VELOCITY_ADVANCED) {
+        var a = acceleration[i].xyz;
+        if (GRAVITY) {
+            a += params.gravity;
+        }
+        v += dt * a;
+        if (DAMPING) {
+            v *= exp(-params.damping_rate * dt);
+        }
     }
     var x = p.position + dt * v;
 

@@ -13,16 +13,19 @@ fn finite(x: f32) -> bool {
 fn main() {
     let v_max = bitcast<f32>(stats[0]);
     let a_max = bitcast<f32>(stats[1]);
-    var dt = params.dt;
-    if (finite(v_max) && finite(a_max)) {
-        dt = min(dt, params.cfl * params.h / (params.eos_speed_of_sound + v_max));
-        if (a_max > 0.0) {
-            dt = min(dt, params.force_factor * sqrt(params.h / a_max));
-        }
-        dt = min(dt, params.viscous_dt_limit);
-    } else {
-        dt = params.min_dt;
+    if (!(finite(v_max) && finite(a_max))) {
+        // A non-finite state cannot be stepped out of: end the frame at once (the remaining
+        // steps stand still), so the watchdog reports it now rather than after a frame of
+        // min_dt steps.
+        clock.time = clock.frame_end;
+        clock.dt = 0.0;
+        return;
     }
+    var dt = min(params.dt, params.cfl * params.h / (params.eos_speed_of_sound + v_max));
+    if (a_max > 0.0) {
+        dt = min(dt, params.force_factor * sqrt(params.h / a_max));
+    }
+    dt = min(dt, params.viscous_dt_limit);
     dt = max(dt, params.min_dt);
     let remaining = clock.frame_end - clock.time;
     var lands = false;

@@ -33,7 +33,15 @@ pub fn bench_scene(
     warmup: u32,
     steps: u32,
 ) -> Result<BenchResult> {
-    let mut sim = Simulation::new(ctx, scene, SimOptions { search, cell_order })?;
+    let mut sim = Simulation::new(
+        ctx,
+        scene,
+        SimOptions {
+            search,
+            cell_order,
+            ..Default::default()
+        },
+    )?;
     sim.step(ctx, warmup);
     ctx.wait_idle();
     let start = Instant::now();

@@ -261,6 +261,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
 
     let mut files = Vec::new();
     let mut pvd_entries = Vec::new();
+    let mut frame_log = Vec::new();
     loop {
         let (frame, stats) = match stepper.advance(ctx, scene) {
             Ok(Some(next)) => next,
@@ -278,20 +279,32 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             }
         }
         let sim = &stepper.sim;
-        if scene.adaptive.is_some() && frame > 0 {
-            let line = format!(
+        if (scene.adaptive.is_some() || stats.dfsph.is_some()) && frame > 0 {
+            let mut line = format!(
                 "frame {frame}: t = {:.4} s, {} steps, dt {:.3e} .. {:.3e} s",
                 sim.simulated_time(),
                 stats.steps,
                 stats.dt_min,
                 stats.dt_max
             );
+            if let Some(dfsph) = &stats.dfsph {
+                line.push_str(&format!("; {dfsph}"));
+            }
             if progress.is_hidden() {
                 eprintln!("{line}");
             } else {
                 progress.println(line);
             }
         }
+        frame_log.push(serde_json::json!({
+            "frame": frame,
+            "time_s": sim.simulated_time(),
+            "steps": stats.steps,
+            "dt_min_s": stats.dt_min,
+            "dt_max_s": stats.dt_max,
+            "dfsph": stats.dfsph,
+            "dfsph_steps": sim.dfsph_frame_log().map(|log| &log.steps),
+        }));
         if let Some(renderer) = &renderer {
             let rgba = renderer.render(ctx, sim.particle_buffer(), sim.particle_count())?;
             if outputs.png {
@@ -342,7 +355,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     progress.finish_and_clear();
 
     let sim = &stepper.sim;
-    Ok(RunSummary {
+    let mut summary = RunSummary {
         adapter: ctx.adapter_summary(),
         particles: sim.particle_count(),
         frames,
@@ -352,5 +365,24 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         retried_frames: stepper.retries,
         out_dir: out.clone(),
         files,
-    })
+    };
+    let record = serde_json::json!({
+        "scene": scene.source,
+        "name": scene.name,
+        "adapter": summary.adapter,
+        "pressure_model": scene.effects.pressure.method(),
+        "particles": summary.particles,
+        "frames": summary.frames,
+        "steps": summary.steps,
+        "simulated_time_s": summary.simulated_time,
+        "wall_time_s": summary.wall_time.as_secs_f64(),
+        "particle_steps_per_second": summary.particle_steps_per_second(),
+        "retried_frames": summary.retried_frames,
+        "frame_log": frame_log,
+    });
+    let text = serde_json::to_string_pretty(&record).expect("json of plain values");
+    summary
+        .files
+        .push(crate::export::write_text(&out.join("run.json"), &text)?);
+    Ok(summary)
 }

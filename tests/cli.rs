@@ -128,7 +128,13 @@ fn output_flags_choose_what_is_written() {
     assert!(result.status.success());
     let files = files_under(&out);
     assert_eq!(count_ext(&files, "png"), 2);
-    assert_eq!(files.len(), 2, "only PNGs expected: {files:?}");
+    // Besides the run's record (run.json, always written), only the PNGs.
+    assert_eq!(files.len(), 3, "only PNGs and run.json expected: {files:?}");
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(record["frames"], 2);
+    assert_eq!(record["frame_log"].as_array().unwrap().len(), 2);
+    assert_eq!(record["pressure_model"], "yan");
 }
 
 #[test]

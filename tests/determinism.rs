@@ -40,8 +40,17 @@ fn two_runs_write_byte_identical_files() {
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     run_into(&a);
     run_into(&b);
-    let files_a = files(&a);
-    let files_b = files(&b);
+    // run.json records wall times, which differ run to run; every output of the simulation
+    // must not.
+    let outputs = |dir: &Path| -> Vec<std::path::PathBuf> {
+        files(dir)
+            .into_iter()
+            .filter(|f| f.file_name().is_none_or(|n| n != "run.json"))
+            .collect()
+    };
+    assert!(a.join("run.json").exists());
+    let files_a = outputs(&a);
+    let files_b = outputs(&b);
     assert_eq!(files_a.len(), 6 * 3 + 2, "{files_a:?}");
     assert_eq!(files_a.len(), files_b.len());
     for (fa, fb) in files_a.iter().zip(&files_b) {

@@ -34,12 +34,22 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
         use PassKind::*;
         let mut expected = vec![GridCount, Scan, Reorder, SortCells, Density];
+        let dfsph = e.pressure.dfsph();
+        if let Some(d) = dfsph {
+            expected.push(DfsphFactor);
+            if d.divergence_solve {
+                expected.push(DivergenceSolve);
+            }
+        }
         if e.surface_tension.is_some() {
             expected.push(SurfaceNormals);
         }
         expected.push(Forces);
         if scene.adaptive.is_some() {
             expected.extend([StepStats, TimeStep]);
+        }
+        if dfsph.is_some() {
+            expected.extend([DfsphPredict, DensitySolve]);
         }
         expected.push(Integrate);
         assert_eq!(kinds, expected, "{}", path.display());
@@ -70,7 +80,17 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
             "{}",
             path.display()
         );
-        assert!(plan.applies(&format!("pressure: {}", e.pressure.method())));
+        match dfsph {
+            None => assert!(plan.applies(&format!("pressure: {}", e.pressure.method()))),
+            Some(_) => assert!(plan.applies("constant-density solve"), "{plan}"),
+        }
+        // The solver's buffers exist exactly when the scene names DFSPH.
+        assert_eq!(
+            plan.buffers.iter().any(|b| b.name.starts_with("dfsph")),
+            dfsph.is_some(),
+            "{}",
+            path.display()
+        );
         assert!(plan.applies(&format!("boundary {}", e.boundary.method())));
         checked += 1;
     }

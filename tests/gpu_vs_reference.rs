@@ -195,6 +195,7 @@ fn density_and_pressure_match_the_reference() {
                 PressureModel::Yan(_) => 3.0 * k * (r.density / rho0).powi(3) * 1e-5 + 1e-6 * k,
                 PressureModel::IdealGas(_) => k * r.density * 1e-5 + 1e-6 * k,
                 PressureModel::Tait(_) => 7.0 * k * (r.density / rho0).powi(7) * 1e-5 + 1e-6 * k,
+                PressureModel::Dfsph(_) => unreachable!("tests/dfsph.rs checks DFSPH"),
             };
             let dp = (g.pressure as f64 - r.pressure).abs();
             assert!(

@@ -215,7 +215,9 @@ fn pressure_follows_the_selected_equation_of_state() {
                 let mut expected = match eos {
                     PressureModel::Yan(_) => k * ((rho / rho0).powi(3) - 1.0),
                     PressureModel::IdealGas(_) => k * (rho - rho0),
-                    PressureModel::Tait(_) => unreachable!("not among the models tested here"),
+                    PressureModel::Tait(_) | PressureModel::Dfsph(_) => {
+                        unreachable!("not among the models tested here")
+                    }
                 };
                 if clamp {
                     expected = expected.max(0.0);

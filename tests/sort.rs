@@ -81,6 +81,7 @@ fn sort_bins_random_particles_including_ones_outside_the_grid() {
         let options = SimOptions {
             search: NeighbourSearch::Grid,
             cell_order,
+            ..Default::default()
         };
         let sim = Simulation::with_particles(&ctx, &scene, &input, options).unwrap();
         check_sort(&sim, &ctx, &input, seed);

@@ -171,6 +171,22 @@ impl BoundKernel {
         self.kernel
             .dispatch(encoder, &self.bind_group, invocations, WORKGROUP_SIZE);
     }
+
+    /// One dispatch of `groups` workgroups inside an open compute pass (wgpu orders the
+    /// dispatches of a pass as it does separate passes).
+    pub fn dispatch_in(&self, pass: &mut wgpu::ComputePass<'_>, groups: (u32, u32)) {
+        pass.set_pipeline(&self.kernel.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.dispatch_workgroups(groups.0, groups.1, 1);
+    }
+
+    /// One dispatch inside an open compute pass whose workgroup counts a GPU pass wrote into
+    /// `args` (three u32 at offset 0).
+    pub fn dispatch_indirect_in(&self, pass: &mut wgpu::ComputePass<'_>, args: &wgpu::Buffer) {
+        pass.set_pipeline(&self.kernel.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.dispatch_workgroups_indirect(args, 0);
+    }
 }
 
 /// Workgroup counts (x, y) covering `invocations`, folded into a second dimension past the

@@ -7,6 +7,7 @@
 //! cells is done in f32 exactly as the shaders do, so the sort is comparable element by element;
 //! binning is bookkeeping, not physics.
 
+pub mod dfsph;
 pub mod neighbours;
 
 use glam::DVec3;
@@ -21,6 +22,9 @@ pub struct RefParticle {
     pub velocity: DVec3,
     pub density: f64,
     pub pressure: f64,
+    /// DFSPH: the kappa each solve summed in the last step.
+    pub kappa_density: f64,
+    pub kappa_divergence: f64,
 }
 
 impl From<&Particle> for RefParticle {
@@ -31,6 +35,8 @@ impl From<&Particle> for RefParticle {
             velocity: glam::Vec3::from(p.velocity).as_dvec3(),
             density: p.density as f64,
             pressure: p.pressure as f64,
+            kappa_density: p.kappa_density as f64,
+            kappa_divergence: p.kappa_divergence as f64,
         }
     }
 }
@@ -58,6 +64,12 @@ pub struct ReferenceSolver {
     /// kernel's (h - r) factors near the cut-off): the scale against which float32 round-off in
     /// the (cancelling) force sum is judged.
     pub acceleration_scale: Vec<f64>,
+    /// DFSPH: the solver's settings, alpha_i and the current kappa_i of the sorted particles,
+    /// and what each solve of the last step took.
+    pub dfsph: Option<crate::sim::dfsph::DfsphSettings>,
+    pub factor: Vec<f64>,
+    pub kappa: Vec<f64>,
+    pub last_step: crate::sim::dfsph::StepRecord,
 }
 
 impl ReferenceSolver {
@@ -75,7 +87,17 @@ impl ReferenceSolver {
             acceleration_scale: vec![],
             boundary: vec![],
             normals: vec![],
+            dfsph: None,
+            factor: vec![],
+            kappa: vec![],
+            last_step: Default::default(),
         }
+    }
+
+    /// Solves with DFSPH's settings (from `Simulation::dfsph_settings`).
+    pub fn with_dfsph(mut self, settings: crate::sim::dfsph::DfsphSettings) -> Self {
+        self.dfsph = Some(settings);
+        self
     }
 
     /// Twin of surface_normals.wgsl: n_i = -h sum_j m / rho_j grad W_poly6(x_i - x_j).
@@ -133,6 +155,12 @@ impl ReferenceSolver {
     /// each term for the error scale.
     fn boundary_acceleration(&self, p: &RefParticle) -> (DVec3, f64) {
         let h = self.h();
+        // DFSPH: the solves push against the boundary; here only friction.
+        let pressure = if self.spec.pressure_form == 2 {
+            0.0
+        } else {
+            p.pressure
+        };
         let spiky = self.params.spiky_grad_coef as f64;
         let lap = crate::sim::params::visc_laplacian_coef(h);
         let rho0 = self.params.rest_density as f64;
@@ -146,7 +174,7 @@ impl ReferenceSolver {
                 continue;
             }
             let ap =
-                psi * p.pressure / (p.density * p.density) * spiky * (h - dist).powi(2) * r / dist;
+                psi * pressure / (p.density * p.density) * spiky * (h - dist).powi(2) * r / dist;
             let af = friction * psi / rho0 * (-p.velocity) * lap * (h - dist) / p.density;
             a += ap + af;
             magnitude += (ap.length() + af.length()) * (1.0 + 2.0 * h / (h - dist));
@@ -295,8 +323,10 @@ impl ReferenceSolver {
         for (p, rho) in self.sorted.iter_mut().zip(densities) {
             p.density = rho;
         }
-        for i in 0..self.sorted.len() {
-            self.sorted[i].pressure = self.pressure_of(self.sorted[i].density);
+        if !self.spec.dfsph {
+            for i in 0..self.sorted.len() {
+                self.sorted[i].pressure = self.pressure_of(self.sorted[i].density);
+            }
         }
     }
 
@@ -332,7 +362,9 @@ impl ReferenceSolver {
                 };
                 let m_over_rho = mass / pj.density;
                 // Both forms times rho_i, as in forces.wgsl.
-                let weight = if self.spec.pressure_form == 1 {
+                let weight = if self.spec.pressure_form == 2 {
+                    0.0
+                } else if self.spec.pressure_form == 1 {
                     mass * (pi.pressure / pi.density
                         + pi.density * pj.pressure / (pj.density * pj.density))
                 } else {
@@ -411,7 +443,12 @@ impl ReferenceSolver {
             .iter()
             .zip(&self.acceleration)
             .map(|(q, a)| {
-                let mut v = (q.velocity + dt * (*a + g)) * decay;
+                // DFSPH: dfsph_predict and the solves have advanced the velocity already.
+                let mut v = if self.spec.dfsph {
+                    q.velocity
+                } else {
+                    (q.velocity + dt * (*a + g)) * decay
+                };
                 let mut x = q.position + dt * v;
                 for axis in 0..3 {
                     let outward = (x[axis] < lo[axis] && v[axis] < 0.0)
@@ -432,6 +469,10 @@ impl ReferenceSolver {
 
     /// One whole step, the same list of stages as the GPU's.
     pub fn step(&mut self) {
+        if self.spec.dfsph {
+            self.dfsph_step();
+            return;
+        }
         self.sort();
         self.density();
         self.forces();

@@ -22,6 +22,48 @@ pub enum PressureModel {
     /// Tait (Monaghan 1994, Becker & Teschner 2007): p = B((rho/rho0)^7 - 1) with
     /// B = rho0 c^2 / 7 from a speed of sound c.
     Tait(TaitParams),
+    /// Divergence-free SPH (Bender & Koschier 2015): no equation of state; pressure is solved
+    /// for each step so that the density stays at rho0 (the constant-density solve) and the
+    /// velocity field is divergence-free (the divergence solve), each a Jacobi iteration to a
+    /// tolerance.
+    Dfsph(DfsphParams),
+}
+
+fn default_dfsph_tolerance() -> f32 {
+    0.001
+}
+fn default_min_iterations() -> u32 {
+    2
+}
+fn default_max_iterations() -> u32 {
+    100
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DfsphParams {
+    /// The constant-density solve stops once the average predicted compression
+    /// max(rho* - rho0, 0) / rho0 is at most this (default 0.001, i.e. 0.1%).
+    #[serde(default = "default_dfsph_tolerance")]
+    pub density_tolerance: f32,
+    /// The divergence solve stops once the average compression rate times the step,
+    /// max(D rho / Dt, 0) dt / rho0, is at most this (default 0.001).
+    #[serde(default = "default_dfsph_tolerance")]
+    pub divergence_tolerance: f32,
+    /// Run the divergence-free solve (default true); without it the solver is a constant
+    /// density (IISPH-like) projection only.
+    #[serde(default = "default_true")]
+    pub divergence_solve: bool,
+    /// Each solve iterates at least this often (default 2) ...
+    #[serde(default = "default_min_iterations")]
+    pub min_iterations: u32,
+    /// ... and at most this often (default 100); a solve that reaches it is counted as not
+    /// converged in the run log.
+    #[serde(default = "default_max_iterations")]
+    pub max_iterations: u32,
+    /// Start each solve from the pressure of the last step (default true).
+    #[serde(default = "default_true")]
+    pub warm_start: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -67,49 +109,66 @@ impl PressureModel {
             PressureModel::Yan(_) => "yan",
             PressureModel::IdealGas(_) => "ideal_gas",
             PressureModel::Tait(_) => "tait",
+            PressureModel::Dfsph(_) => "dfsph",
         }
     }
 
     /// The factor in front of the equation of state: k for Yan and the ideal gas,
-    /// B = rho0 c^2 / 7 for Tait.
+    /// B = rho0 c^2 / 7 for Tait; 0 for DFSPH, which has none.
     pub fn stiffness(&self, rest_density: f32) -> f32 {
         match self {
             PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.stiffness,
             PressureModel::Tait(t) => rest_density * t.speed_of_sound * t.speed_of_sound / 7.0,
+            PressureModel::Dfsph(_) => 0.0,
         }
     }
 
-    /// Scales the stiffness (k, or B through c), keeping the method.
+    /// Scales the stiffness (k, or B through c), keeping the method; DFSPH has no stiffness.
     pub fn scale_stiffness(&mut self, factor: f32) {
         match self {
             PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.stiffness *= factor,
             PressureModel::Tait(t) => t.speed_of_sound *= factor.sqrt(),
+            PressureModel::Dfsph(_) => {}
         }
     }
 
+    /// The discrete pressure gradient; DFSPH's is the symmetric (Monaghan) form.
     pub fn force(&self) -> PressureForce {
         match self {
             PressureModel::Yan(p) | PressureModel::IdealGas(p) => {
                 p.force.unwrap_or(PressureForce::Harada)
             }
             PressureModel::Tait(t) => t.force.unwrap_or(PressureForce::Monaghan),
+            PressureModel::Dfsph(_) => PressureForce::Monaghan,
         }
     }
 
+    /// DFSPH's solves never pull (they correct compression only).
     pub fn clamp_negative(&self) -> bool {
         match self {
             PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.clamp_negative,
             PressureModel::Tait(t) => t.clamp_negative,
+            PressureModel::Dfsph(_) => true,
         }
     }
 
     /// Speed of sound at rest density, sqrt(dp/drho): sqrt(3k/rho0) for Yan, sqrt(k) for the
-    /// ideal gas, c for Tait.
+    /// ideal gas, c for Tait; 0 for DFSPH (incompressible: the CFL condition is on the flow
+    /// speed alone).
     pub fn speed_of_sound(&self, rest_density: f32) -> f32 {
         match self {
             PressureModel::Yan(p) => (3.0 * p.stiffness / rest_density).sqrt(),
             PressureModel::IdealGas(p) => p.stiffness.sqrt(),
             PressureModel::Tait(t) => t.speed_of_sound,
+            PressureModel::Dfsph(_) => 0.0,
+        }
+    }
+
+    /// The DFSPH solver's settings, when this is the pressure model.
+    pub fn dfsph(&self) -> Option<DfsphParams> {
+        match self {
+            PressureModel::Dfsph(d) => Some(*d),
+            _ => None,
         }
     }
 }

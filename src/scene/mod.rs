@@ -12,7 +12,7 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 pub use effects::{
-    AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, Damping, Effects,
+    AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, Damping, DfsphParams, Effects,
     EquationOfStateParams, Gravity, ImpulseBoundary, MullerViscosity, ParticleBoundary,
     PressureForce, PressureModel, SurfaceTension, TaitParams, Viscosity, XsphViscosity,
 };
@@ -265,6 +265,9 @@ pub const MAX_OBSTACLES: usize = 16;
 /// The largest image side we accept; larger textures exceed common adapter limits.
 pub const MAX_IMAGE_SIDE: u32 = 8192;
 
+/// Iterations a DFSPH solve may record per step (each is three dispatches).
+pub const MAX_DFSPH_ITERATIONS: u32 = 1000;
+
 impl Scene {
     /// Loads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self> {
@@ -407,7 +410,7 @@ impl Validator<'_> {
 
     fn effects(&self, raw: &RawScene) -> Result<Effects> {
         let pressure: PressureModel = match raw.pressure.clone() {
-            Some(v) => self.effect("pressure", v, "yan, ideal_gas, tait")?,
+            Some(v) => self.effect("pressure", v, "yan, ideal_gas, tait, dfsph")?,
             None => {
                 return Err(self.invalid(
                     "pressure",
@@ -421,6 +424,28 @@ impl Validator<'_> {
             }
             PressureModel::Tait(t) => {
                 self.positive("pressure.speed_of_sound", t.speed_of_sound)?;
+            }
+            PressureModel::Dfsph(d) => {
+                self.positive("pressure.density_tolerance", d.density_tolerance)?;
+                self.positive("pressure.divergence_tolerance", d.divergence_tolerance)?;
+                if !(1..=MAX_DFSPH_ITERATIONS).contains(&d.max_iterations) {
+                    return Err(self.invalid(
+                        "pressure.max_iterations",
+                        format!(
+                            "must be between 1 and {MAX_DFSPH_ITERATIONS}, got {}",
+                            d.max_iterations
+                        ),
+                    ));
+                }
+                if d.min_iterations > d.max_iterations {
+                    return Err(self.invalid(
+                        "pressure.min_iterations",
+                        format!(
+                            "must be at most max_iterations ({}), got {}",
+                            d.max_iterations, d.min_iterations
+                        ),
+                    ));
+                }
             }
         }
         let viscosity: Option<Viscosity> = match raw.viscosity.clone() {
@@ -439,8 +464,17 @@ impl Validator<'_> {
             }
             Some(Viscosity::Artificial(v)) => {
                 self.non_negative("viscosity.alpha", v.alpha)?;
-                if let Some(c) = v.speed_of_sound {
-                    self.positive("viscosity.speed_of_sound", c)?;
+                match v.speed_of_sound {
+                    Some(c) => {
+                        self.positive("viscosity.speed_of_sound", c)?;
+                    }
+                    None if pressure.dfsph().is_some() => {
+                        return Err(self.invalid(
+                            "viscosity.speed_of_sound",
+                            "is needed with [pressure] method = \"dfsph\", which has no speed of sound of its own: give the c of alpha c h (about ten times the flow's peak speed)",
+                        ))
+                    }
+                    None => {}
                 }
             }
             Some(Viscosity::Xsph(_)) | None => {}

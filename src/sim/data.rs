@@ -33,6 +33,8 @@ pub struct SimData {
     pub normals: Option<wgpu::Buffer>,
     /// Obstacle boxes (min, max as vec4 pairs) for the integrate guard, when the scene has any.
     pub obstacles: Option<wgpu::Buffer>,
+    /// The DFSPH solver's buffers, when the scene's pressure model is DFSPH.
+    pub dfsph: Option<DfsphBuffers>,
     /// The per-frame watchdog's reduced report.
     pub watchdog_report: wgpu::Buffer,
     /// The state at the start of the current frame: the last good state if the frame fails.
@@ -44,6 +46,19 @@ pub struct AdaptiveBuffers {
     pub stats: wgpu::Buffer,
     /// `Clock`: simulated time, current dt, the frame being stepped to, step count, dt range.
     pub clock: wgpu::Buffer,
+}
+
+pub struct DfsphBuffers {
+    /// `DfsphSettings` (uniform).
+    pub settings: wgpu::Buffer,
+    /// `DfsphLog`: the running solve's state and one record per step.
+    pub log: wgpu::Buffer,
+    /// alpha_i of each sorted particle.
+    pub factor: wgpu::Buffer,
+    /// kappa_i of the current iteration.
+    pub kappa: wgpu::Buffer,
+    /// Workgroup counts of the solve's indirect dispatches (zero once converged).
+    pub dispatch: wgpu::Buffer,
 }
 
 /// Static boundary samples (xyz, psi) sorted by cell, with their own cell starts and counts.
@@ -118,6 +133,7 @@ impl SimData {
         particles: &[Particle],
         boundary: Option<&crate::sim::boundary::BoundarySamples>,
         obstacles: &[crate::scene::Aabb],
+        dfsph: Option<&crate::sim::dfsph::DfsphSettings>,
     ) -> Self {
         let device = &ctx.device;
         let size = |name| plan.buffer_bytes(name);
@@ -191,6 +207,30 @@ impl SimData {
             adaptive: plan.specialisation.adaptive.then(|| AdaptiveBuffers {
                 stats: storage(device, "step stats", size("step stats"), U::empty()),
                 clock: storage(device, "clock", size("clock"), U::empty()),
+            }),
+            dfsph: dfsph.map(|settings| {
+                let settings_buffer =
+                    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("dfsph settings"),
+                        contents: bytemuck::bytes_of(settings),
+                        usage: U::UNIFORM,
+                    });
+                debug_assert_eq!(
+                    size("dfsph settings"),
+                    std::mem::size_of_val(settings) as u64
+                );
+                DfsphBuffers {
+                    settings: settings_buffer,
+                    log: storage(device, "dfsph log", size("dfsph log"), U::empty()),
+                    factor: storage(device, "dfsph factor", size("dfsph factor"), U::empty()),
+                    kappa: storage(device, "dfsph kappa", size("dfsph kappa"), U::empty()),
+                    dispatch: storage(
+                        device,
+                        "dfsph dispatch",
+                        size("dfsph dispatch"),
+                        U::INDIRECT,
+                    ),
+                }
             }),
             boundary: boundary.map(|b| {
                 let upload = |name: &'static str, bytes: &[u8]| {

@@ -3,6 +3,7 @@
 
 pub mod boundary;
 pub mod data;
+pub mod dfsph;
 pub mod init;
 pub mod params;
 pub mod passes;
@@ -13,9 +14,13 @@ use crate::error::Result;
 use crate::gpu::{read_buffer_as, GpuContext};
 use crate::scene::Scene;
 use data::SimData;
+use dfsph::{DfsphCheck, DfsphFrameLog, DfsphLogHeader, DfsphSettings, Solve, StepRecord};
 use params::{Grid, Particle, SimParams};
+use passes::dfsph_check::CheckStage;
 use passes::{
-    density::Density, forces::Forces, grid_count::GridCount, integrate::Integrate,
+    density::Density, dfsph_check::DfsphCheck as DfsphCheckPass, dfsph_correct::DfsphCorrect,
+    dfsph_factor::DfsphFactor, dfsph_predict::DfsphPredict, dfsph_source::DfsphSource,
+    dfsph_warm_start::DfsphWarmStart, forces::Forces, grid_count::GridCount, integrate::Integrate,
     reorder::Reorder, scan::Scan, sort_cells::SortCells, step_stats::StepStats,
     surface_normals::SurfaceNormals, time_step::TimeStep, watchdog::Watchdog,
 };
@@ -56,6 +61,8 @@ pub enum CellOrder {
 pub struct SimOptions {
     pub search: NeighbourSearch,
     pub cell_order: CellOrder,
+    /// DFSPH scenes: how the host learns that a solve has converged.
+    pub dfsph_check: DfsphCheck,
 }
 
 impl From<NeighbourSearch> for SimOptions {
@@ -86,6 +93,7 @@ pub struct Simulation {
     time_step: Option<TimeStep>,
     integrate: Integrate,
     watchdog: Watchdog,
+    dfsph: Option<DfsphPasses>,
     /// Step count and clock when the checkpoint buffer was filled.
     saved: Option<(u64, Option<params::Clock>)>,
     steps_done: u64,
@@ -94,12 +102,28 @@ pub struct Simulation {
     damping: Option<crate::scene::Damping>,
 }
 
+/// The DFSPH passes, when the scene's pressure model is DFSPH.
+struct DfsphPasses {
+    settings: DfsphSettings,
+    check_mode: DfsphCheck,
+    factor: DfsphFactor,
+    warm_start: DfsphWarmStart,
+    source: DfsphSource,
+    correct: DfsphCorrect,
+    check: DfsphCheckPass,
+    predict: DfsphPredict,
+    /// The per-step records of the last frame, as read from the GPU log.
+    last_frame: DfsphFrameLog,
+}
+
 /// What advancing to one output frame took.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameStats {
     pub steps: u64,
     pub dt_min: f32,
     pub dt_max: f32,
+    /// DFSPH: the frame's solves in brief (per step in `Simulation::dfsph_frame_log`).
+    pub dfsph: Option<dfsph::DfsphSummary>,
 }
 
 impl Simulation {
@@ -147,6 +171,14 @@ impl Simulation {
         let options = options.into();
         let grid = Grid::for_scene(scene);
         data::check_limits(ctx, particles.len() as u64, grid)?;
+        let dfsph_params = scene.effects.pressure.dfsph();
+        if dfsph_params.is_some() && options.search == NeighbourSearch::AllPairs {
+            return Err(crate::error::Error::InvalidOption {
+                option: "--all-pairs".into(),
+                problem: "the DFSPH solver finds neighbours in the grid only; the all-pairs search is an ablation of the WCSPH passes".into(),
+            });
+        }
+        let dfsph_settings = dfsph_params.map(|d| DfsphSettings::new(&d, particles.len() as u32));
         let mass = init::lattice_calibrated_mass(scene);
         let params = SimParams::new(scene, grid, particles.len() as u32, mass);
         let samples = boundary::boundary_samples(scene, grid);
@@ -158,9 +190,21 @@ impl Simulation {
             particles,
             samples.as_ref(),
             &scene.obstacles,
+            dfsph_settings.as_ref(),
         );
         let device = &ctx.device;
         let spec = plan.specialisation;
+        let dfsph = dfsph_settings.map(|settings| DfsphPasses {
+            settings,
+            check_mode: options.dfsph_check,
+            factor: DfsphFactor::new(device, &data, spec).expect("dfsph buffers"),
+            warm_start: DfsphWarmStart::new(device, &data, spec).expect("dfsph buffers"),
+            source: DfsphSource::new(device, &data, spec).expect("dfsph buffers"),
+            correct: DfsphCorrect::new(device, &data, spec).expect("dfsph buffers"),
+            check: DfsphCheckPass::new(device, &data, spec).expect("dfsph buffers"),
+            predict: DfsphPredict::new(device, &data, spec).expect("dfsph buffers"),
+            last_frame: DfsphFrameLog::default(),
+        });
         Ok(Self {
             grid_count: GridCount::new(device, &data),
             scan: Scan::new(device, &data),
@@ -173,6 +217,7 @@ impl Simulation {
             time_step: TimeStep::new(device, &data),
             integrate: Integrate::new(device, &data, spec),
             watchdog: Watchdog::new(device, &data),
+            dfsph,
             saved: None,
             clock: data.adaptive.as_ref().map(|a| {
                 let clock = params::Clock {
@@ -246,6 +291,7 @@ impl Simulation {
                 steps,
                 dt_min: dt,
                 dt_max: dt,
+                dfsph: self.read_dfsph_log(ctx)?,
             });
         };
         let adaptive = self.data.adaptive.as_ref().expect("adaptive buffers");
@@ -285,6 +331,7 @@ impl Simulation {
                 clock.dt_min
             },
             dt_max: clock.dt_max,
+            dfsph: self.read_dfsph_log(ctx)?,
         })
     }
 
@@ -414,7 +461,161 @@ impl Simulation {
                 }
             }
             PassKind::Integrate => self.integrate.record(encoder, n),
+            PassKind::DfsphFactor => {
+                if let Some(d) = &self.dfsph {
+                    d.factor.record(encoder, n)
+                }
+            }
+            PassKind::DfsphPredict => {
+                if let Some(d) = &self.dfsph {
+                    d.predict.record(encoder, n)
+                }
+            }
+            PassKind::DivergenceSolve => self.record_solve(encoder, Solve::Divergence, None),
+            PassKind::DensitySolve => self.record_solve(encoder, Solve::Density, None),
         }
+    }
+
+    /// Records a DFSPH solve: its start (begin, warm start, the starting residual) and then
+    /// `iterations` iterations (default: max_iterations, the whole solve), all in one compute
+    /// pass; iterations past convergence are empty indirect dispatches.
+    fn record_solve(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        solve: Solve,
+        iterations: Option<u32>,
+    ) {
+        let Some(d) = &self.dfsph else {
+            return;
+        };
+        let args = &self.data.dfsph.as_ref().expect("dfsph buffers").dispatch;
+        let label = solve.name();
+        in_pass(encoder, label, |p| {
+            d.check.record_in(p, solve, CheckStage::Begin)
+        });
+        in_pass(encoder, label, |p| d.warm_start.record_in(p, solve, args));
+        if d.settings.warm_start > 0.0 {
+            in_pass(encoder, label, |p| d.correct.record_in(p, solve, args));
+        }
+        in_pass(encoder, label, |p| d.source.record_in(p, solve, args));
+        in_pass(encoder, label, |p| {
+            d.check.record_in(p, solve, CheckStage::First)
+        });
+        self.record_iterations(
+            encoder,
+            solve,
+            iterations.unwrap_or(d.settings.max_iterations),
+        );
+    }
+
+    /// Records `count` more iterations of the running solve.
+    fn record_iterations(&self, encoder: &mut wgpu::CommandEncoder, solve: Solve, count: u32) {
+        let Some(d) = &self.dfsph else {
+            return;
+        };
+        let args = &self.data.dfsph.as_ref().expect("dfsph buffers").dispatch;
+        let label = solve.name();
+        for _ in 0..count {
+            in_pass(encoder, label, |p| d.correct.record_in(p, solve, args));
+            in_pass(encoder, label, |p| d.source.record_in(p, solve, args));
+            in_pass(encoder, label, |p| {
+                d.check.record_in(p, solve, CheckStage::Iteration)
+            });
+        }
+    }
+
+    /// The running DFSPH solve's state (a 32-byte read-back; waits for the GPU).
+    fn read_solve_state(&self, ctx: &GpuContext) -> Result<DfsphLogHeader> {
+        let log = &self.data.dfsph.as_ref().expect("dfsph buffers").log;
+        let bytes = crate::gpu::read_buffer(
+            &ctx.device,
+            &ctx.queue,
+            log,
+            0,
+            std::mem::size_of::<DfsphLogHeader>() as u64,
+        )?;
+        Ok(*bytemuck::from_bytes(&bytes))
+    }
+
+    /// One step with `DfsphCheck::Readback`: submits each solve `every` iterations at a time
+    /// and reads its state back before recording more.
+    fn step_with_readback(&self, ctx: &GpuContext, every: u32) {
+        let max = self
+            .dfsph
+            .as_ref()
+            .map(|d| d.settings.max_iterations)
+            .unwrap_or(0);
+        let every = every.max(1);
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        for pass in &self.plan.passes {
+            let solve = match pass.kind {
+                PassKind::DivergenceSolve => Solve::Divergence,
+                PassKind::DensitySolve => Solve::Density,
+                other => {
+                    self.record_pass(&mut encoder, other);
+                    continue;
+                }
+            };
+            let mut recorded = every.min(max);
+            self.record_solve(&mut encoder, solve, Some(recorded));
+            loop {
+                ctx.queue.submit([encoder.finish()]);
+                encoder = ctx.device.create_command_encoder(&Default::default());
+                // A failed read-back ends the solve early; the watchdog then judges the state.
+                if recorded >= max || self.read_solve_state(ctx).map_or(true, |s| s.done != 0) {
+                    break;
+                }
+                let more = every.min(max - recorded);
+                self.record_iterations(&mut encoder, solve, more);
+                recorded += more;
+            }
+        }
+        ctx.queue.submit([encoder.finish()]);
+    }
+
+    /// Reads and clears the GPU's per-step DFSPH log (None for other solvers); the records stay
+    /// available as `dfsph_frame_log` until the next read.
+    pub fn read_dfsph_log(&mut self, ctx: &GpuContext) -> Result<Option<dfsph::DfsphSummary>> {
+        let (Some(d), Some(buffers)) = (&mut self.dfsph, &self.data.dfsph) else {
+            return Ok(None);
+        };
+        let bytes = read_buffer_as::<u8>(&ctx.device, &ctx.queue, &buffers.log)?;
+        let header_len = std::mem::size_of::<DfsphLogHeader>();
+        let header: DfsphLogHeader = *bytemuck::from_bytes(&bytes[..header_len]);
+        let records: &[StepRecord] = bytemuck::cast_slice(&bytes[header_len..]);
+        let kept = (header.recorded as usize).min(dfsph::LOG_CAPACITY);
+        d.last_frame = DfsphFrameLog {
+            steps: records[..kept].to_vec(),
+            step_count: header.recorded,
+            truncated: header.recorded as usize > dfsph::LOG_CAPACITY,
+            not_converged_divergence: header.not_converged_divergence,
+            not_converged_density: header.not_converged_density,
+        };
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        encoder.clear_buffer(&buffers.log, 0, None);
+        ctx.queue.submit([encoder.finish()]);
+        Ok(Some(d.last_frame.summary()))
+    }
+
+    /// DFSPH: the solver's settings as the GPU has them.
+    pub fn dfsph_settings(&self) -> Option<DfsphSettings> {
+        self.dfsph.as_ref().map(|d| d.settings)
+    }
+
+    /// DFSPH: alpha_i of the sorted particles from the last dfsph_factor pass.
+    pub fn read_dfsph_factor(&self, ctx: &GpuContext) -> Result<Option<Vec<f32>>> {
+        match &self.data.dfsph {
+            Some(d) => Ok(Some(truncate(
+                read_buffer_as(&ctx.device, &ctx.queue, &d.factor)?,
+                self.particle_count(),
+            ))),
+            None => Ok(None),
+        }
+    }
+
+    /// DFSPH: the per-step records of the frame last stepped to.
+    pub fn dfsph_frame_log(&self) -> Option<&DfsphFrameLog> {
+        self.dfsph.as_ref().map(|d| &d.last_frame)
     }
 
     fn record_planned(&self, encoder: &mut wgpu::CommandEncoder, which: impl Fn(PassKind) -> bool) {
@@ -476,9 +677,17 @@ impl Simulation {
         });
     }
 
-    /// Advances `steps` time steps (submitted in batches; returns without waiting).
+    /// Advances `steps` time steps (submitted in batches; returns without waiting, except for
+    /// DFSPH with `DfsphCheck::Readback`, which waits on each solve).
     pub fn step(&mut self, ctx: &GpuContext, steps: u32) {
         self.update_damping(ctx);
+        if let Some(DfsphCheck::Readback { every }) = self.dfsph.as_ref().map(|d| d.check_mode) {
+            for _ in 0..steps {
+                self.step_with_readback(ctx, every);
+            }
+            self.steps_done += steps as u64;
+            return;
+        }
         let mut left = steps;
         while left > 0 {
             let batch = left.min(STEPS_PER_SUBMIT);
@@ -622,6 +831,19 @@ impl Simulation {
         }
         c[0] + p.grid_dims[0] * (c[1] + p.grid_dims[1] * c[2])
     }
+}
+
+/// One dispatch in its own compute pass.
+fn in_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &'static str,
+    record: impl FnOnce(&mut wgpu::ComputePass<'_>),
+) {
+    let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+        label: Some(label),
+        timestamp_writes: None,
+    });
+    record(&mut pass);
 }
 
 fn truncate<T>(mut v: Vec<T>, len: u32) -> Vec<T> {

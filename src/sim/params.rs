@@ -15,7 +15,10 @@ pub struct Particle {
     pub velocity: [f32; 3],
     pub density: f32,
     pub pressure: f32,
-    pub _pad: [u32; 3],
+    /// DFSPH: the summed kappa each solve applied in the last step (warm start); zero otherwise.
+    pub kappa_density: f32,
+    pub kappa_divergence: f32,
+    pub _pad: u32,
 }
 
 impl Particle {
@@ -26,7 +29,9 @@ impl Particle {
             velocity,
             density: 0.0,
             pressure: 0.0,
-            _pad: [0; 3],
+            kappa_density: 0.0,
+            kappa_divergence: 0.0,
+            _pad: 0,
         }
     }
 
@@ -113,11 +118,12 @@ pub fn visc_laplacian_coef(h: f64) -> f64 {
 /// constants, so an absent effect is compiled out rather than branched over.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Specialisation {
-    /// `EOS` in density.wgsl: 0 Yan, 1 ideal gas, 2 Tait.
+    /// `EOS` in density.wgsl: 0 Yan, 1 ideal gas, 2 Tait, 3 none (DFSPH).
     pub eos: u32,
     /// `VISCOSITY` in forces.wgsl: 0 none, 1 Müller, 2 XSPH, 3 artificial.
     pub viscosity: u32,
-    /// `PRESSURE_FORM` in forces.wgsl: 0 Harada (the paper's), 1 Monaghan's symmetric form.
+    /// `PRESSURE_FORM` in forces.wgsl: 0 Harada (the paper's), 1 Monaghan's symmetric form, 2
+    /// none (DFSPH).
     pub pressure_form: u32,
     /// `GRAVITY` in integrate.wgsl.
     pub gravity: bool,
@@ -131,6 +137,11 @@ pub struct Specialisation {
     pub surface_tension: bool,
     /// `DAMPING` in integrate.wgsl: the settling phase's velocity decay.
     pub damping: bool,
+    /// DFSPH: the pressure comes from its solves (`EOS` 3, `PRESSURE_FORM` 2, the dfsph_*
+    /// passes, `VELOCITY_ADVANCED` in integrate.wgsl).
+    pub dfsph: bool,
+    /// DFSPH with its divergence-free solve.
+    pub divergence_solve: bool,
 }
 
 impl Specialisation {
@@ -140,6 +151,7 @@ impl Specialisation {
                 PressureModel::Yan(_) => 0,
                 PressureModel::IdealGas(_) => 1,
                 PressureModel::Tait(_) => 2,
+                PressureModel::Dfsph(_) => 3,
             },
             viscosity: match effects.viscosity {
                 None => 0,
@@ -147,9 +159,10 @@ impl Specialisation {
                 Some(Viscosity::Xsph(_)) => 2,
                 Some(Viscosity::Artificial(_)) => 3,
             },
-            pressure_form: match effects.pressure.force() {
-                crate::scene::PressureForce::Harada => 0,
-                crate::scene::PressureForce::Monaghan => 1,
+            pressure_form: match (effects.pressure, effects.pressure.force()) {
+                (PressureModel::Dfsph(_), _) => 2,
+                (_, crate::scene::PressureForce::Harada) => 0,
+                (_, crate::scene::PressureForce::Monaghan) => 1,
             },
             gravity: effects.gravity.is_some(),
             wall_density: matches!(effects.boundary, BoundaryMethod::Impulse(_)),
@@ -157,6 +170,8 @@ impl Specialisation {
             adaptive: false,
             surface_tension: effects.surface_tension.is_some(),
             damping: effects.damping.is_some(),
+            dfsph: effects.pressure.dfsph().is_some(),
+            divergence_solve: effects.pressure.dfsph().is_some_and(|d| d.divergence_solve),
         }
     }
 }

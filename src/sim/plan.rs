@@ -30,6 +30,14 @@ pub enum PassKind {
     StepStats,
     TimeStep,
     Integrate,
+    /// DFSPH: alpha_i after the density.
+    DfsphFactor,
+    /// DFSPH: the divergence-free solve (warm start, then iterations to its tolerance).
+    DivergenceSolve,
+    /// DFSPH: the non-pressure forces and gravity advance the velocity.
+    DfsphPredict,
+    /// DFSPH: the constant-density solve.
+    DensitySolve,
 }
 
 impl PassKind {
@@ -47,6 +55,10 @@ impl PassKind {
             PassKind::StepStats => "step_stats",
             PassKind::TimeStep => "time_step",
             PassKind::Integrate => "integrate",
+            PassKind::DfsphFactor => "dfsph_factor",
+            PassKind::DivergenceSolve => "divergence_solve",
+            PassKind::DfsphPredict => "dfsph_predict",
+            PassKind::DensitySolve => "density_solve",
         }
     }
 }
@@ -144,27 +156,35 @@ impl Plan {
         }
 
         let pressure = &effects.pressure;
-        let mut density = vec![
-            "density (W_poly6 over the neighbours)".to_string(),
-            format!(
-                "pressure: {} (k = {} Pa, c = {:.2} m/s{})",
-                pressure.method(),
-                pressure.stiffness(scene.material.rest_density),
-                pressure.speed_of_sound(scene.material.rest_density),
-                if pressure.clamp_negative() {
-                    ", negative pressure clamped"
-                } else {
-                    ""
-                }
-            ),
-        ];
-        let mut forces = vec![format!(
-            "pressure force ({} form, spiky gradient)",
-            match effects.pressure.force() {
-                crate::scene::PressureForce::Harada => "harada",
-                crate::scene::PressureForce::Monaghan => "monaghan",
+        let dfsph = pressure.dfsph();
+        let mut density = vec!["density (W_poly6 over the neighbours)".to_string()];
+        let mut forces = Vec::new();
+        match dfsph {
+            None => {
+                density.push(format!(
+                    "pressure: {} (k = {} Pa, c = {:.2} m/s{})",
+                    pressure.method(),
+                    pressure.stiffness(scene.material.rest_density),
+                    pressure.speed_of_sound(scene.material.rest_density),
+                    if pressure.clamp_negative() {
+                        ", negative pressure clamped"
+                    } else {
+                        ""
+                    }
+                ));
+                forces.push(format!(
+                    "pressure force ({} form, spiky gradient)",
+                    match effects.pressure.force() {
+                        crate::scene::PressureForce::Harada => "harada",
+                        crate::scene::PressureForce::Monaghan => "monaghan",
+                    }
+                ));
             }
-        )];
+            Some(_) => {
+                density.push("no equation of state (DFSPH solves for the pressure)".into());
+                forces.push("no pressure term (DFSPH: the non-pressure forces only)".into());
+            }
+        }
         if let Some(v) = effects.viscosity {
             forces.push(match v {
                 Viscosity::Muller(m) => format!("viscosity: muller (mu = {})", m.mu),
@@ -215,7 +235,12 @@ impl Plan {
                     boundary.samples, boundary.volume_scale
                 ));
                 forces.push(format!(
-                    "boundary particles: pressure force{}",
+                    "boundary particles: {}{}",
+                    if dfsph.is_some() {
+                        "no pressure force here (the DFSPH solves push against the samples)"
+                    } else {
+                        "pressure force"
+                    },
                     if b.friction > 0.0 {
                         format!(", friction {}", b.friction)
                     } else {
@@ -232,6 +257,38 @@ impl Plan {
             }
         }
         passes.push(pass(PassKind::Density, "per particle", density));
+        let solve_description = |what: &str, tolerance: f32, d: &crate::scene::DfsphParams| {
+            vec![format!(
+                "{what}: {}Jacobi iterations of dfsph_source + dfsph_correct until the average {} <= {tolerance} ({} to {} iterations; {})",
+                if d.warm_start {
+                    "warm start from the last step's pressure, then "
+                } else {
+                    ""
+                },
+                if what.starts_with("divergence") {
+                    "max(D rho/Dt, 0) dt / rho0"
+                } else {
+                    "max(rho* - rho0, 0) / rho0"
+                },
+                d.min_iterations,
+                d.max_iterations,
+                "convergence judged on the GPU by dfsph_check"
+            )]
+        };
+        if let Some(d) = &dfsph {
+            passes.push(pass(
+                PassKind::DfsphFactor,
+                "per particle",
+                vec!["alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) (poly6 density gradient, spiky force gradient)".into()],
+            ));
+            if d.divergence_solve {
+                passes.push(pass(
+                    PassKind::DivergenceSolve,
+                    "iterations",
+                    solve_description("divergence-free solve", d.divergence_tolerance, d),
+                ));
+            }
+        }
         if effects.surface_tension.is_some() {
             passes.push(pass(
                 PassKind::SurfaceNormals,
@@ -253,6 +310,22 @@ impl Plan {
                     "adaptive dt = min(cfl {} h / (c + v_max), {} sqrt(h / a_max), viscous limit, {} s), at least {} s, landing on each frame",
                     a.cfl, a.force_factor, scene.dt, a.min_dt
                 )],
+            ));
+        }
+        if let Some(d) = &dfsph {
+            let velocity: Vec<String> = integrate
+                .iter()
+                .filter(|a| a.starts_with("gravity") || a.starts_with("damping"))
+                .cloned()
+                .chain(["v* = v + dt a (non-pressure forces)".to_string()])
+                .collect();
+            integrate.retain(|a| !(a.starts_with("gravity") || a.starts_with("damping")));
+            integrate.insert(0, "positions only (the velocity is advanced)".into());
+            passes.push(pass(PassKind::DfsphPredict, "per particle", velocity));
+            passes.push(pass(
+                PassKind::DensitySolve,
+                "iterations",
+                solve_description("constant-density solve", d.density_tolerance, d),
             ));
         }
         passes.push(pass(PassKind::Integrate, "per particle", integrate));
@@ -321,6 +394,28 @@ impl Plan {
             buffers.push(BufferSpec {
                 name: "surface normals",
                 bytes: n * 16,
+            });
+        }
+        if dfsph.is_some() {
+            buffers.push(BufferSpec {
+                name: "dfsph settings",
+                bytes: std::mem::size_of::<crate::sim::dfsph::DfsphSettings>() as u64,
+            });
+            buffers.push(BufferSpec {
+                name: "dfsph log",
+                bytes: crate::sim::dfsph::LOG_BYTES,
+            });
+            buffers.push(BufferSpec {
+                name: "dfsph factor",
+                bytes: n * 4,
+            });
+            buffers.push(BufferSpec {
+                name: "dfsph kappa",
+                bytes: n * 4,
+            });
+            buffers.push(BufferSpec {
+                name: "dfsph dispatch",
+                bytes: 16,
             });
         }
         if scene.adaptive.is_some() {
@@ -402,7 +497,7 @@ impl fmt::Display for Plan {
         for (i, p) in self.passes.iter().enumerate() {
             writeln!(
                 f,
-                "  {:>2}. {:<11} {:<13} {}",
+                "  {:>2}. {:<16} {:<13} {}",
                 i + 1,
                 p.kind.name(),
                 p.over,

@@ -134,6 +134,9 @@ impl Setting {
                 PressureModel::IdealGas(EquationOfStateParams { stiffness, .. }) => {
                     *stiffness = c * c
                 }
+                PressureModel::Dfsph(_) => {
+                    return Err("speed_of_sound: DFSPH has no equation of state".into())
+                }
             },
             Setting::Boundary(method) => {
                 scene.effects.boundary = match method.as_str() {
@@ -168,6 +171,9 @@ impl Setting {
                 match &mut scene.effects.pressure {
                     PressureModel::Tait(t) => t.force = Some(force),
                     PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.force = Some(force),
+                    PressureModel::Dfsph(_) => {
+                        return Err("pressure_force: DFSPH's is the symmetric form only".into())
+                    }
                 }
             }
         }

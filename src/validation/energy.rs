@@ -31,7 +31,7 @@ pub fn kinetic_and_potential(scene: &Scene, particles: &[Particle]) -> (f64, f64
 /// Mean compression energy per unit mass of p = K((rho/rho0)^gamma - 1) with negative pressure
 /// clamped (Yan: gamma 3, K = k; Tait: gamma 7, K = B): the integral of p / rho^2 from rho0,
 /// K/rho0 ((x^(gamma-1) - 1)/(gamma - 1) + 1/x - 1) for x = rho/rho0 above 1. The ideal gas
-/// p = k (rho - rho0) gives k (ln x + 1/x - 1).
+/// p = k (rho - rho0) gives k (ln x + 1/x - 1); DFSPH, incompressible, none.
 pub fn internal_energy(scene: &Scene, particles: &[Particle]) -> f64 {
     let rho0 = scene.material.rest_density as f64;
     let k = scene
@@ -42,6 +42,8 @@ pub fn internal_energy(scene: &Scene, particles: &[Particle]) -> f64 {
         PressureModel::Yan(_) => k / rho0 * ((x * x - 1.0) / 2.0 + 1.0 / x - 1.0),
         PressureModel::Tait(_) => k / rho0 * ((x.powi(6) - 1.0) / 6.0 + 1.0 / x - 1.0),
         PressureModel::IdealGas(_) => k * (x.ln() + 1.0 / x - 1.0),
+        // Incompressible: the solver stores no energy in compression.
+        PressureModel::Dfsph(_) => 0.0,
     };
     particles
         .iter()

@@ -47,6 +47,7 @@ impl Integrate {
                 ("GRAVITY", spec.gravity as u32 as f64),
                 ("ADAPTIVE", clock.is_some() as u32 as f64),
                 ("DAMPING", spec.damping as u32 as f64),
+                ("VELOCITY_ADVANCED", spec.dfsph as u32 as f64),
             ],
         );
         Self { pass }

@@ -2,6 +2,12 @@
 //! bind group that ties it to `SimData`; `record` appends its dispatch to an encoder.
 
 pub mod density;
+pub mod dfsph_check;
+pub mod dfsph_correct;
+pub mod dfsph_factor;
+pub mod dfsph_predict;
+pub mod dfsph_source;
+pub mod dfsph_warm_start;
 pub mod forces;
 pub mod grid_count;
 pub mod integrate;
@@ -71,4 +77,35 @@ pub(crate) fn boundary_bindings(
         ],
         None => vec![],
     }
+}
+
+/// The clock's step for adaptive runs (binding 4), or the scene's fixed step.
+pub(crate) fn clock_wgsl(adaptive: bool) -> &'static str {
+    if adaptive {
+        include_str!("../../../shaders/clock_binding.wgsl")
+    } else {
+        include_str!("../../../shaders/clock_none.wgsl")
+    }
+}
+
+/// A DFSPH pass's source: shared SPH code, grid lookup, the boundary's terms, the clock, the
+/// solver's shared code (dfsph_common.wgsl), then the pass.
+pub(crate) fn dfsph_shader(pass: &str, spec: crate::sim::params::Specialisation) -> String {
+    format!(
+        "{}\n{}\n{}",
+        clock_wgsl(spec.adaptive),
+        include_str!("../../../shaders/dfsph_common.wgsl"),
+        boundary_source(pass, spec.boundary_particles)
+    )
+}
+
+/// The overridable constants of a DFSPH pass for one solve.
+pub(crate) fn dfsph_constants(
+    spec: crate::sim::params::Specialisation,
+    solve: crate::sim::dfsph::Solve,
+) -> Vec<(&'static str, f64)> {
+    vec![
+        ("SOLVE", solve as u32 as f64),
+        ("WALL_DENSITY", spec.wall_density as u32 as f64),
+    ]
 }

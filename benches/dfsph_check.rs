@@ -1,0 +1,161 @@
+//! How the host learns that a DFSPH solve has converged, measured: `DfsphCheck::OnGpu` (every
+//! iteration up to max_iterations recorded as indirect dispatches, switched off on the GPU once
+//! converged; no read-back) against `DfsphCheck::Readback { every }` (submit `every` iterations,
+//! read the 32-byte solve state, record more). Same scene, same steps, one process; the states
+//! agree bit for bit (tests/dfsph.rs), so only the time differs. Prints a markdown table and
+//! writes out/bench/dfsph_check.md.
+//!
+//! Then WCSPH and DFSPH side by side on the hydrostatic tank (each its own bundled scene, adaptive
+//! steps) for the same simulated time: time step, iterations, interior density error, largest
+//! speed, wall time per simulated second.
+//!
+//! `cargo bench --bench dfsph_check` (optional arguments: steps, default 20; simulated seconds
+//! of the side-by-side, default 0.2).
+
+use std::time::Instant;
+
+use wgsph::scene::PressureModel;
+use wgsph::sim::dfsph::DfsphCheck;
+use wgsph::{GpuContext, Scene, SimOptions, Simulation};
+
+fn main() {
+    let numbers: Vec<f64> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    let steps = numbers.first().copied().unwrap_or(20.0) as u32;
+    let span = numbers.get(1).copied().unwrap_or(0.2);
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/hydrostatic_tank_dfsph.toml");
+    let mut scene = Scene::load(&path).expect("the DFSPH tank scene");
+    // Fixed steps, so every variant takes the same ones.
+    scene.adaptive = None;
+    let max_iterations = match scene.effects.pressure {
+        PressureModel::Dfsph(d) => d.max_iterations,
+        _ => unreachable!("a DFSPH scene"),
+    };
+    let ctx = GpuContext::new()
+        .expect("a GPU adapter (apt-get install -y mesa-vulkan-drivers libvulkan1)");
+    let variants = [
+        (
+            "on the GPU (indirect dispatches, no read-back)",
+            DfsphCheck::OnGpu,
+        ),
+        (
+            "read back every iteration",
+            DfsphCheck::Readback { every: 1 },
+        ),
+        (
+            "read back every 4 iterations",
+            DfsphCheck::Readback { every: 4 },
+        ),
+        (
+            "read back every 16 iterations",
+            DfsphCheck::Readback { every: 16 },
+        ),
+    ];
+    let mut table = format!(
+        "DFSPH convergence check, {} ({} particles), {steps} steps of {} s, max_iterations {max_iterations}, on {}\n\n| check | wall time (s) | ms per step | mean iterations (divergence + density) | vs on the GPU |\n|---|---|---|---|---|\n",
+        scene.name,
+        wgsph::sim::init::lattice_particle_count(&scene),
+        scene.dt,
+        ctx.adapter_summary()
+    );
+    let mut baseline = None;
+    for (label, check) in variants {
+        let mut sim = Simulation::new(
+            &ctx,
+            &scene,
+            SimOptions {
+                dfsph_check: check,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        sim.prime(&ctx);
+        // One warm-up step compiles and caches everything.
+        sim.step(&ctx, 1);
+        ctx.wait_idle();
+        sim.read_dfsph_log(&ctx).unwrap();
+        let start = Instant::now();
+        sim.step(&ctx, steps);
+        ctx.wait_idle();
+        let wall = start.elapsed().as_secs_f64();
+        let summary = sim.read_dfsph_log(&ctx).unwrap().expect("a DFSPH log");
+        let base = *baseline.get_or_insert(wall);
+        table.push_str(&format!(
+            "| {label} | {wall:.2} | {:.1} | {:.1} + {:.1} | {:.2}x |\n",
+            1e3 * wall / steps as f64,
+            summary.divergence_iterations_mean,
+            summary.density_iterations_mean,
+            wall / base
+        ));
+    }
+    table.push_str(&side_by_side(&ctx, span));
+    println!("{table}");
+    let out = std::path::Path::new("out/bench");
+    std::fs::create_dir_all(out).ok();
+    std::fs::write(out.join("dfsph_check.md"), &table).ok();
+}
+
+/// WCSPH (scenes/hydrostatic_tank.toml) and DFSPH (scenes/hydrostatic_tank_dfsph.toml) for
+/// `span` simulated seconds each, in this process.
+fn side_by_side(ctx: &GpuContext, span: f64) -> String {
+    let mut out = format!(
+        "\nWCSPH and DFSPH, the hydrostatic tank, {span} s simulated each (frames of 0.05 s), on {}\n\n| solver | steps | mean dt (s) | mean iterations per step (divergence + density) | interior max abs(rho/rho0 - 1) | largest speed (m/s) | wall s per simulated s |\n|---|---|---|---|---|---|---|\n",
+        ctx.adapter_summary()
+    );
+    for name in [
+        "scenes/hydrostatic_tank.toml",
+        "scenes/hydrostatic_tank_dfsph.toml",
+    ] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        let scene = Scene::load(&path).expect("a bundled scene");
+        let mut sim = Simulation::new(ctx, &scene, SimOptions::default()).unwrap();
+        sim.prime(ctx);
+        ctx.wait_idle();
+        let start = Instant::now();
+        let (mut iterations, mut solved_steps) = (0.0, 0.0);
+        let frames = (span / 0.05).round() as u32;
+        let mut finite = true;
+        for frame in 1..=frames {
+            let stats = sim.advance_to(ctx, frame as f64 * 0.05).unwrap();
+            if let Some(d) = stats.dfsph {
+                iterations +=
+                    (d.divergence_iterations_mean + d.density_iterations_mean) * d.steps as f64;
+                solved_steps += d.steps as f64;
+            }
+            if sim.health(ctx, stats.dt_max).unwrap().problem().is_some() {
+                finite = false;
+                break;
+            }
+        }
+        ctx.wait_idle();
+        let wall = start.elapsed().as_secs_f64();
+        let particles = sim.read_particles(ctx).unwrap();
+        let state = wgsph::validation::HydrostaticState::measure(&scene, &particles);
+        let steps = sim.steps_done();
+        out.push_str(&format!(
+            "| {} | {steps} | {:.2e} | {} | {:.4} | {:.3} | {:.1}{} |\n",
+            scene.effects.pressure.method(),
+            sim.simulated_time() / steps.max(1) as f64,
+            if solved_steps > 0.0 {
+                format!("{:.1}", iterations / solved_steps)
+            } else {
+                "-".into()
+            },
+            state.interior_density_deviation,
+            state.max_speed,
+            wall / sim.simulated_time().max(1e-9),
+            if finite {
+                ""
+            } else {
+                " (stopped: the watchdog found a problem)"
+            }
+        ));
+    }
+    out
+}

@@ -1,0 +1,49 @@
+// DFSPH, one Jacobi iteration, step 2: the velocity correction of the kappa field the source
+// step computed, dv_i = dt sum_j m (kappa_i / rho_i + kappa_j / rho_j) gF_ij
+// + dt kappa_i / rho_i sum_b psi_b gF_ib; each particle adds its kappa to the solve's sum (the
+// next step's warm start), and the constant-density solve's sum gives the pressure rho_i kappa_i.
+
+@group(0) @binding(1) var<storage, read_write> particles: array<Particle>;
+@group(0) @binding(11) var<storage, read> kappa: array<f32>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = linear_index(gid, nwg);
+    if (i >= params.particle_count) {
+        return;
+    }
+    // Other threads read only positions, ids and densities here; velocities and kappa sums are
+    // each thread's own.
+    let xi = particles[i].position;
+    let id_i = particles[i].id;
+    let rho_i = particles[i].density;
+    let ki = kappa[i] / rho_i;
+    var push = vec3<f32>(0.0);
+    let home = cell_coord(xi);
+    for (var dz = -1; dz <= 1; dz++) {
+        for (var dy = -1; dy <= 1; dy++) {
+            let range = row_range(home, dy, dz);
+            for (var j = range.start; j < range.end; j++) {
+                let r = xi - particles[j].position;
+                let r2 = dot(r, r);
+                if (j == i || r2 >= params.h2) {
+                    continue;
+                }
+                let kj = kappa[j] / particles[j].density;
+                push += params.mass * (ki + kj) * grad_force(r, sqrt(r2), id_i, particles[j].id);
+            }
+        }
+    }
+    if (ki != 0.0) {
+        push += ki * static_gradients(xi).force;
+    }
+    let dt = solve_dt();
+    particles[i].velocity = admissible_velocity(xi, particles[i].velocity + dt * push);
+    if (SOLVE == 0u) {
+        particles[i].kappa_divergence += kappa[i];
+    } else {
+        let sum = particles[i].kappa_density + kappa[i];
+        particles[i].kappa_density = sum;
+        particles[i].pressure = rho_i * sum;
+    }
+}

@@ -1,0 +1,42 @@
+// DFSPH factor alpha_i = rho_i / (GF_i . GD_i + sum_j m^2 gF_ij . gD_ij), with GF_i and GD_i the
+// summed force and density gradients of fluid and static boundary (dfsph_common.wgsl). A
+// particle with (almost) no neighbours gets 0: nothing to correct against.
+
+@group(0) @binding(1) var<storage, read> particles: array<Particle>;
+@group(0) @binding(10) var<storage, read_write> factor: array<f32>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = linear_index(gid, nwg);
+    if (i >= params.particle_count) {
+        return;
+    }
+    let pi = particles[i];
+    let m = params.mass;
+    var grad_f = vec3<f32>(0.0);
+    var grad_d = vec3<f32>(0.0);
+    var pairs = 0.0;
+    let home = cell_coord(pi.position);
+    for (var dz = -1; dz <= 1; dz++) {
+        for (var dy = -1; dy <= 1; dy++) {
+            let range = row_range(home, dy, dz);
+            for (var j = range.start; j < range.end; j++) {
+                let r = pi.position - particles[j].position;
+                let r2 = dot(r, r);
+                if (j == i || r2 >= params.h2) {
+                    continue;
+                }
+                let gf = m * grad_force(r, sqrt(r2), pi.id, particles[j].id);
+                let gd = m * grad_density(r, r2);
+                grad_f += gf;
+                grad_d += gd;
+                pairs += dot(gf, gd);
+            }
+        }
+    }
+    let walls = static_gradients(pi.position);
+    let denominator = dot(grad_f + walls.force, grad_d + walls.density) + pairs;
+    // Relative to one neighbour's largest term, so the cut does not depend on units.
+    let one = m * params.spiky_grad_coef * params.h2 * 6.0 * params.poly6_coef * params.h2 * params.h2 * params.h;
+    factor[i] = select(0.0, pi.density / denominator, denominator > 1e-6 * one);
+}

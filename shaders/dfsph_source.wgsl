@@ -1,0 +1,69 @@
+// DFSPH, one Jacobi iteration, step 1: from the current velocities, each particle's predicted
+// compression and the kappa that would remove it; the compression, relative to rho0, is summed
+// into the solve's residual (a workgroup sum, then one fixed-point atomic add per workgroup).
+//   divergence solve: d_i = max(D rho_i / Dt, 0), kappa_i = d_i alpha_i / dt, residual d_i dt / rho0;
+//   density solve: s_i = max(rho_i + dt D rho_i / Dt - rho0, 0), kappa_i = s_i alpha_i / dt^2,
+//   residual s_i / rho0;
+// with D rho_i / Dt = sum_j m (v_j - v_i) . gD_ij - v_i . sum_b psi_b gD_ib.
+
+@group(0) @binding(1) var<storage, read> particles: array<Particle>;
+@group(0) @binding(5) var<storage, read_write> log: DfsphLog;
+@group(0) @binding(10) var<storage, read> factor: array<f32>;
+@group(0) @binding(11) var<storage, read_write> kappa: array<f32>;
+
+var<workgroup> partial: array<f32, WORKGROUP_SIZE>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+    @builtin(local_invocation_index) lane: u32,
+) {
+    let i = linear_index(gid, nwg);
+    var residual = 0.0;
+    if (i < params.particle_count) {
+        let xi = particles[i].position;
+        let dt = solve_dt();
+        let vi = particles[i].velocity;
+        var rate = 0.0;
+        let home = cell_coord(xi);
+        for (var dz = -1; dz <= 1; dz++) {
+            for (var dy = -1; dy <= 1; dy++) {
+                let range = row_range(home, dy, dz);
+                for (var j = range.start; j < range.end; j++) {
+                    let r = xi - particles[j].position;
+                    let r2 = dot(r, r);
+                    if (j == i || r2 >= params.h2) {
+                        continue;
+                    }
+                    rate += params.mass * dot(particles[j].velocity - vi, grad_density(r, r2));
+                }
+            }
+        }
+        rate -= dot(vi, static_gradients(xi).density);
+        let rho0 = params.rest_density;
+        var k = 0.0;
+        if (SOLVE == 0u) {
+            let d = max(rate, 0.0);
+            k = d * factor[i] / dt;
+            residual = d * dt / rho0;
+        } else {
+            let s = max(particles[i].density + dt * rate - rho0, 0.0);
+            k = s * factor[i] / (dt * dt);
+            residual = s / rho0;
+        }
+        kappa[i] = k;
+    }
+    // A runaway particle counts as 100% so the fixed-point sum stays in range.
+    partial[lane] = select(1.0, min(residual, 1.0), residual == residual);
+    workgroupBarrier();
+    for (var stride = WORKGROUP_SIZE / 2u; stride > 0u; stride = stride / 2u) {
+        if (lane < stride) {
+            partial[lane] += partial[lane + stride];
+        }
+        workgroupBarrier();
+    }
+    if (lane == 0u) {
+        atomicAdd(&log.residual_sum, u32(round(partial[0] * dfsph.residual_scale)));
+    }
+}

@@ -1,0 +1,332 @@
+//! The f64 twin of the DFSPH passes (shaders/dfsph_*.wgsl), stage by stage under the same
+//! names, naive over the static boundary. Same formulas as dfsph_common.wgsl: gD = -grad
+//! W_poly6, gF = -grad W_spiky, alpha_i = rho_i / (GF.GD + sum m^2 gF.gD), and a correction
+//! dv_i = dt sum_j m (kappa_i / rho_i + kappa_j / rho_j) gF_ij + dt kappa_i / rho_i sum_b psi_b gF_ib.
+//! The residual is the exact average (the GPU's is a fixed-point sum), so iteration counts may
+//! differ at the tolerance; tests compare fixed iteration counts.
+
+use glam::DVec3;
+
+use super::{coincident_direction, ReferenceSolver};
+use crate::sim::dfsph::{Solve, StepRecord};
+
+/// The static boundary's gradient sums at a point.
+struct StaticGradients {
+    force: DVec3,
+    density: DVec3,
+}
+
+impl ReferenceSolver {
+    fn grad_density(&self, r: DVec3, r2: f64) -> DVec3 {
+        let h = self.h();
+        6.0 * crate::sim::params::poly6_coef(h) * (h * h - r2).powi(2) * r
+    }
+
+    fn grad_force(&self, r: DVec3, dist: f64, id_i: u32, id_j: u32) -> DVec3 {
+        let h = self.h();
+        let dir = if dist > 1e-6 * h {
+            r / dist
+        } else {
+            coincident_direction(id_i, id_j)
+        };
+        self.params.spiky_grad_coef as f64 * (h - dist).powi(2) * dir
+    }
+
+    /// Boundary particles and, with the impulse boundary, the pseudo wall particles.
+    fn static_gradients(&self, x: DVec3) -> StaticGradients {
+        let h = self.h();
+        let mut g = StaticGradients {
+            force: DVec3::ZERO,
+            density: DVec3::ZERO,
+        };
+        for &(b, psi) in &self.boundary {
+            let r = x - b;
+            let r2 = r.length_squared();
+            if r2 >= h * h || r2 < 1e-12 * h * h {
+                continue;
+            }
+            let dist = r2.sqrt();
+            g.force += psi * self.params.spiky_grad_coef as f64 * (h - dist).powi(2) * r / dist;
+            g.density += psi * self.grad_density(r, r2);
+        }
+        if self.spec.wall_density {
+            let psi = self.params.wall_density_scale as f64 * self.params.mass as f64;
+            let min = glam::Vec3::from(self.params.domain_min).as_dvec3();
+            let max = glam::Vec3::from(self.params.domain_max).as_dvec3();
+            for axis in 0..3 {
+                let mut e = DVec3::ZERO;
+                e[axis] = 1.0;
+                let spiky = |d: f64| self.params.spiky_grad_coef as f64 * (h - d).powi(2);
+                let to_min = x[axis] - min[axis];
+                if to_min > 0.0 && to_min * to_min < h * h {
+                    g.force += psi * spiky(to_min) * e;
+                    g.density += psi * self.grad_density(to_min * e, to_min * to_min);
+                }
+                let to_max = max[axis] - x[axis];
+                if to_max > 0.0 && to_max * to_max < h * h {
+                    g.force -= psi * spiky(to_max) * e;
+                    g.density += psi * self.grad_density(-to_max * e, to_max * to_max);
+                }
+            }
+        }
+        g
+    }
+
+    /// Twin of `admissible_velocity` in dfsph_common.wgsl: no velocity into a wall for a
+    /// particle on the guard plane.
+    pub fn admissible_velocity(&self, x: DVec3, mut v: DVec3) -> DVec3 {
+        // Which plane a particle is on is decided in f32 as the shader does (the guard clamp
+        // puts particles exactly on it in f32): bookkeeping, not physics.
+        let p = &self.params;
+        let x = x.as_vec3();
+        for a in 0..3 {
+            let lo = p.domain_min[a] + p.wall_margin;
+            let hi = p.domain_max[a] - p.wall_margin;
+            if (x[a] <= lo && v[a] < 0.0) || (x[a] >= hi && v[a] > 0.0) {
+                v[a] = 0.0;
+            }
+        }
+        v
+    }
+
+    /// Neighbours j != i of sorted particle i within h, with r = x_i - x_j and r^2.
+    fn pairs(&self, i: usize) -> Vec<(usize, DVec3, f64)> {
+        let h2 = self.h() * self.h();
+        let xi = self.sorted[i].position;
+        self.candidates(xi)
+            .into_iter()
+            .filter_map(|j| {
+                let r = xi - self.sorted[j].position;
+                let r2 = r.length_squared();
+                (j != i && r2 < h2).then_some((j, r, r2))
+            })
+            .collect()
+    }
+
+    /// Twin of dfsph_factor.wgsl.
+    pub fn dfsph_factor(&mut self) {
+        let m = self.params.mass as f64;
+        let h = self.h();
+        let one = m
+            * self.params.spiky_grad_coef as f64
+            * h
+            * h
+            * 6.0
+            * crate::sim::params::poly6_coef(h)
+            * h.powi(5);
+        self.factor = (0..self.sorted.len())
+            .map(|i| {
+                let pi = &self.sorted[i];
+                let (mut gf_sum, mut gd_sum, mut pairs) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+                for (j, r, r2) in self.pairs(i) {
+                    let gf = m * self.grad_force(r, r2.sqrt(), pi.id, self.sorted[j].id);
+                    let gd = m * self.grad_density(r, r2);
+                    gf_sum += gf;
+                    gd_sum += gd;
+                    pairs += gf.dot(gd);
+                }
+                let walls = self.static_gradients(pi.position);
+                let denominator = (gf_sum + walls.force).dot(gd_sum + walls.density) + pairs;
+                if denominator > 1e-6 * one {
+                    pi.density / denominator
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+    }
+
+    /// Both solves' step (`solve_dt` in dfsph_common.wgsl): the reference has no adaptive
+    /// clock, so it is the fixed step.
+    fn solve_dt(&self) -> f64 {
+        self.params.dt as f64
+    }
+
+    /// Twin of dfsph_warm_start.wgsl.
+    pub fn dfsph_warm_start(&mut self, solve: Solve) {
+        let warm = self.dfsph.expect("dfsph settings").warm_start as f64;
+        self.kappa = self
+            .sorted
+            .iter_mut()
+            .map(|p| {
+                let sum = match solve {
+                    Solve::Divergence => std::mem::take(&mut p.kappa_divergence),
+                    Solve::Density => std::mem::take(&mut p.kappa_density),
+                };
+                warm * sum
+            })
+            .collect();
+    }
+
+    /// Twin of dfsph_source.wgsl: sets kappa and returns the average residual.
+    pub fn dfsph_source(&mut self, solve: Solve) -> f64 {
+        let rho0 = self.params.rest_density as f64;
+        let dt = self.solve_dt();
+        let mut residual_sum = 0.0;
+        let mut kappa = Vec::with_capacity(self.sorted.len());
+        for i in 0..self.sorted.len() {
+            let rate = self.density_rate(i);
+            let pi = &self.sorted[i];
+            // Only compression is corrected: pressure never pulls.
+            let (k, residual) = match solve {
+                Solve::Divergence => {
+                    let d = rate.max(0.0);
+                    (d * self.factor[i] / dt, d * dt / rho0)
+                }
+                Solve::Density => {
+                    let s = (pi.density + dt * rate - rho0).max(0.0);
+                    (s * self.factor[i] / (dt * dt), s / rho0)
+                }
+            };
+            kappa.push(k);
+            residual_sum += if residual.is_nan() {
+                1.0
+            } else {
+                residual.min(1.0)
+            };
+        }
+        self.kappa = kappa;
+        residual_sum / self.sorted.len().max(1) as f64
+    }
+
+    /// D rho_i / Dt of sorted particle i (as dfsph_source.wgsl).
+    fn density_rate(&self, i: usize) -> f64 {
+        let m = self.params.mass as f64;
+        let pi = &self.sorted[i];
+        let vi = pi.velocity;
+        let mut rate = 0.0;
+        for (j, r, r2) in self.pairs(i) {
+            let pj = &self.sorted[j];
+            rate += m * (pj.velocity - vi).dot(self.grad_density(r, r2));
+        }
+        rate - vi.dot(self.static_gradients(pi.position).density)
+    }
+
+    /// rho_i + dt D rho_i / Dt of each sorted particle from the current velocities: the
+    /// density the constant-density solve predicts for the end of the step.
+    pub fn dfsph_predicted_density(&self) -> Vec<f64> {
+        let dt = self.solve_dt();
+        (0..self.sorted.len())
+            .map(|i| self.sorted[i].density + dt * self.density_rate(i))
+            .collect()
+    }
+
+    /// Twin of dfsph_correct.wgsl.
+    pub fn dfsph_correct(&mut self, solve: Solve) {
+        let m = self.params.mass as f64;
+        let dt = self.solve_dt();
+        let pushes: Vec<DVec3> = (0..self.sorted.len())
+            .map(|i| {
+                let pi = &self.sorted[i];
+                let ki = self.kappa[i] / pi.density;
+                let mut push = DVec3::ZERO;
+                for (j, r, r2) in self.pairs(i) {
+                    let pj = &self.sorted[j];
+                    let kj = self.kappa[j] / pj.density;
+                    push += m * (ki + kj) * self.grad_force(r, r2.sqrt(), pi.id, pj.id);
+                }
+                if ki != 0.0 {
+                    push += ki * self.static_gradients(pi.position).force;
+                }
+                push
+            })
+            .collect();
+        for (i, push) in pushes.into_iter().enumerate() {
+            let k = self.kappa[i];
+            let projected = self
+                .admissible_velocity(self.sorted[i].position, self.sorted[i].velocity + dt * push);
+            let p = &mut self.sorted[i];
+            p.velocity = projected;
+            match solve {
+                Solve::Divergence => p.kappa_divergence += k,
+                Solve::Density => {
+                    p.kappa_density += k;
+                    p.pressure = p.density * p.kappa_density;
+                }
+            }
+        }
+    }
+
+    /// One solve as the GPU runs it (dfsph_check's rule): warm start, then iterations until
+    /// the residual is at most the tolerance after at least min_iterations, or max_iterations.
+    /// Returns (iterations, final residual).
+    pub fn dfsph_solve(&mut self, solve: Solve) -> (u32, f64) {
+        let settings = self.dfsph.expect("dfsph settings");
+        let tolerance = match solve {
+            Solve::Divergence => settings.divergence_tolerance,
+            Solve::Density => settings.density_tolerance,
+        } as f64;
+        self.dfsph_warm_start(solve);
+        if settings.warm_start > 0.0 {
+            self.dfsph_correct(solve);
+        }
+        let mut residual = self.dfsph_source(solve);
+        let mut iterations = 0;
+        while !(residual <= tolerance && iterations >= settings.min_iterations)
+            && iterations < settings.max_iterations
+        {
+            self.dfsph_correct(solve);
+            residual = self.dfsph_source(solve);
+            iterations += 1;
+        }
+        match solve {
+            Solve::Divergence => {
+                self.last_step.divergence_iterations = iterations;
+                self.last_step.divergence_residual = residual as f32;
+            }
+            Solve::Density => {
+                self.last_step.density_iterations = iterations;
+                self.last_step.density_residual = residual as f32;
+            }
+        }
+        (iterations, residual)
+    }
+
+    pub fn divergence_solve(&mut self) -> (u32, f64) {
+        self.dfsph_solve(Solve::Divergence)
+    }
+
+    pub fn density_solve(&mut self) -> (u32, f64) {
+        self.dfsph_solve(Solve::Density)
+    }
+
+    /// Twin of dfsph_predict.wgsl: v* = v + dt (a + g), damped in the settling phase.
+    pub fn dfsph_predict(&mut self) {
+        let p = &self.params;
+        let dt = p.dt as f64;
+        let g = if self.spec.gravity {
+            glam::Vec3::from(p.gravity).as_dvec3()
+        } else {
+            DVec3::ZERO
+        };
+        let decay = if self.spec.damping {
+            (-(p.damping_rate as f64) * dt).exp()
+        } else {
+            1.0
+        };
+        for i in 0..self.sorted.len() {
+            let q = self.sorted[i];
+            let v = (q.velocity + dt * (self.acceleration[i] + g)) * decay;
+            self.sorted[i].velocity = self.admissible_velocity(q.position, v);
+        }
+    }
+
+    /// One DFSPH step, the GPU plan's order.
+    pub fn dfsph_step(&mut self) -> StepRecord {
+        self.sort();
+        self.density();
+        self.dfsph_factor();
+        self.last_step = StepRecord::default();
+        if self.spec.divergence_solve {
+            self.divergence_solve();
+        }
+        if self.spec.surface_tension {
+            self.surface_normals();
+        }
+        self.forces();
+        self.dfsph_predict();
+        self.density_solve();
+        self.integrate();
+        self.last_step
+    }
+}

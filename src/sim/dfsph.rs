@@ -1,0 +1,197 @@
+//! DFSPH (Bender & Koschier 2015) on the GPU: the host side of its passes. Two solves per step,
+//! each a Jacobi iteration of `dfsph_source` (predicted compression and kappa, residual summed)
+//! and `dfsph_correct` (the velocity correction), judged by `dfsph_check` on the GPU:
+//!
+//! - `DfsphCheck::OnGpu`: every iteration up to `max_iterations` is recorded up front as an
+//!   indirect dispatch; once the residual is below the tolerance the check pass sets their
+//!   workgroup counts to zero. No read-back at all; converged iterations cost empty dispatches.
+//! - `DfsphCheck::Readback { every }`: `every` iterations are submitted at a time and the host
+//!   reads the 32-byte solve state before recording more: fewer dispatches, one stall per chunk.
+//!
+//! Each finished solve writes its iterations and residual into a per-step log on the GPU, read
+//! once per frame (`Simulation::read_dfsph_log`).
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::gpu::dispatch_size;
+use crate::gpu::WORKGROUP_SIZE;
+use crate::scene::DfsphParams;
+
+/// Steps the GPU log holds between two reads; must match `LOG_CAPACITY` in dfsph_common.wgsl.
+pub const LOG_CAPACITY: usize = 4096;
+
+/// The share of the last step's kappa a warm-started solve begins with.
+pub const WARM_START_FACTOR: f32 = 0.5;
+
+/// The two solves of a step, in the order they run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solve {
+    /// The divergence-free solve on the velocities at the start of the step.
+    Divergence = 0,
+    /// The constant-density solve on the velocities after the non-pressure forces.
+    Density = 1,
+}
+
+impl Solve {
+    pub fn name(self) -> &'static str {
+        match self {
+            Solve::Divergence => "divergence_solve",
+            Solve::Density => "density_solve",
+        }
+    }
+}
+
+/// How the host learns that a solve has converged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DfsphCheck {
+    /// On the GPU only: iterations past convergence become empty indirect dispatches.
+    #[default]
+    OnGpu,
+    /// Read the residual back after every `every` iterations.
+    Readback { every: u32 },
+}
+
+/// The solver's settings, laid out as WGSL's `DfsphSettings` (32 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct DfsphSettings {
+    pub density_tolerance: f32,
+    pub divergence_tolerance: f32,
+    pub min_iterations: u32,
+    pub max_iterations: u32,
+    pub residual_scale: f32,
+    pub warm_start: f32,
+    pub dispatch_x: u32,
+    pub dispatch_y: u32,
+}
+
+impl DfsphSettings {
+    pub fn new(p: &DfsphParams, particles: u32) -> Self {
+        let (dispatch_x, dispatch_y) = dispatch_size(particles, WORKGROUP_SIZE);
+        Self {
+            density_tolerance: p.density_tolerance,
+            divergence_tolerance: p.divergence_tolerance,
+            min_iterations: p.min_iterations,
+            max_iterations: p.max_iterations,
+            // Residuals are clamped to 1 per particle, so the fixed-point sum stays below 2^31.
+            residual_scale: (2f64.powi(31) / particles.max(1) as f64).floor().max(1.0) as f32,
+            // Half the last step's pressure: stale pressure decays instead of pushing on (a full
+            // warm start re-applies it every step, and the clamped solves can never take it back:
+            // two blocks colliding in zero gravity tripled their kinetic energy).
+            warm_start: if p.warm_start { WARM_START_FACTOR } else { 0.0 },
+            dispatch_x,
+            dispatch_y,
+        }
+    }
+}
+
+/// One step's solves, laid out as WGSL's `StepRecord`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Pod, Zeroable, serde::Serialize)]
+pub struct StepRecord {
+    pub divergence_iterations: u32,
+    /// Average max(D rho / Dt, 0) dt / rho0 when the divergence solve stopped.
+    pub divergence_residual: f32,
+    pub density_iterations: u32,
+    /// Average max(rho* - rho0, 0) / rho0 when the constant-density solve stopped.
+    pub density_residual: f32,
+}
+
+/// The head of WGSL's `DfsphLog`: the running solve's state and the log's counters.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct DfsphLogHeader {
+    pub residual_sum: u32,
+    pub iterations: u32,
+    pub done: u32,
+    pub residual: f32,
+    pub recorded: u32,
+    pub not_converged_divergence: u32,
+    pub not_converged_density: u32,
+    pub _pad: u32,
+}
+
+pub const LOG_BYTES: u64 = (std::mem::size_of::<DfsphLogHeader>()
+    + LOG_CAPACITY * std::mem::size_of::<StepRecord>()) as u64;
+
+/// What the solves of one output frame took.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DfsphFrameLog {
+    /// One record per step, in order (at most `LOG_CAPACITY`; see `truncated`).
+    pub steps: Vec<StepRecord>,
+    /// Steps taken (recorded or not).
+    pub step_count: u32,
+    pub truncated: bool,
+    /// Solves that stopped at max_iterations above their tolerance.
+    pub not_converged_divergence: u32,
+    pub not_converged_density: u32,
+}
+
+/// One frame's solves in brief, for the run log.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct DfsphSummary {
+    pub steps: u32,
+    pub divergence_iterations_mean: f64,
+    pub divergence_iterations_max: u32,
+    pub divergence_residual_max: f32,
+    pub density_iterations_mean: f64,
+    pub density_iterations_max: u32,
+    pub density_residual_max: f32,
+    pub not_converged: u32,
+}
+
+impl DfsphFrameLog {
+    pub fn summary(&self) -> DfsphSummary {
+        let n = self.steps.len().max(1) as f64;
+        let s = &self.steps;
+        DfsphSummary {
+            steps: self.step_count,
+            divergence_iterations_mean: s
+                .iter()
+                .map(|r| r.divergence_iterations as f64)
+                .sum::<f64>()
+                / n,
+            divergence_iterations_max: s.iter().map(|r| r.divergence_iterations).max().unwrap_or(0),
+            divergence_residual_max: s.iter().map(|r| r.divergence_residual).fold(0.0, f32::max),
+            density_iterations_mean: s.iter().map(|r| r.density_iterations as f64).sum::<f64>() / n,
+            density_iterations_max: s.iter().map(|r| r.density_iterations).max().unwrap_or(0),
+            density_residual_max: s.iter().map(|r| r.density_residual).fold(0.0, f32::max),
+            not_converged: self.not_converged_divergence + self.not_converged_density,
+        }
+    }
+}
+
+impl std::fmt::Display for DfsphSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "dfsph: divergence {:.1} (max {}) iterations, residual <= {:.2e}; density {:.1} (max {}) iterations, residual <= {:.2e}",
+            self.divergence_iterations_mean,
+            self.divergence_iterations_max,
+            self.divergence_residual_max,
+            self.density_iterations_mean,
+            self.density_iterations_max,
+            self.density_residual_max
+        )?;
+        if self.not_converged > 0 {
+            write!(
+                f,
+                "; {} solves stopped at max_iterations",
+                self.not_converged
+            )?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layouts_match_wgsl() {
+        assert_eq!(std::mem::size_of::<DfsphSettings>(), 32);
+        assert_eq!(std::mem::size_of::<StepRecord>(), 16);
+        assert_eq!(std::mem::size_of::<DfsphLogHeader>(), 32);
+    }
+}

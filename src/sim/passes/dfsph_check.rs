@@ -1,0 +1,64 @@
+//! DFSPH convergence on the GPU: begin a solve, then judge its residual after each iteration
+//! and switch the remaining indirect dispatches off once it has converged.
+
+use crate::gpu::{Binding, BoundKernel};
+use crate::sim::data::SimData;
+use crate::sim::dfsph::Solve;
+use crate::sim::params::Specialisation;
+use crate::sim::passes::{dfsph_constants, dfsph_shader};
+
+/// `STAGE` in dfsph_check.wgsl.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CheckStage {
+    Begin = 0,
+    /// The residual of the starting state (after the warm start).
+    First = 1,
+    /// The residual after one more iteration.
+    Iteration = 2,
+}
+
+pub struct DfsphCheck {
+    /// [solve][stage]
+    passes: [[BoundKernel; 3]; 2],
+}
+
+impl DfsphCheck {
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
+        use Binding::*;
+        let dfsph = data.dfsph.as_ref()?;
+        let make = |solve, stage: CheckStage| {
+            let mut entries = vec![
+                (0, Uniform, &data.params),
+                (5, StorageReadWrite, &dfsph.log),
+                (12, Uniform, &dfsph.settings),
+                (13, StorageReadWrite, &dfsph.dispatch),
+            ];
+            if let Some(a) = &data.adaptive {
+                entries.push((4, StorageRead, &a.clock));
+            }
+            let mut constants = dfsph_constants(spec, solve);
+            constants.push(("STAGE", stage as u32 as f64));
+            BoundKernel::new(
+                device,
+                "dfsph_check",
+                &dfsph_shader(include_str!("../../../shaders/dfsph_check.wgsl"), spec),
+                &entries,
+                &constants,
+            )
+        };
+        let stages = |solve| {
+            [
+                make(solve, CheckStage::Begin),
+                make(solve, CheckStage::First),
+                make(solve, CheckStage::Iteration),
+            ]
+        };
+        Some(Self {
+            passes: [stages(Solve::Divergence), stages(Solve::Density)],
+        })
+    }
+
+    pub fn record_in(&self, pass: &mut wgpu::ComputePass<'_>, solve: Solve, stage: CheckStage) {
+        self.passes[solve as usize][stage as usize].dispatch_in(pass, (1, 1));
+    }
+}

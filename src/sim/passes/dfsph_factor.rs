@@ -1,0 +1,38 @@
+//! DFSPH factor alpha_i of each sorted particle, from its fluid and static neighbours.
+
+use crate::gpu::{Binding, BoundKernel};
+use crate::sim::data::SimData;
+use crate::sim::dfsph::Solve;
+use crate::sim::params::Specialisation;
+use crate::sim::passes::{boundary_bindings, dfsph_constants, dfsph_shader};
+
+pub struct DfsphFactor {
+    pass: BoundKernel,
+}
+
+impl DfsphFactor {
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
+        use Binding::*;
+        let dfsph = data.dfsph.as_ref()?;
+        let mut entries = vec![
+            (0, Uniform, &data.params),
+            (1, StorageRead, &data.sorted),
+            (2, StorageRead, &data.cell_start),
+            (3, StorageRead, &data.cell_count),
+            (10, StorageReadWrite, &dfsph.factor),
+        ];
+        entries.extend(boundary_bindings(data));
+        let pass = BoundKernel::new(
+            device,
+            "dfsph_factor",
+            &dfsph_shader(include_str!("../../../shaders/dfsph_factor.wgsl"), spec),
+            &entries,
+            &dfsph_constants(spec, Solve::Density),
+        );
+        Some(Self { pass })
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
+        self.pass.dispatch(encoder, particles);
+    }
+}

@@ -1,0 +1,43 @@
+//! DFSPH: the non-pressure forces, gravity and damping advance the velocity before the
+//! constant-density solve.
+
+use crate::gpu::{Binding, BoundKernel};
+use crate::sim::data::SimData;
+use crate::sim::params::Specialisation;
+use crate::sim::passes::{boundary_bindings, dfsph_shader};
+
+pub struct DfsphPredict {
+    pass: BoundKernel,
+}
+
+impl DfsphPredict {
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
+        use Binding::*;
+        data.dfsph.as_ref()?;
+        let mut entries = vec![
+            (0, Uniform, &data.params),
+            (1, StorageReadWrite, &data.sorted),
+            (14, StorageRead, &data.acceleration),
+        ];
+        if let Some(a) = &data.adaptive {
+            entries.push((4, StorageRead, &a.clock));
+        }
+        entries.extend(boundary_bindings(data));
+        let source = dfsph_shader(include_str!("../../../shaders/dfsph_predict.wgsl"), spec);
+        let pass = BoundKernel::new(
+            device,
+            "dfsph_predict",
+            &source,
+            &entries,
+            &[
+                ("GRAVITY", spec.gravity as u32 as f64),
+                ("DAMPING", spec.damping as u32 as f64),
+            ],
+        );
+        Some(Self { pass })
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
+        self.pass.dispatch(encoder, particles);
+    }
+}

@@ -1,0 +1,40 @@
+//! DFSPH warm start: each solve begins from a share of the last step's summed kappa.
+
+use crate::gpu::{Binding, BoundKernel};
+use crate::sim::data::SimData;
+use crate::sim::dfsph::Solve;
+use crate::sim::params::Specialisation;
+use crate::sim::passes::{dfsph_constants, dfsph_shader};
+
+pub struct DfsphWarmStart {
+    /// One kernel per solve (`Solve as usize`).
+    passes: [BoundKernel; 2],
+}
+
+impl DfsphWarmStart {
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
+        use Binding::*;
+        let dfsph = data.dfsph.as_ref()?;
+        let make = |solve| {
+            BoundKernel::new(
+                device,
+                "dfsph_warm_start",
+                &dfsph_shader(include_str!("../../../shaders/dfsph_warm_start.wgsl"), spec),
+                &[
+                    (0, Uniform, &data.params),
+                    (1, StorageReadWrite, &data.sorted),
+                    (11, StorageReadWrite, &dfsph.kappa),
+                    (12, Uniform, &dfsph.settings),
+                ],
+                &dfsph_constants(spec, solve),
+            )
+        };
+        Some(Self {
+            passes: [make(Solve::Divergence), make(Solve::Density)],
+        })
+    }
+
+    pub fn record_in(&self, pass: &mut wgpu::ComputePass<'_>, solve: Solve, args: &wgpu::Buffer) {
+        self.passes[solve as usize].dispatch_indirect_in(pass, args);
+    }
+}

@@ -1,0 +1,361 @@
+//! DFSPH on the GPU against its f64 twin (src/reference/dfsph.rs), stage by stage on the same
+//! input, for both boundary methods; the two convergence checks giving the same state; the
+//! per-step log; and the scene's checks. Solves run a fixed number of iterations here
+//! (min = max) so both sides do the same work: the GPU's residual is a fixed-point sum and may
+//! stop one iteration apart from the exact one at the tolerance.
+
+mod common;
+
+use common::*;
+use wgsph::reference::{RefParticle, ReferenceSolver};
+use wgsph::scene::{BoundaryMethod, ImpulseBoundary, PressureModel};
+use wgsph::sim::dfsph::DfsphCheck;
+use wgsph::sim::plan::PassKind;
+use wgsph::{Scene, SimOptions, Simulation};
+
+fn dfsph_tank(impulse: bool, iterations: u32) -> Scene {
+    let mut scene = load_scene("scenes/hydrostatic_tank_dfsph.toml");
+    scene.adaptive = None;
+    scene.effects.damping = None;
+    if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
+        d.min_iterations = iterations;
+        d.max_iterations = iterations;
+    }
+    if impulse {
+        scene.effects.boundary = BoundaryMethod::Impulse(ImpulseBoundary {
+            restitution: 0.0,
+            wall_density_scale: None,
+        });
+    }
+    scene
+}
+
+/// The lattice with a random velocity field, so both solves have work to do.
+fn stirred(sim: &Simulation, ctx: &wgsph::GpuContext, seed: u64) -> Vec<wgsph::Particle> {
+    let mut rng = Rng::new(seed);
+    let mut particles = sim.read_particles(ctx).unwrap();
+    for p in &mut particles {
+        p.velocity = [0, 1, 2].map(|_| rng.range(-0.1, 0.1));
+    }
+    particles
+}
+
+fn reference_for(
+    scene: &Scene,
+    sim: &Simulation,
+    particles: &[wgsph::Particle],
+) -> ReferenceSolver {
+    let grid = wgsph::sim::params::Grid::for_scene(scene);
+    let mut reference = ReferenceSolver::new(sim.params, sim.plan.specialisation, particles)
+        .with_dfsph(sim.dfsph_settings().expect("a DFSPH scene"));
+    if let Some(samples) = wgsph::sim::boundary::boundary_samples(scene, grid) {
+        reference = reference.with_boundary(&samples.samples);
+    }
+    reference
+}
+
+/// Largest |gpu - reference| velocity over the particles, relative to the largest reference speed.
+fn velocity_error(gpu: &[wgsph::Particle], reference: &[RefParticle]) -> f64 {
+    let scale = reference
+        .iter()
+        .map(|p| p.velocity.length())
+        .fold(1e-12, f64::max);
+    gpu.iter()
+        .zip(reference)
+        .map(|(g, r)| {
+            assert_eq!(g.id, r.id, "sorted order differs");
+            (RefParticle::from(g).velocity - r.velocity).length() / scale
+        })
+        .fold(0.0, f64::max)
+}
+
+fn stages_match(impulse: bool) {
+    let ctx = gpu();
+    let seed = Rng::seed_from_env();
+    println!("seed {seed} (rerun with WGSPH_SEED={seed})");
+    let scene = dfsph_tank(
+        impulse,
+        std::env::var("ITER")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(4),
+    );
+    let lattice = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
+    let particles = stirred(&lattice, &ctx, seed);
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
+    let mut reference = reference_for(&scene, &sim, &particles);
+    let label = if impulse { "impulse" } else { "particles" };
+
+    sim.run_recorded(&ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+        sim.record_pass(e, PassKind::DfsphFactor);
+    });
+    reference.sort();
+    reference.density();
+    reference.dfsph_factor();
+    let factor = sim.read_dfsph_factor(&ctx).unwrap().unwrap();
+    let worst = factor
+        .iter()
+        .zip(&reference.factor)
+        .map(|(&g, &r)| (g as f64 - r).abs() / r.abs().max(1e-30))
+        .fold(0.0, f64::max);
+    println!("{label}: factor worst relative error {worst:.2e}");
+    assert!(worst < 1e-4, "{label}: alpha off by {worst:e} (relative)");
+
+    sim.run_recorded(&ctx, |e| sim.record_pass(e, PassKind::DivergenceSolve));
+    reference.divergence_solve();
+    let err = velocity_error(&sim.read_sorted(&ctx).unwrap(), &reference.sorted);
+    println!(
+        "{label}: after the divergence solve, worst velocity error {err:.2e} of the largest speed"
+    );
+    assert!(err < 1e-4, "{label}: divergence solve off by {err:e}");
+
+    sim.run_recorded(&ctx, |e| {
+        sim.record_forces(e);
+        sim.record_pass(e, PassKind::DfsphPredict);
+        sim.record_pass(e, PassKind::DensitySolve);
+    });
+    reference.forces();
+    reference.dfsph_predict();
+    reference.density_solve();
+    let sorted = sim.read_sorted(&ctx).unwrap();
+    let err = velocity_error(&sorted, &reference.sorted);
+    println!(
+        "{label}: after the density solve, worst velocity error {err:.2e} of the largest speed"
+    );
+    assert!(err < 1e-4, "{label}: density solve off by {err:e}");
+    let p_scale = reference
+        .sorted
+        .iter()
+        .map(|p| p.pressure)
+        .fold(1e-12, f64::max);
+    let p_err = sorted
+        .iter()
+        .zip(&reference.sorted)
+        .map(|(g, r)| (g.pressure as f64 - r.pressure).abs() / p_scale)
+        .fold(0.0, f64::max);
+    println!("{label}: pressure rho kappa worst error {p_err:.2e} of the largest");
+    assert!(p_err < 1e-4, "{label}: pressure off by {p_err:e}");
+    assert!(p_scale > 0.0 && reference.last_step.density_iterations == 4);
+
+    sim.run_recorded(&ctx, |e| sim.record_integrate(e));
+    reference.integrate();
+    let moved = sim.read_particles(&ctx).unwrap();
+    let worst = moved
+        .iter()
+        .zip(&reference.particles)
+        .map(|(g, r)| (RefParticle::from(g).position - r.position).length())
+        .fold(0.0, f64::max);
+    println!("{label}: positions worst error {worst:.2e} m");
+    assert!(worst < 1e-6 * scene.domain.size().max_element() as f64);
+}
+
+#[test]
+fn dfsph_stages_match_the_reference_with_boundary_particles() {
+    stages_match(false);
+}
+
+#[test]
+fn dfsph_stages_match_the_reference_with_the_impulse_boundary() {
+    stages_match(true);
+}
+
+#[test]
+fn the_density_solve_removes_the_predicted_compression() {
+    // On the reference: a converged constant-density solve leaves the predicted average
+    // compression under its tolerance, and the solve applies pressure where the fluid is
+    // squeezed (gravity on the lattice).
+    let ctx = gpu();
+    let mut scene = dfsph_tank(false, 0);
+    if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
+        d.min_iterations = 2;
+        d.max_iterations = 200;
+    }
+    let sim = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
+    let particles = sim.read_particles(&ctx).unwrap();
+    let mut reference = reference_for(&scene, &sim, &particles);
+    let tolerance = scene.effects.pressure.dfsph().unwrap().density_tolerance as f64;
+    reference.sort();
+    reference.density();
+    reference.dfsph_factor();
+    reference.forces();
+    reference.dfsph_predict();
+    let rho0 = scene.material.rest_density as f64;
+    let before: f64 = reference
+        .dfsph_predicted_density()
+        .iter()
+        .map(|&r| (r - rho0).max(0.0) / rho0)
+        .sum::<f64>()
+        / particles.len() as f64;
+    let (iterations, residual) = reference.density_solve();
+    let after: f64 = reference
+        .dfsph_predicted_density()
+        .iter()
+        .map(|&r| (r - rho0).max(0.0) / rho0)
+        .sum::<f64>()
+        / particles.len() as f64;
+    println!("predicted compression {before:.2e} -> {after:.2e} in {iterations} iterations (residual {residual:.2e})");
+    assert!(before > tolerance, "the test needs compression to remove");
+    assert!(after <= tolerance * 1.0001 && iterations < 200);
+    assert!(reference.sorted.iter().any(|p| p.pressure > 0.0));
+    assert!(reference.sorted.iter().all(|p| p.pressure >= 0.0));
+}
+
+fn run_steps(
+    scene: &Scene,
+    options: SimOptions,
+    steps: u32,
+) -> (Vec<wgsph::Particle>, wgsph::sim::dfsph::DfsphFrameLog) {
+    let ctx = gpu();
+    let mut sim = Simulation::new(&ctx, scene, options).unwrap();
+    sim.prime(&ctx);
+    sim.step(&ctx, steps);
+    sim.read_dfsph_log(&ctx)
+        .unwrap()
+        .expect("a DFSPH run has a log");
+    let log = sim.dfsph_frame_log().unwrap().clone();
+    (sim.read_particles(&ctx).unwrap(), log)
+}
+
+#[test]
+fn both_convergence_checks_give_the_same_state_and_log() {
+    let mut scene = dfsph_tank(false, 0);
+    if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
+        d.min_iterations = 1;
+        d.max_iterations = 200;
+    }
+    let steps = 6;
+    let (on_gpu, gpu_log) = run_steps(&scene, SimOptions::default(), steps);
+    let (read_back, readback_log) = run_steps(
+        &scene,
+        SimOptions {
+            dfsph_check: DfsphCheck::Readback { every: 4 },
+            ..Default::default()
+        },
+        steps,
+    );
+    println!("on the GPU: {:?}", gpu_log.steps);
+    assert_eq!(gpu_log.steps.len(), steps as usize);
+    assert_eq!(gpu_log.step_count, steps);
+    // The empty dispatches past convergence change nothing: bit for bit the same.
+    assert_eq!(gpu_log, readback_log);
+    assert_eq!(on_gpu, read_back);
+    // Gravity compresses the lattice: the solves iterate, and stop on the tolerance.
+    let d = scene.effects.pressure.dfsph().unwrap();
+    for r in &gpu_log.steps {
+        assert!(r.density_iterations >= 1 && r.density_iterations < d.max_iterations);
+        assert!(r.density_residual <= d.density_tolerance);
+        assert!(r.divergence_residual <= d.divergence_tolerance);
+    }
+    assert_eq!(
+        gpu_log.not_converged_density + gpu_log.not_converged_divergence,
+        0
+    );
+}
+
+#[test]
+fn a_solve_that_cannot_converge_is_counted() {
+    let mut scene = dfsph_tank(false, 0);
+    if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
+        d.density_tolerance = 1e-9;
+        d.min_iterations = 0;
+        d.max_iterations = 2;
+    }
+    let (_, log) = run_steps(&scene, SimOptions::default(), 3);
+    println!("{:?}", log);
+    assert_eq!(log.not_converged_density, 3);
+    assert!(log
+        .steps
+        .iter()
+        .all(|r| r.density_iterations == 2 && r.density_residual > 1e-9));
+}
+
+#[test]
+fn dfsph_scene_errors_name_the_field() {
+    let base = std::fs::read_to_string(scene_path("scenes/hydrostatic_tank_dfsph.toml")).unwrap();
+    for (from, to, field) in [
+        (
+            "density_tolerance = 0.0005",
+            "density_tolerance = -1.0",
+            "pressure.density_tolerance",
+        ),
+        (
+            "density_tolerance = 0.0005",
+            "density_tolerance = 0.0005\nmax_iterations = 0",
+            "pressure.max_iterations",
+        ),
+        (
+            "density_tolerance = 0.0005",
+            "density_tolerance = 0.0005\nmin_iterations = 5\nmax_iterations = 3",
+            "pressure.min_iterations",
+        ),
+        ("speed_of_sound = 24.0", "", "viscosity.speed_of_sound"),
+        (
+            "density_tolerance = 0.0005",
+            "density_tolerance = 0.0005\nstiffness = 3.0",
+            "pressure",
+        ),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let text = base.replacen(from, to, 1);
+        let err = Scene::from_toml(&text, std::path::Path::new("bad.toml"))
+            .unwrap_err()
+            .to_string();
+        println!("{err}");
+        assert!(err.contains("bad.toml") && err.contains(field), "{err}");
+    }
+}
+
+#[test]
+fn dfsph_rejects_the_all_pairs_ablation() {
+    let ctx = gpu();
+    let scene = dfsph_tank(false, 2);
+    let err = Simulation::new(&ctx, &scene, wgsph::NeighbourSearch::AllPairs)
+        .err()
+        .expect("an error");
+    assert!(err.to_string().contains("grid"), "{err}");
+}
+
+#[test]
+fn the_run_log_and_run_json_carry_each_steps_iterations() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tank");
+    let scene = scene_path("scenes/hydrostatic_tank_dfsph.toml");
+    let result = wgsph(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+        "--frames",
+        "2",
+        "--outputs",
+        "vtk",
+    ]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(result.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("frame 1:") && stderr.contains("dfsph: divergence"),
+        "{stderr}"
+    );
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(record["pressure_model"], "dfsph");
+    let frames = record["frame_log"].as_array().unwrap();
+    let steps = frames[1]["dfsph_steps"].as_array().unwrap();
+    assert_eq!(steps.len() as u64, frames[1]["steps"].as_u64().unwrap());
+    for step in steps {
+        assert!(step["density_iterations"].as_u64().unwrap() >= 2, "{step}");
+        assert!(
+            step["density_residual"].as_f64().unwrap() <= 0.0005 + 1e-9,
+            "{step}"
+        );
+    }
+    assert!(
+        frames[1]["dfsph"]["density_iterations_mean"]
+            .as_f64()
+            .unwrap()
+            >= 2.0
+    );
+}
