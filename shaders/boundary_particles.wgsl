@@ -18,8 +18,8 @@ fn boundary_row(home: vec3<i32>, dy: i32, dz: i32) -> CellRange {
 fn boundary_density(x: vec3<f32>) -> f32 {
     let home = cell_coord(x);
     var sum = 0.0;
-    for (var dz = -1; dz <= 1; dz++) {
-        for (var dy = -1; dy <= 1; dy++) {
+    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
+        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
             let range = boundary_row(home, dy, dz);
             for (var b = range.start; b < range.end; b++) {
                 let s = boundary_samples[b];
@@ -37,8 +37,8 @@ fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32
     let home = cell_coord(x);
     var a = vec3<f32>(0.0);
     var friction = vec3<f32>(0.0);
-    for (var dz = -1; dz <= 1; dz++) {
-        for (var dy = -1; dy <= 1; dy++) {
+    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
+        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
             let range = boundary_row(home, dy, dz);
             for (var b = range.start; b < range.end; b++) {
                 let s = boundary_samples[b];
@@ -65,8 +65,8 @@ struct BoundaryGradients {
 fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {
     let home = cell_coord(x);
     var g = BoundaryGradients(vec3<f32>(0.0), vec3<f32>(0.0));
-    for (var dz = -1; dz <= 1; dz++) {
-        for (var dy = -1; dy <= 1; dy++) {
+    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
+        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
             let range = boundary_row(home, dy, dz);
             for (var b = range.start; b < range.end; b++) {
                 let s = boundary_samples[b];

@@ -47,7 +47,8 @@ struct SimParams {
     min_dt: f32,
     surface_tension: f32,
     damping_rate: f32,
-    _pad0: u32,
+    // Grid cells per kernel radius (1 or 2): the neighbour search reaches this many cells out.
+    cell_reach: u32,
     _pad1: u32,
 }
 

@@ -27,8 +27,8 @@ fn main(
         let vi = particles[i].velocity;
         var rate = 0.0;
         let home = cell_coord(xi);
-        for (var dz = -1; dz <= 1; dz++) {
-            for (var dy = -1; dy <= 1; dy++) {
+        for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
+            for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
                 let range = row_range(home, dy, dz);
                 for (var j = range.start; j < range.end; j++) {
                     let r = xi - particles[j].position;

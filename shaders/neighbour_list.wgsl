@@ -17,8 +17,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let xi = particles[i].position;
     let home = cell_coord(xi);
     var found = 0u;
-    for (var dz = -1; dz <= 1; dz++) {
-        for (var dy = -1; dy <= 1; dy++) {
+    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
+        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
             let range = row_range(home, dy, dz);
             for (var j = range.start; j < range.end; j++) {
                 let r = xi - particles[j].position;

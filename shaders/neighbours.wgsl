@@ -4,8 +4,14 @@
 @group(0) @binding(2) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(3) var<storage, read> cell_count: array<u32>;
 
-// The 27 cells around a particle are 9 contiguous ranges of the sorted buffer: cells are numbered
-// x-fastest, so the (up to) three cells of one row (dy, dz) are adjacent and one range covers them.
+// The cells within one kernel radius of a particle's cell: 1 with cells one kernel radius wide
+// (27 cells), 2 with half-radius cells (125 smaller cells, ~42% less volume searched).
+fn cell_reach() -> i32 {
+    return i32(params.cell_reach);
+}
+
+// The cells around a particle are (2 reach + 1)^2 contiguous ranges of the sorted buffer: cells
+// are numbered x-fastest, so the cells of one row (dy, dz) are adjacent and one range covers them.
 struct CellRange {
     start: u32,
     end: u32,
@@ -26,8 +32,8 @@ fn row_cells(home: vec3<i32>, dy: i32, dz: i32) -> RowCells {
     if (y < 0 || y >= dims.y || z < 0 || z >= dims.z) {
         return RowCells(false, 0u, 0u);
     }
-    let first = cell_index(vec3<i32>(max(home.x - 1, 0), y, z));
-    let last = cell_index(vec3<i32>(min(home.x + 1, dims.x - 1), y, z));
+    let first = cell_index(vec3<i32>(max(home.x - cell_reach(), 0), y, z));
+    let last = cell_index(vec3<i32>(min(home.x + cell_reach(), dims.x - 1), y, z));
     return RowCells(true, first, last);
 }
 

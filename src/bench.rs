@@ -6,7 +6,7 @@ use std::time::Instant;
 use crate::error::Result;
 use crate::gpu::GpuContext;
 use crate::scene::Scene;
-use crate::sim::{CellOrder, NeighbourSearch, SimOptions, Simulation};
+use crate::sim::{CellOrder, CellSize, NeighbourSearch, SimOptions, Simulation};
 
 #[derive(Debug, Clone)]
 pub struct BenchResult {
@@ -14,6 +14,7 @@ pub struct BenchResult {
     pub particles: u32,
     pub search: NeighbourSearch,
     pub cell_order: CellOrder,
+    pub cell_size: CellSize,
     pub steps: u32,
     pub seconds: f64,
 }
@@ -28,20 +29,11 @@ impl BenchResult {
 pub fn bench_scene(
     ctx: &GpuContext,
     scene: &Scene,
-    search: NeighbourSearch,
-    cell_order: CellOrder,
+    options: SimOptions,
     warmup: u32,
     steps: u32,
 ) -> Result<BenchResult> {
-    let mut sim = Simulation::new(
-        ctx,
-        scene,
-        SimOptions {
-            search,
-            cell_order,
-            ..Default::default()
-        },
-    )?;
+    let mut sim = Simulation::new(ctx, scene, options)?;
     sim.step(ctx, warmup);
     ctx.wait_idle();
     let start = Instant::now();
@@ -50,18 +42,22 @@ pub fn bench_scene(
     Ok(BenchResult {
         scene: scene.name.clone(),
         particles: sim.particle_count(),
-        search,
-        cell_order,
+        search: options.search,
+        cell_order: options.cell_order,
+        cell_size: options.cell_size,
         steps,
         seconds: start.elapsed().as_secs_f64(),
     })
 }
 
 fn label(r: &BenchResult) -> &'static str {
-    match (r.search, r.cell_order) {
-        (NeighbourSearch::AllPairs, _) => "all-pairs",
-        (NeighbourSearch::Grid, CellOrder::ById) => "grid, cells by id",
-        (NeighbourSearch::Grid, CellOrder::Arbitrary) => "grid, arbitrary in-cell order",
+    match (r.search, r.cell_order, r.cell_size) {
+        (NeighbourSearch::AllPairs, _, _) => "all-pairs",
+        (NeighbourSearch::Grid, CellOrder::ById, CellSize::KernelRadius) => "grid, cells by id",
+        (NeighbourSearch::Grid, CellOrder::ById, CellSize::HalfKernelRadius) => {
+            "grid of h/2 cells, by id"
+        }
+        (NeighbourSearch::Grid, CellOrder::Arbitrary, _) => "grid, arbitrary in-cell order",
     }
 }
 
@@ -80,6 +76,7 @@ pub fn markdown_table(adapter: &str, results: &[BenchResult]) -> String {
                 o.scene == r.scene
                     && o.search == NeighbourSearch::Grid
                     && o.cell_order == CellOrder::ById
+                    && o.cell_size == CellSize::default()
             })
             .map(|o| {
                 format!(

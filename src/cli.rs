@@ -12,7 +12,7 @@ use crate::gpu::GpuContext;
 use crate::run::{run_scene, RunOptions};
 use crate::scene::{Outputs, Scene};
 use crate::sim::init::lattice_particle_count;
-use crate::sim::{CellOrder, NeighbourSearch, SimOptions, Simulation};
+use crate::sim::{CellOrder, CellSize, NeighbourSearch, SimOptions, Simulation};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -161,6 +161,9 @@ pub struct BenchArgs {
     /// Also measure the grid search without the per-cell id order (the cost of determinism).
     #[arg(long)]
     pub arbitrary_order: bool,
+    /// Also measure a grid of half-kernel-radius cells (125 searched, ~42% less volume).
+    #[arg(long)]
+    pub half_cells: bool,
     /// Instead of throughput, time each pass of the plan for the scene and for variants of its
     /// effects (viscosity methods, no viscosity, no gravity): the cost of each effect.
     #[arg(long)]
@@ -571,25 +574,30 @@ fn bench(args: BenchArgs) -> anyhow::Result<()> {
     }
     let mut results = Vec::new();
     for scene in &scenes {
-        eprintln!("bench: {} (grid)", scene.name);
-        results.push(bench_scene(
-            &ctx,
-            scene,
-            NeighbourSearch::Grid,
-            CellOrder::ById,
-            args.warmup,
-            args.steps,
-        )?);
-        if args.arbitrary_order {
-            eprintln!("bench: {} (grid, arbitrary in-cell order)", scene.name);
-            results.push(bench_scene(
-                &ctx,
-                scene,
-                NeighbourSearch::Grid,
-                CellOrder::Arbitrary,
-                args.warmup,
-                args.steps,
-            )?);
+        let variants = [
+            (true, "grid", SimOptions::default()),
+            (
+                args.half_cells,
+                "grid of h/2 cells",
+                SimOptions {
+                    cell_size: CellSize::HalfKernelRadius,
+                    ..Default::default()
+                },
+            ),
+            (
+                args.arbitrary_order,
+                "grid, arbitrary in-cell order",
+                SimOptions {
+                    cell_order: CellOrder::Arbitrary,
+                    ..Default::default()
+                },
+            ),
+        ];
+        for (wanted, label, options) in variants {
+            if wanted {
+                eprintln!("bench: {} ({label})", scene.name);
+                results.push(bench_scene(&ctx, scene, options, args.warmup, args.steps)?);
+            }
         }
         if args.all_pairs {
             eprintln!("bench: {} (all-pairs)", scene.name);
@@ -597,8 +605,11 @@ fn bench(args: BenchArgs) -> anyhow::Result<()> {
             results.push(bench_scene(
                 &ctx,
                 scene,
-                NeighbourSearch::AllPairs,
-                CellOrder::Arbitrary,
+                SimOptions {
+                    search: NeighbourSearch::AllPairs,
+                    cell_order: CellOrder::Arbitrary,
+                    ..Default::default()
+                },
                 args.warmup.min(1),
                 steps,
             )?);

@@ -21,4 +21,4 @@ pub mod validation;
 pub use error::{Error, Result};
 pub use gpu::GpuContext;
 pub use scene::Scene;
-pub use sim::{params::Particle, CellOrder, NeighbourSearch, SimOptions, Simulation};
+pub use sim::{params::Particle, CellOrder, CellSize, NeighbourSearch, SimOptions, Simulation};

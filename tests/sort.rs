@@ -104,3 +104,75 @@ fn sort_with_a_three_level_scan() {
     assert_eq!(sim.params.cell_count, 80_000);
     check_sort(&sim, &ctx, &input, seed);
 }
+
+#[test]
+fn half_radius_cells_sort_and_find_the_same_neighbours_and_densities() {
+    // The grid of h/2 cells searched two cells out (docs/benchmarks.md) must bin exactly, find
+    // the same neighbours within h, and give the same densities as the paper's kernel-radius
+    // cells, up to float32 summation order; boundary particles included.
+    let ctx = gpu();
+    let seed = Rng::seed_from_env();
+    println!("seed {seed} (rerun with WGSPH_SEED={seed})");
+    let mut rng = Rng::new(seed);
+    let scene = load_scene("scenes/hydrostatic_tank.toml");
+    let lo = (scene.domain.min + 0.5 * scene.spacing).to_array();
+    let hi = (scene.domain.max - 0.5 * scene.spacing).to_array();
+    let input = random_particles(&mut rng, 2500, lo, hi);
+    let half = SimOptions {
+        cell_size: wgsph::CellSize::HalfKernelRadius,
+        ..Default::default()
+    };
+    let sim = Simulation::with_particles(&ctx, &scene, &input, half).unwrap();
+    assert!(sim.plan.applies("1/2 kernel radius"), "{}", sim.plan);
+    assert_eq!(sim.grid.cell_count(), 8 * 6 * 14 * 4);
+    check_sort(&sim, &ctx, &input, seed);
+    let paper = SimOptions {
+        cell_size: wgsph::CellSize::KernelRadius,
+        ..Default::default()
+    };
+    let full = Simulation::with_particles(&ctx, &scene, &input, paper).unwrap();
+    let density_by_id = |sim: &Simulation| {
+        sim.run_recorded(&ctx, |e| {
+            sim.record_sort(e);
+            sim.record_density(e);
+        });
+        let mut d: Vec<(u32, f32)> = sim
+            .read_sorted(&ctx)
+            .unwrap()
+            .iter()
+            .map(|p| (p.id, p.density))
+            .collect();
+        d.sort_by_key(|&(id, _)| id);
+        d
+    };
+    let (a, b) = (density_by_id(&full), density_by_id(&sim));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| {
+            assert_eq!(x.0, y.0);
+            ((x.1 - y.1) / x.1).abs()
+        })
+        .fold(0.0, f32::max);
+    println!("densities: worst relative difference {worst:.2e}");
+    assert!(worst < 1e-5, "seed {seed}: densities differ by {worst:e}");
+    let neighbours = |sim: &Simulation| {
+        let sorted = sim.read_sorted(&ctx).unwrap();
+        let (lists, _) = sim.neighbour_lists(&ctx, 256).unwrap();
+        let mut by_id: Vec<(u32, Vec<u32>)> = sorted
+            .iter()
+            .zip(lists)
+            .map(|(p, mut l)| {
+                l.sort_unstable();
+                (p.id, l)
+            })
+            .collect();
+        by_id.sort_by_key(|(id, _)| *id);
+        by_id
+    };
+    assert_eq!(
+        neighbours(&full),
+        neighbours(&sim),
+        "seed {seed}: neighbour sets"
+    );
+}

@@ -238,14 +238,16 @@ impl ReferenceSolver {
         self.reorder();
     }
 
-    /// Indices into `sorted` of the candidates in the 27 cells around `position`.
+    /// Indices into `sorted` of the candidates in the cells within reach of `position`'s (27
+    /// cells one kernel radius wide, or 125 of half that).
     pub fn candidates(&self, position: DVec3) -> Vec<usize> {
         let home = self.cell_coord(self.cell_of(position));
         let d = self.params.grid_dims.map(|v| v as i64);
         let mut out = Vec::new();
-        for dz in -1..=1 {
-            for dy in -1..=1 {
-                for dx in -1..=1 {
+        let reach = self.params.cell_reach.max(1) as i64;
+        for dz in -reach..=reach {
+            for dy in -reach..=reach {
+                for dx in -reach..=reach {
                     let c = [home[0] + dx, home[1] + dy, home[2] + dz];
                     if (0..3).any(|a| c[a] < 0 || c[a] >= d[a]) {
                         continue;

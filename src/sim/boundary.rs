@@ -155,7 +155,7 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
     let cell_of = |p: Vec3| -> u32 {
         let mut c = [0u32; 3];
         for (axis, item) in c.iter_mut().enumerate() {
-            let f = ((p[axis] - scene.domain.min[axis]) / scene.kernel_radius).floor();
+            let f = ((p[axis] - scene.domain.min[axis]) / grid.cell_size(scene)).floor();
             *item = (f as i64).clamp(0, grid.dims[axis] as i64 - 1) as u32;
         }
         c[0] + grid.dims[0] * (c[1] + grid.dims[1] * c[2])

@@ -63,6 +63,36 @@ pub struct SimOptions {
     pub cell_order: CellOrder,
     /// DFSPH scenes: how the host learns that a solve has converged.
     pub dfsph_check: DfsphCheck,
+    /// The grid's cell width.
+    pub cell_size: CellSize,
+}
+
+/// The width of the sort's grid cells.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CellSize {
+    /// One kernel radius (the paper's, the default): 27 cells searched.
+    #[default]
+    KernelRadius,
+    /// Half a kernel radius: 125 cells of an eighth the volume, ~42% less space searched for
+    /// the same neighbours in more, shorter ranges; 7-18% faster steps on lavapipe
+    /// (docs/benchmarks.md, which also says why it is not the default yet).
+    HalfKernelRadius,
+}
+
+impl CellSize {
+    pub fn cells_per_kernel_radius(self) -> u32 {
+        match self {
+            CellSize::KernelRadius => 1,
+            CellSize::HalfKernelRadius => 2,
+        }
+    }
+}
+
+impl SimOptions {
+    /// The grid these options sort a scene into.
+    pub fn grid(&self, scene: &Scene) -> Grid {
+        Grid::with_cells(scene, self.cell_size.cells_per_kernel_radius())
+    }
 }
 
 impl From<NeighbourSearch> for SimOptions {
@@ -129,7 +159,7 @@ pub struct FrameStats {
 impl Simulation {
     /// The plan a scene's step would run, without touching the GPU.
     pub fn plan(scene: &Scene, particles: u64, options: SimOptions) -> Plan {
-        let grid = Grid::for_scene(scene);
+        let grid = options.grid(scene);
         let samples = boundary::boundary_samples(scene, grid);
         Self::plan_with(scene, particles, options, samples.as_ref())
     }
@@ -140,22 +170,30 @@ impl Simulation {
         options: SimOptions,
         samples: Option<&boundary::BoundarySamples>,
     ) -> Plan {
-        let grid = Grid::for_scene(scene);
+        let grid = options.grid(scene);
         let params = SimParams::new(scene, grid, particles as u32, 0.0);
         let info = BoundaryInfo {
             wall_density_scale: params.wall_density_scale,
             samples: samples.map(|s| s.samples.len()).unwrap_or(0),
             volume_scale: samples.map(|s| s.volume_scale).unwrap_or(0.0),
         };
-        Plan::new(scene, particles, options.search, options.cell_order, &info)
+        Plan::new(
+            scene,
+            particles,
+            grid,
+            options.search,
+            options.cell_order,
+            &info,
+        )
     }
 
     /// The scene's initial lattice on the GPU.
     pub fn new(ctx: &GpuContext, scene: &Scene, options: impl Into<SimOptions>) -> Result<Self> {
+        let options = options.into();
         data::check_limits(
             ctx,
             init::lattice_particle_count(scene),
-            Grid::for_scene(scene),
+            options.grid(scene),
         )?;
         let particles = init::lattice_particles(scene);
         Self::with_particles(ctx, scene, &particles, options)
@@ -169,7 +207,7 @@ impl Simulation {
         options: impl Into<SimOptions>,
     ) -> Result<Self> {
         let options = options.into();
-        let grid = Grid::for_scene(scene);
+        let grid = options.grid(scene);
         data::check_limits(ctx, particles.len() as u64, grid)?;
         let dfsph_params = scene.effects.pressure.dfsph();
         if dfsph_params.is_some() && options.search == NeighbourSearch::AllPairs {

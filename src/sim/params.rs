@@ -40,17 +40,41 @@ impl Particle {
     }
 }
 
-/// The uniform grid the counting sort bins particles into; cells are one kernel radius wide.
+/// The uniform grid the counting sort bins particles into: cells one kernel radius wide (the
+/// paper's), or `cells_per_kernel_radius` = 2 for half-radius cells.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Grid {
     pub dims: [u32; 3],
+    pub cells_per_kernel_radius: u32,
 }
 
 impl Grid {
+    /// The default grid (`CellSize::default()`).
     pub fn for_scene(scene: &Scene) -> Self {
-        let size = scene.domain.size() / scene.kernel_radius;
+        Self::with_cells(
+            scene,
+            crate::sim::CellSize::default().cells_per_kernel_radius(),
+        )
+    }
+
+    /// `cells_per_kernel_radius` cells across each kernel radius.
+    pub fn with_cells(scene: &Scene, cells_per_kernel_radius: u32) -> Self {
+        let cell = Self::cell_size_of(scene, cells_per_kernel_radius);
+        let size = scene.domain.size() / cell;
         let dims = [size.x, size.y, size.z].map(|s| (s.ceil() as u32).max(1));
-        Self { dims }
+        Self {
+            dims,
+            cells_per_kernel_radius,
+        }
+    }
+
+    fn cell_size_of(scene: &Scene, cells_per_kernel_radius: u32) -> f32 {
+        scene.kernel_radius / cells_per_kernel_radius.max(1) as f32
+    }
+
+    /// The cell width, as the shaders get it.
+    pub fn cell_size(&self, scene: &Scene) -> f32 {
+        Self::cell_size_of(scene, self.cells_per_kernel_radius)
     }
 
     pub fn cell_count(&self) -> u64 {
@@ -100,7 +124,9 @@ pub struct SimParams {
     pub surface_tension: f32,
     /// Velocity decay rate of the `[damping]` settling phase, 1/s (0 outside it).
     pub damping_rate: f32,
-    pub _pad: [u32; 2],
+    /// Grid cells per kernel radius (1 or 2): how many cells out the neighbour search reaches.
+    pub cell_reach: u32,
+    pub _pad: u32,
 }
 
 /// Kernel normalisations (Müller et al. 2003).
@@ -215,7 +241,7 @@ impl SimParams {
             domain_min: scene.domain.min.into(),
             particle_count,
             domain_max: scene.domain.max.into(),
-            cell_size: scene.kernel_radius,
+            cell_size: grid.cell_size(scene),
             grid_dims: grid.dims,
             cell_count: grid.cell_count() as u32,
             gravity: effects.gravity_vector().into(),
@@ -251,7 +277,8 @@ impl SimParams {
                 Some(d) if d.until > 0.0 => d.rate,
                 _ => 0.0,
             },
-            _pad: [0; 2],
+            cell_reach: grid.cells_per_kernel_radius,
+            _pad: 0,
         }
     }
 }

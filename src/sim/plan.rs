@@ -112,11 +112,11 @@ impl Plan {
     pub fn new(
         scene: &Scene,
         particles: u64,
+        grid: Grid,
         search: NeighbourSearch,
         cell_order: CellOrder,
         boundary: &BoundaryInfo,
     ) -> Self {
-        let grid = Grid::for_scene(scene);
         let effects = &scene.effects;
         let mut passes = Vec::new();
         match search {
@@ -125,7 +125,10 @@ impl Plan {
                 passes.push(pass(
                     PassKind::GridCount,
                     "per particle",
-                    vec!["bin into cells one kernel radius wide (atomic count)".into()],
+                    vec![match grid.cells_per_kernel_radius {
+                        1 => "bin into cells one kernel radius wide (atomic count)".to_string(),
+                        k => format!("bin into cells 1/{k} kernel radius wide (atomic count)"),
+                    }],
                 ));
                 passes.push(pass(
                     PassKind::Scan,
