@@ -515,8 +515,9 @@ impl Simulation {
     }
 
     /// Records a DFSPH solve: its start (begin, warm start, the starting residual) and then
-    /// `iterations` iterations (default: max_iterations, the whole solve), all in one compute
-    /// pass; iterations past convergence are empty indirect dispatches.
+    /// `iterations` iterations (default: max_iterations, the whole solve), each dispatch in its
+    /// own compute pass, as every other pass records (one pass per solve gave the same results;
+    /// its speed was not measured); iterations past convergence are empty indirect dispatches.
     fn record_solve(
         &self,
         encoder: &mut wgpu::CommandEncoder,
