@@ -13,6 +13,7 @@ use std::fmt;
 
 use crate::scene::{BoundaryMethod, Scene, Viscosity};
 use crate::sim::data::scan_level_lengths;
+use crate::sim::dfsph::Solve;
 use crate::sim::params::{Grid, Particle, Specialisation};
 use crate::sim::{CellOrder, NeighbourSearch};
 
@@ -207,16 +208,25 @@ impl Plan {
                 t.gamma()
             ));
         }
-        let mut integrate = Vec::new();
+        // Gravity and damping advance the velocity: in integrate, or with DFSPH in dfsph_predict
+        // (before the constant-density solve), where integrate only moves the particles.
+        let mut velocity = Vec::new();
         if let Some(g) = effects.gravity {
-            integrate.push(format!("gravity {:?} m/s^2", g.acceleration));
+            velocity.push(format!("gravity {:?} m/s^2", g.acceleration));
         }
         if let Some(d) = effects.damping {
-            integrate.push(format!(
+            velocity.push(format!(
                 "damping: velocities decay at {} /s until t = {} s",
                 d.rate, d.until
             ));
         }
+        let mut integrate = match dfsph {
+            None => std::mem::take(&mut velocity),
+            Some(_) => {
+                velocity.push("v* = v + dt a (non-pressure forces)".to_string());
+                vec!["positions only (the velocity is advanced)".to_string()]
+            }
+        };
         match scene.adaptive {
             Some(_) => integrate.push("symplectic Euler (dt from the clock)".to_string()),
             None => integrate.push(format!("symplectic Euler (dt = {} s)", scene.dt)),
@@ -260,22 +270,28 @@ impl Plan {
             }
         }
         passes.push(pass(PassKind::Density, "per particle", density));
-        let solve_description = |what: &str, tolerance: f32, d: &crate::scene::DfsphParams| {
+        let solve_description = |solve: Solve, d: &crate::scene::DfsphParams| {
+            let (what, residual, tolerance) = match solve {
+                Solve::Divergence => (
+                    "divergence-free solve",
+                    "max(D rho/Dt, 0) dt / rho0",
+                    d.divergence_tolerance,
+                ),
+                Solve::Density => (
+                    "constant-density solve",
+                    "max(rho* - rho0, 0) / rho0",
+                    d.density_tolerance,
+                ),
+            };
             vec![format!(
-                "{what}: {}Jacobi iterations of dfsph_source + dfsph_correct until the average {} <= {tolerance} ({} to {} iterations; {})",
+                "{what}: {}Jacobi iterations of dfsph_source + dfsph_correct until the average {residual} <= {tolerance} ({} to {} iterations; convergence judged on the GPU by dfsph_check)",
                 if d.warm_start {
                     "warm start from the last step's pressure, then "
                 } else {
                     ""
                 },
-                if what.starts_with("divergence") {
-                    "max(D rho/Dt, 0) dt / rho0"
-                } else {
-                    "max(rho* - rho0, 0) / rho0"
-                },
                 d.min_iterations,
                 d.max_iterations,
-                "convergence judged on the GPU by dfsph_check"
             )]
         };
         if let Some(d) = &dfsph {
@@ -288,7 +304,7 @@ impl Plan {
                 passes.push(pass(
                     PassKind::DivergenceSolve,
                     "iterations",
-                    solve_description("divergence-free solve", d.divergence_tolerance, d),
+                    solve_description(Solve::Divergence, d),
                 ));
             }
         }
@@ -316,19 +332,11 @@ impl Plan {
             ));
         }
         if let Some(d) = &dfsph {
-            let velocity: Vec<String> = integrate
-                .iter()
-                .filter(|a| a.starts_with("gravity") || a.starts_with("damping"))
-                .cloned()
-                .chain(["v* = v + dt a (non-pressure forces)".to_string()])
-                .collect();
-            integrate.retain(|a| !(a.starts_with("gravity") || a.starts_with("damping")));
-            integrate.insert(0, "positions only (the velocity is advanced)".into());
             passes.push(pass(PassKind::DfsphPredict, "per particle", velocity));
             passes.push(pass(
                 PassKind::DensitySolve,
                 "iterations",
-                solve_description("constant-density solve", d.density_tolerance, d),
+                solve_description(Solve::Density, d),
             ));
         }
         passes.push(pass(PassKind::Integrate, "per particle", integrate));

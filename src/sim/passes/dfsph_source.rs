@@ -4,10 +4,10 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_bindings, dfsph_constants, dfsph_shader};
+use crate::sim::passes::{boundary_bindings, dfsph_constants, dfsph_shader, PerSolve};
 
 pub struct DfsphSource {
-    passes: [BoundKernel; 2],
+    passes: PerSolve,
 }
 
 impl DfsphSource {
@@ -38,11 +38,11 @@ impl DfsphSource {
             )
         };
         Some(Self {
-            passes: [make(Solve::Divergence), make(Solve::Density)],
+            passes: PerSolve::new(make),
         })
     }
 
     pub fn record_in(&self, pass: &mut wgpu::ComputePass<'_>, solve: Solve, args: &wgpu::Buffer) {
-        self.passes[solve as usize].dispatch_indirect_in(pass, args);
+        self.passes.record_in(pass, solve, args);
     }
 }

@@ -4,11 +4,10 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{dfsph_constants, dfsph_shader};
+use crate::sim::passes::{dfsph_constants, dfsph_shader, PerSolve};
 
 pub struct DfsphWarmStart {
-    /// One kernel per solve (`Solve as usize`).
-    passes: [BoundKernel; 2],
+    passes: PerSolve,
 }
 
 impl DfsphWarmStart {
@@ -30,11 +29,11 @@ impl DfsphWarmStart {
             )
         };
         Some(Self {
-            passes: [make(Solve::Divergence), make(Solve::Density)],
+            passes: PerSolve::new(make),
         })
     }
 
     pub fn record_in(&self, pass: &mut wgpu::ComputePass<'_>, solve: Solve, args: &wgpu::Buffer) {
-        self.passes[solve as usize].dispatch_indirect_in(pass, args);
+        self.passes.record_in(pass, solve, args);
     }
 }

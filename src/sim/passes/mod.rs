@@ -109,3 +109,23 @@ pub(crate) fn dfsph_constants(
         ("WALL_DENSITY", spec.wall_density as u32 as f64),
     ]
 }
+
+/// One kernel per DFSPH solve, indexed by `Solve as usize`.
+pub(crate) struct PerSolve([crate::gpu::BoundKernel; 2]);
+
+impl PerSolve {
+    pub(crate) fn new(make: impl Fn(crate::sim::dfsph::Solve) -> crate::gpu::BoundKernel) -> Self {
+        use crate::sim::dfsph::Solve;
+        Self([make(Solve::Divergence), make(Solve::Density)])
+    }
+
+    /// Records `solve`'s kernel as an indirect dispatch (the counts dfsph_check writes).
+    pub(crate) fn record_in(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        solve: crate::sim::dfsph::Solve,
+        args: &wgpu::Buffer,
+    ) {
+        self.0[solve as usize].dispatch_indirect_in(pass, args);
+    }
+}
