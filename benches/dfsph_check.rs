@@ -9,8 +9,13 @@
 //! steps) for the same simulated time: time step, iterations, interior density error, largest
 //! speed, wall time per simulated second.
 //!
+//! And both on the dam break of Martin & Moyce (scenes/martin_moyce.toml and
+//! scenes/martin_moyce_dfsph.toml, full 0.3 s each, as `wgsph validate` runs them): time step,
+//! iterations, density error, the front's error against the experiment, wall time per simulated
+//! second.
+//!
 //! `cargo bench --bench dfsph_check` (optional arguments: steps, default 20; simulated seconds
-//! of the side-by-side, default 0.2).
+//! of the tank side-by-side, default 0.2).
 
 use std::time::Instant;
 
@@ -95,6 +100,7 @@ fn main() {
         ));
     }
     table.push_str(&side_by_side(&ctx, span));
+    table.push_str(&dam_break_side_by_side(&ctx));
     println!("{table}");
     let out = std::path::Path::new("out/bench");
     std::fs::create_dir_all(out).ok();
@@ -155,6 +161,54 @@ fn side_by_side(ctx: &GpuContext, span: f64) -> String {
             } else {
                 " (stopped: the watchdog found a problem)"
             }
+        ));
+    }
+    out
+}
+
+/// WCSPH and DFSPH on the Martin & Moyce dam break, each its full duration, in this process.
+fn dam_break_side_by_side(ctx: &GpuContext) -> String {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let data = wgsph::validation::load_front_data(
+        &root.join("validation/martin_moyce_1952_front_n2_2.csv"),
+    )
+    .expect("the Martin & Moyce data");
+    let mut out = format!(
+        "\nWCSPH and DFSPH, the Martin & Moyce dam break, full duration each (frames every 5 ms, read back and measured), on {}\n\n| solver | particles | steps | mean dt (s) | mean iterations per step (divergence + density) | largest rho/rho0 - 1 | mean compression (mean over frames) | front RMS error | wall s per simulated s |\n|---|---|---|---|---|---|---|---|---|\n",
+        ctx.adapter_summary()
+    );
+    for name in ["scenes/martin_moyce.toml", "scenes/martin_moyce_dfsph.toml"] {
+        let scene = Scene::load(&root.join(name)).expect("a bundled scene");
+        let start = Instant::now();
+        let result = wgsph::validation::surge_front(ctx, &scene, &data).unwrap();
+        ctx.wait_idle();
+        let wall = start.elapsed().as_secs_f64();
+        let frames = result.samples.len().max(1) as f64;
+        let largest = result
+            .samples
+            .iter()
+            .map(|s| s.density_max)
+            .fold(0.0, f64::max);
+        let mean = result
+            .samples
+            .iter()
+            .map(|s| s.compression_mean)
+            .sum::<f64>()
+            / frames;
+        out.push_str(&format!(
+            "| {} | {} | {} | {:.2e} | {} | {:.2}% | {:.3}% | {:.2}% | {:.1} |\n",
+            scene.effects.pressure.method(),
+            result.particles,
+            result.steps,
+            scene.duration as f64 / result.steps.max(1) as f64,
+            match result.dfsph_iterations {
+                Some((div, dens)) => format!("{div:.1} + {dens:.1}"),
+                None => "-".into(),
+            },
+            100.0 * (largest - 1.0),
+            100.0 * mean,
+            100.0 * result.rms_relative_error,
+            wall / scene.duration as f64
         ));
     }
     out

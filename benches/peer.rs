@@ -127,6 +127,7 @@ fn main() {
     walls.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
         friction: 0.0,
         volume_scale: None,
+        sampling: Default::default(),
     });
     let samples = wgsph::sim::boundary::boundary_samples(&walls, Grid::for_scene(&walls))
         .expect("the walls sampled");

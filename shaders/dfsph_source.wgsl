@@ -4,7 +4,7 @@
 //   divergence solve: d_i = max(D rho_i / Dt, 0), kappa_i = d_i alpha_i / dt, residual d_i dt / rho0;
 //   density solve: s_i = max(rho_i + dt D rho_i / Dt - rho0, 0), kappa_i = s_i alpha_i / dt^2,
 //   residual s_i / rho0;
-// with D rho_i / Dt = sum_j m (v_j - v_i) . gD_ij - v_i . sum_b psi_b gD_ib.
+// with D rho_i / Dt and the compressions from dfsph_rate.wgsl.
 
 @group(0) @binding(1) var<storage, read> particles: array<Particle>;
 @group(0) @binding(5) var<storage, read_write> log: DfsphLog;
@@ -22,35 +22,14 @@ fn main(
     let i = linear_index(gid, nwg);
     var residual = 0.0;
     if (i < params.particle_count) {
-        let xi = particles[i].position;
         let dt = solve_dt();
-        let vi = particles[i].velocity;
-        var rate = 0.0;
-        let home = cell_coord(xi);
-        for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-            for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-                let range = row_range(home, dy, dz);
-                for (var j = range.start; j < range.end; j++) {
-                    let r = xi - particles[j].position;
-                    let r2 = dot(r, r);
-                    if (j == i || r2 >= params.h2) {
-                        continue;
-                    }
-                    rate += params.mass * dot(particles[j].velocity - vi, grad_density(r, r2));
-                }
-            }
-        }
-        rate -= dot(vi, static_gradients(xi).density);
-        let rho0 = params.rest_density;
-        var k = 0.0;
+        // Only compression is corrected: pressure never pulls.
+        let c = max(predicted_compression(i), 0.0);
+        var k = c * factor[i] / (dt * dt);
+        residual = c / params.rest_density;
         if (SOLVE == 0u) {
-            let d = max(rate, 0.0);
-            k = d * factor[i] / dt;
-            residual = d * dt / rho0;
-        } else {
-            let s = max(particles[i].density + dt * rate - rho0, 0.0);
-            k = s * factor[i] / (dt * dt);
-            residual = s / rho0;
+            k = c * factor[i] / dt;
+            residual = c * dt / params.rest_density;
         }
         kappa[i] = k;
     }

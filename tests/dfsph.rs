@@ -345,17 +345,72 @@ fn the_run_log_and_run_json_carry_each_steps_iterations() {
     let frames = record["frame_log"].as_array().unwrap();
     let steps = frames[1]["dfsph_steps"].as_array().unwrap();
     assert_eq!(steps.len() as u64, frames[1]["steps"].as_u64().unwrap());
+    // A step either converged or used every iteration and was counted (the first step, which
+    // builds the hydrostatic pressure from nothing, may take more than max_iterations).
+    let mut stopped = 0;
     for step in steps {
-        assert!(step["density_iterations"].as_u64().unwrap() >= 2, "{step}");
-        assert!(
-            step["density_residual"].as_f64().unwrap() <= 0.0005 + 1e-9,
-            "{step}"
-        );
+        let iterations = step["density_iterations"].as_u64().unwrap();
+        assert!(iterations >= 2, "{step}");
+        if step["density_residual"].as_f64().unwrap() > 0.0005 + 1e-9 {
+            assert_eq!(iterations, 100, "{step}");
+            stopped += 1;
+        }
     }
+    assert!(stopped <= 1, "{stopped} solves stopped at max_iterations");
+    assert_eq!(
+        frames[1]["dfsph"]["not_converged"].as_u64().unwrap(),
+        stopped
+    );
     assert!(
         frames[1]["dfsph"]["density_iterations_mean"]
             .as_f64()
             .unwrap()
             >= 2.0
+    );
+}
+
+/// The DFSPH tank (walls sampled on the fluid lattice) stays bounded through its settling phase
+/// and beyond: compression held, no gap or pile-up at the walls, no jets, the pressure carrying
+/// the weight. Weaker bounds than the Tait tank's (tests/hydrostatic.rs): under-dense particles
+/// and a noisy pressure slope remain (docs/validation.md, "DFSPH"); this shows it does not blow
+/// up, as it did with the surface-sampled walls (non-finite after 0.2 s, speeds up to 0.6 m/s).
+#[test]
+fn the_dfsph_tank_stays_bounded() {
+    use wgsph::validation::HydrostaticState;
+    let ctx = gpu();
+    let scene = load_scene("scenes/hydrostatic_tank_dfsph.toml");
+    assert!(matches!(
+        scene.effects.boundary,
+        BoundaryMethod::Particles(p) if p.sampling == wgsph::scene::BoundarySampling::Lattice
+    ));
+    let mut sim = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
+    sim.prime(&ctx);
+    let mut slopes = Vec::new();
+    for frame in 1..=12 {
+        let t = frame as f64 * 0.05;
+        let stats = sim.advance_to(&ctx, t).unwrap();
+        let particles = sim.read_particles(&ctx).unwrap();
+        assert_finite_and_inside(&scene, &particles);
+        let state = HydrostaticState::measure(&scene, &particles);
+        println!("t = {t:.2}: {state}");
+        let dfsph = stats.dfsph.expect("a DFSPH frame");
+        assert!(dfsph.not_converged <= 1, "t = {t}: {dfsph:?}");
+        let densest = particles.iter().map(|p| p.density).fold(0.0, f32::max) / 1000.0;
+        assert!(densest < 1.02, "t = {t}: compressed to {densest} rho0");
+        let (lo, hi) = state.wall_layer_density;
+        assert!(lo > 0.96 && hi < 1.04, "t = {t}: wall layer {lo}..{hi}");
+        if t >= 0.2 - 1e-9 {
+            assert!(
+                state.max_speed < 0.3,
+                "t = {t}: a jet at {} m/s",
+                state.max_speed
+            );
+            slopes.push(state.slope_ratio);
+        }
+    }
+    let slope = slopes.iter().sum::<f64>() / slopes.len() as f64;
+    assert!(
+        (slope - 1.0).abs() < 0.1,
+        "mean pressure slope {slope} x rho0 g"
     );
 }

@@ -263,6 +263,7 @@ fn obstacles_are_sampled_kept_free_of_fluid_and_not_entered() {
     scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
         friction: 0.0,
         volume_scale: None,
+        sampling: Default::default(),
     });
     // A block on the floor in the path of the collapsing column, and one cutting into it.
     scene.obstacles = vec![

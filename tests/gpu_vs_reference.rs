@@ -355,6 +355,7 @@ fn boundary_particles_match_the_reference() {
     scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
         friction: 0.3,
         volume_scale: None,
+        sampling: Default::default(),
     });
     let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
     sim.run_recorded(&ctx, |e| {

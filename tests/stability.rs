@@ -59,6 +59,7 @@ fn particle_boundary() -> BoundaryMethod {
     BoundaryMethod::Particles(ParticleBoundary {
         friction: 0.0,
         volume_scale: None,
+        sampling: Default::default(),
     })
 }
 

@@ -27,7 +27,7 @@ fn quick_study_writes_a_row_per_run_a_table_and_plots() {
 
     let study = wgsph::study::Study::load(&definition, true).unwrap();
     let runs = study.run_count();
-    assert_eq!(runs, 7);
+    assert_eq!(runs, 8);
     let csv = std::fs::read_to_string(out.join("tiny.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -43,6 +43,11 @@ fn quick_study_writes_a_row_per_run_a_table_and_plots() {
         assert!(row[column("wall_s")].parse::<f64>().unwrap() > 0.0);
         assert_eq!(row[column("unstable")], "false", "{row:?}");
     }
+    assert!(
+        rows.iter()
+            .any(|r| r[0] == "front" && r[2] == "dfsph tol 0.001 dt 0.002"),
+        "no DFSPH point: {csv}"
+    );
     let cases: std::collections::BTreeSet<&str> = rows.iter().map(|r| r[0]).collect();
     assert_eq!(cases.len(), 4, "every case has rows");
 

@@ -1,20 +1,39 @@
 //! Validation against experiment: the dam break of Martin & Moyce (1952). The surge front of
-//! scenes/martin_moyce.toml (boundary particles, Tait, adaptive step) must follow the
+//! scenes/martin_moyce.toml (boundary particles, Tait, adaptive step) and of
+//! scenes/martin_moyce_dfsph.toml (the same column with the DFSPH solver) must follow the
 //! measurements with an RMS relative error under 10% over the measured points, and the run must
 //! last until the front reaches the far wall.
 
 mod common;
 
 use common::*;
+use wgsph::scene::PressureModel;
 use wgsph::validation::{load_front_data, surge_front};
 
 #[test]
 fn dam_break_front_follows_martin_and_moyce() {
-    let ctx = gpu();
     let scene = load_scene("scenes/martin_moyce.toml");
+    assert!(matches!(scene.effects.pressure, PressureModel::Tait(_)));
+    front_follows_the_measurements(&scene);
+}
+
+#[test]
+fn dfsph_dam_break_front_follows_martin_and_moyce() {
+    let scene = load_scene("scenes/martin_moyce_dfsph.toml");
+    let tait = load_scene("scenes/martin_moyce.toml");
+    assert!(matches!(scene.effects.pressure, PressureModel::Dfsph(_)));
+    // The same experiment: only the solver (and the walls' sampling it needs) differ.
+    assert_eq!(scene.fluids[0].region, tait.fluids[0].region);
+    assert_eq!(scene.domain, tait.domain);
+    assert_eq!(scene.spacing, tait.spacing);
+    front_follows_the_measurements(&scene);
+}
+
+fn front_follows_the_measurements(scene: &wgsph::Scene) {
+    let ctx = gpu();
     let data = load_front_data(&scene_path("validation/martin_moyce_1952_front_n2_2.csv")).unwrap();
     assert_eq!(data.len(), 15);
-    let result = surge_front(&ctx, &scene, &data).unwrap();
+    let result = surge_front(&ctx, scene, &data).unwrap();
     println!("{}", result.markdown());
     assert_eq!(
         result.points.len(),

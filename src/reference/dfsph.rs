@@ -142,20 +142,41 @@ impl ReferenceSolver {
         self.params.dt as f64
     }
 
-    /// Twin of dfsph_warm_start.wgsl.
+    /// Twin of dfsph_warm_start.wgsl: last step's kappa sum where the particle is compressed
+    /// now.
     pub fn dfsph_warm_start(&mut self, solve: Solve) {
         let warm = self.dfsph.expect("dfsph settings").warm_start as f64;
+        let compressed: Vec<bool> = (0..self.sorted.len())
+            .map(|i| self.predicted_compression(i, solve) > 0.0)
+            .collect();
         self.kappa = self
             .sorted
             .iter_mut()
-            .map(|p| {
+            .zip(compressed)
+            .map(|(p, compressed)| {
                 let sum = match solve {
                     Solve::Divergence => std::mem::take(&mut p.kappa_divergence),
                     Solve::Density => std::mem::take(&mut p.kappa_density),
                 };
-                warm * sum
+                if compressed {
+                    warm * sum
+                } else {
+                    0.0
+                }
             })
             .collect();
+    }
+
+    /// As dfsph_rate.wgsl: the divergence solve's D rho_i / Dt, the constant-density solve's
+    /// rho_i + dt D rho_i / Dt - rho0.
+    fn predicted_compression(&self, i: usize, solve: Solve) -> f64 {
+        let rate = self.density_rate(i);
+        match solve {
+            Solve::Divergence => rate,
+            Solve::Density => {
+                self.sorted[i].density + self.solve_dt() * rate - self.params.rest_density as f64
+            }
+        }
     }
 
     /// Twin of dfsph_source.wgsl: sets kappa and returns the average residual.
@@ -165,18 +186,11 @@ impl ReferenceSolver {
         let mut residual_sum = 0.0;
         let mut kappa = Vec::with_capacity(self.sorted.len());
         for i in 0..self.sorted.len() {
-            let rate = self.density_rate(i);
-            let pi = &self.sorted[i];
             // Only compression is corrected: pressure never pulls.
+            let c = self.predicted_compression(i, solve).max(0.0);
             let (k, residual) = match solve {
-                Solve::Divergence => {
-                    let d = rate.max(0.0);
-                    (d * self.factor[i] / dt, d * dt / rho0)
-                }
-                Solve::Density => {
-                    let s = (pi.density + dt * rate - rho0).max(0.0);
-                    (s * self.factor[i] / (dt * dt), s / rho0)
-                }
+                Solve::Divergence => (c * self.factor[i] / dt, c * dt / rho0),
+                Solve::Density => (c * self.factor[i] / (dt * dt), c / rho0),
             };
             kappa.push(k);
             residual_sum += if residual.is_nan() {

@@ -293,8 +293,33 @@ pub struct ParticleBoundary {
     pub friction: f32,
     /// Factor on Akinci's per-sample volume psi_b = rho0 / sum_k W_bk. Default: calibrated so a
     /// lattice layer at a flat wall has rest density (1.0 is Akinci's plain volume, which
-    /// over-counts a single layer of samples at a flat wall).
+    /// over-counts a single layer of samples at a flat wall). Under `sampling = "lattice"`,
+    /// a factor on the fluid particle's mass (default 1).
     pub volume_scale: Option<f32>,
+    /// Where the samples lie: `surface` (the default) is Akinci's one layer on each wall face;
+    /// `lattice` continues the fluid lattice through the walls one kernel radius deep, each sample
+    /// weighing as a fluid particle, so a wall, edge or corner gives a resting fluid both the
+    /// density and the density gradient of the fluid it replaces.
+    #[serde(default)]
+    pub sampling: BoundarySampling,
+}
+
+/// How `[boundary] method = "particles"` places its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundarySampling {
+    #[default]
+    Surface,
+    Lattice,
+}
+
+impl BoundarySampling {
+    pub fn name(self) -> &'static str {
+        match self {
+            BoundarySampling::Surface => "surface",
+            BoundarySampling::Lattice => "lattice",
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]

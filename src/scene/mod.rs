@@ -12,9 +12,10 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 pub use effects::{
-    AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, Damping, DfsphParams, Effects,
-    EquationOfStateParams, Gravity, ImpulseBoundary, MullerViscosity, ParticleBoundary,
-    PressureForce, PressureModel, SurfaceTension, TaitParams, Viscosity, XsphViscosity,
+    AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, BoundarySampling, Damping,
+    DfsphParams, Effects, EquationOfStateParams, Gravity, ImpulseBoundary, MullerViscosity,
+    ParticleBoundary, PressureForce, PressureModel, SurfaceTension, TaitParams, Viscosity,
+    XsphViscosity,
 };
 
 /// The bundled default scene, so `wgsph run` works from any folder.

@@ -5,10 +5,16 @@
 //! boundary samples k: where samples crowd (edges, corners) each counts for less. One flat layer
 //! at the wall over-counts what the missing half-space of fluid would give a wall layer, so psi
 //! carries a factor (default: calibrated on a flat wall, like the pseudo wall particle).
+//!
+//! The `lattice` sampling instead continues the fluid's lattice through the walls one kernel
+//! radius deep (dummy particles, as in DualSPHysics), each sample as heavy as a fluid particle:
+//! a resting lattice then sees the same neighbourhood at a wall, an edge or a corner as inside,
+//! so both its density and its density gradient are right there. Costs about four times the
+//! samples; the pressure solvers that need the gradient (DFSPH) use it.
 
 use glam::{DVec3, Vec3};
 
-use crate::scene::{Aabb, BoundaryMethod, Scene};
+use crate::scene::{Aabb, BoundaryMethod, BoundarySampling, Scene};
 use crate::sim::params::{poly6_coef, Grid};
 
 /// Boundary samples ready for the GPU: sorted by cell, with per-cell start and count.
@@ -62,6 +68,50 @@ fn sample_box_faces(b: &Aabb, spacing: f64, extend: f64, out: &mut Vec<DVec3>) {
             }
         }
     }
+}
+
+/// Euclidean distance from `p` to the box `b` (0 inside it).
+fn distance_to_box(b: &Aabb, p: DVec3) -> f64 {
+    let outside = (b.min.as_dvec3() - p)
+        .max(p - b.max.as_dvec3())
+        .max(DVec3::ZERO);
+    outside.length()
+}
+
+/// Depth of `p` inside the box `b` (distance to its nearest face; negative outside).
+fn depth_in_box(b: &Aabb, p: DVec3) -> f64 {
+    (p - b.min.as_dvec3())
+        .min(b.max.as_dvec3() - p)
+        .min_element()
+}
+
+/// The fluid lattice (sites at domain.min + (i + 1/2) spacing) continued through the walls:
+/// every site outside the domain within one kernel radius of it, and every site inside an
+/// obstacle within one kernel radius of its surface.
+fn lattice_positions(scene: &Scene) -> Vec<DVec3> {
+    let s = scene.spacing as f64;
+    let h = scene.kernel_radius as f64;
+    let origin = scene.domain.min.as_dvec3();
+    let lo = ((-h / s) - 1.0).floor() as i64;
+    let hi = (scene.domain.size().as_dvec3() + DVec3::splat(h)) / s;
+    let mut out = Vec::new();
+    for k in lo..=hi.z.ceil() as i64 {
+        for j in lo..=hi.y.ceil() as i64 {
+            for i in lo..=hi.x.ceil() as i64 {
+                let p = origin + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * s;
+                let d = distance_to_box(&scene.domain, p);
+                let in_wall = d > 0.0 && d < h;
+                let in_obstacle = scene.obstacles.iter().any(|b| {
+                    let depth = depth_in_box(b, p);
+                    depth > 0.0 && depth < h
+                });
+                if in_wall || in_obstacle {
+                    out.push(p);
+                }
+            }
+        }
+    }
+    out
 }
 
 /// All boundary sample positions of a scene: the domain walls, extended by one kernel radius
@@ -120,6 +170,13 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
     };
     let h = scene.kernel_radius as f64;
     let rho0 = scene.material.rest_density as f64;
+    if params.sampling == BoundarySampling::Lattice {
+        let scale = params.volume_scale.unwrap_or(1.0) as f64;
+        let mass = crate::sim::init::lattice_calibrated_mass(scene) as f64;
+        let positions = lattice_positions(scene);
+        let psi = vec![scale * mass; positions.len()];
+        return Some(sorted_samples(scene, grid, &positions, &psi, scale as f32));
+    }
     let positions = sample_positions(scene);
     let scale = params
         .volume_scale
@@ -151,7 +208,18 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
             scale * rho0 / delta
         })
         .collect();
+    Some(sorted_samples(scene, grid, &positions, &psi, scale as f32))
+}
 
+/// Samples and their psi sorted by the simulation grid's cells (binned in f32 like the
+/// shaders).
+fn sorted_samples(
+    scene: &Scene,
+    grid: Grid,
+    positions: &[DVec3],
+    psi: &[f64],
+    volume_scale: f32,
+) -> BoundarySamples {
     let cell_of = |p: Vec3| -> u32 {
         let mut c = [0u32; 3];
         for (axis, item) in c.iter_mut().enumerate() {
@@ -184,12 +252,12 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
             [p.x, p.y, p.z, psi[i] as f32]
         })
         .collect();
-    Some(BoundarySamples {
+    BoundarySamples {
         samples,
         cell_start,
         cell_count,
-        volume_scale: scale as f32,
-    })
+        volume_scale,
+    }
 }
 
 /// Whether a point lies inside an obstacle or closer than `margin` to one.
@@ -203,6 +271,83 @@ pub fn in_obstacle(scene: &Scene, p: Vec3, margin: f32) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn box_scene(sampling: &str) -> Scene {
+        let text = format!(
+            r#"
+            name = "box"
+            [domain]
+            min = [0.0, 0.0, 0.0]
+            max = [0.1, 0.1, 0.1]
+            [particles]
+            spacing = 0.01
+            [[fluid]]
+            min = [0.0, 0.0, 0.0]
+            max = [0.1, 0.1, 0.1]
+            [material]
+            rest_density = 1000.0
+            [pressure]
+            method = "tait"
+            speed_of_sound = 10.0
+            [boundary]
+            method = "particles"
+            sampling = "{sampling}"
+            [time]
+            dt = 0.001
+            duration = 0.01
+            frame_rate = 100.0
+            [camera]
+            position = [0.3, 0.3, 0.3]
+            target = [0.05, 0.05, 0.05]
+            "#
+        );
+        Scene::from_toml(&text, std::path::Path::new("box.toml")).unwrap()
+    }
+
+    /// rho / rho0 of a lattice site at `p` in a box filled with lattice: fluid plus samples.
+    fn density_at(scene: &Scene, p: DVec3) -> f64 {
+        let h = scene.kernel_radius as f64;
+        let mass = crate::sim::init::lattice_calibrated_mass(scene) as f64;
+        let fluid: f64 = crate::sim::init::lattice_particles(scene)
+            .iter()
+            .map(|q| {
+                mass * w_poly6(
+                    (DVec3::from(q.position.map(|c| c as f64)) - p).length_squared(),
+                    h,
+                )
+            })
+            .sum();
+        let samples = boundary_samples(scene, Grid::for_scene(scene)).unwrap();
+        let walls: f64 = samples
+            .samples
+            .iter()
+            .map(|s| {
+                let q = DVec3::new(s[0] as f64, s[1] as f64, s[2] as f64);
+                s[3] as f64 * w_poly6((q - p).length_squared(), h)
+            })
+            .sum();
+        (fluid + walls) / scene.material.rest_density as f64
+    }
+
+    #[test]
+    fn lattice_sampling_gives_rest_density_at_walls_edges_and_corners() {
+        let scene = box_scene("lattice");
+        for (site, name) in [
+            (DVec3::new(0.055, 0.055, 0.055), "middle"),
+            (DVec3::new(0.005, 0.055, 0.055), "wall"),
+            (DVec3::new(0.005, 0.005, 0.055), "edge"),
+            (DVec3::new(0.005, 0.005, 0.005), "corner"),
+            (DVec3::new(0.095, 0.095, 0.095), "far corner"),
+        ] {
+            let rho = density_at(&scene, site);
+            assert!((rho - 1.0).abs() < 1e-5, "{name}: rho/rho0 = {rho}");
+        }
+        // The surface sampling, calibrated on a flat wall, under-counts edges and corners: the
+        // reason the lattice exists.
+        let surface = box_scene("surface");
+        let corner = density_at(&surface, DVec3::new(0.005, 0.005, 0.005));
+        assert!(corner < 0.99, "surface sampling at a corner: {corner}");
+    }
 
     #[test]
     fn calibration_is_a_fraction_of_akincis_volume() {

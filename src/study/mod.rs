@@ -17,8 +17,8 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
 use crate::scene::{
-    AdaptiveTimeStep, BoundaryMethod, EquationOfStateParams, ImpulseBoundary, ParticleBoundary,
-    PressureForce, PressureModel, Scene,
+    AdaptiveTimeStep, BoundaryMethod, BoundarySampling, DfsphParams, EquationOfStateParams,
+    ImpulseBoundary, ParticleBoundary, PressureForce, PressureModel, Scene, Viscosity,
 };
 use measures::Measure;
 
@@ -74,6 +74,11 @@ pub struct Sweep {
     /// "harada" or "monaghan".
     #[serde(default)]
     pub pressure_force: Vec<String>,
+    /// The DFSPH solver instead of the scene's equation of state, as [density tolerance,
+    /// largest step in s] pairs: the walls (boundary particles) are sampled on the fluid
+    /// lattice, artificial viscosity keeps the speed of sound it had.
+    #[serde(default)]
+    pub dfsph: Vec<[f32; 2]>,
 }
 
 /// One setting changed from the base scene.
@@ -86,6 +91,7 @@ pub enum Setting {
     SpeedOfSound(f32),
     Boundary(String),
     PressureForce(String),
+    Dfsph { tolerance: f32, dt: f32 },
 }
 
 impl Setting {
@@ -99,6 +105,7 @@ impl Setting {
             Setting::SpeedOfSound(v) => format!("c {v}"),
             Setting::Boundary(v) => format!("boundary {v}"),
             Setting::PressureForce(v) => format!("force {v}"),
+            Setting::Dfsph { tolerance, dt } => format!("dfsph tol {tolerance} dt {dt}"),
         }
     }
 
@@ -147,6 +154,7 @@ impl Setting {
                     "particles" => BoundaryMethod::Particles(ParticleBoundary {
                         friction: 0.0,
                         volume_scale: None,
+                        sampling: Default::default(),
                     }),
                     other => {
                         return Err(format!(
@@ -176,6 +184,20 @@ impl Setting {
                     }
                 }
             }
+            Setting::Dfsph { tolerance, dt } => {
+                let c = scene.effects.pressure.speed_of_sound(rho0);
+                if let Some(Viscosity::Artificial(a)) = &mut scene.effects.viscosity {
+                    a.speed_of_sound = a.speed_of_sound.or((c > 0.0).then_some(c));
+                }
+                scene.effects.pressure = PressureModel::Dfsph(DfsphParams {
+                    density_tolerance: *tolerance,
+                    ..toml::from_str("").map_err(|e| format!("dfsph defaults: {e}"))?
+                });
+                if let BoundaryMethod::Particles(p) = &mut scene.effects.boundary {
+                    p.sampling = BoundarySampling::Lattice;
+                }
+                scene.dt = *dt;
+            }
         }
         Ok(scene)
     }
@@ -199,6 +221,11 @@ impl Sweep {
                 .iter()
                 .cloned()
                 .map(Setting::PressureForce),
+        );
+        out.extend(
+            self.dfsph
+                .iter()
+                .map(|&[tolerance, dt]| Setting::Dfsph { tolerance, dt }),
         );
         out
     }
@@ -278,6 +305,9 @@ impl Study {
                     | Setting::Dt(v)
                     | Setting::Cfl(v)
                     | Setting::SpeedOfSound(v) => (!(v.is_finite() && *v > 0.0)).then_some(*v),
+                    Setting::Dfsph { tolerance, dt } => [*tolerance, *dt]
+                        .into_iter()
+                        .find(|v| !(v.is_finite() && *v > 0.0)),
                     _ => None,
                 } {
                     return Err(invalid(

@@ -21,6 +21,10 @@ pub struct SurgeSample {
     pub front: f64,
     /// Height of the fluid at the back wall over a.
     pub column: f64,
+    /// The largest rho / rho0 of the frame.
+    pub density_max: f64,
+    /// The mean compression, mean over particles of max(rho / rho0 - 1, 0).
+    pub compression_mean: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +37,8 @@ pub struct SurgeComparison {
     pub points: Vec<(f64, f64, f64)>,
     /// Root mean square of the relative error over the measured points.
     pub rms_relative_error: f64,
+    /// DFSPH: mean iterations per step of the divergence and the constant-density solves.
+    pub dfsph_iterations: Option<(f64, f64)>,
 }
 
 /// Reads a `T,Z` CSV (lines starting with '#' and the header are skipped).
@@ -83,7 +89,16 @@ pub fn surge_front(
     // Frame by frame under the watchdog, as a run.
     let mut stepper = FrameStepper::new(ctx, scene)?;
     let mut samples = Vec::new();
-    while let Some((frame, _)) = stepper.advance(ctx, scene)? {
+    let rho0 = scene.material.rest_density as f64;
+    // Iterations summed over steps: (divergence, density, steps).
+    let mut solved = (0.0, 0.0, 0.0);
+    while let Some((frame, stats)) = stepper.advance(ctx, scene)? {
+        if let Some(d) = stats.dfsph {
+            let n = d.steps as f64;
+            solved.0 += d.divergence_iterations_mean * n;
+            solved.1 += d.density_iterations_mean * n;
+            solved.2 += n;
+        }
         if frame == 0 {
             continue;
         }
@@ -104,11 +119,17 @@ pub fn surge_front(
             .map(|p| p.position[1] as f64 - y0)
             .fold(0.0, f64::max)
             + 0.5 * s;
+        let ratios = particles.iter().map(|p| p.density as f64 / rho0);
+        let density_max = ratios.clone().fold(0.0, f64::max);
+        let compression_mean =
+            ratios.map(|r| (r - 1.0).max(0.0)).sum::<f64>() / particles.len().max(1) as f64;
         samples.push(SurgeSample {
             t,
             big_t: t * (2.0 * g / a).sqrt(),
             front: front / a,
             column: height / a,
+            density_max,
+            compression_mean,
         });
     }
     let mut points = Vec::new();
@@ -141,6 +162,7 @@ pub fn surge_front(
         samples,
         points,
         rms_relative_error: rms,
+        dfsph_iterations: (solved.2 > 0.0).then(|| (solved.0 / solved.2, solved.1 / solved.2)),
     })
 }
 

@@ -4,7 +4,7 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_bindings, dfsph_constants, dfsph_shader, PerSolve};
+use crate::sim::passes::{boundary_bindings, dfsph_constants, dfsph_rate_shader, PerSolve};
 
 pub struct DfsphSource {
     passes: PerSolve,
@@ -32,7 +32,7 @@ impl DfsphSource {
             BoundKernel::new(
                 device,
                 "dfsph_source",
-                &dfsph_shader(include_str!("../../../shaders/dfsph_source.wgsl"), spec),
+                &dfsph_rate_shader(include_str!("../../../shaders/dfsph_source.wgsl"), spec),
                 &entries,
                 &dfsph_constants(spec, solve),
             )

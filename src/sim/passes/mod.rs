@@ -99,6 +99,12 @@ pub(crate) fn dfsph_shader(pass: &str, spec: crate::sim::params::Specialisation)
     )
 }
 
+/// A DFSPH pass that measures the velocities' compression (dfsph_rate.wgsl).
+pub(crate) fn dfsph_rate_shader(pass: &str, spec: crate::sim::params::Specialisation) -> String {
+    let rate = include_str!("../../../shaders/dfsph_rate.wgsl");
+    dfsph_shader(&format!("{rate}\n{pass}"), spec)
+}
+
 /// The overridable constants of a DFSPH pass for one solve.
 pub(crate) fn dfsph_constants(
     spec: crate::sim::params::Specialisation,
