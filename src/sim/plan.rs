@@ -243,10 +243,16 @@ impl Plan {
                 ));
             }
             BoundaryMethod::Particles(b) => {
-                density.push(format!(
-                    "boundary particles: density of {} samples (Akinci volumes x {:.3})",
-                    boundary.samples, boundary.volume_scale
-                ));
+                density.push(match b.sampling {
+                    crate::scene::BoundarySampling::Surface => format!(
+                        "boundary particles: density of {} samples (Akinci volumes x {:.3})",
+                        boundary.samples, boundary.volume_scale
+                    ),
+                    crate::scene::BoundarySampling::Lattice => format!(
+                        "boundary particles: density of {} samples on the fluid lattice, one kernel radius deep (a fluid particle's mass x {:.3})",
+                        boundary.samples, boundary.volume_scale
+                    ),
+                });
                 forces.push(format!(
                     "boundary particles: {}{}",
                     if dfsph.is_some() {
