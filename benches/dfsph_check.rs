@@ -1,9 +1,10 @@
 //! How the host learns that a DFSPH solve has converged, measured: `DfsphCheck::OnGpu` (every
 //! iteration up to max_iterations recorded as indirect dispatches, switched off on the GPU once
 //! converged; no read-back) against `DfsphCheck::Readback { every }` (submit `every` iterations,
-//! read the 32-byte solve state, record more). Same scene, same steps, one process; the states
-//! agree bit for bit (tests/dfsph.rs), so only the time differs. Prints a markdown table and
-//! writes out/bench/dfsph_check.md.
+//! read the 32-byte solve state, record more), on the DFSPH tank (~35 iterations per step) and
+//! the DFSPH dam break (a few). Same scene, same steps, one process; the states agree bit for
+//! bit (tests/dfsph.rs), so only the time differs. Prints markdown tables and writes
+//! out/bench/dfsph_check.md.
 //!
 //! Then WCSPH and DFSPH side by side on the hydrostatic tank (each its own bundled scene, adaptive
 //! steps) for the same simulated time: time step, iterations, interior density error, largest
@@ -33,46 +34,80 @@ fn main() {
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
     }
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/hydrostatic_tank_dfsph.toml");
-    let mut scene = Scene::load(&path).expect("the DFSPH tank scene");
+    let ctx = GpuContext::new()
+        .expect("a GPU adapter (apt-get install -y mesa-vulkan-drivers libvulkan1)");
+    let mut table = check_table(&ctx, "scenes/hydrostatic_tank_dfsph.toml", steps, None);
+    // The dam break converges in a few iterations: what the on-GPU check's recorded but empty
+    // iterations cost shows against a smaller max_iterations.
+    table.push_str(&check_table(
+        &ctx,
+        "scenes/martin_moyce_dfsph.toml",
+        steps,
+        Some(10),
+    ));
+    table.push_str(&side_by_side(&ctx, span));
+    table.push_str(&dam_break_side_by_side(&ctx));
+    println!("{table}");
+    let out = std::path::Path::new("out/bench");
+    std::fs::create_dir_all(out).ok();
+    std::fs::write(out.join("dfsph_check.md"), &table).ok();
+}
+
+/// The convergence-check variants on `name` for `steps` fixed steps of the scene's largest dt;
+/// with `small_cap`, also the on-GPU check with max_iterations lowered to it.
+fn check_table(ctx: &GpuContext, name: &str, steps: u32, small_cap: Option<u32>) -> String {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+    let mut scene = Scene::load(&path).expect("a bundled DFSPH scene");
     // Fixed steps, so every variant takes the same ones.
     scene.adaptive = None;
     let max_iterations = match scene.effects.pressure {
         PressureModel::Dfsph(d) => d.max_iterations,
         _ => unreachable!("a DFSPH scene"),
     };
-    let ctx = GpuContext::new()
-        .expect("a GPU adapter (apt-get install -y mesa-vulkan-drivers libvulkan1)");
-    let variants = [
+    let mut variants = vec![
         (
-            "on the GPU (indirect dispatches, no read-back)",
+            "on the GPU (indirect dispatches, no read-back)".to_string(),
             DfsphCheck::OnGpu,
+            max_iterations,
         ),
         (
-            "read back every iteration",
+            "read back every iteration".into(),
             DfsphCheck::Readback { every: 1 },
+            max_iterations,
         ),
         (
-            "read back every 4 iterations",
+            "read back every 4 iterations".into(),
             DfsphCheck::Readback { every: 4 },
+            max_iterations,
         ),
         (
-            "read back every 16 iterations",
+            "read back every 16 iterations".into(),
             DfsphCheck::Readback { every: 16 },
+            max_iterations,
         ),
     ];
+    if let Some(cap) = small_cap {
+        variants.push((
+            format!("on the GPU, max_iterations {cap}"),
+            DfsphCheck::OnGpu,
+            cap,
+        ));
+    }
     let mut table = format!(
-        "DFSPH convergence check, {} ({} particles), {steps} steps of {} s, max_iterations {max_iterations}, on {}\n\n| check | wall time (s) | ms per step | mean iterations (divergence + density) | vs on the GPU |\n|---|---|---|---|---|\n",
+        "\nDFSPH convergence check, {} ({} particles), {steps} steps of {} s, max_iterations {max_iterations}, on {}\n\n| check | wall time (s) | ms per step | mean iterations (divergence + density) | vs on the GPU |\n|---|---|---|---|---|\n",
         scene.name,
         wgsph::sim::init::lattice_particle_count(&scene),
         scene.dt,
         ctx.adapter_summary()
     );
     let mut baseline = None;
-    for (label, check) in variants {
+    for (label, check, cap) in variants {
+        let mut scene = scene.clone();
+        if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
+            d.max_iterations = cap;
+        }
         let mut sim = Simulation::new(
-            &ctx,
+            ctx,
             &scene,
             SimOptions {
                 dfsph_check: check,
@@ -80,31 +115,30 @@ fn main() {
             },
         )
         .unwrap();
-        sim.prime(&ctx);
+        sim.prime(ctx);
         // One warm-up step compiles and caches everything.
-        sim.step(&ctx, 1);
+        sim.step(ctx, 1);
         ctx.wait_idle();
-        sim.read_dfsph_log(&ctx).unwrap();
+        sim.read_dfsph_log(ctx).unwrap();
         let start = Instant::now();
-        sim.step(&ctx, steps);
+        sim.step(ctx, steps);
         ctx.wait_idle();
         let wall = start.elapsed().as_secs_f64();
-        let summary = sim.read_dfsph_log(&ctx).unwrap().expect("a DFSPH log");
+        let summary = sim.read_dfsph_log(ctx).unwrap().expect("a DFSPH log");
         let base = *baseline.get_or_insert(wall);
         table.push_str(&format!(
-            "| {label} | {wall:.2} | {:.1} | {:.1} + {:.1} | {:.2}x |\n",
+            "| {label} | {wall:.2} | {:.1} | {:.1} + {:.1}{} | {:.2}x |\n",
             1e3 * wall / steps as f64,
             summary.divergence_iterations_mean,
             summary.density_iterations_mean,
+            match summary.not_converged {
+                0 => String::new(),
+                n => format!(" ({n} solves stopped at max_iterations)"),
+            },
             wall / base
         ));
     }
-    table.push_str(&side_by_side(&ctx, span));
-    table.push_str(&dam_break_side_by_side(&ctx));
-    println!("{table}");
-    let out = std::path::Path::new("out/bench");
-    std::fs::create_dir_all(out).ok();
-    std::fs::write(out.join("dfsph_check.md"), &table).ok();
+    table
 }
 
 /// WCSPH (scenes/hydrostatic_tank.toml) and DFSPH (scenes/hydrostatic_tank_dfsph.toml) for
