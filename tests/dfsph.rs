@@ -1,6 +1,7 @@
 //! DFSPH on the GPU against its f64 twin (src/reference/dfsph.rs), stage by stage on the same
-//! input, for both boundary methods; the two convergence checks giving the same state; the
-//! per-step log; and the scene's checks. Solves run a fixed number of iterations here
+//! input and then over a second, warm-started step, for both boundary methods; the two
+//! convergence checks giving the same state; the per-step log; the scene's checks; and the tank
+//! staying bounded. Solves run a fixed number of iterations in the stage comparisons
 //! (min = max) so both sides do the same work: the GPU's residual is a fixed-point sum and may
 //! stop one iteration apart from the exact one at the tolerance.
 
@@ -149,6 +150,33 @@ fn stages_match(impulse: bool) {
         .fold(0.0, f64::max);
     println!("{label}: positions worst error {worst:.2e} m");
     assert!(worst < 1e-6 * scene.domain.size().max_element() as f64);
+
+    // A second step: now both solves warm-start from the kappa sums the first one left. The
+    // float32 differences of the first step carry into it (up to 2.4e-5 after the first density
+    // solve, up to 1.5e-4 here over six seeds), so the bound is looser; a warm start that
+    // differs in kind (skipped for the under-dense particles, tried: 0.4-1.0) is off by far more.
+    assert!(reference.sorted.iter().any(|p| p.kappa_density > 0.0));
+    sim.run_recorded(&ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+        sim.record_pass(e, PassKind::DfsphFactor);
+        sim.record_pass(e, PassKind::DivergenceSolve);
+        sim.record_forces(e);
+        sim.record_pass(e, PassKind::DfsphPredict);
+        sim.record_pass(e, PassKind::DensitySolve);
+    });
+    reference.sort();
+    reference.density();
+    reference.dfsph_factor();
+    reference.divergence_solve();
+    reference.forces();
+    reference.dfsph_predict();
+    reference.density_solve();
+    let err = velocity_error(&sim.read_sorted(&ctx).unwrap(), &reference.sorted);
+    println!(
+        "{label}: second (warm-started) step, worst velocity error {err:.2e} of the largest speed"
+    );
+    assert!(err < 1e-3, "{label}: warm-started step off by {err:e}");
 }
 
 #[test]

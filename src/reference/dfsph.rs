@@ -142,27 +142,18 @@ impl ReferenceSolver {
         self.params.dt as f64
     }
 
-    /// Twin of dfsph_warm_start.wgsl: last step's kappa sum where the particle is compressed
-    /// now.
+    /// Twin of dfsph_warm_start.wgsl.
     pub fn dfsph_warm_start(&mut self, solve: Solve) {
         let warm = self.dfsph.expect("dfsph settings").warm_start as f64;
-        let compressed: Vec<bool> = (0..self.sorted.len())
-            .map(|i| self.predicted_compression(i, solve) > 0.0)
-            .collect();
         self.kappa = self
             .sorted
             .iter_mut()
-            .zip(compressed)
-            .map(|(p, compressed)| {
+            .map(|p| {
                 let sum = match solve {
                     Solve::Divergence => std::mem::take(&mut p.kappa_divergence),
                     Solve::Density => std::mem::take(&mut p.kappa_density),
                 };
-                if compressed {
-                    warm * sum
-                } else {
-                    0.0
-                }
+                warm * sum
             })
             .collect();
     }
