@@ -66,6 +66,20 @@ pub struct DfsphParams {
     pub warm_start: bool,
 }
 
+impl Default for DfsphParams {
+    /// The values a `[pressure] method = "dfsph"` table with no other field gets.
+    fn default() -> Self {
+        Self {
+            density_tolerance: default_dfsph_tolerance(),
+            divergence_tolerance: default_dfsph_tolerance(),
+            divergence_solve: true,
+            min_iterations: default_min_iterations(),
+            max_iterations: default_max_iterations(),
+            warm_start: true,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaitParams {
@@ -360,5 +374,16 @@ impl Effects {
         self.gravity
             .map(|g| glam::Vec3::from(g.acceleration))
             .unwrap_or(glam::Vec3::ZERO)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dfsph_defaults_are_those_of_an_empty_table() {
+        let parsed: DfsphParams = toml::from_str("").unwrap();
+        assert_eq!(parsed, DfsphParams::default());
     }
 }

@@ -9,8 +9,8 @@
 //! The `lattice` sampling instead continues the fluid's lattice through the walls one kernel
 //! radius deep (dummy particles, as in DualSPHysics), each sample as heavy as a fluid particle:
 //! a resting lattice then sees the same neighbourhood at a wall, an edge or a corner as inside,
-//! so both its density and its density gradient are right there. Costs about four times the
-//! samples; the pressure solvers that need the gradient (DFSPH) use it.
+//! so both its density and its density gradient are right there. Costs about 1.5 times the
+//! samples (the tank: 3,232 against 2,176); the DFSPH scenes, which need the gradient, use it.
 
 use glam::{DVec3, Vec3};
 

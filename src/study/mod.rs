@@ -191,7 +191,7 @@ impl Setting {
                 }
                 scene.effects.pressure = PressureModel::Dfsph(DfsphParams {
                     density_tolerance: *tolerance,
-                    ..toml::from_str("").map_err(|e| format!("dfsph defaults: {e}"))?
+                    ..Default::default()
                 });
                 if let BoundaryMethod::Particles(p) = &mut scene.effects.boundary {
                     p.sampling = BoundarySampling::Lattice;
