@@ -4,7 +4,7 @@
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_bindings, boundary_source};
+use crate::sim::passes::{boundary_source, neighbour_bindings};
 use crate::sim::NeighbourSearch;
 
 pub struct Density {
@@ -19,13 +19,7 @@ impl Density {
         search: NeighbourSearch,
     ) -> Self {
         use Binding::*;
-        let mut entries = vec![
-            (0, Uniform, &data.params),
-            (1, StorageReadWrite, &data.sorted),
-            (2, StorageRead, &data.cell_start),
-            (3, StorageRead, &data.cell_count),
-        ];
-        entries.extend(boundary_bindings(data));
+        let entries = neighbour_bindings(data, StorageReadWrite);
         let pass = BoundKernel::new(
             device,
             "density",

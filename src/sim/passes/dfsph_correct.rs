@@ -4,7 +4,7 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_bindings, dfsph_constants, dfsph_shader, PerSolve};
+use crate::sim::passes::{dfsph_constants, dfsph_shader, neighbour_bindings, PerSolve};
 
 pub struct DfsphCorrect {
     passes: PerSolve,
@@ -15,17 +15,11 @@ impl DfsphCorrect {
         use Binding::*;
         let dfsph = data.dfsph.as_ref()?;
         let make = |solve| {
-            let mut entries = vec![
-                (0, Uniform, &data.params),
-                (1, StorageReadWrite, &data.sorted),
-                (2, StorageRead, &data.cell_start),
-                (3, StorageRead, &data.cell_count),
-                (11, StorageRead, &dfsph.kappa),
-            ];
+            let mut entries = neighbour_bindings(data, StorageReadWrite);
+            entries.push((11, StorageRead, &dfsph.kappa));
             if let Some(a) = &data.adaptive {
                 entries.push((4, StorageRead, &a.clock));
             }
-            entries.extend(boundary_bindings(data));
             BoundKernel::new(
                 device,
                 "dfsph_correct",

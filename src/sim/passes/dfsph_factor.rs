@@ -4,7 +4,7 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_bindings, dfsph_constants, dfsph_shader};
+use crate::sim::passes::{dfsph_constants, dfsph_shader, neighbour_bindings};
 
 pub struct DfsphFactor {
     pass: BoundKernel,
@@ -14,14 +14,8 @@ impl DfsphFactor {
     pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
         use Binding::*;
         let dfsph = data.dfsph.as_ref()?;
-        let mut entries = vec![
-            (0, Uniform, &data.params),
-            (1, StorageRead, &data.sorted),
-            (2, StorageRead, &data.cell_start),
-            (3, StorageRead, &data.cell_count),
-            (10, StorageReadWrite, &dfsph.factor),
-        ];
-        entries.extend(boundary_bindings(data));
+        let mut entries = neighbour_bindings(data, StorageRead);
+        entries.push((10, StorageReadWrite, &dfsph.factor));
         let pass = BoundKernel::new(
             device,
             "dfsph_factor",

@@ -4,7 +4,7 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_bindings, dfsph_constants, dfsph_rate_shader, PerSolve};
+use crate::sim::passes::{dfsph_constants, dfsph_rate_shader, neighbour_bindings, PerSolve};
 
 pub struct DfsphSource {
     passes: PerSolve,
@@ -15,20 +15,14 @@ impl DfsphSource {
         use Binding::*;
         let dfsph = data.dfsph.as_ref()?;
         let make = |solve| {
-            let mut entries = vec![
-                (0, Uniform, &data.params),
-                (1, StorageRead, &data.sorted),
-                (2, StorageRead, &data.cell_start),
-                (3, StorageRead, &data.cell_count),
-                (5, StorageReadWrite, &dfsph.log),
-                (10, StorageRead, &dfsph.factor),
-                (11, StorageReadWrite, &dfsph.kappa),
-                (12, Uniform, &dfsph.settings),
-            ];
+            let mut entries = neighbour_bindings(data, StorageRead);
+            entries.push((5, StorageReadWrite, &dfsph.log));
+            entries.push((10, StorageRead, &dfsph.factor));
+            entries.push((11, StorageReadWrite, &dfsph.kappa));
+            entries.push((12, Uniform, &dfsph.settings));
             if let Some(a) = &data.adaptive {
                 entries.push((4, StorageRead, &a.clock));
             }
-            entries.extend(boundary_bindings(data));
             BoundKernel::new(
                 device,
                 "dfsph_source",

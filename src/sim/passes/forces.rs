@@ -4,7 +4,7 @@
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_bindings, forces_source};
+use crate::sim::passes::{forces_source, neighbour_bindings};
 use crate::sim::NeighbourSearch;
 
 pub struct Forces {
@@ -19,14 +19,8 @@ impl Forces {
         search: NeighbourSearch,
     ) -> Self {
         use Binding::*;
-        let mut entries = vec![
-            (0, Uniform, &data.params),
-            (1, StorageRead, &data.sorted),
-            (2, StorageRead, &data.cell_start),
-            (3, StorageRead, &data.cell_count),
-            (4, StorageReadWrite, &data.acceleration),
-        ];
-        entries.extend(boundary_bindings(data));
+        let mut entries = neighbour_bindings(data, StorageRead);
+        entries.push((4, StorageReadWrite, &data.acceleration));
         if let Some(normals) = &data.normals {
             entries.push((9, StorageRead, normals));
         }

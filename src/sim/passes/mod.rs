@@ -79,6 +79,23 @@ pub(crate) fn boundary_bindings(
     }
 }
 
+/// What every neighbour-loop pass binds: the parameters (0), the sorted particles (1, with
+/// `particles` access), the grid's cell starts and counts (2, 3) and the boundary samples.
+pub(crate) fn neighbour_bindings(
+    data: &crate::sim::data::SimData,
+    particles: crate::gpu::Binding,
+) -> Vec<(u32, crate::gpu::Binding, &wgpu::Buffer)> {
+    use crate::gpu::Binding::{StorageRead, Uniform};
+    let mut entries = vec![
+        (0, Uniform, &data.params),
+        (1, particles, &data.sorted),
+        (2, StorageRead, &data.cell_start),
+        (3, StorageRead, &data.cell_count),
+    ];
+    entries.extend(boundary_bindings(data));
+    entries
+}
+
 /// The clock's step for adaptive runs (binding 4), or the scene's fixed step.
 pub(crate) fn clock_wgsl(adaptive: bool) -> &'static str {
     if adaptive {
