@@ -15,8 +15,13 @@
 //! iterations, density error, the front's error against the experiment, wall time per simulated
 //! second.
 //!
+//! And the on-GPU check recording every iteration against `DfsphCheck::Trimmed` (as many as the
+//! last frame needed, twice over; a frame that runs out is redone), frame by frame over the
+//! scene's own adaptive steps: the wall time, the frames redone, and that the states agree.
+//!
 //! `cargo bench --bench dfsph_check` (optional arguments: steps, default 20; simulated seconds
-//! of the tank side-by-side, default 0.2).
+//! of the tank side-by-side, default 0.2). `cargo bench --bench dfsph_check -- trimmed` runs the
+//! last table only.
 
 use std::time::Instant;
 
@@ -36,6 +41,11 @@ fn main() {
     }
     let ctx = GpuContext::new()
         .expect("a GPU adapter (apt-get install -y mesa-vulkan-drivers libvulkan1)");
+    let trimmed = trimmed_table(&ctx, span);
+    if std::env::args().any(|a| a == "trimmed") {
+        println!("{trimmed}");
+        return;
+    }
     let mut table = check_table(&ctx, "scenes/hydrostatic_tank_dfsph.toml", steps, None);
     // The dam break converges in a few iterations: what the on-GPU check's recorded but empty
     // iterations cost shows against a smaller max_iterations.
@@ -47,6 +57,7 @@ fn main() {
     ));
     table.push_str(&side_by_side(&ctx, span));
     table.push_str(&dam_break_side_by_side(&ctx));
+    table.push_str(&trimmed);
     println!("{table}");
     let out = std::path::Path::new("out/bench");
     std::fs::create_dir_all(out).ok();
@@ -246,4 +257,62 @@ fn dam_break_side_by_side(ctx: &GpuContext) -> String {
         ));
     }
     out
+}
+
+/// `DfsphCheck::OnGpu` against `DfsphCheck::Trimmed` on the DFSPH dam break (its full 0.3 s)
+/// and the DFSPH tank (`tank_span` s), frame by frame with the scenes' adaptive steps.
+fn trimmed_table(ctx: &GpuContext, tank_span: f64) -> String {
+    let mut table = format!(
+        "\nDFSPH iterations recorded per solve: all max_iterations against trimmed to the last frame's need, on {}\n\n| scene | simulated s | check | wall time (s) | frames redone | recorded at the end (divergence, density) | vs all recorded |\n|---|---|---|---|---|---|---|\n",
+        ctx.adapter_summary()
+    );
+    for (name, span) in [
+        ("scenes/martin_moyce_dfsph.toml", None),
+        ("scenes/hydrostatic_tank_dfsph.toml", Some(tank_span)),
+    ] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        let scene = Scene::load(&path).expect("a bundled DFSPH scene");
+        let duration = span.unwrap_or(scene.duration as f64);
+        let frames = (duration * scene.frame_rate as f64).round() as u32;
+        let mut states = Vec::new();
+        let mut baseline = None;
+        for (label, check) in [
+            ("all recorded", DfsphCheck::OnGpu),
+            ("trimmed", DfsphCheck::Trimmed { first_cap: 0 }),
+        ] {
+            let mut sim = Simulation::new(
+                ctx,
+                &scene,
+                SimOptions {
+                    dfsph_check: check,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            sim.prime(ctx);
+            ctx.wait_idle();
+            let start = Instant::now();
+            for frame in 1..=frames {
+                sim.advance_to(ctx, frame as f64 / scene.frame_rate as f64)
+                    .unwrap();
+            }
+            ctx.wait_idle();
+            let wall = start.elapsed().as_secs_f64();
+            let base = *baseline.get_or_insert(wall);
+            let [div, den] = sim.dfsph_recorded_iterations().unwrap();
+            table.push_str(&format!(
+                "| {} | {duration:.2} | {label} | {wall:.1} | {} of {frames} | {div}, {den} | {:.2}x |\n",
+                scene.name,
+                sim.dfsph_redone_frames(),
+                wall / base
+            ));
+            states.push(sim.read_particles(ctx).unwrap());
+        }
+        assert!(
+            states[0] == states[1],
+            "{}: trimmed recording changed the state",
+            scene.name
+        );
+    }
+    table
 }

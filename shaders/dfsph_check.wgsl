@@ -4,7 +4,8 @@
 //   STAGE 0 (begin): reset the solve; skip it in a step that stands still (an adaptive frame's
 //   surplus steps);
 //   STAGE 1: judge the residual of the starting state (after the warm start);
-//   STAGE 2: judge the residual after one more iteration.
+//   STAGE 2: judge the residual after one more iteration;
+//   STAGE 3 (end, after the last recorded iteration): count a solve that is still running.
 // A finished solve writes its iterations and residual into this step's record.
 
 override STAGE: u32 = 0u;
@@ -38,6 +39,11 @@ fn main() {
         return;
     }
     if (log.done != 0u) {
+        return;
+    }
+    if (STAGE == 3u) {
+        log.cut_short += 1u;
+        log.done = 1u;
         return;
     }
     if (STAGE == 2u) {

@@ -47,7 +47,9 @@ struct DfsphLog {
     recorded: u32,
     not_converged_divergence: u32,
     not_converged_density: u32,
-    _pad0: u32,
+    // Solves that ran out of recorded iterations before they finished (DfsphCheck::Trimmed:
+    // the host then redoes the frame with every iteration recorded).
+    cut_short: u32,
     records: array<StepRecord, LOG_CAPACITY>,
 }
 

@@ -40,6 +40,8 @@ pub struct RunSummary {
     pub wall_time: Duration,
     /// Frames the watchdog sent back for a smaller step (adaptive runs).
     pub retried_frames: u32,
+    /// DFSPH: frames redone because a solve needed more iterations than were recorded.
+    pub dfsph_redone_frames: Option<u32>,
     pub out_dir: PathBuf,
     pub files: Vec<PathBuf>,
 }
@@ -75,6 +77,12 @@ impl std::fmt::Display for RunSummary {
             "watchdog         {} frames checked, {} retried with a smaller step",
             self.frames, self.retried_frames
         )?;
+        if let Some(n) = self.dfsph_redone_frames {
+            writeln!(
+                f,
+                "dfsph            {n} frames redone with every iteration recorded"
+            )?;
+        }
         let kinds: Vec<String> = ["png", "gif", "vtu", "pvd", "ply"]
             .iter()
             .map(|ext| (ext, self.files_with_extension(ext)))
@@ -363,6 +371,11 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         simulated_time: sim.simulated_time(),
         wall_time: start.elapsed(),
         retried_frames: stepper.retries,
+        dfsph_redone_frames: scene
+            .effects
+            .pressure
+            .dfsph()
+            .map(|_| sim.dfsph_redone_frames()),
         out_dir: out.clone(),
         files,
     };
@@ -378,6 +391,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         "wall_time_s": summary.wall_time.as_secs_f64(),
         "particle_steps_per_second": summary.particle_steps_per_second(),
         "retried_frames": summary.retried_frames,
+        "dfsph_redone_frames": summary.dfsph_redone_frames,
         "frame_log": frame_log,
     });
     let text = serde_json::to_string_pretty(&record).expect("json of plain values");

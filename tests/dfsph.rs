@@ -152,10 +152,15 @@ fn stages_match(impulse: bool) {
     assert!(worst < 1e-6 * scene.domain.size().max_element() as f64);
 
     // A second step: now both solves warm-start from the kappa sums the first one left. The
-    // float32 differences of the first step carry into it (up to 2.4e-5 after the first density
-    // solve, up to 1.5e-4 here over six seeds), so the bound is looser; a warm start that
-    // differs in kind (skipped for the under-dense particles, tried: 0.4-1.0) is off by far more.
+    // reference restarts from the GPU's state (kappa sums included), so the step is compared
+    // on its own (carried on from its own first step, one seed in many gave 2.0e-3). Over 19
+    // seeds: boundary particles 1.6e-5..2.7e-5; the impulse boundary 5e-6..6.8e-4, the worst a
+    // corner particle on three guard planes that this step throws to 14 m/s (large cancelling
+    // terms, float32). A warm start that differs in kind (skipped for the under-dense
+    // particles, tried: 0.4-1.0) is off by far more.
     assert!(reference.sorted.iter().any(|p| p.kappa_density > 0.0));
+    let mut reference = reference_for(&scene, &sim, &moved);
+    assert!(reference.particles.iter().any(|p| p.kappa_density > 0.0));
     sim.run_recorded(&ctx, |e| {
         sim.record_sort(e);
         sim.record_density(e);
@@ -176,7 +181,8 @@ fn stages_match(impulse: bool) {
     println!(
         "{label}: second (warm-started) step, worst velocity error {err:.2e} of the largest speed"
     );
-    assert!(err < 1e-3, "{label}: warm-started step off by {err:e}");
+    let bound = if impulse { 2e-3 } else { 1e-4 };
+    assert!(err < bound, "{label}: warm-started step off by {err:e}");
 }
 
 #[test]
@@ -254,7 +260,11 @@ fn both_convergence_checks_give_the_same_state_and_log() {
         d.max_iterations = 200;
     }
     let steps = 6;
-    let (on_gpu, gpu_log) = run_steps(&scene, SimOptions::default(), steps);
+    let on_gpu_options = SimOptions {
+        dfsph_check: DfsphCheck::OnGpu,
+        ..Default::default()
+    };
+    let (on_gpu, gpu_log) = run_steps(&scene, on_gpu_options, steps);
     let (read_back, readback_log) = run_steps(
         &scene,
         SimOptions {
@@ -280,6 +290,73 @@ fn both_convergence_checks_give_the_same_state_and_log() {
         gpu_log.not_converged_density + gpu_log.not_converged_divergence,
         0
     );
+}
+
+/// Three frames of three steps each, frame by frame, with the log of each frame.
+fn run_frames(
+    scene: &Scene,
+    options: SimOptions,
+) -> (
+    Vec<wgsph::Particle>,
+    Vec<wgsph::sim::dfsph::DfsphFrameLog>,
+    Simulation,
+) {
+    let ctx = gpu();
+    let mut sim = Simulation::new(&ctx, scene, options).unwrap();
+    sim.prime(&ctx);
+    let mut logs = Vec::new();
+    for frame in 1..=3 {
+        sim.advance_to(&ctx, frame as f64 / scene.frame_rate as f64)
+            .unwrap();
+        logs.push(sim.dfsph_frame_log().unwrap().clone());
+    }
+    (sim.read_particles(&ctx).unwrap(), logs, sim)
+}
+
+#[test]
+fn trimmed_recording_redoes_a_frame_that_runs_out_and_matches_full_recording() {
+    let mut scene = dfsph_tank(false, 0);
+    if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
+        d.min_iterations = 1;
+        d.max_iterations = 200;
+    }
+    scene.frame_rate = 1.0 / (3.0 * scene.dt);
+    let (full, full_logs, _) = run_frames(
+        &scene,
+        SimOptions {
+            dfsph_check: DfsphCheck::OnGpu,
+            ..Default::default()
+        },
+    );
+    // One recorded iteration cannot hold the first frame's solves: that frame is redone.
+    let (trimmed, trimmed_logs, sim) = run_frames(
+        &scene,
+        SimOptions {
+            dfsph_check: DfsphCheck::Trimmed { first_cap: 1 },
+            ..Default::default()
+        },
+    );
+    for (f, t) in full_logs.iter().zip(&trimmed_logs) {
+        println!("full {:?}\ntrimmed {:?}", f.steps, t.steps);
+        assert_eq!(f.cut_short, 0);
+        assert_eq!(
+            t.cut_short, 0,
+            "a redone frame keeps only the full recording's log"
+        );
+    }
+    assert_eq!(full_logs, trimmed_logs);
+    assert_eq!(full, trimmed, "bit for bit the state of the full recording");
+    assert!(sim.dfsph_redone_frames() >= 1);
+    // After the frames, the recording follows what the solves needed, not max_iterations.
+    let [div, den] = sim.dfsph_recorded_iterations().unwrap();
+    let largest = trimmed_logs[2]
+        .steps
+        .iter()
+        .map(|r| r.density_iterations)
+        .max()
+        .unwrap();
+    assert_eq!(den, DfsphCheck::trimmed_cap(largest, 200));
+    assert!(div < 200 && den < 200, "recorded {div} and {den} of 200");
 }
 
 #[test]
@@ -370,6 +447,13 @@ fn the_run_log_and_run_json_carry_each_steps_iterations() {
     let record: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
     assert_eq!(record["pressure_model"], "dfsph");
+    // Frames redone with every iteration recorded are counted (the count depends on the run).
+    assert!(record["dfsph_redone_frames"].as_u64().is_some(), "{record}");
+    assert!(
+        String::from_utf8_lossy(&result.stdout).contains("frames redone with every iteration"),
+        "{}",
+        String::from_utf8_lossy(&result.stdout)
+    );
     let frames = record["frame_log"].as_array().unwrap();
     let steps = frames[1]["dfsph_steps"].as_array().unwrap();
     assert_eq!(steps.len() as u64, frames[1]["steps"].as_u64().unwrap());

@@ -7,6 +7,10 @@
 //!   workgroup counts to zero. No read-back at all; converged iterations cost empty dispatches.
 //! - `DfsphCheck::Readback { every }`: `every` iterations are submitted at a time and the host
 //!   reads the 32-byte solve state before recording more: fewer dispatches, one stall per chunk.
+//! - `DfsphCheck::Trimmed` (the default): as `OnGpu`, but each frame records only twice the
+//!   iterations the last frame's solves needed (plus four); an end check counts a solve that
+//!   ran out, and `Simulation::advance_to` then redoes the frame from its checkpoint with all
+//!   recorded. Same result as `OnGpu`, bit for bit; the dam break runs in 0.80x the time.
 //!
 //! Each finished solve writes its iterations and residual into a per-step log on the GPU, read
 //! once per frame (`Simulation::read_dfsph_log`).
@@ -42,13 +46,33 @@ impl Solve {
 }
 
 /// How the host learns that a solve has converged.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DfsphCheck {
     /// On the GPU only: iterations past convergence become empty indirect dispatches.
-    #[default]
     OnGpu,
     /// Read the residual back after every `every` iterations.
     Readback { every: u32 },
+    /// On the GPU, recording only about as many iterations as the last frame needed: twice
+    /// its largest count plus four, at most max_iterations (`first_cap` for the first frame;
+    /// 0: max_iterations). A frame in which a solve runs out of recorded iterations is redone
+    /// from its start with all max_iterations recorded, so the result is `OnGpu`'s, bit for bit.
+    Trimmed { first_cap: u32 },
+}
+
+/// `Trimmed` from max_iterations: `OnGpu`'s result, faster where solves converge early
+/// (docs/benchmarks.md).
+impl Default for DfsphCheck {
+    fn default() -> Self {
+        DfsphCheck::Trimmed { first_cap: 0 }
+    }
+}
+
+impl DfsphCheck {
+    /// Iterations recorded for the next frame's solves, from the largest count the last frame
+    /// needed.
+    pub fn trimmed_cap(last_largest: u32, max_iterations: u32) -> u32 {
+        (2 * last_largest + 4).min(max_iterations)
+    }
 }
 
 /// The solver's settings, laid out as WGSL's `DfsphSettings` (32 bytes).
@@ -108,7 +132,8 @@ pub struct DfsphLogHeader {
     pub recorded: u32,
     pub not_converged_divergence: u32,
     pub not_converged_density: u32,
-    pub _pad: u32,
+    /// Solves that ran out of recorded iterations (`DfsphCheck::Trimmed`).
+    pub cut_short: u32,
 }
 
 pub const LOG_BYTES: u64 = (std::mem::size_of::<DfsphLogHeader>()
@@ -125,6 +150,8 @@ pub struct DfsphFrameLog {
     /// Solves that stopped at max_iterations above their tolerance.
     pub not_converged_divergence: u32,
     pub not_converged_density: u32,
+    /// Solves that ran out of recorded iterations (the frame is then redone).
+    pub cut_short: u32,
 }
 
 /// One frame's solves in brief, for the run log.

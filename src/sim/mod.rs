@@ -144,6 +144,11 @@ struct DfsphPasses {
     predict: DfsphPredict,
     /// The per-step records of the last frame, as read from the GPU log.
     last_frame: DfsphFrameLog,
+    /// Iterations recorded per solve and step on the GPU ([divergence, density]):
+    /// max_iterations, or fewer with `DfsphCheck::Trimmed`.
+    recorded_iterations: [u32; 2],
+    /// Frames redone because a solve ran out of recorded iterations.
+    redone_frames: u32,
 }
 
 /// What advancing to one output frame took.
@@ -242,6 +247,16 @@ impl Simulation {
             check: DfsphCheckPass::new(device, &data, spec).expect("dfsph buffers"),
             predict: DfsphPredict::new(device, &data, spec).expect("dfsph buffers"),
             last_frame: DfsphFrameLog::default(),
+            recorded_iterations: {
+                let cap = match options.dfsph_check {
+                    DfsphCheck::Trimmed { first_cap } if first_cap > 0 => {
+                        first_cap.min(settings.max_iterations)
+                    }
+                    _ => settings.max_iterations,
+                };
+                [cap; 2]
+            },
+            redone_frames: 0,
         });
         Ok(Self {
             grid_count: GridCount::new(device, &data),
@@ -320,10 +335,53 @@ impl Simulation {
     /// steps: batches sized from the last step until the GPU clock reports the time reached (the
     /// last step is shortened to land on it; a batch's surplus steps stand still).
     pub fn advance_to(&mut self, ctx: &GpuContext, time: f64) -> Result<FrameStats> {
+        let Some((max, recorded)) = self.dfsph.as_ref().and_then(|d| match d.check_mode {
+            DfsphCheck::Trimmed { .. } => Some((d.settings.max_iterations, d.recorded_iterations)),
+            _ => None,
+        }) else {
+            return self.advance_frame(ctx, time);
+        };
+        let trimmed = recorded != [max; 2];
+        if trimmed {
+            self.checkpoint(ctx);
+        }
+        let mut stats = self.advance_frame(ctx, time)?;
+        let d = self.dfsph.as_mut().expect("dfsph passes");
+        if trimmed && d.last_frame.cut_short > 0 {
+            // Some solve needed more than was recorded: the same frame again, all recorded.
+            d.recorded_iterations = [max; 2];
+            d.redone_frames += 1;
+            self.restore_checkpoint(ctx);
+            stats = self.advance_frame(ctx, time)?;
+        }
+        let d = self.dfsph.as_mut().expect("dfsph passes");
+        let steps = &d.last_frame.steps;
+        let largest_divergence = steps.iter().map(|r| r.divergence_iterations).max();
+        let largest_density = steps.iter().map(|r| r.density_iterations).max();
+        if let (Some(div), Some(den)) = (largest_divergence, largest_density) {
+            d.recorded_iterations = [
+                DfsphCheck::trimmed_cap(div, max),
+                DfsphCheck::trimmed_cap(den, max),
+            ];
+        }
+        Ok(stats)
+    }
+
+    /// Iterations recorded per step for the next frame's [divergence, density] solves.
+    pub fn dfsph_recorded_iterations(&self) -> Option<[u32; 2]> {
+        self.dfsph.as_ref().map(|d| d.recorded_iterations)
+    }
+
+    /// Frames redone with every iteration recorded (`DfsphCheck::Trimmed`).
+    pub fn dfsph_redone_frames(&self) -> u32 {
+        self.dfsph.as_ref().map_or(0, |d| d.redone_frames)
+    }
+
+    fn advance_frame(&mut self, ctx: &GpuContext, time: f64) -> Result<FrameStats> {
         let Some(mut clock) = self.clock else {
             let target = (time / self.params.dt as f64).round() as u64;
             let steps = target.saturating_sub(self.steps_done);
-            self.step(ctx, steps as u32);
+            self.run_steps(ctx, steps as u32);
             let dt = self.params.dt;
             return Ok(FrameStats {
                 steps,
@@ -350,7 +408,7 @@ impl Simulation {
         while clock.time < clock.frame_end {
             let remaining = (clock.frame_end - clock.time) as f64;
             let batch = ((remaining / estimate).ceil() as u32).clamp(1, 200);
-            self.step(ctx, batch);
+            self.run_steps(ctx, batch);
             clock = self.read_clock(ctx)?.expect("adaptive clock");
             if clock.dt_max > 0.0 {
                 estimate = clock.dt_min.max(self.params.min_dt) as f64;
@@ -515,9 +573,10 @@ impl Simulation {
     }
 
     /// Records a DFSPH solve: its start (begin, warm start, the starting residual) and then
-    /// `iterations` iterations (default: max_iterations, the whole solve), each dispatch in its
-    /// own compute pass, as every other pass records (one pass per solve gave the same results;
-    /// its speed was not measured); iterations past convergence are empty indirect dispatches.
+    /// `iterations` iterations (default: the recorded count, max_iterations unless
+    /// `DfsphCheck::Trimmed`, followed by the end check), each dispatch in its own compute pass,
+    /// as every other pass records (one pass per solve gave the same results; its speed was not
+    /// measured); iterations past convergence are empty indirect dispatches.
     fn record_solve(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -540,11 +599,16 @@ impl Simulation {
         in_pass(encoder, label, |p| {
             d.check.record_in(p, solve, CheckStage::First)
         });
-        self.record_iterations(
-            encoder,
-            solve,
-            iterations.unwrap_or(d.settings.max_iterations),
-        );
+        match iterations {
+            Some(count) => self.record_iterations(encoder, solve, count),
+            None => {
+                let count = d.recorded_iterations[solve as usize];
+                self.record_iterations(encoder, solve, count);
+                in_pass(encoder, label, |p| {
+                    d.check.record_in(p, solve, CheckStage::End)
+                });
+            }
+        }
     }
 
     /// Records `count` more iterations of the running solve.
@@ -629,6 +693,7 @@ impl Simulation {
             truncated: header.recorded as usize > dfsph::LOG_CAPACITY,
             not_converged_divergence: header.not_converged_divergence,
             not_converged_density: header.not_converged_density,
+            cut_short: header.cut_short,
         };
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         encoder.clear_buffer(&buffers.log, 0, None);
@@ -717,8 +782,16 @@ impl Simulation {
     }
 
     /// Advances `steps` time steps (submitted in batches; returns without waiting, except for
-    /// DFSPH with `DfsphCheck::Readback`, which waits on each solve).
+    /// DFSPH with `DfsphCheck::Readback`, which waits on each solve). Records every DFSPH
+    /// iteration: only `advance_to` trims them, since only it can redo a frame.
     pub fn step(&mut self, ctx: &GpuContext, steps: u32) {
+        if let Some(d) = &mut self.dfsph {
+            d.recorded_iterations = [d.settings.max_iterations; 2];
+        }
+        self.run_steps(ctx, steps);
+    }
+
+    fn run_steps(&mut self, ctx: &GpuContext, steps: u32) {
         self.update_damping(ctx);
         if let Some(DfsphCheck::Readback { every }) = self.dfsph.as_ref().map(|d| d.check_mode) {
             for _ in 0..steps {

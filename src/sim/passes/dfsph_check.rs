@@ -15,11 +15,13 @@ pub enum CheckStage {
     First = 1,
     /// The residual after one more iteration.
     Iteration = 2,
+    /// After the last recorded iteration: counts a solve that has not finished.
+    End = 3,
 }
 
 pub struct DfsphCheck {
     /// [solve][stage]
-    passes: [[BoundKernel; 3]; 2],
+    passes: [[BoundKernel; 4]; 2],
 }
 
 impl DfsphCheck {
@@ -51,6 +53,7 @@ impl DfsphCheck {
                 make(solve, CheckStage::Begin),
                 make(solve, CheckStage::First),
                 make(solve, CheckStage::Iteration),
+                make(solve, CheckStage::End),
             ]
         };
         Some(Self {
