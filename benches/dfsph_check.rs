@@ -117,16 +117,7 @@ fn check_table(ctx: &GpuContext, name: &str, steps: u32, small_cap: Option<u32>)
         if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
             d.max_iterations = cap;
         }
-        let mut sim = Simulation::new(
-            ctx,
-            &scene,
-            SimOptions {
-                dfsph_check: check,
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        sim.prime(ctx);
+        let mut sim = primed(ctx, &scene, check);
         // One warm-up step compiles and caches everything.
         sim.step(ctx, 1);
         ctx.wait_idle();
@@ -280,16 +271,7 @@ fn trimmed_table(ctx: &GpuContext, tank_span: f64) -> String {
             ("all recorded", DfsphCheck::OnGpu),
             ("trimmed", DfsphCheck::Trimmed { first_cap: 0 }),
         ] {
-            let mut sim = Simulation::new(
-                ctx,
-                &scene,
-                SimOptions {
-                    dfsph_check: check,
-                    ..Default::default()
-                },
-            )
-            .unwrap();
-            sim.prime(ctx);
+            let mut sim = primed(ctx, &scene, check);
             ctx.wait_idle();
             let start = Instant::now();
             for frame in 1..=frames {
@@ -315,4 +297,19 @@ fn trimmed_table(ctx: &GpuContext, tank_span: f64) -> String {
         );
     }
     table
+}
+
+/// A simulation of `scene` with the given convergence check, its initial state primed.
+fn primed(ctx: &GpuContext, scene: &Scene, check: DfsphCheck) -> Simulation {
+    let sim = Simulation::new(
+        ctx,
+        scene,
+        SimOptions {
+            dfsph_check: check,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    sim.prime(ctx);
+    sim
 }
