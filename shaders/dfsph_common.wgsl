@@ -25,6 +25,12 @@ struct DfsphSettings {
     warm_start: f32,
     dispatch_x: u32,
     dispatch_y: u32,
+    // 1 / c^2 of a compliant constant-density constraint; 0: incompressible.
+    compliance: f32,
+    // The compliant iteration's relaxation (src/sim/dfsph.rs `COMPLIANT_RELAXATION`).
+    relaxation: f32,
+    _pad0: u32,
+    _pad1: u32,
 }
 
 // src/sim/dfsph.rs `StepRecord`: what each solve of one step took.

@@ -3,13 +3,29 @@
 // into the solve's residual (a workgroup sum, then one fixed-point atomic add per workgroup).
 //   divergence solve: d_i = max(D rho_i / Dt, 0), kappa_i = d_i alpha_i / dt, residual d_i dt / rho0;
 //   density solve: s_i = max(rho_i + dt D rho_i / Dt - rho0, 0), kappa_i = s_i alpha_i / dt^2,
-//   residual s_i / rho0;
+//   residual s_i / rho0; with a compliance (speed_of_sound), compliant_increment below;
 // with D rho_i / Dt and the compressions from dfsph_rate.wgsl.
 
 @group(0) @binding(1) var<storage, read> particles: array<Particle>;
 @group(0) @binding(5) var<storage, read_write> log: DfsphLog;
 @group(0) @binding(10) var<storage, read> factor: array<f32>;
 @group(0) @binding(11) var<storage, read_write> kappa: array<f32>;
+
+// The compliant constant-density constraint rho* - rho0 = p / c^2 with p = rho_i K_i (K_i the
+// kappa summed so far this step): a relaxed Jacobi step on either sign of its error e_i, the
+// sum kept >= 0 (no tension), kappa_i = max(omega e_i alpha_i / (dt^2 + rho_i alpha_i / c^2), -K_i);
+// the residual counts |e_i| / rho0 except where the particle rests at zero pressure while
+// under-dense (the constraint is then met).
+fn compliant_increment(i: u32, dt: f32, residual: ptr<function, f32>) -> f32 {
+    let rho_i = particles[i].density;
+    let sum = particles[i].kappa_density;
+    let alpha = factor[i];
+    let error = predicted_compression(i) - dfsph.compliance * rho_i * sum;
+    let step = dfsph.relaxation * error * alpha / (dt * dt + dfsph.compliance * rho_i * alpha);
+    let k = max(step, -sum);
+    *residual = select(0.0, abs(error), sum + k > 0.0 || error > 0.0) / params.rest_density;
+    return k;
+}
 
 var<workgroup> partial: array<f32, WORKGROUP_SIZE>;
 
@@ -23,15 +39,19 @@ fn main(
     var residual = 0.0;
     if (i < params.particle_count) {
         let dt = solve_dt();
-        // Only compression is corrected: pressure never pulls.
-        let c = max(predicted_compression(i), 0.0);
-        var k = c * factor[i] / (dt * dt);
-        residual = c / params.rest_density;
-        if (SOLVE == 0u) {
-            k = c * factor[i] / dt;
-            residual = c * dt / params.rest_density;
+        if (SOLVE == 1u && dfsph.compliance > 0.0) {
+            kappa[i] = compliant_increment(i, dt, &residual);
+        } else {
+            // Only compression is corrected: pressure never pulls.
+            let c = max(predicted_compression(i), 0.0);
+            var k = c * factor[i] / (dt * dt);
+            residual = c / params.rest_density;
+            if (SOLVE == 0u) {
+                k = c * factor[i] / dt;
+                residual = c * dt / params.rest_density;
+            }
+            kappa[i] = k;
         }
-        kappa[i] = k;
     }
     // A runaway particle counts as 100% so the fixed-point sum stays in range.
     partial[lane] = select(1.0, min(residual, 1.0), residual == residual);

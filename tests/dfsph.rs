@@ -70,22 +70,30 @@ fn velocity_error(gpu: &[wgsph::Particle], reference: &[RefParticle]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn stages_match(impulse: bool) {
+/// `compliant`: the constant-density solve with this speed of sound (`speed_of_sound`).
+fn stages_match(impulse: bool, compliant: Option<f32>) {
     let ctx = gpu();
     let seed = Rng::seed_from_env();
     println!("seed {seed} (rerun with WGSPH_SEED={seed})");
-    let scene = dfsph_tank(
+    let mut scene = dfsph_tank(
         impulse,
         std::env::var("ITER")
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(4),
     );
+    if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
+        d.speed_of_sound = compliant;
+    }
     let lattice = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
     let particles = stirred(&lattice, &ctx, seed);
     let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
     let mut reference = reference_for(&scene, &sim, &particles);
-    let label = if impulse { "impulse" } else { "particles" };
+    let label = match (impulse, compliant) {
+        (true, _) => "impulse",
+        (false, None) => "particles",
+        (false, Some(_)) => "particles, compliant",
+    };
 
     sim.run_recorded(&ctx, |e| {
         sim.record_sort(e);
@@ -187,12 +195,17 @@ fn stages_match(impulse: bool) {
 
 #[test]
 fn dfsph_stages_match_the_reference_with_boundary_particles() {
-    stages_match(false);
+    stages_match(false, None);
 }
 
 #[test]
 fn dfsph_stages_match_the_reference_with_the_impulse_boundary() {
-    stages_match(true);
+    stages_match(true, None);
+}
+
+#[test]
+fn dfsph_stages_match_the_reference_with_a_compliant_density_solve() {
+    stages_match(false, Some(24.0));
 }
 
 #[test]
@@ -234,6 +247,81 @@ fn the_density_solve_removes_the_predicted_compression() {
     assert!(after <= tolerance * 1.0001 && iterations < 200);
     assert!(reference.sorted.iter().any(|p| p.pressure > 0.0));
     assert!(reference.sorted.iter().all(|p| p.pressure >= 0.0));
+}
+
+#[test]
+fn the_compliant_density_solve_meets_its_constraint() {
+    // On the reference, the lattice stirred (compressed here, stretched there): a converged
+    // compliant solve leaves every particle either at rho* - rho0 = p / c^2 (on average within
+    // the tolerance) or at zero pressure while not compressed, never at negative pressure.
+    let ctx = gpu();
+    let c = 24.0;
+    let tolerance = 1e-6;
+    let mut scene = dfsph_tank(false, 0);
+    if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
+        d.min_iterations = 2;
+        d.max_iterations = 1000;
+        d.density_tolerance = tolerance as f32;
+        d.speed_of_sound = Some(c);
+    }
+    scene.dt = 0.001;
+    let lattice = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
+    let particles = stirred(&lattice, &ctx, Rng::seed_from_env());
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
+    let mut reference = reference_for(&scene, &sim, &particles);
+    reference.sort();
+    reference.density();
+    reference.dfsph_factor();
+    reference.forces();
+    reference.dfsph_predict();
+    let rho0 = scene.material.rest_density as f64;
+    let c2 = (c as f64).powi(2);
+    let spread = |predicted: &[f64]| {
+        let lo = predicted
+            .iter()
+            .fold(f64::MAX, |a, &r| a.min(r / rho0 - 1.0));
+        let hi = predicted
+            .iter()
+            .fold(f64::MIN, |a, &r| a.max(r / rho0 - 1.0));
+        (lo, hi)
+    };
+    let before = spread(&reference.dfsph_predicted_density());
+    let (iterations, residual) = reference.density_solve();
+    let predicted = reference.dfsph_predicted_density();
+    let (mut active, mut error_sum, mut worst_inactive) = (0, 0.0, f64::MIN);
+    for (p, &rho) in reference.sorted.iter().zip(&predicted) {
+        assert!(p.pressure >= 0.0, "negative pressure {}", p.pressure);
+        let error = (rho - rho0 - p.pressure / c2) / rho0;
+        if p.pressure > 0.0 {
+            active += 1;
+            error_sum += error.abs();
+        } else {
+            worst_inactive = worst_inactive.max(error);
+        }
+    }
+    let n = reference.sorted.len();
+    println!(
+        "predicted rho*/rho0 - 1 {:.2e}..{:.2e} before; {iterations} iterations (residual \
+         {residual:.2e}): {active} of {n} under pressure, average |rho* - rho0 - p/c^2| / rho0 \
+         {:.2e}; at zero pressure the largest (rho* - rho0) / rho0 {worst_inactive:.2e}",
+        before.0,
+        before.1,
+        error_sum / n as f64
+    );
+    assert!(
+        before.0 < -1e-3 && before.1 > 1e-3,
+        "the test needs both signs"
+    );
+    assert!(iterations < 1000, "did not converge");
+    assert!(error_sum / n as f64 <= tolerance * 1.0001);
+    assert!(
+        worst_inactive <= 1e-4,
+        "a particle at zero pressure stays compressed"
+    );
+    assert!(
+        active > n / 10 && active < n,
+        "{active} of {n} under pressure"
+    );
 }
 
 fn run_steps(
@@ -396,6 +484,11 @@ fn dfsph_scene_errors_name_the_field() {
             "pressure.min_iterations",
         ),
         ("speed_of_sound = 24.0", "", "viscosity.speed_of_sound"),
+        (
+            "density_tolerance = 0.0005",
+            "density_tolerance = 0.0005\nspeed_of_sound = 0.0",
+            "pressure.speed_of_sound",
+        ),
         (
             "density_tolerance = 0.0005",
             "density_tolerance = 0.0005\nstiffness = 3.0",

@@ -6,6 +6,12 @@
 //! - no gap at the walls: every particle next to a side wall or the floor (centre within one
 //!   spacing, below the two surface kernel radii) within 4% of rho0;
 //! - at rest: rms speed under 1% of sqrt(2 g H), and kinetic energy not growing.
+//!
+//! The same tank with DFSPH and a compliant constraint of the same c
+//! (scenes/hydrostatic_tank_dfsph_compliant.toml) is held to the same bounds of stillness and
+//! walls; on its lattice walls (which DFSPH needs) the slope is 1.14-1.16 rho0 g and a few
+//! particles next to the side walls stay under-dense by up to 1.9% (Tait on the same walls:
+//! 1.11 and up to 1.7%), so there it is held to 20% and 2.5% (docs/validation.md, "DFSPH").
 
 mod common;
 
@@ -14,17 +20,19 @@ use wgsph::scene::PressureModel;
 use wgsph::validation::HydrostaticState;
 use wgsph::{SimOptions, Simulation};
 
-#[test]
-fn tank_settles_to_the_hydrostatic_state() {
+/// Runs a tank scene, asserts every bound but the slope's (with `interior_bound` for the
+/// interior density), and returns the mean slope over the last quarter second.
+fn settle(path: &str, interior_bound: f64) -> f64 {
     let ctx = gpu();
-    let scene = load_scene("scenes/hydrostatic_tank.toml");
+    let scene = load_scene(path);
     let g = scene.effects.gravity_vector().length() as f64;
     let depth = scene.fluids[0].region.size().y as f64;
     let wave_speed = (2.0 * g * depth).sqrt();
-    let PressureModel::Tait(tait) = scene.effects.pressure else {
-        panic!("the tank is meant to use Tait");
-    };
-    let c = tait.speed_of_sound as f64;
+    let c = match scene.effects.pressure {
+        PressureModel::Tait(tait) => tait.speed_of_sound,
+        PressureModel::Dfsph(d) => d.speed_of_sound.expect("a compliant DFSPH tank"),
+        _ => panic!("the tank is meant to use Tait or compliant DFSPH"),
+    } as f64;
     assert!(
         (8.0..=12.0).contains(&(c / wave_speed)),
         "c = {c} m/s is not about ten times {wave_speed:.2} m/s"
@@ -39,11 +47,17 @@ fn tank_settles_to_the_hydrostatic_state() {
     let mut energy_after_settling = None;
     for frame in 1..scene.frame_count() {
         let t = frame as f64 / scene.frame_rate as f64;
-        sim.advance_to(&ctx, t).unwrap();
+        let stats = sim.advance_to(&ctx, t).unwrap();
         let particles = sim.read_particles(&ctx).unwrap();
         assert_finite_and_inside(&scene, &particles);
         let state = HydrostaticState::measure(&scene, &particles);
-        println!("t = {t:.2}: {state}");
+        match stats.dfsph {
+            Some(d) => println!(
+                "t = {t:.2}: {state} | {} steps, {:.1} density iterations, {} not converged",
+                d.steps, d.density_iterations_mean, d.not_converged
+            ),
+            None => println!("t = {t:.2}: {state}"),
+        }
         if energy_after_settling.is_none() && t >= settle_end - 1e-9 {
             energy_after_settling = Some(state.kinetic_energy);
         }
@@ -58,15 +72,12 @@ fn tank_settles_to_the_hydrostatic_state() {
 
     let slope = measured.iter().map(|s| s.slope_ratio).sum::<f64>() / measured.len() as f64;
     println!("mean slope over the last quarter second: {slope:.4} x rho0 g");
-    assert!(
-        (slope - 1.0).abs() < 0.03,
-        "pressure slope {slope:.4} x rho0 g (bound: within 3%)"
-    );
     for s in &measured {
         assert!(s.interior_count > 300, "interior too small: {s}");
         assert!(
-            s.interior_density_deviation < 0.01,
-            "interior density off by more than 1%: {s}"
+            s.interior_density_deviation < interior_bound,
+            "interior density off by more than {:.1}%: {s}",
+            100.0 * interior_bound
         );
         let (lo, hi) = s.wall_layer_density;
         assert!(
@@ -85,5 +96,24 @@ fn tank_settles_to_the_hydrostatic_state() {
     assert!(
         last <= settled,
         "kinetic energy grew after settling: {settled:.3e} -> {last:.3e} J/kg"
+    );
+    slope
+}
+
+#[test]
+fn tank_settles_to_the_hydrostatic_state() {
+    let slope = settle("scenes/hydrostatic_tank.toml", 0.01);
+    assert!(
+        (slope - 1.0).abs() < 0.03,
+        "pressure slope {slope:.4} x rho0 g (bound: within 3%)"
+    );
+}
+
+#[test]
+fn compliant_dfsph_tank_comes_to_rest_as_the_tait_tank_does() {
+    let slope = settle("scenes/hydrostatic_tank_dfsph_compliant.toml", 0.025);
+    assert!(
+        (slope - 1.0).abs() < 0.2,
+        "pressure slope {slope:.4} x rho0 g (bound for the lattice walls: within 20%)"
     );
 }

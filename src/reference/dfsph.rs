@@ -2,6 +2,7 @@
 //! names, naive over the static boundary. Same formulas as dfsph_common.wgsl: gD = -grad
 //! W_poly6, gF = -grad W_spiky, alpha_i = rho_i / (GF.GD + sum m^2 gF.gD), and a correction
 //! dv_i = dt sum_j m (kappa_i / rho_i + kappa_j / rho_j) gF_ij + dt kappa_i / rho_i sum_b psi_b gF_ib.
+//! With a compliance 1/c^2 the constant-density solve is `compliant_increment`'s two-sided one.
 //! The residual is the exact average (the GPU's is a fixed-point sum), so iteration counts may
 //! differ at the tolerance; tests compare fixed iteration counts.
 
@@ -176,12 +177,18 @@ impl ReferenceSolver {
         let dt = self.solve_dt();
         let mut residual_sum = 0.0;
         let mut kappa = Vec::with_capacity(self.sorted.len());
+        let settings = self.dfsph.expect("dfsph settings");
+        let compliance = settings.compliance as f64;
         for i in 0..self.sorted.len() {
-            // Only compression is corrected: pressure never pulls.
-            let c = self.predicted_compression(i, solve).max(0.0);
-            let (k, residual) = match solve {
-                Solve::Divergence => (c * self.factor[i] / dt, c * dt / rho0),
-                Solve::Density => (c * self.factor[i] / (dt * dt), c / rho0),
+            let (k, residual) = if solve == Solve::Density && compliance > 0.0 {
+                self.compliant_increment(i, dt, compliance, settings.relaxation as f64)
+            } else {
+                // Only compression is corrected: pressure never pulls.
+                let c = self.predicted_compression(i, solve).max(0.0);
+                match solve {
+                    Solve::Divergence => (c * self.factor[i] / dt, c * dt / rho0),
+                    Solve::Density => (c * self.factor[i] / (dt * dt), c / rho0),
+                }
             };
             kappa.push(k);
             residual_sum += if residual.is_nan() {
@@ -192,6 +199,26 @@ impl ReferenceSolver {
         }
         self.kappa = kappa;
         residual_sum / self.sorted.len().max(1) as f64
+    }
+
+    /// Twin of `compliant_increment` in dfsph_source.wgsl: (kappa_i, residual_i) of the
+    /// compliant constraint rho* - rho0 = rho_i K_i / c^2, relaxed, the sum K_i kept >= 0.
+    fn compliant_increment(
+        &self,
+        i: usize,
+        dt: f64,
+        compliance: f64,
+        relaxation: f64,
+    ) -> (f64, f64) {
+        let p = &self.sorted[i];
+        let alpha = self.factor[i];
+        let error = self.predicted_compression(i, Solve::Density)
+            - compliance * p.density * p.kappa_density;
+        let step = relaxation * error * alpha / (dt * dt + compliance * p.density * alpha);
+        let k = step.max(-p.kappa_density);
+        let active = p.kappa_density + k > 0.0 || error > 0.0;
+        let residual = if active { error.abs() } else { 0.0 };
+        (k, residual / self.params.rest_density as f64)
     }
 
     /// D rho_i / Dt of sorted particle i (as dfsph_source.wgsl).

@@ -43,7 +43,8 @@ fn default_max_iterations() -> u32 {
 #[serde(deny_unknown_fields)]
 pub struct DfsphParams {
     /// The constant-density solve stops once the average predicted compression
-    /// max(rho* - rho0, 0) / rho0 is at most this (default 0.001, i.e. 0.1%).
+    /// max(rho* - rho0, 0) / rho0 is at most this (default 0.001, i.e. 0.1%); with
+    /// `speed_of_sound`, the average error |rho* - rho0 - p / c^2| / rho0.
     #[serde(default = "default_dfsph_tolerance")]
     pub density_tolerance: f32,
     /// The divergence solve stops once the average compression rate times the step,
@@ -64,6 +65,11 @@ pub struct DfsphParams {
     /// Start each solve from the pressure of the last step (default true).
     #[serde(default = "default_true")]
     pub warm_start: bool,
+    /// c, m/s: make the constant-density constraint compliant, rho* - rho0 = p / c^2 (the
+    /// compression of a linear equation of state with this speed of sound, solved implicitly).
+    /// The solve is then two-sided (under-dense particles lose pressure, down to zero), so
+    /// voids inside the fluid close. Default: none (incompressible, compression only).
+    pub speed_of_sound: Option<f32>,
 }
 
 impl Default for DfsphParams {
@@ -76,6 +82,7 @@ impl Default for DfsphParams {
             min_iterations: default_min_iterations(),
             max_iterations: default_max_iterations(),
             warm_start: true,
+            speed_of_sound: None,
         }
     }
 }

@@ -429,6 +429,9 @@ impl Validator<'_> {
             PressureModel::Dfsph(d) => {
                 self.positive("pressure.density_tolerance", d.density_tolerance)?;
                 self.positive("pressure.divergence_tolerance", d.divergence_tolerance)?;
+                if let Some(c) = d.speed_of_sound {
+                    self.positive("pressure.speed_of_sound", c)?;
+                }
                 if !(1..=MAX_DFSPH_ITERATIONS).contains(&d.max_iterations) {
                     return Err(self.invalid(
                         "pressure.max_iterations",

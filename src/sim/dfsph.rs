@@ -76,7 +76,7 @@ impl DfsphCheck {
     }
 }
 
-/// The solver's settings, laid out as WGSL's `DfsphSettings` (32 bytes).
+/// The solver's settings, laid out as WGSL's `DfsphSettings` (48 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct DfsphSettings {
@@ -88,7 +88,18 @@ pub struct DfsphSettings {
     pub warm_start: f32,
     pub dispatch_x: u32,
     pub dispatch_y: u32,
+    /// 1 / c^2 of a compliant constant-density constraint (`DfsphParams::speed_of_sound`);
+    /// 0: incompressible.
+    pub compliance: f32,
+    /// `COMPLIANT_RELAXATION` when compliant.
+    pub relaxation: f32,
+    pub _pad: [u32; 2],
 }
+
+/// The relaxation of the compliant (two-sided) constant-density iteration, as IISPH's
+/// omega = 0.5: the compression-only iteration cannot overshoot (it only adds pressure), a
+/// two-sided Jacobi iteration on this wide stencil can.
+pub const COMPLIANT_RELAXATION: f32 = 0.5;
 
 impl DfsphSettings {
     pub fn new(p: &DfsphParams, particles: u32) -> Self {
@@ -106,6 +117,9 @@ impl DfsphSettings {
             warm_start: if p.warm_start { WARM_START_FACTOR } else { 0.0 },
             dispatch_x,
             dispatch_y,
+            compliance: p.speed_of_sound.map_or(0.0, |c| 1.0 / (c * c)),
+            relaxation: COMPLIANT_RELAXATION,
+            _pad: [0; 2],
         }
     }
 }
@@ -118,7 +132,8 @@ pub struct StepRecord {
     /// Average max(D rho / Dt, 0) dt / rho0 when the divergence solve stopped.
     pub divergence_residual: f32,
     pub density_iterations: u32,
-    /// Average max(rho* - rho0, 0) / rho0 when the constant-density solve stopped.
+    /// Average max(rho* - rho0, 0) / rho0 when the constant-density solve stopped (compliant:
+    /// the average |rho* - rho0 - p / c^2| / rho0 of the particles it constrains).
     pub density_residual: f32,
 }
 
@@ -218,7 +233,7 @@ mod tests {
 
     #[test]
     fn layouts_match_wgsl() {
-        assert_eq!(std::mem::size_of::<DfsphSettings>(), 32);
+        assert_eq!(std::mem::size_of::<DfsphSettings>(), 48);
         assert_eq!(std::mem::size_of::<StepRecord>(), 16);
         assert_eq!(std::mem::size_of::<DfsphLogHeader>(), 32);
     }
