@@ -55,6 +55,16 @@ fn reference_for(
     reference
 }
 
+/// The reference's stages of a step before its constant-density solve (`dfsph_step`'s order,
+/// without the divergence solve).
+fn reference_up_to_the_density_solve(reference: &mut ReferenceSolver) {
+    reference.sort();
+    reference.density();
+    reference.dfsph_factor();
+    reference.forces();
+    reference.dfsph_predict();
+}
+
 /// Largest |gpu - reference| velocity over the particles, relative to the largest reference speed.
 fn velocity_error(gpu: &[wgsph::Particle], reference: &[RefParticle]) -> f64 {
     let scale = reference
@@ -223,11 +233,7 @@ fn the_density_solve_removes_the_predicted_compression() {
     let particles = sim.read_particles(&ctx).unwrap();
     let mut reference = reference_for(&scene, &sim, &particles);
     let tolerance = scene.effects.pressure.dfsph().unwrap().density_tolerance as f64;
-    reference.sort();
-    reference.density();
-    reference.dfsph_factor();
-    reference.forces();
-    reference.dfsph_predict();
+    reference_up_to_the_density_solve(&mut reference);
     let rho0 = scene.material.rest_density as f64;
     let before: f64 = reference
         .dfsph_predicted_density()
@@ -269,11 +275,7 @@ fn the_compliant_density_solve_meets_its_constraint() {
     let particles = stirred(&lattice, &ctx, Rng::seed_from_env());
     let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
     let mut reference = reference_for(&scene, &sim, &particles);
-    reference.sort();
-    reference.density();
-    reference.dfsph_factor();
-    reference.forces();
-    reference.dfsph_predict();
+    reference_up_to_the_density_solve(&mut reference);
     let rho0 = scene.material.rest_density as f64;
     let c2 = (c as f64).powi(2);
     let spread = |predicted: &[f64]| {
