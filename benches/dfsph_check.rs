@@ -41,6 +41,11 @@ fn main() {
     }
     let ctx = GpuContext::new()
         .expect("a GPU adapter (apt-get install -y mesa-vulkan-drivers libvulkan1)");
+    // `-- tank`: only the tank side by side; `-- trimmed`: only the trimmed-recording table.
+    if std::env::args().any(|a| a == "tank") {
+        println!("{}", side_by_side(&ctx, span));
+        return;
+    }
     let trimmed = trimmed_table(&ctx, span);
     if std::env::args().any(|a| a == "trimmed") {
         println!("{trimmed}");
@@ -143,8 +148,9 @@ fn check_table(ctx: &GpuContext, name: &str, steps: u32, small_cap: Option<u32>)
     table
 }
 
-/// WCSPH (scenes/hydrostatic_tank.toml) and DFSPH (scenes/hydrostatic_tank_dfsph.toml) for
-/// `span` simulated seconds each, in this process.
+/// WCSPH (scenes/hydrostatic_tank.toml), DFSPH (scenes/hydrostatic_tank_dfsph.toml) and
+/// compliant DFSPH (scenes/hydrostatic_tank_dfsph_compliant.toml) for `span` simulated seconds
+/// each, in this process.
 fn side_by_side(ctx: &GpuContext, span: f64) -> String {
     let mut out = format!(
         "\nWCSPH and DFSPH, the hydrostatic tank, {span} s simulated each (frames of 0.05 s), on {}\n\n| solver | steps | mean dt (s) | mean iterations per step (divergence + density) | interior max abs(rho/rho0 - 1) | largest speed (m/s) | wall s per simulated s |\n|---|---|---|---|---|---|---|\n",
@@ -153,6 +159,7 @@ fn side_by_side(ctx: &GpuContext, span: f64) -> String {
     for name in [
         "scenes/hydrostatic_tank.toml",
         "scenes/hydrostatic_tank_dfsph.toml",
+        "scenes/hydrostatic_tank_dfsph_compliant.toml",
     ] {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
         let scene = Scene::load(&path).expect("a bundled scene");
@@ -180,9 +187,17 @@ fn side_by_side(ctx: &GpuContext, span: f64) -> String {
         let particles = sim.read_particles(ctx).unwrap();
         let state = wgsph::validation::HydrostaticState::measure(&scene, &particles);
         let steps = sim.steps_done();
+        let solver = match scene
+            .effects
+            .pressure
+            .dfsph()
+            .and_then(|d| d.speed_of_sound)
+        {
+            Some(c) => format!("dfsph, compliant (c = {c} m/s)"),
+            None => scene.effects.pressure.method().to_string(),
+        };
         out.push_str(&format!(
-            "| {} | {steps} | {:.2e} | {} | {:.4} | {:.3} | {:.1}{} |\n",
-            scene.effects.pressure.method(),
+            "| {solver} | {steps} | {:.2e} | {} | {:.4} | {:.3} | {:.1}{} |\n",
             sim.simulated_time() / steps.max(1) as f64,
             if solved_steps > 0.0 {
                 format!("{:.1}", iterations / solved_steps)
