@@ -31,9 +31,16 @@ fn boundary_density(x: vec3<f32>) -> f32 {
     return sum;
 }
 
-// a_i += -sum_b psi_b p_i / rho_i^2 grad W_ib (pressure), plus friction as a viscosity against
-// walls at rest: boundary_friction * sum_b (psi_b / rho0) (0 - v_i) lap W_ib / rho_i.
-fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32) -> vec3<f32> {
+// The boundary's accelerations on a fluid particle, kept apart so that the pressure's gradient
+// can be corrected (gradient_correction_binding.wgsl) and the friction's not.
+struct BoundaryForce {
+    pressure: vec3<f32>,
+    friction: vec3<f32>,
+}
+
+// pressure: -sum_b psi_b p_i / rho_i^2 grad W_ib; friction, a viscosity against walls at rest:
+// boundary_friction * sum_b (psi_b / rho0) (0 - v_i) lap W_ib / rho_i.
+fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32) -> BoundaryForce {
     let home = cell_coord(x);
     var a = vec3<f32>(0.0);
     var friction = vec3<f32>(0.0);
@@ -53,7 +60,31 @@ fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32
             }
         }
     }
-    return a + params.boundary_friction * friction / density;
+    return BoundaryForce(a, params.boundary_friction * friction / density);
+}
+
+// The boundary samples' share of the gradient correction matrix (gradient_correction.wgsl):
+// sum_b (psi_b / rho0) |W'(r)| / r  r_ib r_ib^T.
+fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
+    let home = cell_coord(x);
+    var m = mat3x3<f32>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
+        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
+            let range = boundary_row(home, dy, dz);
+            for (var b = range.start; b < range.end; b++) {
+                let s = boundary_samples[b];
+                let r = x - s.xyz;
+                let r2 = dot(r, r);
+                if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+                    continue;
+                }
+                let dist = sqrt(r2);
+                let w = s.w / params.rest_density * spiky_grad_magnitude(dist) / dist;
+                m += mat3x3<f32>(w * r.x * r, w * r.y * r, w * r.z * r);
+            }
+        }
+    }
+    return m;
 }
 
 // DFSPH: sum_b psi_b (-grad W_spiky) and sum_b psi_b (-grad W_poly6) at x (dfsph_common.wgsl).

@@ -49,7 +49,8 @@ struct SimParams {
     damping_rate: f32,
     // Grid cells per kernel radius (1 or 2): the neighbour search reaches this many cells out.
     cell_reach: u32,
-    _pad1: u32,
+    // [gradient_correction]: below this det(M_i) a particle keeps the plain gradient.
+    correction_min_determinant: f32,
 }
 
 // The clock of an adaptive run (src/sim/params.rs `Clock`).

@@ -30,12 +30,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
                     continue;
                 }
                 let kj = kappa[j] / particles[j].density;
-                push += params.mass * (ki + kj) * grad_force(r, sqrt(r2), id_i, particles[j].id);
+                push += params.mass * (ki + kj) * corrected_pair(i, j, grad_force(r, sqrt(r2), id_i, particles[j].id));
             }
         }
     }
     if (ki != 0.0) {
-        push += ki * static_gradients(xi).force;
+        push += ki * corrected_own(i, static_gradients(xi).force);
     }
     let dt = solve_dt();
     particles[i].velocity = admissible_velocity(xi, particles[i].velocity + dt * push);

@@ -26,16 +26,17 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
                 if (j == i || r2 >= params.h2) {
                     continue;
                 }
-                let gf = m * grad_force(r, sqrt(r2), pi.id, particles[j].id);
+                let g = grad_force(r, sqrt(r2), pi.id, particles[j].id);
                 let gd = m * grad_density(r, r2);
-                grad_f += gf;
+                grad_f += m * corrected_pair(i, j, g);
                 grad_d += gd;
-                pairs += dot(gf, gd);
+                // kappa_i moves j along the gradient j's sum gives the pair.
+                pairs += dot(m * corrected_pair(j, i, g), gd);
             }
         }
     }
     let walls = static_gradients(pi.position);
-    let denominator = dot(grad_f + walls.force, grad_d + walls.density) + pairs;
+    let denominator = dot(grad_f + corrected_own(i, walls.force), grad_d + walls.density) + pairs;
     // Relative to one neighbour's largest term, so the cut does not depend on units.
     let one = m * params.spiky_grad_coef * params.h2 * 6.0 * params.poly6_coef * params.h2 * params.h2 * params.h;
     factor[i] = select(0.0, pi.density / denominator, denominator > 1e-6 * one);

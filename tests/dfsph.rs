@@ -60,6 +60,7 @@ fn reference_for(
 fn reference_up_to_the_density_solve(reference: &mut ReferenceSolver) {
     reference.sort();
     reference.density();
+    reference.gradient_correction();
     reference.dfsph_factor();
     reference.forces();
     reference.dfsph_predict();
@@ -81,7 +82,7 @@ fn velocity_error(gpu: &[wgsph::Particle], reference: &[RefParticle]) -> f64 {
 }
 
 /// `compliant`: the constant-density solve with this speed of sound (`speed_of_sound`).
-fn stages_match(impulse: bool, compliant: Option<f32>) {
+fn stages_match(impulse: bool, compliant: Option<f32>, correction: Option<&str>) {
     let ctx = gpu();
     let seed = Rng::seed_from_env();
     println!("seed {seed} (rerun with WGSPH_SEED={seed})");
@@ -95,14 +96,16 @@ fn stages_match(impulse: bool, compliant: Option<f32>) {
     if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
         d.speed_of_sound = compliant;
     }
+    scene.effects.gradient_correction = correction.map(gradient_correction);
     let lattice = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
     let particles = stirred(&lattice, &ctx, seed);
     let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
     let mut reference = reference_for(&scene, &sim, &particles);
-    let label = match (impulse, compliant) {
-        (true, _) => "impulse",
-        (false, None) => "particles",
-        (false, Some(_)) => "particles, compliant",
+    let label = match (impulse, compliant, correction) {
+        (true, _, _) => "impulse".to_string(),
+        (false, None, _) => "particles".to_string(),
+        (false, Some(_), None) => "particles, compliant".to_string(),
+        (false, Some(_), Some(m)) => format!("particles, compliant, {m} gradient correction"),
     };
 
     sim.run_recorded(&ctx, |e| {
@@ -112,6 +115,7 @@ fn stages_match(impulse: bool, compliant: Option<f32>) {
     });
     reference.sort();
     reference.density();
+    reference.gradient_correction();
     reference.dfsph_factor();
     let factor = sim.read_dfsph_factor(&ctx).unwrap().unwrap();
     let worst = factor
@@ -190,6 +194,7 @@ fn stages_match(impulse: bool, compliant: Option<f32>) {
     });
     reference.sort();
     reference.density();
+    reference.gradient_correction();
     reference.dfsph_factor();
     reference.divergence_solve();
     reference.forces();
@@ -205,17 +210,29 @@ fn stages_match(impulse: bool, compliant: Option<f32>) {
 
 #[test]
 fn dfsph_stages_match_the_reference_with_boundary_particles() {
-    stages_match(false, None);
+    stages_match(false, None, None);
 }
 
 #[test]
 fn dfsph_stages_match_the_reference_with_the_impulse_boundary() {
-    stages_match(true, None);
+    stages_match(true, None, None);
 }
 
 #[test]
 fn dfsph_stages_match_the_reference_with_a_compliant_density_solve() {
-    stages_match(false, Some(24.0));
+    stages_match(false, Some(24.0), None);
+}
+
+/// `[gradient_correction]`: the factor and both solves with the corrected pressure gradient,
+/// each method.
+#[test]
+fn dfsph_stages_match_the_reference_with_particle_gradient_correction() {
+    stages_match(false, Some(24.0), Some("particle"));
+}
+
+#[test]
+fn dfsph_stages_match_the_reference_with_symmetric_gradient_correction() {
+    stages_match(false, Some(24.0), Some("symmetric"));
 }
 
 #[test]
@@ -495,6 +512,16 @@ fn dfsph_scene_errors_name_the_field() {
             "density_tolerance = 0.0005",
             "density_tolerance = 0.0005\nstiffness = 3.0",
             "pressure",
+        ),
+        (
+            "[gravity]",
+            "[gradient_correction]\nmethod = \"symmetric\"\nmin_determinant = 1.5\n\n[gravity]",
+            "gradient_correction.min_determinant",
+        ),
+        (
+            "[gravity]",
+            "[gradient_correction]\nmethod = \"shepard\"\n\n[gravity]",
+            "gradient_correction",
         ),
     ] {
         assert!(base.contains(from), "{from}");

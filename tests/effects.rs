@@ -34,6 +34,9 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
         use PassKind::*;
         let mut expected = vec![GridCount, Scan, Reorder, SortCells, Density];
+        if e.gradient_correction.is_some() {
+            expected.push(GradientCorrection);
+        }
         let dfsph = e.pressure.dfsph();
         if let Some(d) = dfsph {
             expected.push(DfsphFactor);
@@ -60,6 +63,12 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         assert_eq!(
             plan.buffers.iter().any(|b| b.name == "boundary samples"),
             e.boundary.method() == "particles"
+        );
+        assert_eq!(
+            plan.buffers.iter().any(|b| b.name == "gradient correction"),
+            e.gradient_correction.is_some(),
+            "{}",
+            path.display()
         );
         let e = &scene.effects;
         assert_eq!(

@@ -435,3 +435,117 @@ fn surface_tension_matches_the_reference() {
     reference.forces();
     assert_accelerations_match(&gpu_accel, &gpu_sorted, &reference, seed, "surface tension");
 }
+
+/// `[gradient_correction]`: the correction matrices of randomly placed particles beside
+/// boundary particles, then the corrected pressure forces (Tait, Monaghan's form) and the
+/// boundary's, against the reference on the same input, for each method.
+#[test]
+fn gradient_correction_matches_the_reference() {
+    for method in ["particle", "symmetric"] {
+        correction_matches_the_reference(method);
+    }
+}
+
+fn correction_matches_the_reference(method: &str) {
+    use wgsph::scene::{BoundaryMethod, ParticleBoundary};
+    use wgsph::sim::boundary::boundary_samples;
+    let ctx = gpu();
+    let seed = seed();
+    let (mut scene, particles) = random_scene_and_particles(seed);
+    scene.effects.pressure = PressureModel::Tait(TaitParams {
+        speed_of_sound: 10.0,
+        clamp_negative: false,
+        force: None,
+    });
+    scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
+        friction: 0.3,
+        volume_scale: None,
+        sampling: Default::default(),
+    });
+    scene.effects.gradient_correction = Some(gradient_correction(method));
+    let min_det = scene.effects.gradient_correction.unwrap().min_determinant() as f64;
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    assert!(sim.plan.to_string().contains("kernel gradient correction"));
+    sim.run_recorded(&ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+    });
+    let gpu_sorted = sim.read_sorted(&ctx).unwrap();
+    let gpu_correction = sim.read_gradient_correction(&ctx).unwrap().unwrap();
+    let samples = boundary_samples(&scene, sim.grid).unwrap();
+    let mut reference = reference_for(&sim, &particles).with_boundary(&samples.samples);
+    reference.sort();
+    // The GPU's densities, so both weigh the neighbours alike.
+    reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
+    reference.gradient_correction();
+    let (mut corrected, mut worst) = (0, 0.0f64);
+    for (i, (g, l)) in gpu_correction.iter().zip(&reference.correction).enumerate() {
+        let g = glam::DMat3::from_cols(
+            Vec3::from_slice(&g[0][..3]).as_dvec3(),
+            Vec3::from_slice(&g[1][..3]).as_dvec3(),
+            Vec3::from_slice(&g[2][..3]).as_dvec3(),
+        );
+        let identity = *l == glam::DMat3::IDENTITY;
+        corrected += !identity as usize;
+        // det M = 1 / det L at the threshold may fall either side in f32: the one side that
+        // inverted must then be at the threshold.
+        if identity != (g == glam::DMat3::IDENTITY) {
+            let inverted = if identity { g } else { *l };
+            let det_m = 1.0 / inverted.determinant();
+            assert!(
+                (det_m - min_det).abs() < 1e-4 * min_det,
+                "seed {seed}: {} corrected on one side only (det M {det_m})",
+                gpu_sorted[i].id
+            );
+            continue;
+        }
+        let size = l.abs().to_cols_array().into_iter().fold(0.0, f64::max);
+        let err = (g - *l)
+            .abs()
+            .to_cols_array()
+            .into_iter()
+            .fold(0.0, f64::max)
+            / size;
+        assert!(
+            err < 1e-4,
+            "seed {seed}: L of {}: GPU {g} reference {l} ({err:e})",
+            gpu_sorted[i].id
+        );
+        worst = worst.max(err);
+    }
+    println!(
+        "{method}: {corrected} of {} particles corrected; worst matrix entry error {worst:.2e} of its largest",
+        gpu_sorted.len()
+    );
+    assert!(
+        corrected > gpu_sorted.len() / 4 && corrected < gpu_sorted.len(),
+        "the threshold should leave some particles uncorrected and correct many: {corrected}"
+    );
+
+    sim.run_recorded(&ctx, |e| sim.record_forces(e));
+    let gpu_accel = sim.read_acceleration(&ctx).unwrap();
+    reference.forces();
+    assert_accelerations_match(
+        &gpu_accel,
+        &gpu_sorted,
+        &reference,
+        seed,
+        &format!("{method} gradient correction"),
+    );
+    // The correction changes the forces: the plain gradient's are not these.
+    let mut plain = reference_for(&sim, &particles).with_boundary(&samples.samples);
+    plain.spec.gradient_correction = 0;
+    plain.sort();
+    plain.sorted = reference.sorted.clone();
+    plain.forces();
+    let changed = plain
+        .acceleration
+        .iter()
+        .zip(&reference.acceleration)
+        .filter(|(a, b)| (**a - **b).length() > 1e-3 * b.length().max(1e-9))
+        .count();
+    assert!(
+        changed > gpu_sorted.len() / 4,
+        "{method}: only {changed} accelerations changed"
+    );
+}

@@ -120,14 +120,17 @@ impl ReferenceSolver {
                 let pi = &self.sorted[i];
                 let (mut gf_sum, mut gd_sum, mut pairs) = (DVec3::ZERO, DVec3::ZERO, 0.0);
                 for (j, r, r2) in self.pairs(i) {
-                    let gf = m * self.grad_force(r, r2.sqrt(), pi.id, self.sorted[j].id);
+                    let g = self.grad_force(r, r2.sqrt(), pi.id, self.sorted[j].id);
                     let gd = m * self.grad_density(r, r2);
-                    gf_sum += gf;
+                    gf_sum += m * self.corrected_pair(i, j, g);
                     gd_sum += gd;
-                    pairs += gf.dot(gd);
+                    // kappa_i moves j along the gradient j's sum gives the pair.
+                    pairs += (m * self.corrected_pair(j, i, g)).dot(gd);
                 }
                 let walls = self.static_gradients(pi.position);
-                let denominator = (gf_sum + walls.force).dot(gd_sum + walls.density) + pairs;
+                let denominator = (gf_sum + self.corrected_own(i, walls.force))
+                    .dot(gd_sum + walls.density)
+                    + pairs;
                 if denominator > 1e-6 * one {
                     pi.density / denominator
                 } else {
@@ -255,10 +258,12 @@ impl ReferenceSolver {
                 for (j, r, r2) in self.pairs(i) {
                     let pj = &self.sorted[j];
                     let kj = self.kappa[j] / pj.density;
-                    push += m * (ki + kj) * self.grad_force(r, r2.sqrt(), pi.id, pj.id);
+                    push += m
+                        * (ki + kj)
+                        * self.corrected_pair(i, j, self.grad_force(r, r2.sqrt(), pi.id, pj.id));
                 }
                 if ki != 0.0 {
-                    push += ki * self.static_gradients(pi.position).force;
+                    push += ki * self.corrected_own(i, self.static_gradients(pi.position).force);
                 }
                 push
             })
@@ -347,6 +352,7 @@ impl ReferenceSolver {
     pub fn dfsph_step(&mut self) -> StepRecord {
         self.sort();
         self.density();
+        self.gradient_correction();
         self.dfsph_factor();
         self.last_step = StepRecord::default();
         if self.spec.divergence_solve {

@@ -10,7 +10,7 @@
 pub mod dfsph;
 pub mod neighbours;
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 use crate::sim::params::{Particle, SimParams, Specialisation};
 
@@ -59,6 +59,8 @@ pub struct ReferenceSolver {
     pub boundary: Vec<(DVec3, f64)>,
     /// Surface normals of the sorted particles (surface tension only).
     pub normals: Vec<DVec3>,
+    /// `[gradient_correction]`: the correction matrix L_i of each sorted particle.
+    pub correction: Vec<DMat3>,
     /// For each sorted particle, the sum of the magnitudes of its acceleration terms, each
     /// weighted by its conditioning 1 + 2h / (h - r) (a position's round-off is amplified by the
     /// kernel's (h - r) factors near the cut-off): the scale against which float32 round-off in
@@ -87,6 +89,7 @@ impl ReferenceSolver {
             acceleration_scale: vec![],
             boundary: vec![],
             normals: vec![],
+            correction: vec![],
             dfsph: None,
             factor: vec![],
             kappa: vec![],
@@ -122,6 +125,74 @@ impl ReferenceSolver {
             .collect();
     }
 
+    /// Twin of gradient_correction.wgsl: L_i = M_i^-1 with
+    /// M_i = sum_j V_j |W'(r)| / r r r^T over fluid neighbours (V_j = m / rho_j) and boundary
+    /// samples (V_b = psi_b / rho0), the identity where det M_i < min_determinant. Without
+    /// `[gradient_correction]`, nothing (the pressure passes use the plain gradient).
+    pub fn gradient_correction(&mut self) {
+        if self.spec.gradient_correction == 0 {
+            self.correction.clear();
+            return;
+        }
+        let h = self.h();
+        let mass = self.params.mass as f64;
+        let rho0 = self.params.rest_density as f64;
+        let spiky = self.params.spiky_grad_coef as f64;
+        let min_det = self.params.correction_min_determinant as f64;
+        let term = |r: DVec3, volume: f64| -> DMat3 {
+            let dist = r.length();
+            let w = volume * spiky * (h - dist).powi(2) / dist;
+            DMat3::from_cols(w * r.x * r, w * r.y * r, w * r.z * r)
+        };
+        let in_support = |r2: f64| r2 < h * h && r2 >= 1e-12 * h * h;
+        self.correction = (0..self.sorted.len())
+            .map(|i| {
+                let xi = self.sorted[i].position;
+                let mut m = DMat3::ZERO;
+                for &(b, psi) in &self.boundary {
+                    let r = xi - b;
+                    if in_support(r.length_squared()) {
+                        m += term(r, psi / rho0);
+                    }
+                }
+                for j in self.candidates(xi) {
+                    let r = xi - self.sorted[j].position;
+                    if j != i && in_support(r.length_squared()) {
+                        m += term(r, mass / self.sorted[j].density);
+                    }
+                }
+                let det = m.determinant();
+                if det >= min_det {
+                    m.inverse()
+                } else {
+                    DMat3::IDENTITY
+                }
+            })
+            .collect();
+    }
+
+    /// The gradient particle i's pressure sum uses for the pair (i, j)
+    /// (gradient_correction_binding.wgsl): L_i g (`particle`), (L_i + L_j) / 2 g (`symmetric`),
+    /// or g without the correction.
+    pub fn corrected_pair(&self, i: usize, j: usize, g: DVec3) -> DVec3 {
+        if self.correction.is_empty() {
+            return g;
+        }
+        if self.spec.gradient_correction == 2 {
+            0.5 * ((self.correction[i] + self.correction[j]) * g)
+        } else {
+            self.correction[i] * g
+        }
+    }
+
+    /// A pressure gradient against the boundary samples, L_i g, or g without the correction.
+    pub fn corrected_own(&self, i: usize, g: DVec3) -> DVec3 {
+        if self.correction.is_empty() {
+            return g;
+        }
+        self.correction[i] * g
+    }
+
     /// Twin of `cohesion_kernel` in surface_tension.wgsl (Akinci 2013).
     fn cohesion_kernel(&self, r: f64) -> f64 {
         let h = self.h();
@@ -153,7 +224,8 @@ impl ReferenceSolver {
 
     /// Akinci's pressure force and the boundary friction on a particle, with the magnitude of
     /// each term for the error scale.
-    fn boundary_acceleration(&self, p: &RefParticle) -> (DVec3, f64) {
+    fn boundary_acceleration(&self, i: usize) -> (DVec3, f64) {
+        let p = &self.sorted[i];
         let h = self.h();
         // DFSPH: the solves push against the boundary; here only friction.
         let pressure = if self.spec.pressure_form == 2 {
@@ -165,7 +237,8 @@ impl ReferenceSolver {
         let lap = crate::sim::params::visc_laplacian_coef(h);
         let rho0 = self.params.rest_density as f64;
         let friction = self.params.boundary_friction as f64;
-        let mut a = DVec3::ZERO;
+        let mut a_pressure = DVec3::ZERO;
+        let mut a_friction = DVec3::ZERO;
         let mut magnitude = 0.0;
         for &(b, psi) in &self.boundary {
             let r = p.position - b;
@@ -176,10 +249,11 @@ impl ReferenceSolver {
             let ap =
                 psi * pressure / (p.density * p.density) * spiky * (h - dist).powi(2) * r / dist;
             let af = friction * psi / rho0 * (-p.velocity) * lap * (h - dist) / p.density;
-            a += ap + af;
+            a_pressure += ap;
+            a_friction += af;
             magnitude += (ap.length() + af.length()) * (1.0 + 2.0 * h / (h - dist));
         }
-        (a, magnitude)
+        (self.corrected_own(i, a_pressure) + a_friction, magnitude)
     }
 
     /// The cell of a position, in f32 exactly as `cell_coord` / `cell_index` in common.wgsl.
@@ -372,7 +446,7 @@ impl ReferenceSolver {
                 } else {
                     m_over_rho * 0.5 * (pi.pressure + pj.pressure)
                 };
-                let fp = weight * spiky * (h - dist).powi(2) * dir;
+                let fp = weight * self.corrected_pair(i, j, spiky * (h - dist).powi(2) * dir);
                 let rho_mean = 0.5 * (pi.density + pj.density);
                 // Each viscous term as an acceleration, as `total_acceleration` in forces.wgsl.
                 let av = match self.spec.viscosity {
@@ -413,7 +487,7 @@ impl ReferenceSolver {
                 magnitude +=
                     (fp.length() / pi.density + av.length() + tension.length()) * conditioning;
             }
-            let (boundary, boundary_magnitude) = self.boundary_acceleration(pi);
+            let (boundary, boundary_magnitude) = self.boundary_acceleration(i);
             acceleration.push(pressure / pi.density + viscous + boundary);
             scale.push(magnitude + boundary_magnitude);
         }
@@ -477,6 +551,7 @@ impl ReferenceSolver {
         }
         self.sort();
         self.density();
+        self.gradient_correction();
         self.forces();
         self.integrate();
     }

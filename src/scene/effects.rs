@@ -293,6 +293,54 @@ pub struct Damping {
     pub until: f32,
 }
 
+/// `[gradient_correction]` (optional): a kernel gradient correction of the pressure terms.
+/// The uncorrected spiky gradient of a particle arrangement underestimates a linear pressure
+/// field's gradient (by 7% on the rest lattice), so a fluid at rest carries its weight with a
+/// pressure that grows faster than rho0 g depth; the correction makes the gradient exact for a
+/// linear field wherever the neighbourhood has full support.
+/// Both methods use Bonet & Lok 1999's matrix L_i = (sum_j V_j grad W_ij (x) (x_j - x_i))^-1
+/// over fluid and boundary neighbours, and L_i grad W_ib against boundary particles; a particle
+/// whose matrix is near singular (few or one-sided neighbours: its determinant under
+/// `min_determinant`) keeps the plain gradient.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case")]
+pub enum GradientCorrection {
+    /// L_i grad W_ij in particle i's pressure sum (as Bonet & Lok, and DualSPHysics's kernel
+    /// gradient correction): a pair's forces are no longer equal and opposite, so momentum is
+    /// not conserved exactly.
+    Particle(GradientCorrectionParams),
+    /// (L_i + L_j) / 2 grad W_ij for both particles of a pair: momentum is conserved.
+    Symmetric(GradientCorrectionParams),
+}
+
+fn default_min_determinant() -> f32 {
+    0.3
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GradientCorrectionParams {
+    /// det(sum_j V_j grad W_ij (x) (x_j - x_i)) below which a particle is left uncorrected;
+    /// default 0.3 (the rest lattice's is 0.80, a particle on a flat free surface about 0.4).
+    #[serde(default = "default_min_determinant")]
+    pub min_determinant: f32,
+}
+
+impl GradientCorrection {
+    pub fn method(&self) -> &'static str {
+        match self {
+            GradientCorrection::Particle(_) => "particle",
+            GradientCorrection::Symmetric(_) => "symmetric",
+        }
+    }
+
+    pub fn min_determinant(&self) -> f32 {
+        match self {
+            GradientCorrection::Particle(s) | GradientCorrection::Symmetric(s) => s.min_determinant,
+        }
+    }
+}
+
 /// `[boundary]`: how the domain box holds the fluid (required).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(tag = "method", rename_all = "snake_case")]
@@ -372,6 +420,7 @@ pub struct Effects {
     pub surface_tension: Option<SurfaceTension>,
     pub gravity: Option<Gravity>,
     pub damping: Option<Damping>,
+    pub gradient_correction: Option<GradientCorrection>,
     pub boundary: BoundaryMethod,
 }
 

@@ -13,9 +13,9 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 pub use effects::{
     AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, BoundarySampling, Damping,
-    DfsphParams, Effects, EquationOfStateParams, Gravity, ImpulseBoundary, MullerViscosity,
-    ParticleBoundary, PressureForce, PressureModel, SurfaceTension, TaitParams, Viscosity,
-    XsphViscosity,
+    DfsphParams, Effects, EquationOfStateParams, GradientCorrection, GradientCorrectionParams,
+    Gravity, ImpulseBoundary, MullerViscosity, ParticleBoundary, PressureForce, PressureModel,
+    SurfaceTension, TaitParams, Viscosity, XsphViscosity,
 };
 
 /// The bundled default scene, so `wgsph run` works from any folder.
@@ -40,6 +40,7 @@ struct RawScene {
     surface_tension: Option<toml::Value>,
     gravity: Option<toml::Value>,
     damping: Option<toml::Value>,
+    gradient_correction: Option<toml::Value>,
     boundary: Option<toml::Value>,
     time: RawTime,
     camera: RawCamera,
@@ -505,6 +506,20 @@ impl Validator<'_> {
             self.non_negative("damping.rate", d.rate)?;
             self.non_negative("damping.until", d.until)?;
         }
+        let gradient_correction: Option<GradientCorrection> = match raw.gradient_correction.clone()
+        {
+            Some(v) => Some(self.effect("gradient_correction", v, "particle, symmetric")?),
+            None => None,
+        };
+        if let Some(c) = gradient_correction {
+            let d = c.min_determinant();
+            if !(d > 0.0 && d < 1.0) {
+                return Err(self.invalid(
+                    "gradient_correction.min_determinant",
+                    format!("must be between 0 and 1 (exclusive), got {d}"),
+                ));
+            }
+        }
         let boundary: BoundaryMethod =
             match raw.boundary.clone() {
                 Some(v) => self.effect("boundary", v, "impulse, particles")?,
@@ -538,6 +553,7 @@ impl Validator<'_> {
             surface_tension,
             gravity,
             damping,
+            gradient_correction,
             boundary,
         })
     }

@@ -31,6 +31,9 @@ pub struct SimData {
     pub adaptive: Option<AdaptiveBuffers>,
     /// Surface normals, when the scene has surface tension.
     pub normals: Option<wgpu::Buffer>,
+    /// `[gradient_correction]`: each sorted particle's correction matrix L_i (a WGSL
+    /// mat3x3<f32>: three columns of 16 bytes).
+    pub correction: Option<wgpu::Buffer>,
     /// Obstacle boxes (min, max as vec4 pairs) for the integrate guard, when the scene has any.
     pub obstacles: Option<wgpu::Buffer>,
     /// The DFSPH solver's buffers, when the scene's pressure model is DFSPH.
@@ -201,6 +204,14 @@ impl SimData {
                     device,
                     "surface normals",
                     size("surface normals"),
+                    U::empty(),
+                )
+            }),
+            correction: (plan.specialisation.gradient_correction != 0).then(|| {
+                storage(
+                    device,
+                    "gradient correction",
+                    size("gradient correction"),
                     U::empty(),
                 )
             }),

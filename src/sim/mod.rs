@@ -20,9 +20,10 @@ use passes::dfsph_check::CheckStage;
 use passes::{
     density::Density, dfsph_check::DfsphCheck as DfsphCheckPass, dfsph_correct::DfsphCorrect,
     dfsph_factor::DfsphFactor, dfsph_predict::DfsphPredict, dfsph_source::DfsphSource,
-    dfsph_warm_start::DfsphWarmStart, forces::Forces, grid_count::GridCount, integrate::Integrate,
-    reorder::Reorder, scan::Scan, sort_cells::SortCells, step_stats::StepStats,
-    surface_normals::SurfaceNormals, time_step::TimeStep, watchdog::Watchdog,
+    dfsph_warm_start::DfsphWarmStart, forces::Forces, gradient_correction::GradientCorrection,
+    grid_count::GridCount, integrate::Integrate, reorder::Reorder, scan::Scan,
+    sort_cells::SortCells, step_stats::StepStats, surface_normals::SurfaceNormals,
+    time_step::TimeStep, watchdog::Watchdog,
 };
 use plan::{BoundaryInfo, PassKind, Plan};
 
@@ -117,6 +118,7 @@ pub struct Simulation {
     reorder: Reorder,
     sort_cells: SortCells,
     density: Density,
+    gradient_correction: Option<GradientCorrection>,
     surface_normals: Option<SurfaceNormals>,
     forces: Forces,
     step_stats: Option<StepStats>,
@@ -264,6 +266,7 @@ impl Simulation {
             reorder: Reorder::new(device, &data),
             sort_cells: SortCells::new(device, &data),
             density: Density::new(device, &data, spec, options.search),
+            gradient_correction: GradientCorrection::new(device, &data, spec),
             surface_normals: SurfaceNormals::new(device, &data),
             forces: Forces::new(device, &data, spec, options.search),
             step_stats: StepStats::new(device, &data),
@@ -540,6 +543,11 @@ impl Simulation {
                 self.data.particles.size(),
             ),
             PassKind::Density => self.density.record(encoder, n),
+            PassKind::GradientCorrection => {
+                if let Some(p) = &self.gradient_correction {
+                    p.record(encoder, n)
+                }
+            }
             PassKind::SurfaceNormals => {
                 if let Some(p) = &self.surface_normals {
                     p.record(encoder, n)
@@ -744,8 +752,12 @@ impl Simulation {
         });
     }
 
+    /// Density, followed by the gradient correction matrices the pressure passes read when the
+    /// scene corrects.
     pub fn record_density(&self, encoder: &mut wgpu::CommandEncoder) {
-        self.record_pass(encoder, PassKind::Density);
+        self.record_planned(encoder, |k| {
+            matches!(k, PassKind::Density | PassKind::GradientCorrection)
+        });
     }
 
     /// The forces pass, preceded by the surface normals it reads when the scene has surface
@@ -924,6 +936,18 @@ impl Simulation {
     /// Surface normals of the sorted particles (surface tension only).
     pub fn read_normals(&self, ctx: &GpuContext) -> Result<Option<Vec<[f32; 4]>>> {
         match &self.data.normals {
+            Some(b) => Ok(Some(truncate(
+                read_buffer_as(&ctx.device, &ctx.queue, b)?,
+                self.particle_count(),
+            ))),
+            None => Ok(None),
+        }
+    }
+
+    /// `[gradient_correction]`: the correction matrix L_i of each sorted particle from the last
+    /// gradient_correction pass, as three columns (the fourth entry of each is padding).
+    pub fn read_gradient_correction(&self, ctx: &GpuContext) -> Result<Option<Vec<[[f32; 4]; 3]>>> {
+        match &self.data.correction {
             Some(b) => Ok(Some(truncate(
                 read_buffer_as(&ctx.device, &ctx.queue, b)?,
                 self.particle_count(),

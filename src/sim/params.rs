@@ -126,7 +126,9 @@ pub struct SimParams {
     pub damping_rate: f32,
     /// Grid cells per kernel radius (1 or 2): how many cells out the neighbour search reaches.
     pub cell_reach: u32,
-    pub _pad: u32,
+    /// `[gradient_correction]`: below this determinant a particle keeps the plain gradient (0
+    /// without the correction).
+    pub correction_min_determinant: f32,
 }
 
 /// Kernel normalisations (Müller et al. 2003).
@@ -168,6 +170,10 @@ pub struct Specialisation {
     pub dfsph: bool,
     /// DFSPH with its divergence-free solve.
     pub divergence_solve: bool,
+    /// `[gradient_correction]`: 0 none; 1 `particle`, 2 `symmetric` (the gradient_correction
+    /// pass after density, and forces and the DFSPH passes composed with
+    /// gradient_correction_binding.wgsl).
+    pub gradient_correction: u32,
 }
 
 impl Specialisation {
@@ -198,6 +204,11 @@ impl Specialisation {
             damping: effects.damping.is_some(),
             dfsph: effects.pressure.dfsph().is_some(),
             divergence_solve: effects.pressure.dfsph().is_some_and(|d| d.divergence_solve),
+            gradient_correction: match effects.gradient_correction {
+                None => 0,
+                Some(crate::scene::GradientCorrection::Particle(_)) => 1,
+                Some(crate::scene::GradientCorrection::Symmetric(_)) => 2,
+            },
         }
     }
 }
@@ -278,7 +289,10 @@ impl SimParams {
                 _ => 0.0,
             },
             cell_reach: grid.cells_per_kernel_radius,
-            _pad: 0,
+            correction_min_determinant: effects
+                .gradient_correction
+                .map(|c| c.min_determinant())
+                .unwrap_or(0.0),
         }
     }
 }

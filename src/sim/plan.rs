@@ -26,6 +26,8 @@ pub enum PassKind {
     /// The all-pairs ablation has no sort: the state is copied as it is.
     CopyUnsorted,
     Density,
+    /// `[gradient_correction]`: the correction matrices after density.
+    GradientCorrection,
     SurfaceNormals,
     Forces,
     StepStats,
@@ -51,6 +53,7 @@ impl PassKind {
             PassKind::SortCells => "sort_cells",
             PassKind::CopyUnsorted => "copy",
             PassKind::Density => "density",
+            PassKind::GradientCorrection => "gradient_correction",
             PassKind::SurfaceNormals => "surface_normals",
             PassKind::Forces => "forces",
             PassKind::StepStats => "step_stats",
@@ -276,6 +279,17 @@ impl Plan {
             }
         }
         passes.push(pass(PassKind::Density, "per particle", density));
+        if let Some(c) = effects.gradient_correction {
+            passes.push(pass(
+                PassKind::GradientCorrection,
+                "per particle",
+                vec![format!(
+                    "kernel gradient correction: {} (L_i = (sum V_j grad W_ij x (x_j - x_i))^-1 over fluid and boundary, identity where det < {}), applied to every pressure gradient",
+                    c.method(),
+                    c.min_determinant()
+                )],
+            ));
+        }
         let solve_description = |solve: Solve, d: &crate::scene::DfsphParams| {
             let (what, residual, tolerance) = match solve {
                 Solve::Divergence => (
@@ -405,6 +419,12 @@ impl Plan {
             buffers.push(BufferSpec {
                 name: "obstacles",
                 bytes: scene.obstacles.len() as u64 * 32,
+            });
+        }
+        if effects.gradient_correction.is_some() {
+            buffers.push(BufferSpec {
+                name: "gradient correction",
+                bytes: n * 48,
             });
         }
         if effects.surface_tension.is_some() {

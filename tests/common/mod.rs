@@ -120,3 +120,9 @@ pub fn wgsph(args: &[&str]) -> std::process::Output {
         .output()
         .expect("run wgsph")
 }
+
+/// `[gradient_correction]` with `method` (`particle` or `symmetric`) and its default threshold.
+#[allow(dead_code)]
+pub fn gradient_correction(method: &str) -> wgsph::scene::GradientCorrection {
+    toml::from_str(&format!("method = \"{method}\"")).expect("a gradient correction method")
+}

@@ -4,7 +4,9 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{dfsph_constants, dfsph_shader, neighbour_bindings, PerSolve};
+use crate::sim::passes::{
+    correction_binding, dfsph_constants, dfsph_shader, neighbour_bindings, PerSolve,
+};
 
 pub struct DfsphCorrect {
     passes: PerSolve,
@@ -17,6 +19,7 @@ impl DfsphCorrect {
         let make = |solve| {
             let mut entries = neighbour_bindings(data, StorageReadWrite);
             entries.push((11, StorageRead, &dfsph.kappa));
+            entries.extend(correction_binding(data));
             if let Some(a) = &data.adaptive {
                 entries.push((4, StorageRead, &a.clock));
             }

@@ -4,7 +4,7 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{dfsph_constants, dfsph_shader, neighbour_bindings};
+use crate::sim::passes::{correction_binding, dfsph_constants, dfsph_shader, neighbour_bindings};
 
 pub struct DfsphFactor {
     pass: BoundKernel,
@@ -16,6 +16,7 @@ impl DfsphFactor {
         let dfsph = data.dfsph.as_ref()?;
         let mut entries = neighbour_bindings(data, StorageRead);
         entries.push((10, StorageReadWrite, &dfsph.factor));
+        entries.extend(correction_binding(data));
         let pass = BoundKernel::new(
             device,
             "dfsph_factor",

@@ -4,7 +4,7 @@
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{forces_source, neighbour_bindings};
+use crate::sim::passes::{correction_binding, forces_source, neighbour_bindings};
 use crate::sim::NeighbourSearch;
 
 pub struct Forces {
@@ -24,14 +24,11 @@ impl Forces {
         if let Some(normals) = &data.normals {
             entries.push((9, StorageRead, normals));
         }
+        entries.extend(correction_binding(data));
         let pass = BoundKernel::new(
             device,
             "forces",
-            &forces_source(
-                include_str!("../../../shaders/forces.wgsl"),
-                spec.boundary_particles,
-                spec.surface_tension,
-            ),
+            &forces_source(include_str!("../../../shaders/forces.wgsl"), spec),
             &entries,
             &[
                 ("ALL_PAIRS", search.all_pairs_constant()),

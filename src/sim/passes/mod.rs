@@ -9,6 +9,7 @@ pub mod dfsph_predict;
 pub mod dfsph_source;
 pub mod dfsph_warm_start;
 pub mod forces;
+pub mod gradient_correction;
 pub mod grid_count;
 pub mod integrate;
 pub mod reorder;
@@ -53,15 +54,42 @@ pub(crate) fn boundary_source(pass: &str, boundary_particles: bool) -> String {
     format!("{COMMON_WGSL}\n{NEIGHBOURS_WGSL}\n{boundary}\n{pass}")
 }
 
+/// The corrected pressure gradient of a pass that applies pressure: the correction matrices
+/// (binding 13) with `[gradient_correction]` (`Specialisation::gradient_correction`),
+/// otherwise the plain gradient.
+pub(crate) fn correction_wgsl(gradient_correction: u32) -> String {
+    match gradient_correction {
+        0 => include_str!("../../../shaders/gradient_correction_none.wgsl").to_string(),
+        form => format!(
+            "const SYMMETRIC_CORRECTION: bool = {};\n{}",
+            form == 2,
+            include_str!("../../../shaders/gradient_correction_binding.wgsl")
+        ),
+    }
+}
+
+/// The gradient correction matrices (binding 13), when the scene corrects.
+pub(crate) fn correction_binding(
+    data: &crate::sim::data::SimData,
+) -> Option<(u32, crate::gpu::Binding, &wgpu::Buffer)> {
+    data.correction
+        .as_ref()
+        .map(|c| (13, crate::gpu::Binding::StorageRead, c))
+}
+
 /// The forces pass's source: as `boundary_source`, plus the surface tension pair term (or one
-/// that adds nothing).
-pub(crate) fn forces_source(pass: &str, boundary_particles: bool, surface_tension: bool) -> String {
-    let tension = if surface_tension {
+/// that adds nothing) and the pressure gradient's correction (or none).
+pub(crate) fn forces_source(pass: &str, spec: crate::sim::params::Specialisation) -> String {
+    let tension = if spec.surface_tension {
         include_str!("../../../shaders/surface_tension.wgsl")
     } else {
         include_str!("../../../shaders/surface_tension_none.wgsl")
     };
-    format!("{tension}\n{}", boundary_source(pass, boundary_particles))
+    format!(
+        "{tension}\n{}\n{}",
+        correction_wgsl(spec.gradient_correction),
+        boundary_source(pass, spec.boundary_particles)
+    )
 }
 
 /// The boundary particles' bindings (6: cell start, 7: cell count, 8: samples), when present.
@@ -109,8 +137,9 @@ pub(crate) fn clock_wgsl(adaptive: bool) -> &'static str {
 /// solver's shared code (dfsph_common.wgsl), then the pass.
 pub(crate) fn dfsph_shader(pass: &str, spec: crate::sim::params::Specialisation) -> String {
     format!(
-        "{}\n{}\n{}",
+        "{}\n{}\n{}\n{}",
         clock_wgsl(spec.adaptive),
+        correction_wgsl(spec.gradient_correction),
         include_str!("../../../shaders/dfsph_common.wgsl"),
         boundary_source(pass, spec.boundary_particles)
     )

@@ -1,0 +1,35 @@
+//! `[gradient_correction]`: each sorted particle's kernel gradient correction matrix, after
+//! density (it weighs the neighbours by m / rho_j) and before the passes that apply pressure.
+
+use crate::gpu::{Binding, BoundKernel};
+use crate::sim::data::SimData;
+use crate::sim::params::Specialisation;
+use crate::sim::passes::{boundary_source, neighbour_bindings};
+
+pub struct GradientCorrection {
+    pass: BoundKernel,
+}
+
+impl GradientCorrection {
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
+        use Binding::*;
+        let correction = data.correction.as_ref()?;
+        let mut entries = neighbour_bindings(data, StorageRead);
+        entries.push((13, StorageReadWrite, correction));
+        let pass = BoundKernel::new(
+            device,
+            "gradient_correction",
+            &boundary_source(
+                include_str!("../../../shaders/gradient_correction.wgsl"),
+                spec.boundary_particles,
+            ),
+            &entries,
+            &[],
+        );
+        Some(Self { pass })
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
+        self.pass.dispatch(encoder, particles);
+    }
+}
