@@ -149,20 +149,28 @@ fn check_table(ctx: &GpuContext, name: &str, steps: u32, small_cap: Option<u32>)
 }
 
 /// WCSPH (scenes/hydrostatic_tank.toml), DFSPH (scenes/hydrostatic_tank_dfsph.toml) and
-/// compliant DFSPH (scenes/hydrostatic_tank_dfsph_compliant.toml) for `span` simulated seconds
-/// each, in this process.
+/// compliant DFSPH (scenes/hydrostatic_tank_dfsph_compliant.toml, also with
+/// `[gradient_correction] method = "particle"`) for `span` simulated seconds each, in this
+/// process.
 fn side_by_side(ctx: &GpuContext, span: f64) -> String {
     let mut out = format!(
         "\nWCSPH and DFSPH, the hydrostatic tank, {span} s simulated each (frames of 0.05 s), on {}\n\n| solver | steps | mean dt (s) | mean iterations per step (divergence + density) | interior max abs(rho/rho0 - 1) | largest speed (m/s) | wall s per simulated s |\n|---|---|---|---|---|---|---|\n",
         ctx.adapter_summary()
     );
-    for name in [
-        "scenes/hydrostatic_tank.toml",
-        "scenes/hydrostatic_tank_dfsph.toml",
-        "scenes/hydrostatic_tank_dfsph_compliant.toml",
+    for (name, correction) in [
+        ("scenes/hydrostatic_tank.toml", None),
+        ("scenes/hydrostatic_tank_dfsph.toml", None),
+        ("scenes/hydrostatic_tank_dfsph_compliant.toml", None),
+        (
+            "scenes/hydrostatic_tank_dfsph_compliant.toml",
+            Some("particle"),
+        ),
     ] {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
-        let scene = Scene::load(&path).expect("a bundled scene");
+        let mut scene = Scene::load(&path).expect("a bundled scene");
+        scene.effects.gradient_correction = correction.map(|method| {
+            toml::from_str(&format!("method = \"{method}\"")).expect("a correction method")
+        });
         let mut sim = Simulation::new(ctx, &scene, SimOptions::default()).unwrap();
         sim.prime(ctx);
         ctx.wait_idle();
@@ -187,7 +195,7 @@ fn side_by_side(ctx: &GpuContext, span: f64) -> String {
         let particles = sim.read_particles(ctx).unwrap();
         let state = wgsph::validation::HydrostaticState::measure(&scene, &particles);
         let steps = sim.steps_done();
-        let solver = match scene
+        let mut solver = match scene
             .effects
             .pressure
             .dfsph()
@@ -196,6 +204,9 @@ fn side_by_side(ctx: &GpuContext, span: f64) -> String {
             Some(c) => format!("dfsph, compliant (c = {c} m/s)"),
             None => scene.effects.pressure.method().to_string(),
         };
+        if let Some(c) = scene.effects.gradient_correction {
+            solver.push_str(&format!(", {} gradient correction", c.method()));
+        }
         out.push_str(&format!(
             "| {solver} | {steps} | {:.2e} | {} | {:.4} | {:.3} | {:.1}{} |\n",
             sim.simulated_time() / steps.max(1) as f64,

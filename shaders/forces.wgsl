@@ -42,9 +42,11 @@ fn add_pair(sum: ptr<function, ForceSum>, i: u32, pi: Particle, j: u32) {
     } else if (PRESSURE_FORM == 1u) {
         let weight = params.mass
             * (pi.pressure / pi.density + pi.density * pj.pressure / (pj.density * pj.density));
-        (*sum).pressure += weight * corrected_pair(i, j, spiky_grad_magnitude(dist) * dir);
+        // The whole term is corrected (it is linear in the gradient), so that without a
+        // correction the sum is rounded exactly as it always was.
+        (*sum).pressure += corrected_pair(i, j, weight * spiky_grad_magnitude(dist) * dir);
     } else {
-        (*sum).pressure += m_over_rho * 0.5 * (pi.pressure + pj.pressure) * corrected_pair(i, j, spiky_grad_magnitude(dist) * dir);
+        (*sum).pressure += corrected_pair(i, j, m_over_rho * 0.5 * (pi.pressure + pj.pressure) * spiky_grad_magnitude(dist) * dir);
     }
     if (VISCOSITY == 1u) {
         (*sum).viscous += m_over_rho * (pj.velocity - pi.velocity) * visc_laplacian(dist);
@@ -107,8 +109,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     }
     let walls = boundary_acceleration(pi.position, pi.velocity, pi.density, select(pi.pressure, 0.0, PRESSURE_FORM == 2u));
     let a = total_acceleration(sum, pi.density)
-        + corrected_own(i, walls.pressure)
-        + walls.friction
+        + (corrected_own(i, walls.pressure) + walls.friction)
         + sum.direct;
     acceleration[i] = vec4<f32>(a, 0.0);
 }

@@ -295,7 +295,7 @@ pub struct Damping {
 
 /// `[gradient_correction]` (optional): a kernel gradient correction of the pressure terms.
 /// The uncorrected spiky gradient of a particle arrangement underestimates a linear pressure
-/// field's gradient (by 7% on the rest lattice), so a fluid at rest carries its weight with a
+/// field's gradient (by 5% on the rest lattice with h = 2 spacings, 7% in the settled tank), so a fluid at rest carries its weight with a
 /// pressure that grows faster than rho0 g depth; the correction makes the gradient exact for a
 /// linear field wherever the neighbourhood has full support.
 /// Both methods use Bonet & Lok 1999's matrix L_i = (sum_j V_j grad W_ij (x) (x_j - x_i))^-1
@@ -321,7 +321,8 @@ fn default_min_determinant() -> f32 {
 #[serde(deny_unknown_fields)]
 pub struct GradientCorrectionParams {
     /// det(sum_j V_j grad W_ij (x) (x_j - x_i)) below which a particle is left uncorrected;
-    /// default 0.3 (the rest lattice's is 0.80, a particle on a flat free surface about 0.4).
+    /// default 0.3 (with h = 2 spacings the rest lattice's is 0.85 inside, 0.42-0.53 in its
+    /// top layer).
     #[serde(default = "default_min_determinant")]
     pub min_determinant: f32,
 }
