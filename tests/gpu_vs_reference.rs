@@ -68,6 +68,15 @@ fn assert_accelerations_match(
     println!("{label}: worst acceleration error {worst:.2e} of the term-magnitude scale");
 }
 
+/// Akinci's one layer of samples on each wall, with friction, for the boundary comparisons.
+fn akinci_walls_with_friction() -> wgsph::scene::BoundaryMethod {
+    wgsph::scene::BoundaryMethod::Particles(wgsph::scene::ParticleBoundary {
+        friction: 0.3,
+        volume_scale: None,
+        sampling: Default::default(),
+    })
+}
+
 fn seed() -> u64 {
     let seed = Rng::seed_from_env();
     println!("seed {seed} (rerun with WGSPH_SEED={seed})");
@@ -347,16 +356,11 @@ fn short_run_trajectories_agree_with_the_reference() {
 /// against the reference, which sums over every sample naively.
 #[test]
 fn boundary_particles_match_the_reference() {
-    use wgsph::scene::{BoundaryMethod, ParticleBoundary};
     use wgsph::sim::boundary::boundary_samples;
     let ctx = gpu();
     let seed = seed();
     let (mut scene, particles) = random_scene_and_particles(seed);
-    scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
-        friction: 0.3,
-        volume_scale: None,
-        sampling: Default::default(),
-    });
+    scene.effects.boundary = akinci_walls_with_friction();
     let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
     sim.run_recorded(&ctx, |e| {
         sim.record_sort(e);
@@ -447,7 +451,6 @@ fn gradient_correction_matches_the_reference() {
 }
 
 fn correction_matches_the_reference(method: &str) {
-    use wgsph::scene::{BoundaryMethod, ParticleBoundary};
     use wgsph::sim::boundary::boundary_samples;
     let ctx = gpu();
     let seed = seed();
@@ -457,11 +460,7 @@ fn correction_matches_the_reference(method: &str) {
         clamp_negative: false,
         force: None,
     });
-    scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
-        friction: 0.3,
-        volume_scale: None,
-        sampling: Default::default(),
-    });
+    scene.effects.boundary = akinci_walls_with_friction();
     scene.effects.gradient_correction = Some(gradient_correction(method));
     let min_det = scene.effects.gradient_correction.unwrap().min_determinant() as f64;
     let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
