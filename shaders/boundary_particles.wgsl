@@ -63,8 +63,8 @@ fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32
     return BoundaryForce(a, params.boundary_friction * friction / density);
 }
 
-// The boundary samples' share of the gradient correction matrix (gradient_correction.wgsl):
-// sum_b (psi_b / rho0) |W'(r)| / r  r_ib r_ib^T.
+// The boundary samples' share of the gradient correction matrix (gradient_correction.wgsl),
+// each with the volume psi_b / rho0.
 fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
     let home = cell_coord(x);
     var m = mat3x3<f32>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
@@ -78,9 +78,7 @@ fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
                 if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
                     continue;
                 }
-                let dist = sqrt(r2);
-                let w = s.w / params.rest_density * spiky_grad_magnitude(dist) / dist;
-                m += mat3x3<f32>(w * r.x * r, w * r.y * r, w * r.z * r);
+                m += correction_term(r, sqrt(r2), s.w / params.rest_density);
             }
         }
     }

@@ -88,6 +88,13 @@ fn spiky_grad_magnitude(r: f32) -> f32 {
     return params.spiky_grad_coef * d * d;
 }
 
+// One neighbour's share of the gradient correction matrix (gradient_correction.wgsl),
+// V grad_i W (x) (x_j - x_i) = V |W'(r)| / r  r r^T, for r = x_i - x_j inside the support.
+fn correction_term(r: vec3<f32>, dist: f32, volume: f32) -> mat3x3<f32> {
+    let w = volume * spiky_grad_magnitude(dist) / dist;
+    return mat3x3<f32>(w * r.x * r, w * r.y * r, w * r.z * r);
+}
+
 // Laplacian of W_viscosity (the paper's eq. 11).
 fn visc_laplacian(r: f32) -> f32 {
     return params.visc_laplacian_coef * (params.h - r);

@@ -32,9 +32,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
                 if (j == i || r2 >= params.h2 || r2 < 1e-12 * params.h2) {
                     continue;
                 }
-                let dist = sqrt(r2);
-                let w = params.mass / particles[j].density * spiky_grad_magnitude(dist) / dist;
-                m += mat3x3<f32>(w * r.x * r, w * r.y * r, w * r.z * r);
+                m += correction_term(r, sqrt(r2), params.mass / particles[j].density);
             }
         }
     }
