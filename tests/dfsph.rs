@@ -523,6 +523,17 @@ fn dfsph_scene_errors_name_the_field() {
             "[gradient_correction]\nmethod = \"shepard\"\n\n[gravity]",
             "gradient_correction",
         ),
+        // Wider kernels than 2 spacings make the Jacobi solves diverge.
+        (
+            "spacing = 0.0125",
+            "spacing = 0.0125\nkernel_radius_factor = 2.5",
+            "particles.kernel_radius_factor",
+        ),
+        (
+            "spacing = 0.0125",
+            "spacing = 0.0125\nkernel_radius = 0.03",
+            "particles.kernel_radius",
+        ),
     ] {
         assert!(base.contains(from), "{from}");
         let text = base.replacen(from, to, 1);

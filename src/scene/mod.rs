@@ -270,6 +270,11 @@ pub const MAX_IMAGE_SIDE: u32 = 8192;
 /// Iterations a DFSPH solve may record per step (each is three dispatches).
 pub const MAX_DFSPH_ITERATIONS: u32 = 1000;
 
+/// The widest kernel, in particle spacings, that DFSPH accepts: its unrelaxed Jacobi solves
+/// (divergence, and the incompressible constant-density one) diverge at 2.5 spacings within
+/// 0.02 s of the tank (the incompressible solve is already unsteady at 2.25).
+pub const MAX_DFSPH_KERNEL_RATIO: f32 = 2.0;
+
 impl Scene {
     /// Loads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self> {
@@ -662,6 +667,22 @@ impl Validator<'_> {
             rest_density: self.positive("material.rest_density", raw.material.rest_density)?,
         };
         let effects = self.effects(&raw)?;
+        // DFSPH's Jacobi solves lose their footing in wider neighbourhoods: the tank blows up
+        // within 0.02 s at 2.5 spacings (both solves diverge; measured, docs/validation.md).
+        let kernel_ratio = kernel_radius / spacing;
+        if effects.pressure.dfsph().is_some() && kernel_ratio > MAX_DFSPH_KERNEL_RATIO + 1e-4 {
+            let key = if raw.particles.kernel_radius.is_some() {
+                "particles.kernel_radius"
+            } else {
+                "particles.kernel_radius_factor"
+            };
+            return Err(self.invalid(
+                key,
+                format!(
+                    "may be at most {MAX_DFSPH_KERNEL_RATIO} particle spacings with [pressure] method = \"dfsph\" (its Jacobi solves diverge in wider neighbourhoods), got {kernel_ratio:.3} spacings"
+                ),
+            ));
+        }
         let mut obstacles = Vec::new();
         for (i, raw_box) in raw.obstacles.iter().enumerate() {
             let key = format!("obstacle[{i}]");
