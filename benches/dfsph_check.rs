@@ -149,28 +149,28 @@ fn check_table(ctx: &GpuContext, name: &str, steps: u32, small_cap: Option<u32>)
 }
 
 /// WCSPH (scenes/hydrostatic_tank.toml), DFSPH (scenes/hydrostatic_tank_dfsph.toml) and
-/// compliant DFSPH (scenes/hydrostatic_tank_dfsph_compliant.toml, also with
-/// `[gradient_correction] method = "particle"`) for `span` simulated seconds each, in this
-/// process.
+/// compliant DFSPH (scenes/hydrostatic_tank_dfsph_compliant.toml as shipped, and as in session
+/// 6: without its gradient correction, density tolerance 0.05%) for `span` simulated seconds
+/// each, in this process.
 fn side_by_side(ctx: &GpuContext, span: f64) -> String {
     let mut out = format!(
         "\nWCSPH and DFSPH, the hydrostatic tank, {span} s simulated each (frames of 0.05 s), on {}\n\n| solver | steps | mean dt (s) | mean iterations per step (divergence + density) | interior max abs(rho/rho0 - 1) | largest speed (m/s) | wall s per simulated s |\n|---|---|---|---|---|---|---|\n",
         ctx.adapter_summary()
     );
-    for (name, correction) in [
-        ("scenes/hydrostatic_tank.toml", None),
-        ("scenes/hydrostatic_tank_dfsph.toml", None),
-        ("scenes/hydrostatic_tank_dfsph_compliant.toml", None),
-        (
-            "scenes/hydrostatic_tank_dfsph_compliant.toml",
-            Some("particle"),
-        ),
+    for (name, as_in_session_6) in [
+        ("scenes/hydrostatic_tank.toml", false),
+        ("scenes/hydrostatic_tank_dfsph.toml", false),
+        ("scenes/hydrostatic_tank_dfsph_compliant.toml", true),
+        ("scenes/hydrostatic_tank_dfsph_compliant.toml", false),
     ] {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
         let mut scene = Scene::load(&path).expect("a bundled scene");
-        scene.effects.gradient_correction = correction.map(|method| {
-            toml::from_str(&format!("method = \"{method}\"")).expect("a correction method")
-        });
+        if as_in_session_6 {
+            scene.effects.gradient_correction = None;
+            if let wgsph::scene::PressureModel::Dfsph(d) = &mut scene.effects.pressure {
+                d.density_tolerance = 0.0005;
+            }
+        }
         let mut sim = Simulation::new(ctx, &scene, SimOptions::default()).unwrap();
         sim.prime(ctx);
         ctx.wait_idle();
@@ -206,6 +206,9 @@ fn side_by_side(ctx: &GpuContext, span: f64) -> String {
         };
         if let Some(c) = scene.effects.gradient_correction {
             solver.push_str(&format!(", {} gradient correction", c.method()));
+        }
+        if let Some(d) = scene.effects.pressure.dfsph() {
+            solver.push_str(&format!(", density tolerance {}", d.density_tolerance));
         }
         out.push_str(&format!(
             "| {solver} | {steps} | {:.2e} | {} | {:.4} | {:.3} | {:.1}{} |\n",

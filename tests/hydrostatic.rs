@@ -9,9 +9,10 @@
 //!
 //! The same tank with DFSPH and a compliant constraint of the same c
 //! (scenes/hydrostatic_tank_dfsph_compliant.toml) is held to the same bounds of stillness and
-//! walls; on its lattice walls (which DFSPH needs) the slope is 1.14-1.16 rho0 g and a few
-//! particles next to the side walls stay under-dense by up to 1.9% (Tait on the same walls:
-//! 1.11 and up to 1.7%), so there it is held to 20% and 2.5% (docs/validation.md, "DFSPH").
+//! walls. On its lattice walls (which DFSPH needs), with the kernel gradient correction and a
+//! density tolerance of 0.01%, the slope is 1.035 rho0 g and a few interior particles stay
+//! under-dense by up to 1.4% at zero pressure, so there it is held to 5% and 2%
+//! (docs/validation.md, "DFSPH"; without the correction the slope was 1.14).
 
 mod common;
 
@@ -111,9 +112,9 @@ fn tank_settles_to_the_hydrostatic_state() {
 
 #[test]
 fn compliant_dfsph_tank_comes_to_rest_as_the_tait_tank_does() {
-    let slope = settle("scenes/hydrostatic_tank_dfsph_compliant.toml", 0.025);
+    let slope = settle("scenes/hydrostatic_tank_dfsph_compliant.toml", 0.02);
     assert!(
-        (slope - 1.0).abs() < 0.2,
-        "pressure slope {slope:.4} x rho0 g (bound for the lattice walls: within 20%)"
+        (slope - 1.0).abs() < 0.05,
+        "pressure slope {slope:.4} x rho0 g (bound for the DFSPH tank: within 5%)"
     );
 }
