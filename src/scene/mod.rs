@@ -667,8 +667,9 @@ impl Validator<'_> {
             rest_density: self.positive("material.rest_density", raw.material.rest_density)?,
         };
         let effects = self.effects(&raw)?;
-        // DFSPH's Jacobi solves lose their footing in wider neighbourhoods: the tank blows up
-        // within 0.02 s at 2.5 spacings (both solves diverge; measured, docs/validation.md).
+        // DFSPH's unrelaxed Jacobi solves lose their footing in wider neighbourhoods: the tank
+        // blows up within 0.02 s at 2.5 spacings (the divergence solve, and the incompressible
+        // density solve; measured, docs/validation.md).
         let kernel_ratio = kernel_radius / spacing;
         if effects.pressure.dfsph().is_some() && kernel_ratio > MAX_DFSPH_KERNEL_RATIO + 1e-4 {
             let key = if raw.particles.kernel_radius.is_some() {
