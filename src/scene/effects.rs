@@ -295,9 +295,10 @@ pub struct Damping {
 
 /// `[gradient_correction]` (optional): a kernel gradient correction of the pressure terms.
 /// The uncorrected spiky gradient of a particle arrangement underestimates a linear pressure
-/// field's gradient (by 5% on the rest lattice with h = 2 spacings, 7% in the settled tank), so a fluid at rest carries its weight with a
-/// pressure that grows faster than rho0 g depth; the correction makes the gradient exact for a
-/// linear field wherever the neighbourhood has full support.
+/// field's gradient (by 5% on the rest lattice with h = 2 spacings, 7% in the settled tank), so
+/// a fluid at rest carries its weight with a pressure that grows faster than rho0 g depth; the
+/// correction makes the gradient exact for a linear field wherever the neighbourhood has full
+/// support.
 /// Both methods use Bonet & Lok 1999's matrix L_i = (sum_j V_j grad W_ij (x) (x_j - x_i))^-1
 /// over fluid and boundary neighbours, and L_i grad W_ib against boundary particles; a particle
 /// whose matrix is near singular (few or one-sided neighbours: its determinant under
