@@ -149,26 +149,36 @@ fn check_table(ctx: &GpuContext, name: &str, steps: u32, small_cap: Option<u32>)
 }
 
 /// WCSPH (scenes/hydrostatic_tank.toml), DFSPH (scenes/hydrostatic_tank_dfsph.toml) and
-/// compliant DFSPH (scenes/hydrostatic_tank_dfsph_compliant.toml as shipped, and as in session
-/// 6: without its gradient correction, density tolerance 0.05%) for `span` simulated seconds
-/// each, in this process.
+/// compliant DFSPH (scenes/hydrostatic_tank_dfsph_compliant.toml as in session 6: without its
+/// gradient correction, density tolerance 0.05%; as in session 8: with it, 0.01%; and as
+/// shipped) for `span` simulated seconds each, in this process.
 fn side_by_side(ctx: &GpuContext, span: f64) -> String {
     let mut out = format!(
         "\nWCSPH and DFSPH, the hydrostatic tank, {span} s simulated each (frames of 0.05 s), on {}\n\n| solver | steps | mean dt (s) | mean iterations per step (divergence + density) | interior max abs(rho/rho0 - 1) | largest speed (m/s) | wall s per simulated s |\n|---|---|---|---|---|---|---|\n",
         ctx.adapter_summary()
     );
-    for (name, as_in_session_6) in [
-        ("scenes/hydrostatic_tank.toml", false),
-        ("scenes/hydrostatic_tank_dfsph.toml", false),
-        ("scenes/hydrostatic_tank_dfsph_compliant.toml", true),
-        ("scenes/hydrostatic_tank_dfsph_compliant.toml", false),
+    // (scene, None as shipped or Some((keep the gradient correction, density tolerance))).
+    for (name, earlier) in [
+        ("scenes/hydrostatic_tank.toml", None),
+        ("scenes/hydrostatic_tank_dfsph.toml", None),
+        (
+            "scenes/hydrostatic_tank_dfsph_compliant.toml",
+            Some((false, 0.0005)),
+        ),
+        (
+            "scenes/hydrostatic_tank_dfsph_compliant.toml",
+            Some((true, 0.0001)),
+        ),
+        ("scenes/hydrostatic_tank_dfsph_compliant.toml", None),
     ] {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
         let mut scene = Scene::load(&path).expect("a bundled scene");
-        if as_in_session_6 {
-            scene.effects.gradient_correction = None;
+        if let Some((keep_correction, tolerance)) = earlier {
+            if !keep_correction {
+                scene.effects.gradient_correction = None;
+            }
             if let wgsph::scene::PressureModel::Dfsph(d) = &mut scene.effects.pressure {
-                d.density_tolerance = 0.0005;
+                d.density_tolerance = tolerance;
             }
         }
         let mut sim = Simulation::new(ctx, &scene, SimOptions::default()).unwrap();

@@ -8,11 +8,10 @@
 //! - at rest: rms speed under 1% of sqrt(2 g H), and kinetic energy not growing.
 //!
 //! The same tank with DFSPH and a compliant constraint of the same c
-//! (scenes/hydrostatic_tank_dfsph_compliant.toml) is held to the same bounds of stillness and
-//! walls. On its lattice walls (which DFSPH needs), with the kernel gradient correction and a
-//! density tolerance of 0.01%, the slope is 1.035 rho0 g and a few interior particles stay
-//! under-dense by up to 1.4% at zero pressure, so there it is held to 5% and 2%
-//! (docs/validation.md, "DFSPH"; without the correction the slope was 1.14).
+//! (scenes/hydrostatic_tank_dfsph_compliant.toml: lattice walls, which DFSPH needs, the kernel
+//! gradient correction and a density tolerance of 0.001%) is held to the same bounds. Measured
+//! on lavapipe: slope 1.018 rho0 g, interior within 0.80% (docs/validation.md, "DFSPH"; with a
+//! tolerance of 0.01% the slope was 1.035 and zero-pressure pockets 1.4% under rho0 stayed).
 
 mod common;
 
@@ -21,9 +20,9 @@ use wgsph::scene::PressureModel;
 use wgsph::validation::HydrostaticState;
 use wgsph::{SimOptions, Simulation};
 
-/// Runs a tank scene, asserts every bound but the slope's (with `interior_bound` for the
-/// interior density), and returns the mean slope over the last quarter second.
-fn settle(path: &str, interior_bound: f64) -> f64 {
+/// Runs a tank scene and asserts every bound of the module's comment.
+fn settle_to_the_hydrostatic_state(path: &str) {
+    let interior_bound = 0.01;
     let ctx = gpu();
     let scene = load_scene(path);
     let g = scene.effects.gravity_vector().length() as f64;
@@ -98,12 +97,6 @@ fn settle(path: &str, interior_bound: f64) -> f64 {
         last <= settled,
         "kinetic energy grew after settling: {settled:.3e} -> {last:.3e} J/kg"
     );
-    slope
-}
-
-#[test]
-fn tank_settles_to_the_hydrostatic_state() {
-    let slope = settle("scenes/hydrostatic_tank.toml", 0.01);
     assert!(
         (slope - 1.0).abs() < 0.03,
         "pressure slope {slope:.4} x rho0 g (bound: within 3%)"
@@ -111,10 +104,11 @@ fn tank_settles_to_the_hydrostatic_state() {
 }
 
 #[test]
-fn compliant_dfsph_tank_comes_to_rest_as_the_tait_tank_does() {
-    let slope = settle("scenes/hydrostatic_tank_dfsph_compliant.toml", 0.02);
-    assert!(
-        (slope - 1.0).abs() < 0.05,
-        "pressure slope {slope:.4} x rho0 g (bound for the DFSPH tank: within 5%)"
-    );
+fn tank_settles_to_the_hydrostatic_state() {
+    settle_to_the_hydrostatic_state("scenes/hydrostatic_tank.toml");
+}
+
+#[test]
+fn compliant_dfsph_tank_settles_to_the_hydrostatic_state_as_the_tait_tank_does() {
+    settle_to_the_hydrostatic_state("scenes/hydrostatic_tank_dfsph_compliant.toml");
 }
