@@ -1,13 +1,15 @@
-// Boundary particles (Akinci et al. 2012), composed into density and forces when the scene's
-// boundary is made of them. Samples are static, sorted once into the same grid as the fluid;
-// w holds psi_b, the sample's effective mass rho0 * V_b.
+// Boundary particles, composed into density and forces when the scene's boundary is made of
+// them: Akinci et al. 2012 samples, or dummy particles (Adami et al. 2012) whose state comes
+// from wall_pressure.wgsl (boundary_wall_state.wgsl, composed in front with WALL_PRESSURE and
+// WALL_VISCOSITY). Samples are static, sorted once into the same grid as the fluid; w holds
+// psi_b, the sample's effective mass rho0 * V_b (a fluid particle's mass for dummy particles).
 
 @group(0) @binding(6) var<storage, read> boundary_start: array<u32>;
 @group(0) @binding(7) var<storage, read> boundary_count: array<u32>;
 @group(0) @binding(8) var<storage, read> boundary_samples: array<vec4<f32>>;
 
-fn boundary_row(home: vec3<i32>, dy: i32, dz: i32) -> CellRange {
-    let row = row_cells(home, dy, dz);
+fn boundary_row(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> CellRange {
+    let row = row_cells(home, dy, dz, part);
     if (!row.valid) {
         return CellRange(0u, 0u);
     }
@@ -20,11 +22,13 @@ fn boundary_density(x: vec3<f32>) -> f32 {
     var sum = 0.0;
     for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
         for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            let range = boundary_row(home, dy, dz);
-            for (var b = range.start; b < range.end; b++) {
-                let s = boundary_samples[b];
-                let r = x - s.xyz;
-                sum += s.w * w_poly6(dot(r, r));
+            for (var part = 0u; part < ROW_PARTS; part++) {
+                let range = boundary_row(home, dy, dz, part);
+                for (var b = range.start; b < range.end; b++) {
+                    let s = boundary_samples[b];
+                    let r = separation(x, s.xyz);
+                    sum += s.w * kernel_w(dot(r, r));
+                }
             }
         }
     }
@@ -38,29 +42,81 @@ struct BoundaryForce {
     friction: vec3<f32>,
 }
 
-// pressure: -sum_b psi_b p_i / rho_i^2 grad W_ib; friction, a viscosity against walls at rest:
-// boundary_friction * sum_b (psi_b / rho0) (0 - v_i) lap W_ib / rho_i.
+// Akinci samples: pressure -sum_b psi_b p_i / rho_i^2 grad W_ib (the particle's own pressure
+// mirrored); friction, a viscosity against walls at rest, boundary_friction * sum_b
+// (psi_b / rho0) (0 - v_i) lap W_ib / rho_i.
+// Dummy particles (WALL_PRESSURE): -sum_w m (p_i / rho_i^2 + p_w / rho_w^2) grad W_iw with each
+// wall particle's extrapolated pressure and density, and without slip the scene's viscosity
+// against the wall velocity (wall_viscosity).
 fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32) -> BoundaryForce {
     let home = cell_coord(x);
     var a = vec3<f32>(0.0);
     var friction = vec3<f32>(0.0);
     for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
         for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            let range = boundary_row(home, dy, dz);
-            for (var b = range.start; b < range.end; b++) {
-                let s = boundary_samples[b];
-                let r = x - s.xyz;
-                let r2 = dot(r, r);
-                if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-                    continue;
+            for (var part = 0u; part < ROW_PARTS; part++) {
+                let range = boundary_row(home, dy, dz, part);
+                for (var b = range.start; b < range.end; b++) {
+                    let s = boundary_samples[b];
+                    let r = separation(x, s.xyz);
+                    let r2 = dot(r, r);
+                    if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+                        continue;
+                    }
+                    let dist = sqrt(r2);
+                    if (WALL_PRESSURE) {
+                        let w = wall_state_of(b);
+                        let weight = pressure / (density * density) + w.pressure / (w.density * w.density);
+                        a += s.w * weight * kernel_gradient(dist) * (r / dist);
+                        friction += wall_viscosity(v, density, w, s.w, r, r2, dist);
+                        friction += wall_contact(r, dist);
+                    } else {
+                        a += s.w * pressure / (density * density) * kernel_gradient(dist) * (r / dist);
+                        friction += s.w / params.rest_density * (-v) * visc_laplacian(dist);
+                    }
                 }
-                let dist = sqrt(r2);
-                a += s.w * pressure / (density * density) * spiky_grad_magnitude(dist) * (r / dist);
-                friction += s.w / params.rest_density * (-v) * visc_laplacian(dist);
             }
         }
     }
+    if (WALL_PRESSURE) {
+        return BoundaryForce(a, friction);
+    }
     return BoundaryForce(a, params.boundary_friction * friction / density);
+}
+
+// Dummy-particle walls: a fluid particle closer to a wall particle than the contact radius r0 is
+// pushed off by the conservative pair potential c^2/2 (1 - r/r0)^2 (Monaghan's repulsive wall
+// force in spirit). A resting lattice never comes that close, so it acts only where a particle
+// the pressure does not hold (a lone splash at zero pressure) would enter the wall.
+fn wall_contact(r: vec3<f32>, dist: f32) -> vec3<f32> {
+    let r0 = params.contact_radius;
+    if (dist >= r0) {
+        return vec3<f32>(0.0);
+    }
+    let c2 = params.eos_speed_of_sound * params.eos_speed_of_sound;
+    return c2 / r0 * (1.0 - dist / r0) * (r / dist);
+}
+
+// The scene's viscosity (WALL_VISCOSITY: 0 free slip, 1 Müller, 2 XSPH, 3 artificial, as
+// VISCOSITY in forces.wgsl) between a fluid particle and a wall particle of mass m moving with
+// the wall state's velocity, as an acceleration.
+fn wall_viscosity(v: vec3<f32>, density: f32, w: WallState, m: f32, r: vec3<f32>, r2: f32, dist: f32) -> vec3<f32> {
+    let strength = params.viscosity_strength;
+    if (WALL_VISCOSITY == 1u) {
+        return strength * m / w.density * (w.velocity - v) * visc_laplacian(dist) / density;
+    } else if (WALL_VISCOSITY == 2u) {
+        let rho_mean = 0.5 * (density + w.density);
+        return strength / params.dt * m / rho_mean * (w.velocity - v) * kernel_w(r2);
+    } else if (WALL_VISCOSITY == 3u) {
+        let approach = dot(v - w.velocity, r);
+        if (approach < 0.0) {
+            let mu_iw = params.h * approach / (r2 + 0.01 * params.h2);
+            let rho_mean = 0.5 * (density + w.density);
+            let pi_iw = -params.speed_of_sound * mu_iw / rho_mean;
+            return strength * m * pi_iw * kernel_gradient(dist) * (r / dist);
+        }
+    }
+    return vec3<f32>(0.0);
 }
 
 // The boundary samples' share of the gradient correction matrix (gradient_correction.wgsl),
@@ -70,22 +126,24 @@ fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
     var m = mat3x3<f32>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
         for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            let range = boundary_row(home, dy, dz);
-            for (var b = range.start; b < range.end; b++) {
-                let s = boundary_samples[b];
-                let r = x - s.xyz;
-                let r2 = dot(r, r);
-                if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-                    continue;
+            for (var part = 0u; part < ROW_PARTS; part++) {
+                let range = boundary_row(home, dy, dz, part);
+                for (var b = range.start; b < range.end; b++) {
+                    let s = boundary_samples[b];
+                    let r = separation(x, s.xyz);
+                    let r2 = dot(r, r);
+                    if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+                        continue;
+                    }
+                    m += correction_term(r, sqrt(r2), s.w / params.rest_density);
                 }
-                m += correction_term(r, sqrt(r2), s.w / params.rest_density);
             }
         }
     }
     return m;
 }
 
-// DFSPH: sum_b psi_b (-grad W_spiky) and sum_b psi_b (-grad W_poly6) at x (dfsph_common.wgsl).
+// DFSPH: sum_b psi_b (-grad W_force) and sum_b psi_b (-grad W_density) at x (dfsph_common.wgsl).
 struct BoundaryGradients {
     force: vec3<f32>,
     density: vec3<f32>,
@@ -96,18 +154,19 @@ fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {
     var g = BoundaryGradients(vec3<f32>(0.0), vec3<f32>(0.0));
     for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
         for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            let range = boundary_row(home, dy, dz);
-            for (var b = range.start; b < range.end; b++) {
-                let s = boundary_samples[b];
-                let r = x - s.xyz;
-                let r2 = dot(r, r);
-                if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-                    continue;
+            for (var part = 0u; part < ROW_PARTS; part++) {
+                let range = boundary_row(home, dy, dz, part);
+                for (var b = range.start; b < range.end; b++) {
+                    let s = boundary_samples[b];
+                    let r = separation(x, s.xyz);
+                    let r2 = dot(r, r);
+                    if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+                        continue;
+                    }
+                    let dist = sqrt(r2);
+                    g.force += s.w * kernel_gradient(dist) * (r / dist);
+                    g.density += s.w * density_kernel_slope(r2) * r;
                 }
-                let dist = sqrt(r2);
-                let d = params.h2 - r2;
-                g.force += s.w * spiky_grad_magnitude(dist) * (r / dist);
-                g.density += s.w * 6.0 * params.poly6_coef * d * d * r;
             }
         }
     }

@@ -1,5 +1,6 @@
 // Shared by every SPH pass: the particle and parameter structs (mirrored by #[repr(C)] structs in
-// src/sim/params.rs), the Müller 2003 kernels and the uniform grid helpers.
+// src/sim/params.rs), Müller's viscosity kernel and the uniform grid helpers. The smoothing
+// kernels are in kernels.wgsl, composed into the neighbour passes.
 
 const WORKGROUP_SIZE: u32 = 64u;
 
@@ -33,8 +34,8 @@ struct SimParams {
     viscosity_strength: f32,
     restitution: f32,
     wall_density_scale: f32,
-    poly6_coef: f32,
-    spiky_grad_coef: f32,
+    density_kernel_coef: f32,
+    gradient_kernel_coef: f32,
     visc_laplacian_coef: f32,
     wall_margin: f32,
     clamp_negative_pressure: u32,
@@ -51,6 +52,23 @@ struct SimParams {
     cell_reach: u32,
     // [gradient_correction]: below this det(M_i) a particle keeps the plain gradient.
     correction_min_determinant: f32,
+    // The domain's length along each periodic axis (0 along the others).
+    period: vec3<f32>,
+    // Dummy-particle walls: fluid and wall particles closer than this repel on contact.
+    contact_radius: f32,
+}
+
+// A dummy wall particle's state, extrapolated from the fluid each step (wall_pressure.wgsl;
+// src/sim/params.rs `WallState`).
+struct WallState {
+    velocity: vec3<f32>,
+    pressure: f32,
+    density: f32,
+    // The fluid's share of the density a resting lattice filling the domain gives this wall
+    // particle (static, set when the walls are sampled).
+    rest_fluid_density: f32,
+    _pad0: f32,
+    _pad1: f32,
 }
 
 // The clock of an adaptive run (src/sim/params.rs `Clock`).
@@ -70,29 +88,6 @@ struct Clock {
 // Thread index of a 1-D dispatch that may have been folded into two dimensions.
 fn linear_index(gid: vec3<u32>, num_workgroups: vec3<u32>) -> u32 {
     return gid.x + gid.y * num_workgroups.x * WORKGROUP_SIZE;
-}
-
-// W_poly6 (paper eq. 9) of a squared distance.
-fn w_poly6(r2: f32) -> f32 {
-    if (r2 >= params.h2) {
-        return 0.0;
-    }
-    let d = params.h2 - r2;
-    return params.poly6_coef * d * d * d;
-}
-
-// Magnitude of grad W_spiky (eq. 10, with Müller's 1/h^6 normalisation) along the unit vector
-// from j to i; the force pushes i away from j.
-fn spiky_grad_magnitude(r: f32) -> f32 {
-    let d = params.h - r;
-    return params.spiky_grad_coef * d * d;
-}
-
-// One neighbour's share of the gradient correction matrix (gradient_correction.wgsl),
-// V grad_i W (x) (x_j - x_i) = V |W'(r)| / r  r r^T, for r = x_i - x_j inside the support.
-fn correction_term(r: vec3<f32>, dist: f32, volume: f32) -> mat3x3<f32> {
-    let w = volume * spiky_grad_magnitude(dist) / dist;
-    return mat3x3<f32>(w * r.x * r, w * r.y * r, w * r.z * r);
 }
 
 // Laplacian of W_viscosity (the paper's eq. 11).

@@ -19,8 +19,8 @@ fn wall_density(x: vec3<f32>) -> f32 {
     let to_max = params.domain_max - x;
     var w = 0.0;
     for (var axis = 0u; axis < 3u; axis++) {
-        w += w_poly6(to_min[axis] * to_min[axis]);
-        w += w_poly6(to_max[axis] * to_max[axis]);
+        w += kernel_w(to_min[axis] * to_min[axis]);
+        w += kernel_w(to_max[axis] * to_max[axis]);
     }
     return params.wall_density_scale * params.mass * w;
 }
@@ -53,17 +53,19 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var sum = 0.0;
     if (ALL_PAIRS) {
         for (var j = 0u; j < params.particle_count; j++) {
-            let r = xi - particles[j].position;
-            sum += w_poly6(dot(r, r));
+            let r = separation(xi, particles[j].position);
+            sum += kernel_w(dot(r, r));
         }
     } else {
         let home = cell_coord(xi);
         for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
             for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-                let range = row_range(home, dy, dz);
-                for (var j = range.start; j < range.end; j++) {
-                    let r = xi - particles[j].position;
-                    sum += w_poly6(dot(r, r));
+                for (var part = 0u; part < ROW_PARTS; part++) {
+                    let range = row_range(home, dy, dz, part);
+                    for (var j = range.start; j < range.end; j++) {
+                        let r = separation(xi, particles[j].position);
+                        sum += kernel_w(dot(r, r));
+                    }
                 }
             }
         }

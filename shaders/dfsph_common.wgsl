@@ -85,8 +85,7 @@ fn admissible_velocity(x: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
 
 // -grad_i W_poly6(x_i - x_j), r = x_i - x_j inside the support.
 fn grad_density(r: vec3<f32>, r2: f32) -> vec3<f32> {
-    let d = params.h2 - r2;
-    return 6.0 * params.poly6_coef * d * d * r;
+    return density_kernel_slope(r2) * r;
 }
 
 // -grad_i W_spiky; coincident particles get their pair's fixed direction (common.wgsl).
@@ -97,7 +96,7 @@ fn grad_force(r: vec3<f32>, dist: f32, id_i: u32, id_j: u32) -> vec3<f32> {
     } else {
         dir = coincident_direction(id_i, id_j);
     }
-    return spiky_grad_magnitude(dist) * dir;
+    return kernel_gradient(dist) * dir;
 }
 
 // The static boundary's share: sum_b psi_b gF_ib and sum_b psi_b gD_ib, over the boundary
@@ -120,12 +119,12 @@ fn static_gradients(x: vec3<f32>) -> StaticGradients {
             e[axis] = 1.0;
             if (to_min * to_min < params.h2 && to_min > 0.0) {
                 let r = to_min * e;
-                g.force += psi * spiky_grad_magnitude(to_min) * e;
+                g.force += psi * kernel_gradient(to_min) * e;
                 g.density += psi * grad_density(r, to_min * to_min);
             }
             if (to_max * to_max < params.h2 && to_max > 0.0) {
                 let r = -to_max * e;
-                g.force -= psi * spiky_grad_magnitude(to_max) * e;
+                g.force -= psi * kernel_gradient(to_max) * e;
                 g.density += psi * grad_density(r, to_max * to_max);
             }
         }

@@ -19,25 +19,27 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let home = cell_coord(pi.position);
     for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
         for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            let range = row_range(home, dy, dz);
-            for (var j = range.start; j < range.end; j++) {
-                let r = pi.position - particles[j].position;
-                let r2 = dot(r, r);
-                if (j == i || r2 >= params.h2) {
-                    continue;
+            for (var part = 0u; part < ROW_PARTS; part++) {
+                let range = row_range(home, dy, dz, part);
+                for (var j = range.start; j < range.end; j++) {
+                    let r = separation(pi.position, particles[j].position);
+                    let r2 = dot(r, r);
+                    if (j == i || r2 >= params.h2) {
+                        continue;
+                    }
+                    let g = grad_force(r, sqrt(r2), pi.id, particles[j].id);
+                    let gd = m * grad_density(r, r2);
+                    grad_f += m * corrected_pair(i, j, g);
+                    grad_d += gd;
+                    // kappa_i moves j along the gradient j's sum gives the pair.
+                    pairs += dot(m * corrected_pair(j, i, g), gd);
                 }
-                let g = grad_force(r, sqrt(r2), pi.id, particles[j].id);
-                let gd = m * grad_density(r, r2);
-                grad_f += m * corrected_pair(i, j, g);
-                grad_d += gd;
-                // kappa_i moves j along the gradient j's sum gives the pair.
-                pairs += dot(m * corrected_pair(j, i, g), gd);
             }
         }
     }
     let walls = static_gradients(pi.position);
     let denominator = dot(grad_f + corrected_own(i, walls.force), grad_d + walls.density) + pairs;
     // Relative to one neighbour's largest term, so the cut does not depend on units.
-    let one = m * params.spiky_grad_coef * params.h2 * 6.0 * params.poly6_coef * params.h2 * params.h2 * params.h;
+    let one = m * params.gradient_kernel_coef * params.h2 * 6.0 * params.density_kernel_coef * params.h2 * params.h2 * params.h;
     factor[i] = select(0.0, pi.density / denominator, denominator > 1e-6 * one);
 }

@@ -11,14 +11,16 @@ fn density_rate(i: u32) -> f32 {
     let home = cell_coord(xi);
     for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
         for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            let range = row_range(home, dy, dz);
-            for (var j = range.start; j < range.end; j++) {
-                let r = xi - particles[j].position;
-                let r2 = dot(r, r);
-                if (j == i || r2 >= params.h2) {
-                    continue;
+            for (var part = 0u; part < ROW_PARTS; part++) {
+                let range = row_range(home, dy, dz, part);
+                for (var j = range.start; j < range.end; j++) {
+                    let r = separation(xi, particles[j].position);
+                    let r2 = dot(r, r);
+                    if (j == i || r2 >= params.h2) {
+                        continue;
+                    }
+                    rate += params.mass * dot(particles[j].velocity - vi, grad_density(r, r2));
                 }
-                rate += params.mass * dot(particles[j].velocity - vi, grad_density(r, r2));
             }
         }
     }

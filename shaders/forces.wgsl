@@ -22,7 +22,7 @@ struct ForceSum {
 
 fn add_pair(sum: ptr<function, ForceSum>, i: u32, pi: Particle, j: u32) {
     // Position first: most candidates are out of range and need nothing else.
-    let r = pi.position - particles[j].position;
+    let r = separation(pi.position, particles[j].position);
     let r2 = dot(r, r);
     if (r2 >= params.h2) {
         return;
@@ -44,15 +44,15 @@ fn add_pair(sum: ptr<function, ForceSum>, i: u32, pi: Particle, j: u32) {
             * (pi.pressure / pi.density + pi.density * pj.pressure / (pj.density * pj.density));
         // The whole term is corrected (it is linear in the gradient), so that without a
         // correction the sum is rounded exactly as it always was.
-        (*sum).pressure += corrected_pair(i, j, weight * spiky_grad_magnitude(dist) * dir);
+        (*sum).pressure += corrected_pair(i, j, weight * kernel_gradient(dist) * dir);
     } else {
-        (*sum).pressure += corrected_pair(i, j, m_over_rho * 0.5 * (pi.pressure + pj.pressure) * spiky_grad_magnitude(dist) * dir);
+        (*sum).pressure += corrected_pair(i, j, m_over_rho * 0.5 * (pi.pressure + pj.pressure) * kernel_gradient(dist) * dir);
     }
     if (VISCOSITY == 1u) {
         (*sum).viscous += m_over_rho * (pj.velocity - pi.velocity) * visc_laplacian(dist);
     } else if (VISCOSITY == 2u) {
         let rho_mean = 0.5 * (pi.density + pj.density);
-        (*sum).viscous += params.mass / rho_mean * (pj.velocity - pi.velocity) * w_poly6(r2);
+        (*sum).viscous += params.mass / rho_mean * (pj.velocity - pi.velocity) * kernel_w(r2);
     } else if (VISCOSITY == 3u) {
         // Only approaching pairs: Pi_ij = -c mu_ij / rho_ij (alpha applied below), pushing i
         // away from j along the spiky gradient.
@@ -61,7 +61,7 @@ fn add_pair(sum: ptr<function, ForceSum>, i: u32, pi: Particle, j: u32) {
             let mu_ij = params.h * approach / (r2 + 0.01 * params.h2);
             let rho_mean = 0.5 * (pi.density + pj.density);
             let pi_ij = -params.speed_of_sound * mu_ij / rho_mean;
-            (*sum).viscous += params.mass * pi_ij * spiky_grad_magnitude(dist) * dir;
+            (*sum).viscous += params.mass * pi_ij * kernel_gradient(dist) * dir;
         }
     }
 }
@@ -98,10 +98,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         let home = cell_coord(pi.position);
         for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
             for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-                let range = row_range(home, dy, dz);
-                for (var j = range.start; j < range.end; j++) {
-                    if (j != i) {
-                        add_pair(&sum, i, pi, j);
+                for (var part = 0u; part < ROW_PARTS; part++) {
+                    let range = row_range(home, dy, dz, part);
+                    for (var j = range.start; j < range.end; j++) {
+                        if (j != i) {
+                            add_pair(&sum, i, pi, j);
+                        }
                     }
                 }
             }

@@ -25,14 +25,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var m = boundary_correction_matrix(xi);
     for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
         for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            let range = row_range(home, dy, dz);
-            for (var j = range.start; j < range.end; j++) {
-                let r = xi - particles[j].position;
-                let r2 = dot(r, r);
-                if (j == i || r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-                    continue;
+            for (var part = 0u; part < ROW_PARTS; part++) {
+                let range = row_range(home, dy, dz, part);
+                for (var j = range.start; j < range.end; j++) {
+                    let r = separation(xi, particles[j].position);
+                    let r2 = dot(r, r);
+                    if (j == i || r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+                        continue;
+                    }
+                    m += correction_term(r, sqrt(r2), params.mass / particles[j].density);
                 }
-                m += correction_term(r, sqrt(r2), params.mass / particles[j].density);
             }
         }
     }

@@ -1,5 +1,8 @@
-// Gravity (when the scene has it), the settling phase's damping, symplectic Euler integration and the paper's box boundary: a particle that leaves the
-// box (shrunk by wall_margin) is put back on it and its outward velocity reflected with damping.
+// Gravity (when the scene has it), the settling phase's damping, symplectic Euler integration,
+// the periodic axes' wrap and the box clamp: for the impulse boundary the paper's collision (a
+// particle that leaves the box, shrunk by wall_margin, is put back on it and its outward
+// velocity reflected with damping); with particle walls the same clamp is a guard that should
+// never act, and every particle it moves is counted (guard_events, read by the watchdog).
 
 override GRAVITY: bool = true;
 // Adaptive runs take the step size from the GPU clock (binding 4).
@@ -12,6 +15,7 @@ override VELOCITY_ADVANCED: bool = false;
 @group(0) @binding(1) var<storage, read> sorted: array<Particle>;
 @group(0) @binding(2) var<storage, read> acceleration: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read_write> integrated: array<Particle>;
+@group(0) @binding(6) var<storage, read_write> guard_events: atomic<u32>;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -37,12 +41,27 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     }
     var x = p.position + dt * v;
 
-    let lo = params.domain_min + vec3<f32>(params.wall_margin);
-    let hi = params.domain_max - vec3<f32>(params.wall_margin);
+    if (any(PERIODIC)) {
+        // Back into [min, max) along periodic axes (a particle moves far less than a period
+        // per step).
+        let period = select(vec3<f32>(1.0), params.period, PERIODIC);
+        let below = PERIODIC & (x < params.domain_min);
+        let above = PERIODIC & (x >= params.domain_max);
+        x = select(x, x + period, below);
+        x = select(x, x - period, above);
+    }
+
+    let lo = select(params.domain_min + vec3<f32>(params.wall_margin), vec3<f32>(-3.4e38), PERIODIC);
+    let hi = select(params.domain_max - vec3<f32>(params.wall_margin), vec3<f32>(3.4e38), PERIODIC);
+    let outside = (x < lo) | (x > hi);
     let outward = ((x < lo) & (v < vec3<f32>(0.0))) | ((x > hi) & (v > vec3<f32>(0.0)));
     v = select(v, -params.restitution * v, outward);
     x = clamp(x, lo, hi);
-    obstacle_guard(&x, &v);
+    var guarded = any(outside);
+    guarded = obstacle_guard(&x, &v) || guarded;
+    if (guarded) {
+        atomicAdd(&guard_events, 1u);
+    }
 
     p.position = x;
     p.velocity = v;

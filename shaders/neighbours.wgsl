@@ -17,30 +17,66 @@ struct CellRange {
     end: u32,
 }
 
-// The first and last cell of the row (dy, dz) around `home`, clipped to the grid; `valid` is
-// false when the row lies outside it. Shared by every grid the cells index (fluid, boundary).
+// The first and last cell of a run of cells in one row. Shared by every grid the cells index
+// (fluid, boundary).
 struct RowCells {
     valid: bool,
     first: u32,
     last: u32,
 }
 
-fn row_cells(home: vec3<i32>, dy: i32, dz: i32) -> RowCells {
-    let y = home.y + dy;
-    let z = home.z + dz;
+// A row of cells that wraps across a periodic x seam is two runs of the sorted buffer: every
+// neighbour loop walks ROW_PARTS parts per row (one without periodic x, compiled out).
+const ROW_PARTS: u32 = select(1u, 2u, PERIODIC.x);
+
+// Part `part` of the row (dy, dz) around `home`, clipped to the grid, or wrapped around along
+// periodic axes (PERIODIC, composed in front by the pass's source); `valid` is false when the
+// part is empty.
+fn row_cells(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> RowCells {
     let dims = vec3<i32>(params.grid_dims);
+    var y = home.y + dy;
+    var z = home.z + dz;
+    if (PERIODIC.y) {
+        y = (y + dims.y) % dims.y;
+    }
+    if (PERIODIC.z) {
+        z = (z + dims.z) % dims.z;
+    }
     if (y < 0 || y >= dims.y || z < 0 || z >= dims.z) {
         return RowCells(false, 0u, 0u);
     }
-    let first = cell_index(vec3<i32>(max(home.x - cell_reach(), 0), y, z));
-    let last = cell_index(vec3<i32>(min(home.x + cell_reach(), dims.x - 1), y, z));
-    return RowCells(true, first, last);
+    let lo = home.x - cell_reach();
+    let hi = home.x + cell_reach();
+    if (part == 0u) {
+        let first = cell_index(vec3<i32>(max(lo, 0), y, z));
+        let last = cell_index(vec3<i32>(min(hi, dims.x - 1), y, z));
+        return RowCells(true, first, last);
+    }
+    // The wrapped part (periodic x only; the domain is at least 2 reach + 1 cells long, so at
+    // most one end of the row wraps).
+    if (lo < 0) {
+        return RowCells(true, cell_index(vec3<i32>(dims.x + lo, y, z)), cell_index(vec3<i32>(dims.x - 1, y, z)));
+    }
+    if (hi >= dims.x) {
+        return RowCells(true, cell_index(vec3<i32>(0, y, z)), cell_index(vec3<i32>(hi - dims.x, y, z)));
+    }
+    return RowCells(false, 0u, 0u);
 }
 
-fn row_range(home: vec3<i32>, dy: i32, dz: i32) -> CellRange {
-    let row = row_cells(home, dy, dz);
+fn row_range(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> CellRange {
+    let row = row_cells(home, dy, dz, part);
     if (!row.valid) {
         return CellRange(0u, 0u);
     }
     return CellRange(cell_start[row.first], cell_start[row.last] + cell_count[row.last]);
+}
+
+// x_a - x_b, across the seam to the nearest image along periodic axes.
+fn separation(a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
+    let r = a - b;
+    if (!any(PERIODIC)) {
+        return r;
+    }
+    let period = select(vec3<f32>(1.0), params.period, PERIODIC);
+    return select(r, r - period * round(r / period), PERIODIC);
 }

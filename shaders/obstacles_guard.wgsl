@@ -1,10 +1,12 @@
 // Composed into integrate when the scene has obstacle boxes: like the box clamp, a guard that
 // puts a particle that got into an obstacle (grown by the wall margin) back on its nearest face
-// and stops its motion into the obstacle. The boundary particles do the real work.
+// and stops its motion into the obstacle. The boundary particles do the real work. True when it
+// moved the particle.
 
 @group(0) @binding(5) var<storage, read> obstacles: array<vec4<f32>>;
 
-fn obstacle_guard(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) {
+fn obstacle_guard(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
+    var moved = false;
     let count = arrayLength(&obstacles) / 2u;
     for (var k = 0u; k < count; k++) {
         let lo = obstacles[2u * k].xyz - vec3<f32>(params.wall_margin);
@@ -30,6 +32,7 @@ fn obstacle_guard(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) {
                 low_face = false;
             }
         }
+        moved = true;
         if (low_face) {
             (*x)[axis] = lo[axis];
             (*v)[axis] = min((*v)[axis], 0.0);
@@ -38,4 +41,5 @@ fn obstacle_guard(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) {
             (*v)[axis] = max((*v)[axis], 0.0);
         }
     }
+    return moved;
 }

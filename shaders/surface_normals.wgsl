@@ -1,5 +1,5 @@
 // Surface tension (Akinci et al. 2013), step 1: each particle's surface normal, the scaled
-// gradient of the smoothed colour field, n_i = h sum_j m / rho_j grad W_poly6(x_i - x_j). It is
+// gradient of the smoothed colour field, n_i = h sum_j m / rho_j grad W(x_i - x_j). It is
 // near zero inside the fluid and points outwards at the surface.
 
 @group(0) @binding(1) var<storage, read> particles: array<Particle>;
@@ -16,16 +16,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var n = vec3<f32>(0.0);
     for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
         for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            let range = row_range(home, dy, dz);
-            for (var j = range.start; j < range.end; j++) {
-                let r = xi - particles[j].position;
-                let r2 = dot(r, r);
-                if (j == i || r2 >= params.h2) {
-                    continue;
+            for (var part = 0u; part < ROW_PARTS; part++) {
+                let range = row_range(home, dy, dz, part);
+                for (var j = range.start; j < range.end; j++) {
+                    let r = separation(xi, particles[j].position);
+                    let r2 = dot(r, r);
+                    if (j == i || r2 >= params.h2) {
+                        continue;
+                    }
+                    n += params.mass / particles[j].density * (-density_kernel_slope(r2)) * r;
                 }
-                // grad W_poly6 = -6 * (315 / (64 pi h^9)) (h^2 - r^2)^2 r
-                let d = params.h2 - r2;
-                n += params.mass / particles[j].density * (-6.0 * params.poly6_coef * d * d) * r;
             }
         }
     }

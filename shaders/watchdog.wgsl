@@ -1,6 +1,7 @@
 // Health check after each output frame, reduced on the GPU so only a 32-byte report comes back:
 // how many particles hold a non-finite value, how many are more than a kernel radius outside
-// the domain, the smallest id among them, and the largest speed and density of the rest.
+// the domain, the smallest id among them, and the largest speed and density of the rest; and
+// the guard events integrate counted over the frame's steps.
 
 struct Report {
     non_finite: atomic<u32>,
@@ -8,13 +9,14 @@ struct Report {
     first_bad: atomic<u32>,
     max_speed_bits: atomic<u32>,
     max_density_bits: atomic<u32>,
-    _pad0: u32,
+    guard_events: atomic<u32>,
     _pad1: u32,
     _pad2: u32,
 }
 
 @group(0) @binding(1) var<storage, read> particles: array<Particle>;
 @group(0) @binding(2) var<storage, read_write> report: Report;
+@group(0) @binding(3) var<storage, read> guard_events: u32;
 
 // WGSL has no isnan/isinf, and x != x may be folded away: test the exponent bits.
 fn finite(x: f32) -> bool {
@@ -32,6 +34,9 @@ fn main(
     @builtin(local_invocation_index) lane: u32,
 ) {
     let i = linear_index(gid, nwg);
+    if (i == 0u) {
+        atomicStore(&report.guard_events, guard_events);
+    }
     var speed = 0.0;
     var density = 0.0;
     if (i < params.particle_count) {

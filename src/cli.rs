@@ -461,6 +461,18 @@ fn inspect(args: InspectArgs) -> anyhow::Result<()> {
             hi / rho0,
             sum / n / rho0 as f64
         );
+        let (kinetic, potential) =
+            crate::validation::energy::kinetic_and_potential(&scene, &particles);
+        let compression = crate::validation::energy::internal_energy(&scene, &particles);
+        println!(
+            "energy           {:.5e} J/kg: kinetic {kinetic:.4e}, potential {potential:.5e}, compression {compression:.4e}",
+            kinetic + potential + compression
+        );
+        if scene.effects.gravity.is_some() {
+            let fill = crate::validation::hydrostatic::fill_height(&scene);
+            let band = crate::validation::hydrostatic::DepthBand::measure(&scene, &particles, fill);
+            println!("tank at rest     {band}");
+        }
         let contact = crate::validation::WallContact::measure(&scene, &particles);
         println!(
             "at a wall        {:.2}% of particles within half a spacing (floor {:.2}%, side walls and lid {:.2}%)",

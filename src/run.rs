@@ -40,6 +40,11 @@ pub struct RunSummary {
     pub wall_time: Duration,
     /// Frames the watchdog sent back for a smaller step (adaptive runs).
     pub retried_frames: u32,
+    /// Particles integrate's box or obstacle clamp moved over the whole run: with particle
+    /// walls a guard that should never act; for the impulse boundary its collisions.
+    pub guard_events: u64,
+    /// Whether the clamp is the boundary's own collision (impulse) rather than a guard.
+    pub clamp_is_boundary: bool,
     /// DFSPH: frames redone because a solve needed more iterations than were recorded.
     pub dfsph_redone_frames: Option<u32>,
     pub out_dir: PathBuf,
@@ -77,6 +82,19 @@ impl std::fmt::Display for RunSummary {
             "watchdog         {} frames checked, {} retried with a smaller step",
             self.frames, self.retried_frames
         )?;
+        if self.clamp_is_boundary {
+            writeln!(
+                f,
+                "wall impulses    {} (the impulse boundary's collisions)",
+                self.guard_events
+            )?;
+        } else {
+            writeln!(
+                f,
+                "guard events     {} (particles the box or obstacle clamp had to move)",
+                self.guard_events
+            )?;
+        }
         if let Some(n) = self.dfsph_redone_frames {
             writeln!(
                 f,
@@ -145,6 +163,9 @@ pub struct FrameStepper {
     frames: u32,
     /// Frames retried so far, over the whole run.
     pub retries: u32,
+    /// Guard events (particles integrate's clamp moved) of the last frame and of the run.
+    pub frame_guard_events: u32,
+    pub guard_events: u64,
     notes: Vec<String>,
 }
 
@@ -157,6 +178,8 @@ impl FrameStepper {
             next_frame: 0,
             frames: scene.frame_count(),
             retries: 0,
+            frame_guard_events: 0,
+            guard_events: 0,
             notes: Vec::new(),
         })
     }
@@ -179,6 +202,8 @@ impl FrameStepper {
             let stats = self.sim.advance_to(ctx, time)?;
             let health = self.sim.health(ctx, stats.dt_max)?;
             let Some(problem) = health.problem() else {
+                self.frame_guard_events = health.guard_events;
+                self.guard_events += health.guard_events as u64;
                 self.next_frame += 1;
                 return Ok(Some((frame, stats)));
             };
@@ -310,6 +335,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             "steps": stats.steps,
             "dt_min_s": stats.dt_min,
             "dt_max_s": stats.dt_max,
+            "guard_events": stepper.frame_guard_events,
             "dfsph": stats.dfsph,
             "dfsph_steps": sim.dfsph_frame_log().map(|log| &log.steps),
         }));
@@ -371,6 +397,11 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         simulated_time: sim.simulated_time(),
         wall_time: start.elapsed(),
         retried_frames: stepper.retries,
+        guard_events: stepper.guard_events,
+        clamp_is_boundary: matches!(
+            scene.effects.boundary,
+            crate::scene::BoundaryMethod::Impulse(_)
+        ),
         dfsph_redone_frames: scene
             .effects
             .pressure
@@ -391,6 +422,8 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         "wall_time_s": summary.wall_time.as_secs_f64(),
         "particle_steps_per_second": summary.particle_steps_per_second(),
         "retried_frames": summary.retried_frames,
+        "guard_events": summary.guard_events,
+        "clamp_is_boundary": summary.clamp_is_boundary,
         "dfsph_redone_frames": summary.dfsph_redone_frames,
         "frame_log": frame_log,
     });

@@ -50,7 +50,7 @@ fn reference_for(
     let mut reference = ReferenceSolver::new(sim.params, sim.plan.specialisation, particles)
         .with_dfsph(sim.dfsph_settings().expect("a DFSPH scene"));
     if let Some(samples) = wgsph::sim::boundary::boundary_samples(scene, grid) {
-        reference = reference.with_boundary(&samples.samples);
+        reference = reference.with_boundary(&samples);
     }
     reference
 }

@@ -368,7 +368,7 @@ fn boundary_particles_match_the_reference() {
     });
     let gpu_density = sim.read_sorted(&ctx).unwrap();
     let samples = boundary_samples(&scene, sim.grid).unwrap();
-    let mut reference = reference_for(&sim, &particles).with_boundary(&samples.samples);
+    let mut reference = reference_for(&sim, &particles).with_boundary(&samples);
     reference.sort();
     reference.density();
     let mut near_wall = 0;
@@ -398,6 +398,83 @@ fn boundary_particles_match_the_reference() {
         seed,
         "boundary particles",
     );
+}
+
+/// Dummy-particle walls, both wall pressures (and no slip with artificial viscosity): each wall
+/// particle's state from wall_pressure against the reference on the same input, then the
+/// forces with the GPU's wall state, including the contact repulsion of the particles the random
+/// placement puts close to the walls.
+#[test]
+fn dummy_wall_particles_match_the_reference() {
+    use wgsph::scene::{
+        ArtificialViscosity, BoundaryMethod, DummyBoundary, Slip, SmoothingKernel, Viscosity,
+        WallPressure,
+    };
+    use wgsph::sim::boundary::boundary_samples;
+    let ctx = gpu();
+    let seed = seed();
+    for (pressure, kernel) in [
+        (WallPressure::Conservative, SmoothingKernel::Wendland),
+        (WallPressure::Extrapolated, SmoothingKernel::Muller),
+    ] {
+        let (mut scene, particles) = random_scene_and_particles(seed);
+        scene.kernel = kernel;
+        scene.effects.boundary = BoundaryMethod::DummyParticles(DummyBoundary {
+            slip: Slip::No,
+            pressure,
+        });
+        scene.effects.viscosity = Some(Viscosity::Artificial(ArtificialViscosity {
+            alpha: 0.1,
+            speed_of_sound: None,
+        }));
+        let label = format!("dummy walls, {} pressure", pressure.name());
+        let sim =
+            Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+        sim.run_recorded(&ctx, |e| {
+            sim.record_sort(e);
+            sim.record_density(e);
+        });
+        let gpu_sorted = sim.read_sorted(&ctx).unwrap();
+        let gpu_walls = sim.read_wall_state(&ctx).unwrap().expect("a wall state");
+        let samples = boundary_samples(&scene, sim.grid).unwrap();
+        let mut reference = reference_for(&sim, &particles).with_boundary(&samples);
+        reference.sort();
+        reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
+        reference.wall_pressure();
+        let k = sim.params.stiffness as f64;
+        let mut pushing = 0;
+        for (g, r) in gpu_walls.iter().zip(&reference.wall_state) {
+            // The density bound through the equation of state, as for the fluid's pressure.
+            let ratio = (r.density / sim.params.rest_density as f64).max(1.0);
+            let bound = 7.0 * k * ratio.powi(7) * 1e-5 + 1e-6 * k;
+            assert!(
+                (g.pressure as f64 - r.pressure).abs() <= bound,
+                "seed {seed}: {label}: wall pressure {} against {}",
+                g.pressure,
+                r.pressure
+            );
+            assert!((g.density as f64 - r.density).abs() <= 1e-5 * r.density);
+            let v = glam::Vec3::from(g.velocity).as_dvec3();
+            assert!((v - r.velocity).length() <= 1e-5 * (1.0 + r.velocity.length()));
+            pushing += (r.pressure > 0.0) as usize;
+        }
+        assert!(
+            pushing > 50,
+            "{label}: too few wall particles push: {pushing}"
+        );
+        sim.run_recorded(&ctx, |e| sim.record_forces(e));
+        let gpu_accel = sim.read_acceleration(&ctx).unwrap();
+        reference.wall_state = gpu_walls
+            .iter()
+            .map(|w| wgsph::reference::WallState {
+                velocity: glam::Vec3::from(w.velocity).as_dvec3(),
+                pressure: w.pressure as f64,
+                density: w.density as f64,
+            })
+            .collect();
+        reference.forces();
+        assert_accelerations_match(&gpu_accel, &gpu_sorted, &reference, seed, &label);
+    }
 }
 
 /// Surface tension (Akinci 2013): the normals and the cohesion and curvature terms against the
@@ -472,7 +549,7 @@ fn correction_matches_the_reference(method: &str) {
     let gpu_sorted = sim.read_sorted(&ctx).unwrap();
     let gpu_correction = sim.read_gradient_correction(&ctx).unwrap().unwrap();
     let samples = boundary_samples(&scene, sim.grid).unwrap();
-    let mut reference = reference_for(&sim, &particles).with_boundary(&samples.samples);
+    let mut reference = reference_for(&sim, &particles).with_boundary(&samples);
     reference.sort();
     // The GPU's densities, so both weigh the neighbours alike.
     reference.sorted = gpu_sorted.iter().map(RefParticle::from).collect();
@@ -532,7 +609,7 @@ fn correction_matches_the_reference(method: &str) {
         &format!("{method} gradient correction"),
     );
     // The correction changes the forces: the plain gradient's are not these.
-    let mut plain = reference_for(&sim, &particles).with_boundary(&samples.samples);
+    let mut plain = reference_for(&sim, &particles).with_boundary(&samples);
     plain.spec.gradient_correction = 0;
     plain.sort();
     plain.sorted = reference.sorted.clone();

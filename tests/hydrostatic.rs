@@ -1,11 +1,17 @@
 //! The hydrostatic tank (scenes/hydrostatic_tank.toml: 0.3 m deep, Tait with c about ten times
-//! sqrt(2 g H), boundary particles, a damped settling phase until 0.4 s, then free until 1 s).
-//! Over the last quarter second, the bounds of docs/validation.md:
+//! sqrt(2 g H), conservative dummy walls and the Wendland kernel, a damped settling phase until
+//! 0.4 s, then free until 1 s). Over the last quarter second, the bounds of docs/validation.md:
 //! - the pressure-depth slope, averaged over the frames, within 3% of rho0 g;
 //! - every frame's interior density within 1% of rho0;
 //! - no gap at the walls: every particle next to a side wall or the floor (centre within one
 //!   spacing, below the two surface kernel radii) within 4% of rho0;
 //! - at rest: rms speed under 1% of sqrt(2 g H), and kinetic energy not growing.
+//!
+//! With dummy walls, measured as a user would over every particle between 15% and 85% of the
+//! depth (no wall band left out): the slope averaged over the frames within 5% of rho0 g
+//! (measured: 1.03; the lattice's discrete gradient with a kernel of two spacings is 5% short),
+//! every frame's density within 1% of its median, the 99th percentile speed under
+//! 0.02 sqrt(g H), and not one guard event.
 //!
 //! The same tank with DFSPH and a compliant constraint of the same c
 //! (scenes/hydrostatic_tank_dfsph_compliant.toml: lattice walls, which DFSPH needs, the kernel
@@ -16,7 +22,7 @@
 mod common;
 
 use common::*;
-use wgsph::scene::PressureModel;
+use wgsph::scene::{BoundaryMethod, PressureModel};
 use wgsph::validation::HydrostaticState;
 use wgsph::{SimOptions, Simulation};
 
@@ -41,6 +47,7 @@ fn settle_to_the_hydrostatic_state(path: &str) {
     let duration = scene.duration as f64;
     assert!(duration - settle_end >= 0.5, "too short a free phase");
 
+    let dummy_walls = matches!(scene.effects.boundary, BoundaryMethod::DummyParticles(_));
     let mut sim = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
     sim.prime(&ctx);
     let mut measured = Vec::new();
@@ -51,12 +58,16 @@ fn settle_to_the_hydrostatic_state(path: &str) {
         let particles = sim.read_particles(&ctx).unwrap();
         assert_finite_and_inside(&scene, &particles);
         let state = HydrostaticState::measure(&scene, &particles);
+        let health = sim.health(&ctx, stats.dt_max).unwrap();
+        if dummy_walls {
+            assert_eq!(health.guard_events, 0, "t = {t:.2}: the guard had to act");
+        }
         match stats.dfsph {
             Some(d) => println!(
                 "t = {t:.2}: {state} | {} steps, {:.1} density iterations, {} not converged",
                 d.steps, d.density_iterations_mean, d.not_converged
             ),
-            None => println!("t = {t:.2}: {state}"),
+            None => println!("t = {t:.2}: {state}; {}", state.band),
         }
         if energy_after_settling.is_none() && t >= settle_end - 1e-9 {
             energy_after_settling = Some(state.kinetic_energy);
@@ -101,6 +112,20 @@ fn settle_to_the_hydrostatic_state(path: &str) {
         (slope - 1.0).abs() < 0.03,
         "pressure slope {slope:.4} x rho0 g (bound: within 3%)"
     );
+    if dummy_walls {
+        let band_slope =
+            measured.iter().map(|s| s.band.slope_ratio).sum::<f64>() / measured.len() as f64;
+        println!("15-85% depth band, mean slope over the last quarter second: {band_slope:.4}");
+        assert!(
+            (band_slope - 1.0).abs() < 0.05,
+            "depth-band slope {band_slope:.4} x rho0 g (bound: within 5%)"
+        );
+        for s in &measured {
+            assert!(s.band.count > 1000, "band too small: {}", s.band);
+            assert!(s.band.density_spread < 0.01, "{}", s.band);
+            assert!(s.band.speed_p99_ratio < 0.02, "{}", s.band);
+        }
+    }
 }
 
 #[test]

@@ -5,7 +5,7 @@ mod common;
 
 use common::*;
 use glam::Vec3;
-use wgsph::sim::init::{lattice_particles, lattice_poly6_sum};
+use wgsph::sim::init::{lattice_kernel_sum, lattice_particles};
 use wgsph::sim::params::poly6_coef;
 use wgsph::{NeighbourSearch, Particle, Simulation};
 
@@ -27,7 +27,7 @@ fn interior_lattice_density_equals_the_analytic_poly6_sum() {
     let sorted = sim.read_sorted(&ctx).unwrap();
 
     let (s, h) = (scene.spacing as f64, scene.kernel_radius as f64);
-    let analytic = sim.params.mass as f64 * lattice_poly6_sum(s, h);
+    let analytic = sim.params.mass as f64 * lattice_kernel_sum(scene.kernel, s, h);
     // The analytic sum is the lattice the mass was calibrated on: it is the rest density.
     assert!((analytic - scene.material.rest_density as f64).abs() < 1e-3);
     let centre = Vec3::ZERO;

@@ -19,8 +19,7 @@ struct StaticGradients {
 
 impl ReferenceSolver {
     fn grad_density(&self, r: DVec3, r2: f64) -> DVec3 {
-        let h = self.h();
-        6.0 * crate::sim::params::poly6_coef(h) * (h * h - r2).powi(2) * r
+        self.spec.kernel.density_slope(r2, self.h()) * r
     }
 
     fn grad_force(&self, r: DVec3, dist: f64, id_i: u32, id_j: u32) -> DVec3 {
@@ -30,7 +29,7 @@ impl ReferenceSolver {
         } else {
             coincident_direction(id_i, id_j)
         };
-        self.params.spiky_grad_coef as f64 * (h - dist).powi(2) * dir
+        self.kernel_gradient(dist) * dir
     }
 
     /// Boundary particles and, with the impulse boundary, the pseudo wall particles.
@@ -47,7 +46,7 @@ impl ReferenceSolver {
                 continue;
             }
             let dist = r2.sqrt();
-            g.force += psi * self.params.spiky_grad_coef as f64 * (h - dist).powi(2) * r / dist;
+            g.force += psi * self.kernel_gradient(dist) * r / dist;
             g.density += psi * self.grad_density(r, r2);
         }
         if self.spec.wall_density {
@@ -57,7 +56,7 @@ impl ReferenceSolver {
             for axis in 0..3 {
                 let mut e = DVec3::ZERO;
                 e[axis] = 1.0;
-                let spiky = |d: f64| self.params.spiky_grad_coef as f64 * (h - d).powi(2);
+                let spiky = |d: f64| self.kernel_gradient(d);
                 let to_min = x[axis] - min[axis];
                 if to_min > 0.0 && to_min * to_min < h * h {
                     g.force += psi * spiky(to_min) * e;
@@ -109,11 +108,11 @@ impl ReferenceSolver {
         let m = self.params.mass as f64;
         let h = self.h();
         let one = m
-            * self.params.spiky_grad_coef as f64
+            * self.params.gradient_kernel_coef as f64
             * h
             * h
             * 6.0
-            * crate::sim::params::poly6_coef(h)
+            * self.params.density_kernel_coef as f64
             * h.powi(5);
         self.factor = (0..self.sorted.len())
             .map(|i| {

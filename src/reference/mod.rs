@@ -41,6 +41,14 @@ impl From<&Particle> for RefParticle {
     }
 }
 
+/// A dummy wall particle's state (the GPU's `WallState`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallState {
+    pub velocity: DVec3,
+    pub pressure: f64,
+    pub density: f64,
+}
+
 /// The reference's state, stage by stage, mirroring the GPU buffers of the same names.
 pub struct ReferenceSolver {
     pub params: SimParams,
@@ -57,6 +65,9 @@ pub struct ReferenceSolver {
     pub acceleration: Vec<DVec3>,
     /// Boundary particles: (position, psi_b), when the scene's boundary is made of them.
     pub boundary: Vec<(DVec3, f64)>,
+    /// Dummy wall particles: each one's rest fluid density and its state this step.
+    pub wall_rest_fluid_density: Vec<f64>,
+    pub wall_state: Vec<WallState>,
     /// Surface normals of the sorted particles (surface tension only).
     pub normals: Vec<DVec3>,
     /// `[gradient_correction]`: the correction matrix L_i of each sorted particle.
@@ -88,6 +99,8 @@ impl ReferenceSolver {
             acceleration: vec![],
             acceleration_scale: vec![],
             boundary: vec![],
+            wall_rest_fluid_density: vec![],
+            wall_state: vec![],
             normals: vec![],
             correction: vec![],
             dfsph: None,
@@ -103,11 +116,11 @@ impl ReferenceSolver {
         self
     }
 
-    /// Twin of surface_normals.wgsl: n_i = -h sum_j m / rho_j grad W_poly6(x_i - x_j).
+    /// Twin of surface_normals.wgsl: n_i = -h sum_j m / rho_j grad W(x_i - x_j).
     pub fn surface_normals(&mut self) {
         let h = self.h();
         let mass = self.params.mass as f64;
-        let coef = crate::sim::params::poly6_coef(h);
+        let kernel = self.spec.kernel;
         self.normals = (0..self.sorted.len())
             .map(|i| {
                 let xi = self.sorted[i].position;
@@ -118,7 +131,7 @@ impl ReferenceSolver {
                     if j == i || r2 >= h * h {
                         continue;
                     }
-                    n += mass / self.sorted[j].density * (-6.0 * coef * (h * h - r2).powi(2)) * r;
+                    n += mass / self.sorted[j].density * (-kernel.density_slope(r2, h)) * r;
                 }
                 -h * n
             })
@@ -137,11 +150,10 @@ impl ReferenceSolver {
         let h = self.h();
         let mass = self.params.mass as f64;
         let rho0 = self.params.rest_density as f64;
-        let spiky = self.params.spiky_grad_coef as f64;
         let min_det = self.params.correction_min_determinant as f64;
         let term = |r: DVec3, volume: f64| -> DMat3 {
             let dist = r.length();
-            let w = volume * spiky * (h - dist).powi(2) / dist;
+            let w = volume * self.kernel_gradient(dist) / dist;
             DMat3::from_cols(w * r.x * r, w * r.y * r, w * r.z * r)
         };
         let in_support = |r2: f64| r2 < h * h && r2 >= 1e-12 * h * h;
@@ -205,11 +217,18 @@ impl ReferenceSolver {
         }
     }
 
-    /// Adds the boundary particles the GPU uses (xyz, psi).
-    pub fn with_boundary(mut self, samples: &[[f32; 4]]) -> Self {
+    /// Adds the boundary particles the GPU uses (xyz, psi), with each dummy wall particle's
+    /// rest fluid density (empty for other boundaries).
+    pub fn with_boundary(mut self, samples: &crate::sim::boundary::BoundarySamples) -> Self {
         self.boundary = samples
+            .samples
             .iter()
             .map(|s| (glam::Vec3::new(s[0], s[1], s[2]).as_dvec3(), s[3] as f64))
+            .collect();
+        self.wall_rest_fluid_density = samples
+            .rest_fluid_density
+            .iter()
+            .map(|&d| d as f64)
             .collect();
         self
     }
@@ -218,7 +237,7 @@ impl ReferenceSolver {
     pub fn boundary_density(&self, x: DVec3) -> f64 {
         self.boundary
             .iter()
-            .map(|&(b, psi)| psi * self.w_poly6((x - b).length_squared()))
+            .map(|&(b, psi)| psi * self.kernel_w((x - b).length_squared()))
             .sum()
     }
 
@@ -233,27 +252,148 @@ impl ReferenceSolver {
         } else {
             p.pressure
         };
-        let spiky = self.params.spiky_grad_coef as f64;
         let lap = crate::sim::params::visc_laplacian_coef(h);
         let rho0 = self.params.rest_density as f64;
         let friction = self.params.boundary_friction as f64;
         let mut a_pressure = DVec3::ZERO;
         let mut a_friction = DVec3::ZERO;
         let mut magnitude = 0.0;
-        for &(b, psi) in &self.boundary {
+        for (k, &(b, psi)) in self.boundary.iter().enumerate() {
             let r = p.position - b;
             let dist = r.length();
             if dist >= h || dist * dist < 1e-12 * h * h {
                 continue;
             }
-            let ap =
-                psi * pressure / (p.density * p.density) * spiky * (h - dist).powi(2) * r / dist;
-            let af = friction * psi / rho0 * (-p.velocity) * lap * (h - dist) / p.density;
+            let gradient = self.kernel_gradient(dist) * r / dist;
+            let (ap, af) = if self.spec.wall_pressure {
+                let w = &self.wall_state[k];
+                let weight =
+                    pressure / (p.density * p.density) + w.pressure / (w.density * w.density);
+                (
+                    psi * weight * gradient,
+                    self.wall_viscosity(p, w, psi, r, dist) + self.wall_contact(r, dist),
+                )
+            } else {
+                (
+                    psi * pressure / (p.density * p.density) * gradient,
+                    friction * psi / rho0 * (-p.velocity) * lap * (h - dist) / p.density,
+                )
+            };
             a_pressure += ap;
             a_friction += af;
             magnitude += (ap.length() + af.length()) * (1.0 + 2.0 * h / (h - dist));
         }
         (self.corrected_own(i, a_pressure) + a_friction, magnitude)
+    }
+
+    /// Twin of `wall_viscosity` in boundary_particles.wgsl: the scene's viscosity against a
+    /// dummy wall particle of mass m (no slip), zero with free slip.
+    fn wall_viscosity(&self, p: &RefParticle, w: &WallState, m: f64, r: DVec3, dist: f64) -> DVec3 {
+        if !self.spec.no_slip {
+            return DVec3::ZERO;
+        }
+        let h = self.h();
+        let strength = self.params.viscosity_strength as f64;
+        let rho_mean = 0.5 * (p.density + w.density);
+        match self.spec.viscosity {
+            1 => {
+                let lap = crate::sim::params::visc_laplacian_coef(h) * (h - dist);
+                strength * m / w.density * (w.velocity - p.velocity) * lap / p.density
+            }
+            2 => {
+                strength / self.params.dt as f64 * m / rho_mean
+                    * (w.velocity - p.velocity)
+                    * self.kernel_w(dist * dist)
+            }
+            3 => {
+                let approach = (p.velocity - w.velocity).dot(r);
+                if approach < 0.0 {
+                    let mu = h * approach / (dist * dist + 0.01 * h * h);
+                    let pi_iw = -(self.params.speed_of_sound as f64) * mu / rho_mean;
+                    strength * m * pi_iw * self.kernel_gradient(dist) * r / dist
+                } else {
+                    DVec3::ZERO
+                }
+            }
+            _ => DVec3::ZERO,
+        }
+    }
+
+    /// Twin of `wall_contact` in boundary_particles.wgsl.
+    fn wall_contact(&self, r: DVec3, dist: f64) -> DVec3 {
+        let r0 = self.params.contact_radius as f64;
+        if dist >= r0 {
+            return DVec3::ZERO;
+        }
+        let c = self.params.eos_speed_of_sound as f64;
+        c * c / r0 * (1.0 - dist / r0) * r / dist
+    }
+
+    /// Twin of wall_pressure.wgsl: each dummy wall particle's state from the fluid around it,
+    /// `conservative` (its fluid neighbours' density against the rest lattice's) or Adami's
+    /// `extrapolated` pressure; nothing for other boundaries.
+    pub fn wall_pressure(&mut self) {
+        if !self.spec.wall_pressure {
+            return;
+        }
+        let mass = self.params.mass as f64;
+        let rho0 = self.params.rest_density as f64;
+        let g = glam::Vec3::from(self.params.gravity).as_dvec3();
+        let states: Vec<WallState> = (0..self.boundary.len())
+            .map(|k| {
+                let xb = self.boundary[k].0;
+                let (mut weight, mut pressure, mut moment, mut velocity) =
+                    (0.0, 0.0, DVec3::ZERO, DVec3::ZERO);
+                for j in self.candidates(xb) {
+                    let q = &self.sorted[j];
+                    let r = xb - q.position;
+                    let w = self.kernel_w(r.length_squared());
+                    weight += w;
+                    pressure += q.pressure * w;
+                    moment += q.density * w * r;
+                    velocity += q.velocity * w;
+                }
+                let rest = self.wall_rest_fluid_density[k];
+                let (p, rho) = if self.spec.conservative_walls {
+                    if rest > 0.0 {
+                        let rho = rho0 * mass * weight / rest;
+                        (self.pressure_of(rho), rho)
+                    } else {
+                        (0.0, rho0)
+                    }
+                } else if weight > 0.0 {
+                    let mut p = (pressure + g.dot(moment)) / weight;
+                    if self.params.clamp_negative_pressure != 0 {
+                        p = p.max(0.0);
+                    }
+                    (p, self.density_of(p))
+                } else {
+                    (0.0, rho0)
+                };
+                WallState {
+                    velocity: if self.spec.no_slip && weight > 0.0 {
+                        -velocity / weight
+                    } else {
+                        DVec3::ZERO
+                    },
+                    pressure: p,
+                    density: rho,
+                }
+            })
+            .collect();
+        self.wall_state = states;
+    }
+
+    /// The density at which the equation of state gives pressure p (wall_pressure.wgsl
+    /// `density_of`).
+    fn density_of(&self, p: f64) -> f64 {
+        let k = self.params.stiffness as f64;
+        let rho0 = self.params.rest_density as f64;
+        match self.spec.eos {
+            1 => (rho0 + p / k).max(0.1 * rho0),
+            2 => rho0 * (1.0 + p / k).max(0.1).powf(1.0 / 7.0),
+            _ => rho0 * (1.0 + p / k).max(0.1).powf(1.0 / 3.0),
+        }
     }
 
     /// The cell of a position, in f32 exactly as `cell_coord` / `cell_index` in common.wgsl.
@@ -339,13 +479,14 @@ impl ReferenceSolver {
         self.params.h as f64
     }
 
-    pub fn w_poly6(&self, r2: f64) -> f64 {
-        let h2 = self.h() * self.h();
-        if r2 >= h2 {
-            0.0
-        } else {
-            crate::sim::params::poly6_coef(self.h()) * (h2 - r2).powi(3)
-        }
+    /// W of the scene's density kernel (kernels.wgsl `kernel_w`).
+    pub fn kernel_w(&self, r2: f64) -> f64 {
+        self.spec.kernel.w(r2, self.h())
+    }
+
+    /// |grad W| of the scene's force kernel at 0 < r < h (kernels.wgsl `kernel_gradient`).
+    pub fn kernel_gradient(&self, r: f64) -> f64 {
+        self.spec.kernel.gradient(r, self.h())
     }
 
     /// The paper's pseudo wall particle: one particle's density per wall within h, scaled.
@@ -356,7 +497,7 @@ impl ReferenceSolver {
         for axis in 0..3 {
             let to_min = x[axis] - min[axis];
             let to_max = max[axis] - x[axis];
-            w += self.w_poly6(to_min * to_min) + self.w_poly6(to_max * to_max);
+            w += self.kernel_w(to_min * to_min) + self.kernel_w(to_max * to_max);
         }
         self.params.wall_density_scale as f64 * self.params.mass as f64 * w
     }
@@ -386,7 +527,9 @@ impl ReferenceSolver {
                 let sum: f64 = self
                     .candidates(pi.position)
                     .into_iter()
-                    .map(|j| self.w_poly6((pi.position - self.sorted[j].position).length_squared()))
+                    .map(|j| {
+                        self.kernel_w((pi.position - self.sorted[j].position).length_squared())
+                    })
                     .sum();
                 let wall = if self.spec.wall_density {
                     self.wall_density(pi.position)
@@ -406,14 +549,13 @@ impl ReferenceSolver {
         }
     }
 
-    /// Pressure (spiky gradient) and the scene's viscosity method as accelerations.
+    /// Pressure (the force kernel's gradient) and the scene's viscosity method as accelerations.
     pub fn forces(&mut self) {
         let h = self.h();
         let mass = self.params.mass as f64;
         let strength = self.params.viscosity_strength as f64;
         let dt = self.params.dt as f64;
         let c = self.params.speed_of_sound as f64;
-        let spiky = self.params.spiky_grad_coef as f64;
         let lap = crate::sim::params::visc_laplacian_coef(h);
         let mut acceleration = Vec::with_capacity(self.sorted.len());
         let mut scale = Vec::with_capacity(self.sorted.len());
@@ -446,7 +588,7 @@ impl ReferenceSolver {
                 } else {
                     m_over_rho * 0.5 * (pi.pressure + pj.pressure)
                 };
-                let fp = weight * self.corrected_pair(i, j, spiky * (h - dist).powi(2) * dir);
+                let fp = weight * self.corrected_pair(i, j, self.kernel_gradient(dist) * dir);
                 let rho_mean = 0.5 * (pi.density + pj.density);
                 // Each viscous term as an acceleration, as `total_acceleration` in forces.wgsl.
                 let av = match self.spec.viscosity {
@@ -457,14 +599,14 @@ impl ReferenceSolver {
                     2 => {
                         strength / dt * mass / rho_mean
                             * (pj.velocity - pi.velocity)
-                            * self.w_poly6(dist * dist)
+                            * self.kernel_w(dist * dist)
                     }
                     3 => {
                         let approach = (pi.velocity - pj.velocity).dot(r);
                         if approach < 0.0 {
                             let mu_ij = h * approach / (dist * dist + 0.01 * h * h);
                             let pi_ij = -c * mu_ij / rho_mean;
-                            strength * mass * pi_ij * spiky * (h - dist).powi(2) * dir
+                            strength * mass * pi_ij * self.kernel_gradient(dist) * dir
                         } else {
                             DVec3::ZERO
                         }
@@ -552,6 +694,7 @@ impl ReferenceSolver {
         self.sort();
         self.density();
         self.gradient_correction();
+        self.wall_pressure();
         self.forces();
         self.integrate();
     }

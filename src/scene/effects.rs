@@ -11,6 +11,29 @@ fn default_restitution() -> f32 {
     0.3
 }
 
+/// `[particles] kernel`: the smoothing kernel pair of density and forces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SmoothingKernel {
+    /// Müller et al. 2003, the paper's: W_poly6 for the density, the spiky kernel's gradient for
+    /// the pressure (and every other pair force).
+    #[default]
+    Muller,
+    /// Wendland C2 (Wendland 1995; Dehnen & Aly 2012) for the density and every gradient: the
+    /// pressure force is then the exact gradient of the density's compression energy, so a
+    /// closed box conserves its energy, and the kernel does not pair particles.
+    Wendland,
+}
+
+impl SmoothingKernel {
+    pub fn name(self) -> &'static str {
+        match self {
+            SmoothingKernel::Muller => "muller",
+            SmoothingKernel::Wendland => "wendland",
+        }
+    }
+}
+
 /// `[pressure]`: the equation of state of the weakly compressible solver (required).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(tag = "method", rename_all = "snake_case")]
@@ -353,6 +376,69 @@ pub enum BoundaryMethod {
     /// each with its own volume, contributing to density and pressure force, with friction
     /// through a viscosity term.
     Particles(ParticleBoundary),
+    /// Adami, Hu & Adams 2012: dummy particles on the fluid lattice, one kernel radius deep in
+    /// the walls and obstacles, whose pressure (with the hydrostatic term) and density are
+    /// extrapolated from the fluid around them every step, so they push back as fluid would.
+    DummyParticles(DummyBoundary),
+}
+
+/// `[boundary] method = "dummy_particles"`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DummyBoundary {
+    /// The wall velocity the viscosity sees: `free` (no viscous term against the walls, the
+    /// default) or `no` (Adami's extrapolated velocity, 2 v_wall - v_fluid, for the scene's
+    /// viscosity method).
+    #[serde(default)]
+    pub slip: Slip,
+    /// How each wall particle gets its pressure: `conservative` (the default) or `extrapolated`
+    /// (Adami et al. 2012).
+    #[serde(default)]
+    pub pressure: WallPressure,
+}
+
+/// The pressure of a dummy wall particle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallPressure {
+    /// The equation of state at the density its fluid neighbours give it, measured against
+    /// what a resting lattice filling the domain would give (rho_w = rho0 sum_f m W / rest):
+    /// each wall particle then stores compression energy like a fluid particle, so the pressure
+    /// force between fluid and walls is the gradient of one energy and a closed box keeps its
+    /// energy.
+    #[default]
+    Conservative,
+    /// Adami, Hu & Adams 2012, eqs. 27-28: the Shepard-interpolated pressure of the fluid around
+    /// it plus the hydrostatic term, rho_w from the inverted equation of state. Not the
+    /// gradient of an energy: measured to gain energy in a sloshing box (docs/validation.md).
+    Extrapolated,
+}
+
+impl WallPressure {
+    pub fn name(self) -> &'static str {
+        match self {
+            WallPressure::Conservative => "conservative",
+            WallPressure::Extrapolated => "extrapolated",
+        }
+    }
+}
+
+/// How the fluid slides along dummy-particle walls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Slip {
+    #[default]
+    Free,
+    No,
+}
+
+impl Slip {
+    pub fn name(self) -> &'static str {
+        match self {
+            Slip::Free => "free",
+            Slip::No => "no",
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -410,7 +496,14 @@ impl BoundaryMethod {
         match self {
             BoundaryMethod::Impulse(_) => "impulse",
             BoundaryMethod::Particles(_) => "particles",
+            BoundaryMethod::DummyParticles(_) => "dummy_particles",
         }
+    }
+
+    /// Whether the boundary is made of particles (Akinci samples or dummy particles), which
+    /// obstacles need.
+    pub fn has_particles(&self) -> bool {
+        !matches!(self, BoundaryMethod::Impulse(_))
     }
 }
 

@@ -13,9 +13,10 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 pub use effects::{
     AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, BoundarySampling, Damping,
-    DfsphParams, Effects, EquationOfStateParams, GradientCorrection, GradientCorrectionParams,
-    Gravity, ImpulseBoundary, MullerViscosity, ParticleBoundary, PressureForce, PressureModel,
-    SurfaceTension, TaitParams, Viscosity, XsphViscosity,
+    DfsphParams, DummyBoundary, Effects, EquationOfStateParams, GradientCorrection,
+    GradientCorrectionParams, Gravity, ImpulseBoundary, MullerViscosity, ParticleBoundary,
+    PressureForce, PressureModel, Slip, SmoothingKernel, SurfaceTension, TaitParams, Viscosity,
+    WallPressure, XsphViscosity,
 };
 
 /// The bundled default scene, so `wgsph run` works from any folder.
@@ -26,11 +27,11 @@ pub const DEFAULT_SCENE_NAME: &str = "scenes/dam_break.toml";
 #[serde(deny_unknown_fields)]
 struct RawScene {
     name: Option<String>,
-    domain: RawBox,
+    domain: RawDomain,
     particles: RawParticles,
     #[serde(rename = "fluid")]
     fluids: Vec<RawFluid>,
-    /// Static boxes inside the domain (need `[boundary] method = "particles"`).
+    /// Static boxes inside the domain (need a boundary made of particles).
     #[serde(rename = "obstacle", default)]
     obstacles: Vec<RawBox>,
     material: RawMaterial,
@@ -52,6 +53,16 @@ struct RawScene {
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
+struct RawDomain {
+    min: [f32; 3],
+    max: [f32; 3],
+    /// Axes along which the domain wraps around ("x", "y", "z"): no walls there.
+    #[serde(default)]
+    periodic: Vec<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawBox {
     min: [f32; 3],
     max: [f32; 3],
@@ -65,6 +76,9 @@ struct RawParticles {
     kernel_radius: Option<f32>,
     /// Kernel radius as a multiple of the spacing.
     kernel_radius_factor: Option<f32>,
+    /// "muller" (default) or "wendland".
+    #[serde(default)]
+    kernel: SmoothingKernel,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -244,8 +258,12 @@ pub struct Scene {
     pub name: String,
     pub source: PathBuf,
     pub domain: Aabb,
+    /// Axes (x, y, z) along which the domain wraps around instead of having walls.
+    pub periodic: [bool; 3],
     pub spacing: f32,
     pub kernel_radius: f32,
+    /// The smoothing kernel of density and forces.
+    pub kernel: SmoothingKernel,
     pub fluids: Vec<FluidBlock>,
     /// Static boxes sampled with boundary particles; no fluid is created in or next to them.
     pub obstacles: Vec<Aabb>,
@@ -527,10 +545,10 @@ impl Validator<'_> {
         }
         let boundary: BoundaryMethod =
             match raw.boundary.clone() {
-                Some(v) => self.effect("boundary", v, "impulse, particles")?,
+                Some(v) => self.effect("boundary", v, "impulse, particles, dummy_particles")?,
                 None => return Err(self.invalid(
                     "boundary",
-                    "is missing: add a [boundary] table with method = \"impulse\" or \"particles\"",
+                    "is missing: add a [boundary] table with method = \"impulse\", \"particles\" or \"dummy_particles\"",
                 )),
             };
         match boundary {
@@ -551,6 +569,14 @@ impl Validator<'_> {
                     self.positive("boundary.volume_scale", scale)?;
                 }
             }
+            BoundaryMethod::DummyParticles(_) => {
+                if pressure.dfsph().is_some() {
+                    return Err(self.invalid(
+                        "boundary.method",
+                        "\"dummy_particles\" extrapolates the pressure of an equation of state; with [pressure] method = \"dfsph\" use method = \"particles\" with sampling = \"lattice\"",
+                    ));
+                }
+            }
         }
         Ok(Effects {
             pressure,
@@ -561,6 +587,57 @@ impl Validator<'_> {
             gradient_correction,
             boundary,
         })
+    }
+
+    /// `domain.periodic`: each axis at most once, and a length that holds a whole number of
+    /// particle spacings (so the lattice continues across the seam) and at least three kernel
+    /// radii (so a particle's neighbour cells across the seam are distinct).
+    fn periodic(
+        &self,
+        axes: &[String],
+        domain: Aabb,
+        spacing: f32,
+        kernel_radius: f32,
+    ) -> Result<[bool; 3]> {
+        let key = "domain.periodic";
+        let mut periodic = [false; 3];
+        for name in axes {
+            let axis = match name.as_str() {
+                "x" => 0,
+                "y" => 1,
+                "z" => 2,
+                other => {
+                    return Err(self.invalid(
+                        key,
+                        format!("names axes \"x\", \"y\" or \"z\", got {other:?}"),
+                    ))
+                }
+            };
+            if periodic[axis] {
+                return Err(self.invalid(key, format!("names {name:?} twice")));
+            }
+            periodic[axis] = true;
+            let length = domain.size()[axis];
+            let layers = length / spacing;
+            if (layers - layers.round()).abs() > 1e-3 {
+                return Err(self.invalid(
+                    key,
+                    format!(
+                        "needs the domain's {name} length ({length}) to be a whole number of particle spacings ({spacing}), got {layers:.3}"
+                    ),
+                ));
+            }
+            if length < 3.0 * kernel_radius - 1e-6 {
+                return Err(self.invalid(
+                    key,
+                    format!(
+                        "needs the domain's {name} length ({length}) to be at least three kernel radii ({})",
+                        3.0 * kernel_radius
+                    ),
+                ));
+            }
+        }
+        Ok(periodic)
     }
 
     fn aabb(&self, key: &str, raw: &RawBox) -> Result<Aabb> {
@@ -598,7 +675,13 @@ impl Validator<'_> {
                 .to_string(),
         };
 
-        let domain = self.aabb("domain", &raw.domain)?;
+        let domain = self.aabb(
+            "domain",
+            &RawBox {
+                min: raw.domain.min,
+                max: raw.domain.max,
+            },
+        )?;
         let spacing = self.positive("particles.spacing", raw.particles.spacing)?;
         let kernel_radius = match (
             raw.particles.kernel_radius,
@@ -629,6 +712,8 @@ impl Validator<'_> {
                 format!("must not exceed the domain's smallest side ({smallest_side}), got {kernel_radius}"),
             ));
         }
+
+        let periodic = self.periodic(&raw.domain.periodic, domain, spacing, kernel_radius)?;
 
         if raw.fluids.is_empty() {
             return Err(self.invalid("fluid", "needs at least one [[fluid]] block"));
@@ -684,6 +769,12 @@ impl Validator<'_> {
                 ),
             ));
         }
+        if effects.pressure.dfsph().is_some() && raw.particles.kernel != SmoothingKernel::Muller {
+            return Err(self.invalid(
+                "particles.kernel",
+                "must be \"muller\" with [pressure] method = \"dfsph\" (its solves are written for the poly6 density and spiky force gradients)",
+            ));
+        }
         let mut obstacles = Vec::new();
         for (i, raw_box) in raw.obstacles.iter().enumerate() {
             let key = format!("obstacle[{i}]");
@@ -691,10 +782,10 @@ impl Validator<'_> {
             if !(b.min.cmpge(domain.min).all() && b.max.cmple(domain.max).all()) {
                 return Err(self.invalid(&key, "lies outside the domain"));
             }
-            if !matches!(effects.boundary, BoundaryMethod::Particles(_)) {
+            if !effects.boundary.has_particles() {
                 return Err(self.invalid(
                     &key,
-                    "needs boundary particles: set [boundary] method = \"particles\"",
+                    "needs a boundary made of particles: set [boundary] method = \"dummy_particles\" or \"particles\"",
                 ));
             }
             if obstacles.len() == MAX_OBSTACLES {
@@ -811,8 +902,10 @@ impl Validator<'_> {
             name,
             source: self.path.to_path_buf(),
             domain,
+            periodic,
             spacing,
             kernel_radius,
+            kernel: raw.particles.kernel,
             fluids,
             obstacles,
             material,

@@ -15,7 +15,8 @@
 use glam::{DVec3, Vec3};
 
 use crate::scene::{Aabb, BoundaryMethod, BoundarySampling, Scene};
-use crate::sim::params::{poly6_coef, Grid};
+use crate::sim::params::Grid;
+use crate::sim::smoothing::SmoothingKernel;
 
 /// Boundary samples ready for the GPU: sorted by cell, with per-cell start and count.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,25 +27,31 @@ pub struct BoundarySamples {
     pub cell_count: Vec<u32>,
     /// The factor applied to Akinci's psi.
     pub volume_scale: f32,
+    /// Dummy particles: each sample's share of the density a resting fluid lattice filling the
+    /// domain gives it (`WallState::rest_fluid_density`), in sample order; empty otherwise.
+    pub rest_fluid_density: Vec<f32>,
 }
 
-fn w_poly6(r2: f64, h: f64) -> f64 {
-    if r2 >= h * h {
-        0.0
-    } else {
-        poly6_coef(h) * (h * h - r2).powi(3)
-    }
-}
-
-/// Samples on the six faces of `b` at `spacing`, offset by half a spacing like the fluid
-/// lattice, each face extended by `extend` beyond its edges.
-fn sample_box_faces(b: &Aabb, spacing: f64, extend: f64, out: &mut Vec<DVec3>) {
+/// Samples on the faces of `b` at `spacing`, offset by half a spacing like the fluid lattice,
+/// each face extended by `extend` beyond its edges; a periodic axis has no faces and is not
+/// extended (the samples continue across its seam).
+fn sample_box_faces(
+    b: &Aabb,
+    spacing: f64,
+    extend: f64,
+    periodic: [bool; 3],
+    out: &mut Vec<DVec3>,
+) {
     let min = b.min.as_dvec3();
     let max = b.max.as_dvec3();
     for axis in 0..3 {
+        if periodic[axis] {
+            continue;
+        }
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
         let coords = |a: usize| {
-            let (lo, hi) = (min[a] - extend, max[a] + extend);
+            let reach = if periodic[a] { -0.5 * spacing } else { extend };
+            let (lo, hi) = (min[a] - reach, max[a] + reach);
             let start = min[a] + 0.5 * spacing
                 - ((min[a] + 0.5 * spacing - lo) / spacing).floor() * spacing;
             let mut c = Vec::new();
@@ -70,11 +77,16 @@ fn sample_box_faces(b: &Aabb, spacing: f64, extend: f64, out: &mut Vec<DVec3>) {
     }
 }
 
-/// Euclidean distance from `p` to the box `b` (0 inside it).
-fn distance_to_box(b: &Aabb, p: DVec3) -> f64 {
-    let outside = (b.min.as_dvec3() - p)
+/// Euclidean distance from `p` to the box `b` (0 inside it), not counting periodic axes.
+fn distance_to_box(b: &Aabb, p: DVec3, periodic: [bool; 3]) -> f64 {
+    let mut outside = (b.min.as_dvec3() - p)
         .max(p - b.max.as_dvec3())
         .max(DVec3::ZERO);
+    for axis in 0..3 {
+        if periodic[axis] {
+            outside[axis] = 0.0;
+        }
+    }
     outside.length()
 }
 
@@ -87,19 +99,30 @@ fn depth_in_box(b: &Aabb, p: DVec3) -> f64 {
 
 /// The fluid lattice (sites at domain.min + (i + 1/2) spacing) continued through the walls:
 /// every site outside the domain within one kernel radius of it, and every site inside an
-/// obstacle within one kernel radius of its surface.
+/// obstacle within one kernel radius of its surface. Along a periodic axis the sites stay
+/// inside the domain (the lattice continues across the seam).
 fn lattice_positions(scene: &Scene) -> Vec<DVec3> {
     let s = scene.spacing as f64;
     let h = scene.kernel_radius as f64;
     let origin = scene.domain.min.as_dvec3();
-    let lo = ((-h / s) - 1.0).floor() as i64;
-    let hi = (scene.domain.size().as_dvec3() + DVec3::splat(h)) / s;
+    let size = scene.domain.size().as_dvec3();
+    let range = |axis: usize| -> (i64, i64) {
+        if scene.periodic[axis] {
+            (0, (size[axis] / s).round() as i64 - 1)
+        } else {
+            (
+                ((-h / s) - 1.0).floor() as i64,
+                ((size[axis] + h) / s).ceil() as i64,
+            )
+        }
+    };
+    let (x, y, z) = (range(0), range(1), range(2));
     let mut out = Vec::new();
-    for k in lo..=hi.z.ceil() as i64 {
-        for j in lo..=hi.y.ceil() as i64 {
-            for i in lo..=hi.x.ceil() as i64 {
+    for k in z.0..=z.1 {
+        for j in y.0..=y.1 {
+            for i in x.0..=x.1 {
                 let p = origin + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * s;
-                let d = distance_to_box(&scene.domain, p);
+                let d = distance_to_box(&scene.domain, p, scene.periodic);
                 let in_wall = d > 0.0 && d < h;
                 let in_obstacle = scene.obstacles.iter().any(|b| {
                     let depth = depth_in_box(b, p);
@@ -120,9 +143,9 @@ pub fn sample_positions(scene: &Scene) -> Vec<DVec3> {
     let s = scene.spacing as f64;
     let h = scene.kernel_radius as f64;
     let mut out = Vec::new();
-    sample_box_faces(&scene.domain, s, h, &mut out);
+    sample_box_faces(&scene.domain, s, h, scene.periodic, &mut out);
     for obstacle in &scene.obstacles {
-        sample_box_faces(obstacle, s, 0.0, &mut out);
+        sample_box_faces(obstacle, s, 0.0, [false; 3], &mut out);
     }
     // Faces meeting at an edge share the samples on it: keep one of each.
     out.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
@@ -132,7 +155,8 @@ pub fn sample_positions(scene: &Scene) -> Vec<DVec3> {
 
 /// The factor on Akinci's psi that gives a lattice layer half a spacing from a flat wall of
 /// samples the density the missing half-space of fluid would have given it.
-pub fn calibrated_volume_scale(spacing: f64, h: f64) -> f64 {
+pub fn calibrated_volume_scale(kernel: SmoothingKernel, spacing: f64, h: f64) -> f64 {
+    let w_poly6 = |r2: f64, h: f64| kernel.w(r2, h);
     let reach = (h / spacing).ceil() as i64 + 1;
     // What the half-space beyond the wall would contribute, relative to the full lattice.
     let mut full = 0.0;
@@ -163,10 +187,17 @@ pub fn calibrated_volume_scale(spacing: f64, h: f64) -> f64 {
 }
 
 /// Boundary samples with psi, sorted by the simulation grid's cells (binned in f32 like the
-/// shaders), or None when the scene's boundary is not made of particles.
+/// shaders), or None when the scene's boundary is not made of particles. Dummy particles lie on
+/// the lattice, each with a fluid particle's mass.
 pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
-    let BoundaryMethod::Particles(params) = scene.effects.boundary else {
-        return None;
+    let params = match scene.effects.boundary {
+        BoundaryMethod::Impulse(_) => return None,
+        BoundaryMethod::Particles(params) => params,
+        BoundaryMethod::DummyParticles(_) => crate::scene::ParticleBoundary {
+            friction: 0.0,
+            volume_scale: None,
+            sampling: BoundarySampling::Lattice,
+        },
     };
     let h = scene.kernel_radius as f64;
     let rho0 = scene.material.rest_density as f64;
@@ -175,13 +206,17 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
         let mass = crate::sim::init::lattice_calibrated_mass(scene) as f64;
         let positions = lattice_positions(scene);
         let psi = vec![scale * mass; positions.len()];
-        return Some(sorted_samples(scene, grid, &positions, &psi, scale as f32));
+        let mut samples = sorted_samples(scene, grid, &positions, &psi, scale as f32);
+        if matches!(scene.effects.boundary, BoundaryMethod::DummyParticles(_)) {
+            samples.rest_fluid_density = rest_fluid_density(scene, mass, &samples.samples);
+        }
+        return Some(samples);
     }
     let positions = sample_positions(scene);
     let scale = params
         .volume_scale
         .map(|v| v as f64)
-        .unwrap_or_else(|| calibrated_volume_scale(scene.spacing as f64, h));
+        .unwrap_or_else(|| calibrated_volume_scale(scene.kernel, scene.spacing as f64, h));
 
     // delta_b = sum_k W(x_b - x_k), with a hash on h-sized cells.
     let key = |p: DVec3| (p / h).floor().as_ivec3();
@@ -199,7 +234,7 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
                     for dx in -1..=1 {
                         if let Some(list) = cells.get(&(c + glam::IVec3::new(dx, dy, dz))) {
                             for &k in list {
-                                delta += w_poly6((p - positions[k]).length_squared(), h);
+                                delta += scene.kernel.w((p - positions[k]).length_squared(), h);
                             }
                         }
                     }
@@ -257,7 +292,80 @@ fn sorted_samples(
         cell_start,
         cell_count,
         volume_scale,
+        rest_fluid_density: Vec::new(),
     }
+}
+
+/// The fluid lattice's sites inside the domain and outside the obstacles: where a resting
+/// fluid that filled the domain would stand.
+fn fluid_sites(scene: &Scene) -> Vec<DVec3> {
+    let s = scene.spacing as f64;
+    let origin = scene.domain.min.as_dvec3();
+    let counts = (scene.domain.size().as_dvec3() / s + DVec3::splat(1e-6)).floor();
+    let mut out = Vec::new();
+    for k in 0..counts.z as i64 {
+        for j in 0..counts.y as i64 {
+            for i in 0..counts.x as i64 {
+                let p = origin + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * s;
+                if !in_obstacle(scene, p.as_vec3(), 0.0) {
+                    out.push(p);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Each wall sample's rest fluid density: sum over the fluid sites within the kernel radius
+/// of m W, with the sites' images across the seam along periodic axes; zero below
+/// `MIN_REST_FLUID_SHARE` of the largest.
+fn rest_fluid_density(scene: &Scene, mass: f64, samples: &[[f32; 4]]) -> Vec<f32> {
+    let h = scene.kernel_radius as f64;
+    let size = scene.domain.size().as_dvec3();
+    let mut sites = fluid_sites(scene);
+    for axis in 0..3 {
+        if scene.periodic[axis] {
+            let images: Vec<DVec3> = sites
+                .iter()
+                .flat_map(|&p| {
+                    let mut shift = DVec3::ZERO;
+                    shift[axis] = size[axis];
+                    [p - shift, p + shift]
+                })
+                .collect();
+            sites.extend(images);
+        }
+    }
+    let key = |p: DVec3| (p / h).floor().as_ivec3();
+    let mut cells: std::collections::HashMap<glam::IVec3, Vec<usize>> = Default::default();
+    for (i, p) in sites.iter().enumerate() {
+        cells.entry(key(*p)).or_default().push(i);
+    }
+    let rest: Vec<f64> = samples
+        .iter()
+        .map(|s| {
+            let x = DVec3::new(s[0] as f64, s[1] as f64, s[2] as f64);
+            let c = key(x);
+            let mut sum = 0.0;
+            for dz in -1..=1 {
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        if let Some(list) = cells.get(&(c + glam::IVec3::new(dx, dy, dz))) {
+                            for &k in list {
+                                sum += mass * scene.kernel.w((x - sites[k]).length_squared(), h);
+                            }
+                        }
+                    }
+                }
+            }
+            sum
+        })
+        .collect();
+    let largest = rest.iter().copied().fold(0.0, f64::max);
+    let cutoff = crate::sim::params::MIN_REST_FLUID_SHARE * largest;
+    rest.iter()
+        .map(|&r| if r >= cutoff { r as f32 } else { 0.0 })
+        .collect()
 }
 
 /// Whether a point lies inside an obstacle or closer than `margin` to one.
@@ -311,7 +419,7 @@ mod tests {
         let fluid: f64 = crate::sim::init::lattice_particles(scene)
             .iter()
             .map(|q| {
-                mass * w_poly6(
+                mass * scene.kernel.w(
                     (DVec3::from(q.position.map(|c| c as f64)) - p).length_squared(),
                     h,
                 )
@@ -323,7 +431,7 @@ mod tests {
             .iter()
             .map(|s| {
                 let q = DVec3::new(s[0] as f64, s[1] as f64, s[2] as f64);
-                s[3] as f64 * w_poly6((q - p).length_squared(), h)
+                s[3] as f64 * scene.kernel.w((q - p).length_squared(), h)
             })
             .sum();
         (fluid + walls) / scene.material.rest_density as f64
@@ -352,7 +460,7 @@ mod tests {
     #[test]
     fn calibration_is_a_fraction_of_akincis_volume() {
         // One flat layer over-counts: the factor is below one.
-        let scale = calibrated_volume_scale(1.0, 2.0);
+        let scale = calibrated_volume_scale(SmoothingKernel::Muller, 1.0, 2.0);
         assert!(scale > 0.1 && scale < 1.0, "{scale}");
     }
 }

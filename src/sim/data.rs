@@ -40,6 +40,8 @@ pub struct SimData {
     pub dfsph: Option<DfsphBuffers>,
     /// The per-frame watchdog's reduced report.
     pub watchdog_report: wgpu::Buffer,
+    /// How many times integrate's guard moved a particle since the last watchdog report.
+    pub guard_events: wgpu::Buffer,
     /// The state at the start of the current frame: the last good state if the frame fails.
     pub checkpoint: wgpu::Buffer,
 }
@@ -67,8 +69,11 @@ pub struct DfsphBuffers {
 /// Static boundary samples (xyz, psi) sorted by cell, with their own cell starts and counts.
 pub struct BoundaryBuffers {
     pub samples: wgpu::Buffer,
+    pub sample_count: u32,
     pub cell_start: wgpu::Buffer,
     pub cell_count: wgpu::Buffer,
+    /// Dummy-particle walls: each sample's extrapolated `WallState`.
+    pub wall_state: Option<wgpu::Buffer>,
 }
 
 /// One level of the multi-level scan: `values` scanned into `prefix`, block totals to `sums`.
@@ -189,6 +194,7 @@ impl SimData {
                 U::empty(),
             ),
             checkpoint: storage(device, "checkpoint", size("checkpoint"), U::empty()),
+            guard_events: storage(device, "guard events", size("guard events"), U::empty()),
             obstacles: (!obstacles.is_empty()).then(|| {
                 let boxes: Vec<[f32; 4]> = obstacles
                     .iter()
@@ -252,8 +258,23 @@ impl SimData {
                 };
                 BoundaryBuffers {
                     samples: upload("boundary samples", bytemuck::cast_slice(&b.samples)),
+                    sample_count: b.samples.len() as u32,
                     cell_start: upload("boundary cell start", bytemuck::cast_slice(&b.cell_start)),
                     cell_count: upload("boundary cell count", bytemuck::cast_slice(&b.cell_count)),
+                    wall_state: plan.specialisation.wall_pressure.then(|| {
+                        let rest: Vec<crate::sim::params::WallState> = b
+                            .rest_fluid_density
+                            .iter()
+                            .map(|&rest_fluid_density| crate::sim::params::WallState {
+                                velocity: [0.0; 3],
+                                pressure: 0.0,
+                                density: params.rest_density,
+                                rest_fluid_density,
+                                _pad: [0.0; 2],
+                            })
+                            .collect();
+                        upload("wall state", bytemuck::cast_slice(&rest))
+                    }),
                 }
             }),
         }

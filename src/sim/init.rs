@@ -4,7 +4,8 @@
 use glam::Vec3;
 
 use crate::scene::Scene;
-use crate::sim::params::{poly6_coef, Particle};
+use crate::sim::params::Particle;
+use crate::sim::smoothing::SmoothingKernel;
 
 /// Particles on a cubic lattice of the scene's spacing in every fluid block, ids in order.
 /// A block's first layer sits half a spacing inside its face, so blocks at a wall start at the
@@ -51,19 +52,15 @@ pub fn lattice_particle_count(scene: &Scene) -> u64 {
         .sum()
 }
 
-/// Sum of W_poly6 over an infinite cubic lattice of `spacing`, seen from one lattice site
-/// (the site itself included), in f64.
-pub fn lattice_poly6_sum(spacing: f64, h: f64) -> f64 {
+/// Sum of the density kernel over an infinite cubic lattice of `spacing`, seen from one lattice
+/// site (the site itself included), in f64.
+pub fn lattice_kernel_sum(kernel: SmoothingKernel, spacing: f64, h: f64) -> f64 {
     let reach = (h / spacing).ceil() as i64;
-    let coef = poly6_coef(h);
     let mut sum = 0.0;
     for k in -reach..=reach {
         for j in -reach..=reach {
             for i in -reach..=reach {
-                let r2 = ((i * i + j * j + k * k) as f64) * spacing * spacing;
-                if r2 < h * h {
-                    sum += coef * (h * h - r2).powi(3);
-                }
+                sum += kernel.w(((i * i + j * j + k * k) as f64) * spacing * spacing, h);
             }
         }
     }
@@ -73,16 +70,9 @@ pub fn lattice_poly6_sum(spacing: f64, h: f64) -> f64 {
 /// Strength of the paper's pseudo wall particle such that the first lattice layer at a flat wall
 /// (half a spacing from it) has rest density: the density the missing half-space would have
 /// given, over the density of one particle at the wall distance.
-pub fn calibrated_wall_density_scale(spacing: f64, h: f64) -> f64 {
+pub fn calibrated_wall_density_scale(kernel: SmoothingKernel, spacing: f64, h: f64) -> f64 {
     let reach = (h / spacing).ceil() as i64;
-    let coef = poly6_coef(h);
-    let w = |r2: f64| {
-        if r2 < h * h {
-            coef * (h * h - r2).powi(3)
-        } else {
-            0.0
-        }
-    };
+    let w = |r2: f64| kernel.w(r2, h);
     // Sites beyond the wall, seen from a particle half a spacing inside it: offsets i <= -1.
     let mut missing = 0.0;
     for k in -reach..=reach {
@@ -98,6 +88,10 @@ pub fn calibrated_wall_density_scale(spacing: f64, h: f64) -> f64 {
 
 /// Mass per particle such that an interior lattice particle has exactly the rest density.
 pub fn lattice_calibrated_mass(scene: &Scene) -> f32 {
-    let sum = lattice_poly6_sum(scene.spacing as f64, scene.kernel_radius as f64);
+    let sum = lattice_kernel_sum(
+        scene.kernel,
+        scene.spacing as f64,
+        scene.kernel_radius as f64,
+    );
     (scene.material.rest_density as f64 / sum) as f32
 }

@@ -8,6 +8,7 @@ pub mod init;
 pub mod params;
 pub mod passes;
 pub mod plan;
+pub mod smoothing;
 pub mod watchdog;
 
 use crate::error::Result;
@@ -23,7 +24,7 @@ use passes::{
     dfsph_warm_start::DfsphWarmStart, forces::Forces, gradient_correction::GradientCorrection,
     grid_count::GridCount, integrate::Integrate, reorder::Reorder, scan::Scan,
     sort_cells::SortCells, step_stats::StepStats, surface_normals::SurfaceNormals,
-    time_step::TimeStep, watchdog::Watchdog,
+    time_step::TimeStep, wall_pressure::WallPressure, watchdog::Watchdog,
 };
 use plan::{BoundaryInfo, PassKind, Plan};
 
@@ -119,6 +120,7 @@ pub struct Simulation {
     sort_cells: SortCells,
     density: Density,
     gradient_correction: Option<GradientCorrection>,
+    wall_pressure: Option<WallPressure>,
     surface_normals: Option<SurfaceNormals>,
     forces: Forces,
     step_stats: Option<StepStats>,
@@ -267,7 +269,8 @@ impl Simulation {
             sort_cells: SortCells::new(device, &data),
             density: Density::new(device, &data, spec, options.search),
             gradient_correction: GradientCorrection::new(device, &data, spec),
-            surface_normals: SurfaceNormals::new(device, &data),
+            wall_pressure: WallPressure::new(device, &data, spec),
+            surface_normals: SurfaceNormals::new(device, &data, spec),
             forces: Forces::new(device, &data, spec, options.search),
             step_stats: StepStats::new(device, &data),
             time_step: TimeStep::new(device, &data),
@@ -478,8 +481,8 @@ impl Simulation {
             .map(|v| truncate(v, self.particle_count()))
     }
 
-    /// The watchdog's verdict on the current state; `dt_max` is the largest step taken since
-    /// the last check. Reads back 32 bytes.
+    /// The watchdog's verdict on the current state, with the guard events since the last
+    /// check; `dt_max` is the largest step taken since the last check. Reads back 32 bytes.
     pub fn health(&self, ctx: &GpuContext, dt_max: f32) -> Result<watchdog::Health> {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         self.watchdog
@@ -490,6 +493,9 @@ impl Simulation {
             &ctx.queue,
             &self.data.watchdog_report,
         )?[0];
+        // The next report counts the next frame's guard events.
+        ctx.queue
+            .write_buffer(&self.data.guard_events, 0, bytemuck::bytes_of(&0u32));
         Ok(watchdog::Health::new(&report, &self.params, dt_max))
     }
 
@@ -546,6 +552,11 @@ impl Simulation {
             PassKind::GradientCorrection => {
                 if let Some(p) = &self.gradient_correction {
                     p.record(encoder, n)
+                }
+            }
+            PassKind::WallPressure => {
+                if let Some(p) = &self.wall_pressure {
+                    p.record(encoder)
                 }
             }
             PassKind::SurfaceNormals => {
@@ -753,10 +764,13 @@ impl Simulation {
     }
 
     /// Density, followed by the gradient correction matrices the pressure passes read when the
-    /// scene corrects.
+    /// scene corrects and the dummy wall particles' state when the walls are made of them.
     pub fn record_density(&self, encoder: &mut wgpu::CommandEncoder) {
         self.record_planned(encoder, |k| {
-            matches!(k, PassKind::Density | PassKind::GradientCorrection)
+            matches!(
+                k,
+                PassKind::Density | PassKind::GradientCorrection | PassKind::WallPressure
+            )
         });
     }
 
@@ -887,7 +901,10 @@ impl Simulation {
         let kernel = Kernel::new(
             device,
             "neighbour_list",
-            &passes::neighbour_source(include_str!("../../shaders/neighbour_list.wgsl")),
+            &passes::neighbour_source(
+                include_str!("../../shaders/neighbour_list.wgsl"),
+                self.plan.specialisation,
+            ),
             &[
                 Uniform,
                 StorageRead,
@@ -931,6 +948,20 @@ impl Simulation {
             })
             .collect();
         Ok((lists, counts))
+    }
+
+    /// Dummy-particle walls: each wall particle's state from the last wall_pressure pass, in
+    /// the order of the boundary samples.
+    pub fn read_wall_state(&self, ctx: &GpuContext) -> Result<Option<Vec<params::WallState>>> {
+        match self
+            .data
+            .boundary
+            .as_ref()
+            .and_then(|b| b.wall_state.as_ref())
+        {
+            Some(b) => Ok(Some(read_buffer_as(&ctx.device, &ctx.queue, b)?)),
+            None => Ok(None),
+        }
     }
 
     /// Surface normals of the sorted particles (surface tension only).

@@ -61,7 +61,17 @@ impl Grid {
     pub fn with_cells(scene: &Scene, cells_per_kernel_radius: u32) -> Self {
         let cell = Self::cell_size_of(scene, cells_per_kernel_radius);
         let size = scene.domain.size() / cell;
-        let dims = [size.x, size.y, size.z].map(|s| (s.ceil() as u32).max(1));
+        // Along a periodic axis the cells must tile the length exactly once (the last cell
+        // takes the remainder), so a neighbour across the seam is in the wrapped-around cell.
+        let mut dims = [0u32; 3];
+        for axis in 0..3 {
+            let cells = if scene.periodic[axis] {
+                (size[axis] + 1e-4).floor()
+            } else {
+                size[axis].ceil()
+            };
+            dims[axis] = (cells as u32).max(1);
+        }
         Self {
             dims,
             cells_per_kernel_radius,
@@ -82,7 +92,7 @@ impl Grid {
     }
 }
 
-/// Simulation constants, laid out as WGSL's `SimParams` (160 bytes).
+/// Simulation constants, laid out as WGSL's `SimParams` (176 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct SimParams {
@@ -103,8 +113,9 @@ pub struct SimParams {
     pub viscosity_strength: f32,
     pub restitution: f32,
     pub wall_density_scale: f32,
-    pub poly6_coef: f32,
-    pub spiky_grad_coef: f32,
+    /// The density kernel's and the force gradient's normalisations (`SmoothingKernel`).
+    pub density_kernel_coef: f32,
+    pub gradient_kernel_coef: f32,
     pub visc_laplacian_coef: f32,
     pub wall_margin: f32,
     pub clamp_negative_pressure: u32,
@@ -129,6 +140,26 @@ pub struct SimParams {
     /// `[gradient_correction]`: below this determinant a particle keeps the plain gradient (0
     /// without the correction).
     pub correction_min_determinant: f32,
+    /// The domain's length along each periodic axis (0 along the others).
+    pub period: [f32; 3],
+    /// Dummy-particle walls: the distance below which a fluid particle and a wall particle
+    /// repel each other on contact (0 for other boundaries).
+    pub contact_radius: f32,
+}
+
+/// One dummy wall particle's state, extrapolated from the fluid each step (wall_pressure.wgsl),
+/// laid out as WGSL's `WallState`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct WallState {
+    /// The velocity the viscosity sees (no slip: minus the fluid's interpolated velocity).
+    pub velocity: [f32; 3],
+    pub pressure: f32,
+    pub density: f32,
+    /// The fluid's share of the density a resting lattice filling the domain gives the wall
+    /// particle (static): what its fluid neighbours' density is measured against.
+    pub rest_fluid_density: f32,
+    pub _pad: [f32; 2],
 }
 
 /// Kernel normalisations (Müller et al. 2003).
@@ -159,6 +190,18 @@ pub struct Specialisation {
     pub wall_density: bool,
     /// Boundary particles: density and forces are composed with boundary_particles.wgsl.
     pub boundary_particles: bool,
+    /// Dummy-particle walls: the wall_pressure pass, and forces read each wall particle's
+    /// extrapolated state (boundary_wall_state.wgsl).
+    pub wall_pressure: bool,
+    /// Dummy-particle walls without slip: the viscosity acts against the wall velocity.
+    pub no_slip: bool,
+    /// Dummy-particle walls with `pressure = "conservative"` (else Adami's extrapolation).
+    pub conservative_walls: bool,
+    /// Axes along which the domain wraps around: the neighbour search crosses the seam and
+    /// integrate wraps positions.
+    pub periodic: [bool; 3],
+    /// `KERNEL` in kernels.wgsl: the smoothing kernel of the neighbour passes.
+    pub kernel: crate::sim::smoothing::SmoothingKernel,
     /// `ADAPTIVE` in integrate.wgsl: the step size comes from the GPU clock.
     pub adaptive: bool,
     /// Surface tension: forces is composed with surface_tension.wgsl after surface_normals.
@@ -198,7 +241,24 @@ impl Specialisation {
             },
             gravity: effects.gravity.is_some(),
             wall_density: matches!(effects.boundary, BoundaryMethod::Impulse(_)),
-            boundary_particles: matches!(effects.boundary, BoundaryMethod::Particles(_)),
+            boundary_particles: effects.boundary.has_particles(),
+            wall_pressure: matches!(effects.boundary, BoundaryMethod::DummyParticles(_)),
+            no_slip: matches!(
+                effects.boundary,
+                BoundaryMethod::DummyParticles(crate::scene::DummyBoundary {
+                    slip: crate::scene::Slip::No,
+                    ..
+                })
+            ) && effects.viscosity.is_some(),
+            conservative_walls: matches!(
+                effects.boundary,
+                BoundaryMethod::DummyParticles(crate::scene::DummyBoundary {
+                    pressure: crate::scene::WallPressure::Conservative,
+                    ..
+                })
+            ),
+            periodic: [false; 3],
+            kernel: Default::default(),
             adaptive: false,
             surface_tension: effects.surface_tension.is_some(),
             damping: effects.damping.is_some(),
@@ -237,11 +297,16 @@ impl SimParams {
             BoundaryMethod::Impulse(b) => (
                 b.restitution,
                 b.wall_density_scale.unwrap_or_else(|| {
-                    super::init::calibrated_wall_density_scale(scene.spacing as f64, h) as f32
+                    super::init::calibrated_wall_density_scale(
+                        scene.kernel,
+                        scene.spacing as f64,
+                        h,
+                    ) as f32
                 }),
                 0.0,
             ),
             BoundaryMethod::Particles(b) => (0.0, 0.0, b.friction),
+            BoundaryMethod::DummyParticles(_) => (0.0, 0.0, 0.0),
         };
         let speed_of_sound = match effects.viscosity {
             Some(Viscosity::Artificial(a)) => a.speed_of_sound,
@@ -265,8 +330,8 @@ impl SimParams {
             viscosity_strength: effects.viscosity.map(|v| v.strength()).unwrap_or(0.0),
             restitution,
             wall_density_scale,
-            poly6_coef: poly6_coef(h) as f32,
-            spiky_grad_coef: spiky_grad_coef(h) as f32,
+            density_kernel_coef: scene.kernel.density_coef(h) as f32,
+            gradient_kernel_coef: scene.kernel.gradient_coef(h) as f32,
             visc_laplacian_coef: visc_laplacian_coef(h) as f32,
             wall_margin: wall_margin(scene),
             clamp_negative_pressure: effects.pressure.clamp_negative() as u32,
@@ -293,14 +358,43 @@ impl SimParams {
                 .gradient_correction
                 .map(|c| c.min_determinant())
                 .unwrap_or(0.0),
+            period: std::array::from_fn(|axis| {
+                if scene.periodic[axis] {
+                    scene.domain.size()[axis]
+                } else {
+                    0.0
+                }
+            }),
+            contact_radius: match effects.boundary {
+                BoundaryMethod::DummyParticles(_) => CONTACT_RADIUS * scene.spacing,
+                _ => 0.0,
+            },
         }
     }
 }
 
-/// Particle centres stay half a spacing inside each wall, so a rendered sphere touches the wall
-/// and a lattice block filled from the wall starts at rest.
+/// The contact radius of dummy-particle walls, in particle spacings: closer than a resting
+/// lattice ever comes (a spacing, a little less under the weight of a deep tank), so the
+/// contact force acts only on a particle driven into the wall.
+pub const CONTACT_RADIUS: f32 = 0.9;
+
+/// Conservative dummy walls: a wall particle whose rest fluid density is below this fraction of
+/// the largest any wall particle has (the first layer of a flat wall), deep in the wall or in a
+/// corner and barely in reach of any fluid site, stores no energy and never pushes, since
+/// measuring its neighbours against so small a share would turn a slight approach into an
+/// enormous pressure. Its rest fluid density is stored as zero.
+pub const MIN_REST_FLUID_SHARE: f64 = 0.3;
+
+/// Where integrate's box clamp holds particles: half a spacing inside each wall for the
+/// impulse boundary (a rendered sphere touches the wall, a lattice block filled from the wall
+/// starts at rest) and the Akinci samples; at the wall faces for dummy-particle walls, whose
+/// own pressure keeps the fluid about half a spacing off, so the clamp acts only on a particle
+/// that broke through.
 pub fn wall_margin(scene: &Scene) -> f32 {
-    0.5 * scene.spacing
+    match scene.effects.boundary {
+        BoundaryMethod::DummyParticles(_) => 0.0,
+        _ => 0.5 * scene.spacing,
+    }
 }
 
 #[cfg(test)]
@@ -310,6 +404,7 @@ mod tests {
     #[test]
     fn layouts_match_wgsl() {
         assert_eq!(std::mem::size_of::<Particle>(), 48);
-        assert_eq!(std::mem::size_of::<SimParams>(), 160);
+        assert_eq!(std::mem::size_of::<SimParams>(), 176);
+        assert_eq!(std::mem::size_of::<WallState>(), 32);
     }
 }

@@ -28,6 +28,9 @@ pub enum PassKind {
     Density,
     /// `[gradient_correction]`: the correction matrices after density.
     GradientCorrection,
+    /// Dummy-particle walls: each wall particle's pressure, density and velocity from the fluid
+    /// around it, after density.
+    WallPressure,
     SurfaceNormals,
     Forces,
     StepStats,
@@ -54,6 +57,7 @@ impl PassKind {
             PassKind::CopyUnsorted => "copy",
             PassKind::Density => "density",
             PassKind::GradientCorrection => "gradient_correction",
+            PassKind::WallPressure => "wall_pressure",
             PassKind::SurfaceNormals => "surface_normals",
             PassKind::Forces => "forces",
             PassKind::StepStats => "step_stats",
@@ -112,6 +116,19 @@ fn pass(kind: PassKind, over: &'static str, applies: Vec<String>) -> PlannedPass
     }
 }
 
+/// What integrate's guard does, and where: it counts every particle it moves (the watchdog
+/// reports them per frame), since with particle walls it should never act.
+fn guard_description(scene: &Scene, place: &str) -> String {
+    let mut text = format!("guard: clamp into the box {place} (counted)");
+    if !scene.obstacles.is_empty() {
+        text.push_str(&format!(
+            ", and out of {} obstacle box(es)",
+            scene.obstacles.len()
+        ));
+    }
+    text
+}
+
 impl Plan {
     pub fn new(
         scene: &Scene,
@@ -164,7 +181,26 @@ impl Plan {
 
         let pressure = &effects.pressure;
         let dfsph = pressure.dfsph();
-        let mut density = vec!["density (W_poly6 over the neighbours)".to_string()];
+        let mut density = vec![match scene.kernel {
+            crate::scene::SmoothingKernel::Muller => {
+                "density (W_poly6 over the neighbours)".to_string()
+            }
+            crate::scene::SmoothingKernel::Wendland => {
+                "density (Wendland C2 over the neighbours)".to_string()
+            }
+        }];
+        let axes: Vec<&str> = ["x", "y", "z"]
+            .iter()
+            .zip(scene.periodic)
+            .filter(|(_, p)| *p)
+            .map(|(a, _)| *a)
+            .collect();
+        if !axes.is_empty() {
+            density.push(format!(
+                "periodic along {}: neighbours across the seam",
+                axes.join(", ")
+            ));
+        }
         let mut forces = Vec::new();
         match dfsph {
             None => {
@@ -180,10 +216,14 @@ impl Plan {
                     }
                 ));
                 forces.push(format!(
-                    "pressure force ({} form, spiky gradient)",
+                    "pressure force ({} form, {} gradient)",
                     match effects.pressure.force() {
                         crate::scene::PressureForce::Harada => "harada",
                         crate::scene::PressureForce::Monaghan => "monaghan",
+                    },
+                    match scene.kernel {
+                        crate::scene::SmoothingKernel::Muller => "spiky",
+                        crate::scene::SmoothingKernel::Wendland => "wendland",
                     }
                 ));
             }
@@ -230,6 +270,9 @@ impl Plan {
                 vec!["positions only (the velocity is advanced)".to_string()]
             }
         };
+        if !axes.is_empty() {
+            integrate.push(format!("positions wrap along {}", axes.join(", ")));
+        }
         match scene.adaptive {
             Some(_) => integrate.push("symplectic Euler (dt from the clock)".to_string()),
             None => integrate.push(format!("symplectic Euler (dt = {} s)", scene.dt)),
@@ -269,13 +312,24 @@ impl Plan {
                         String::new()
                     }
                 ));
-                integrate.push("boundary particles: guard clamp into the box".to_string());
-                if !scene.obstacles.is_empty() {
-                    integrate.push(format!(
-                        "guard clamp out of {} obstacle box(es)",
-                        scene.obstacles.len()
-                    ));
-                }
+                integrate.push(guard_description(scene, "half a spacing inside the walls"));
+            }
+            BoundaryMethod::DummyParticles(d) => {
+                density.push(format!(
+                    "dummy particles: density of {} wall particles on the fluid lattice, one kernel radius deep (a fluid particle's mass each)",
+                    boundary.samples
+                ));
+                forces.push(format!(
+                    "dummy particles: pressure force with each wall particle's pressure and density (monaghan form), contact repulsion within {} spacings{}",
+                    crate::sim::params::CONTACT_RADIUS,
+                    match (d.slip, effects.viscosity) {
+                        (crate::scene::Slip::No, Some(_)) =>
+                            ", viscosity against the extrapolated wall velocity (no slip)",
+                        (crate::scene::Slip::No, None) => ", no slip (no viscosity to apply it)",
+                        (crate::scene::Slip::Free, _) => ", free slip",
+                    }
+                ));
+                integrate.push(guard_description(scene, "at the wall faces"));
             }
         }
         passes.push(pass(PassKind::Density, "per particle", density));
@@ -287,6 +341,28 @@ impl Plan {
                     "kernel gradient correction: {} (L_i = (sum V_j grad W_ij x (x_j - x_i))^-1 over fluid and boundary, identity where det < {}), applied to every pressure gradient",
                     c.method(),
                     c.min_determinant()
+                )],
+            ));
+        }
+        if let BoundaryMethod::DummyParticles(d) = effects.boundary {
+            let state = match d.pressure {
+                crate::scene::WallPressure::Conservative => {
+                    "wall density rho_w = rho0 sum_f m W / (its rest lattice's sum), pressure from the equation of state (conservative)".to_string()
+                }
+                crate::scene::WallPressure::Extrapolated => format!(
+                    "wall pressure p_w = (sum_f p_f W + (g . sum_f rho_f (x_w - x_f) W)) / sum_f W over the fluid (Adami 2012){}, density from the equation of state",
+                    if effects.pressure.clamp_negative() { ", clamped at zero" } else { "" }
+                ),
+            };
+            passes.push(pass(
+                PassKind::WallPressure,
+                "per sample",
+                vec![format!(
+                    "{state}{}",
+                    match d.slip {
+                        crate::scene::Slip::No => "; velocity -sum_f v_f W / sum_f W (no slip)",
+                        crate::scene::Slip::Free => "",
+                    }
                 )],
             ));
         }
@@ -407,6 +483,10 @@ impl Plan {
             name: "checkpoint",
             bytes: particle_bytes,
         });
+        buffers.push(BufferSpec {
+            name: "guard events",
+            bytes: 4,
+        });
         let scan_bytes: u64 = scan_level_lengths(cells as u32)
             .iter()
             .map(|&len| 16 + 2 * (len.div_ceil(crate::sim::data::SCAN_BLOCK) as u64 * 4).max(16))
@@ -478,6 +558,13 @@ impl Plan {
                 name: "boundary cell count",
                 bytes: cells * 4,
             });
+            if matches!(effects.boundary, BoundaryMethod::DummyParticles(_)) {
+                buffers.push(BufferSpec {
+                    name: "wall state",
+                    bytes: boundary.samples as u64
+                        * std::mem::size_of::<crate::sim::params::WallState>() as u64,
+                });
+            }
         }
 
         Plan {
@@ -488,6 +575,8 @@ impl Plan {
             cell_order,
             specialisation: Specialisation {
                 adaptive: scene.adaptive.is_some(),
+                periodic: scene.periodic,
+                kernel: scene.kernel,
                 ..Specialisation::for_effects(effects)
             },
             passes,

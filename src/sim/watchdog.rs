@@ -1,6 +1,7 @@
 //! The run-time watchdog. After each output frame a GPU pass (passes/watchdog.rs) reduces the
 //! state to a 32-byte report; this module turns it into a verdict: non-finite values, particles
-//! far outside the domain, or a time step that broke the CFL condition over the frame.
+//! far outside the domain, or a time step that broke the CFL condition over the frame. The
+//! report also counts the particles integrate's clamp moved during the frame (guard events).
 
 use bytemuck::{Pod, Zeroable};
 
@@ -19,7 +20,10 @@ pub struct WatchdogReport {
     pub first_bad: u32,
     pub max_speed_bits: u32,
     pub max_density_bits: u32,
-    pub _pad: [u32; 3],
+    /// Particles integrate's box or obstacle clamp moved since the last report (with particle
+    /// walls a guard that should never act; for the impulse boundary its collisions).
+    pub guard_events: u32,
+    pub _pad: [u32; 2],
 }
 
 impl WatchdogReport {
@@ -29,7 +33,8 @@ impl WatchdogReport {
         first_bad: u32::MAX,
         max_speed_bits: 0,
         max_density_bits: 0,
-        _pad: [0; 3],
+        guard_events: 0,
+        _pad: [0; 2],
     };
 }
 
@@ -42,6 +47,8 @@ pub struct Health {
     /// Over the particles that are finite and inside.
     pub max_speed: f32,
     pub max_density: f32,
+    /// Particles the box or obstacle clamp moved over the frame's steps.
+    pub guard_events: u32,
     /// The largest step of the frame and its Courant number dt (c + v_max) / h.
     pub dt_max: f32,
     pub courant: f32,
@@ -64,6 +71,7 @@ impl Health {
             first_bad: (report.first_bad != u32::MAX).then_some(report.first_bad),
             max_speed,
             max_density: f32::from_bits(report.max_density_bits),
+            guard_events: report.guard_events,
             dt_max,
             courant: dt_max * (params.eos_speed_of_sound + max_speed) / params.h,
         }

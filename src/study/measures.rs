@@ -19,8 +19,9 @@ use super::Case;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Measure {
-    /// A tank at rest: |pressure-depth slope / rho0 g - 1| and the largest interior density
-    /// deviation, over the last quarter second (or quarter of the frames).
+    /// A tank at rest, over every particle between 15% and 85% of the depth (no wall band left
+    /// out): |pressure-depth slope / rho0 g - 1| averaged over the last quarter second (or
+    /// quarter of the frames) and the largest density deviation from the median.
     Hydrostatic,
     /// The dam break's surge front against measurements (Martin & Moyce): RMS relative error.
     DamBreakFront,
@@ -71,12 +72,18 @@ pub fn measure(ctx: &GpuContext, case: &Case, scene: &Scene) -> Result<Measured>
         Measure::DamBreakFront => {
             let data = load_front_data(case.data.as_deref().expect("checked on load"))?;
             let result = surge_front(ctx, scene, &data)?;
+            // The residual column at the back wall, H / a, beside the front: where it was
+            // when the front reached the far wall's last measured point, and at the end.
+            let last = result.samples.last();
             Ok(Measured {
                 timed_seconds: None,
                 particles: result.particles,
                 steps: result.steps,
                 errors: vec![("front_rms_error", result.rms_relative_error)],
-                notes: vec![],
+                notes: vec![
+                    ("final_front", last.map_or(f64::NAN, |s| s.front)),
+                    ("final_column", last.map_or(f64::NAN, |s| s.column)),
+                ],
             })
         }
         Measure::EnergyDrift => energy_drift(ctx, scene),
@@ -94,8 +101,8 @@ fn hydrostatic(ctx: &GpuContext, scene: &Scene) -> Result<Measured> {
             continue;
         }
         let state = HydrostaticState::measure(scene, &stepper.sim.read_particles(ctx)?);
-        slopes.push(state.slope_ratio);
-        deviation = deviation.max(state.interior_density_deviation);
+        slopes.push(state.band.slope_ratio);
+        deviation = deviation.max(state.band.density_spread);
     }
     let slope = slopes.iter().sum::<f64>() / slopes.len().max(1) as f64;
     Ok(Measured {
@@ -136,7 +143,7 @@ fn reference_divergence(ctx: &GpuContext, scene: &Scene, steps: u32) -> Result<M
     let initial = sim.read_particles(ctx)?;
     let mut reference = ReferenceSolver::new(sim.params, sim.plan.specialisation, &initial);
     if let Some(samples) = boundary::boundary_samples(&scene, Grid::for_scene(&scene)) {
-        reference = reference.with_boundary(&samples.samples);
+        reference = reference.with_boundary(&samples);
     }
     let gpu_start = Instant::now();
     sim.prime(ctx);

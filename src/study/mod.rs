@@ -68,7 +68,7 @@ pub struct Sweep {
     /// Speed of sound, m/s (Tait's c; for Yan and the ideal gas, the stiffness giving it).
     #[serde(default)]
     pub speed_of_sound: Vec<f32>,
-    /// "impulse" or "particles".
+    /// "impulse", "particles" or "dummy_particles".
     #[serde(default)]
     pub boundary: Vec<String>,
     /// "harada" or "monaghan".
@@ -119,6 +119,16 @@ impl Setting {
                 let ratio = scene.kernel_radius / scene.spacing;
                 scene.spacing = *s;
                 scene.kernel_radius = ratio * s;
+                for axis in (0..3).filter(|&a| scene.periodic[a]) {
+                    let layers = scene.domain.size()[axis] / s;
+                    if (layers - layers.round()).abs() > 1e-3
+                        || layers.round() * s < 3.0 * scene.kernel_radius - 1e-6
+                    {
+                        return Err(format!(
+                            "spacing {s}: a periodic axis needs a whole number of spacings, at least three kernel radii ({layers:.3} spacings here)"
+                        ));
+                    }
+                }
             }
             Setting::Dt(dt) => scene.dt = *dt,
             Setting::Cfl(cfl) => {
@@ -156,9 +166,10 @@ impl Setting {
                         volume_scale: None,
                         sampling: Default::default(),
                     }),
+                    "dummy_particles" => BoundaryMethod::DummyParticles(Default::default()),
                     other => {
                         return Err(format!(
-                            "boundary {other:?} is not one of \"impulse\", \"particles\""
+                            "boundary {other:?} is not one of \"impulse\", \"particles\", \"dummy_particles\""
                         ))
                     }
                 };
@@ -347,6 +358,8 @@ pub struct Point {
     pub measure: Measure,
     pub setting: Setting,
     pub particles: u32,
+    /// The run's particle spacing, m.
+    pub spacing: f32,
     pub steps: u64,
     pub wall_seconds: f64,
     /// (error name, value); NaN when the run went unstable or the measure is undefined for it.
@@ -378,6 +391,7 @@ pub fn run_study(
                     measure: case.measure,
                     setting: setting.clone(),
                     particles: m.particles,
+                    spacing: scene.spacing,
                     steps: m.steps,
                     wall_seconds: m.timed_seconds.unwrap_or(wall_seconds),
                     unstable: None,
@@ -389,6 +403,7 @@ pub fn run_study(
                     measure: case.measure,
                     setting: setting.clone(),
                     particles: 0,
+                    spacing: scene.spacing,
                     steps: 0,
                     wall_seconds,
                     errors: case
@@ -475,6 +490,88 @@ pub fn markdown(adapter: &str, points: &[Point]) -> String {
     out
 }
 
+/// The runs of `case` that differ from its base in the spacing only (the base included), for
+/// the convergence plot, coarsest first; empty when the case sweeps no spacing.
+pub fn spacing_runs<'a>(points: &'a [Point], case: &str) -> Vec<&'a Point> {
+    let mut runs: Vec<&Point> = points
+        .iter()
+        .filter(|p| p.case == case)
+        .filter(|p| matches!(p.setting, Setting::Base | Setting::Spacing(_)))
+        .collect();
+    if !runs
+        .iter()
+        .any(|p| matches!(p.setting, Setting::Spacing(_)))
+    {
+        return vec![];
+    }
+    runs.sort_by(|a, b| b.spacing.total_cmp(&a.spacing));
+    runs
+}
+
+/// The observed order of convergence of error `index` over `runs`: the least-squares slope of
+/// log(error) against log(spacing) over the stable runs with a positive error (None with fewer
+/// than two). Positive when the error falls as the spacing does.
+pub fn observed_order(runs: &[&Point], index: usize) -> Option<f64> {
+    let points: Vec<(f64, f64)> = runs
+        .iter()
+        .filter(|p| p.unstable.is_none())
+        .filter_map(|p| {
+            let e = p.errors.get(index)?.1;
+            (e.is_finite() && e > 0.0).then(|| ((p.spacing as f64).ln(), e.ln()))
+        })
+        .collect();
+    if points.len() < 2 {
+        return None;
+    }
+    let n = points.len() as f64;
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (mx, my) = (sx / n, sy / n);
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (x, y) in &points {
+        sxy += (x - mx) * (y - my);
+        sxx += (x - mx) * (x - mx);
+    }
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// The convergence table: for every case that sweeps the spacing, each error's value at every
+/// spacing and its observed order.
+pub fn convergence_markdown(study: &Study, points: &[Point]) -> String {
+    let mut out = String::new();
+    for case in &study.cases {
+        let runs = spacing_runs(points, &case.name);
+        if runs.is_empty() {
+            continue;
+        }
+        for (index, name) in case.measure.error_names().iter().enumerate() {
+            out.push_str(&format!(
+                "\n{} / {name}: observed order of convergence {}\n\n| spacing (m) | particles | wall time (s) | {name} |\n|---:|---:|---:|---:|\n",
+                case.name,
+                observed_order(&runs, index)
+                    .map(|o| format!("{o:.2}"))
+                    .unwrap_or_else(|| "n/a".into())
+            ));
+            for p in &runs {
+                let value = p.errors.get(index).map(|(_, e)| *e).unwrap_or(f64::NAN);
+                out.push_str(&format!(
+                    "| {} | {} | {:.2} | {} |\n",
+                    p.spacing,
+                    p.particles,
+                    p.wall_seconds,
+                    if p.unstable.is_some() {
+                        "unstable".to_string()
+                    } else {
+                        format!("{value:.4e}")
+                    }
+                ));
+            }
+        }
+    }
+    out
+}
+
 /// The stable runs of `case` for which no faster run has a smaller error `index`, fastest first.
 pub fn pareto_front<'a>(points: &'a [Point], case: &str, index: usize) -> Vec<&'a Point> {
     let mut runs: Vec<&Point> = points
@@ -513,13 +610,26 @@ pub fn write_outputs(
     let md_path = out.join(format!("{}.md", study.name));
     files.push(crate::export::write_text(
         &md_path,
-        &markdown(adapter, points),
+        &format!(
+            "{}{}",
+            markdown(adapter, points),
+            convergence_markdown(study, points)
+        ),
     )?);
     for case in &study.cases {
         for (index, error) in case.measure.error_names().iter().enumerate() {
             let path = out.join(format!("{}_{}.png", case.name, error));
             let title = format!("{}: {} against wall time ({adapter})", case.name, error);
             files.push(plot::write_plot(&path, &title, points, &case.name, index)?);
+            let runs = spacing_runs(points, &case.name);
+            if !runs.is_empty() {
+                let path = out.join(format!("{}_{}_convergence.png", case.name, error));
+                let order = observed_order(&runs, index)
+                    .map(|o| format!("observed order {o:.2}"))
+                    .unwrap_or_else(|| "no order".into());
+                let title = format!("{}: {} against spacing, {order}", case.name, error);
+                files.push(plot::write_convergence_plot(&path, &title, &runs, index)?);
+            }
         }
     }
     Ok(files)

@@ -136,3 +136,87 @@ pub fn write_plot(
     }
     crate::export::png::write_rgb_png(path, &rgb, WIDTH, HEIGHT)
 }
+
+/// Draws error `index` of `runs` (one case's spacing sweep) against the particle spacing,
+/// log-log, each point labelled with its particle count, and writes it to `path`.
+pub fn write_convergence_plot(
+    path: &Path,
+    title: &str,
+    runs: &[&Point],
+    index: usize,
+) -> Result<PathBuf> {
+    register_font();
+    let value = |p: &Point| p.errors.get(index).map(|(_, e)| *e).unwrap_or(f64::NAN);
+    let stable: Vec<&Point> = runs
+        .iter()
+        .copied()
+        .filter(|p| p.unstable.is_none() && value(p).is_finite() && value(p) > 0.0)
+        .collect();
+    let error_name = runs
+        .first()
+        .and_then(|p| p.errors.get(index))
+        .map(|(n, _)| *n)
+        .unwrap_or("error");
+    let span = |values: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = values.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        if lo.is_finite() && hi > 0.0 {
+            (lo / 1.6, hi * 1.6)
+        } else {
+            (1e-3, 1.0)
+        }
+    };
+    let (s_lo, s_hi) = span(&mut runs.iter().map(|p| p.spacing as f64));
+    let (e_lo, e_hi) = span(&mut stable.iter().map(|p| value(p)));
+    let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(76)
+            .build_cartesian_2d((s_lo..s_hi).log_scale(), (e_lo..e_hi).log_scale())
+            .map_err(|e| plot_error(path, e))?;
+        chart
+            .configure_mesh()
+            .x_desc("particle spacing (m)")
+            .y_desc(error_name)
+            .x_label_formatter(&|v| format!("{v:.4}"))
+            .y_label_formatter(&|v| format!("{v:.1e}"))
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
+        let colour = RGBColor(30, 90, 200);
+        chart
+            .draw_series(LineSeries::new(
+                stable.iter().map(|p| (p.spacing as f64, value(p))),
+                ShapeStyle::from(&colour).stroke_width(2),
+            ))
+            .map_err(|e| plot_error(path, e))?
+            .label("measured error")
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour));
+        chart
+            .draw_series(stable.iter().map(|p| {
+                EmptyElement::at((p.spacing as f64, value(p)))
+                    + Circle::new((0, 0), 5, colour.filled())
+                    + Text::new(
+                        format!("{} particles, {:.1} s", p.particles, p.wall_seconds),
+                        (8, -6),
+                        ("sans-serif", 13),
+                    )
+            }))
+            .map_err(|e| plot_error(path, e))?;
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.8))
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
+        root.present().map_err(|e| plot_error(path, e))?;
+    }
+    crate::export::png::write_rgb_png(path, &rgb, WIDTH, HEIGHT)
+}

@@ -25,6 +25,101 @@ pub struct HydrostaticState {
     /// Particles in the interior fit and in the wall layer.
     pub interior_count: usize,
     pub wall_layer_count: usize,
+    /// The same tank measured over every particle between 15% and 85% of the fill depth, the
+    /// wall layers included (`DepthBand`).
+    pub band: DepthBand,
+}
+
+/// A tank as a user measures it: every particle between 15% and 85% of the fill depth, none
+/// left out for being next to a wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DepthBand {
+    /// Least-squares slope of pressure against depth over the band, over rho0 g.
+    pub slope_ratio: f64,
+    /// Largest |rho / median(rho) - 1| over the band.
+    pub density_spread: f64,
+    /// 99th percentile of the speed over all particles, m/s, and as a fraction of sqrt(g H).
+    pub speed_p99: f64,
+    pub speed_p99_ratio: f64,
+    pub count: usize,
+}
+
+impl DepthBand {
+    /// `fill_height` is the tank's fill depth H above the floor.
+    pub fn measure(scene: &Scene, particles: &[Particle], fill_height: f64) -> Self {
+        let rho0 = scene.material.rest_density as f64;
+        let g = scene.effects.gravity_vector().length() as f64;
+        let floor = scene.domain.min.y as f64;
+        let band: Vec<&Particle> = particles
+            .iter()
+            .filter(|p| {
+                let depth_fraction = 1.0 - (p.position[1] as f64 - floor) / fill_height;
+                (0.15..=0.85).contains(&depth_fraction)
+            })
+            .collect();
+        let points: Vec<(f64, f64)> = band
+            .iter()
+            .map(|p| (p.position[1] as f64, p.pressure as f64))
+            .collect();
+        let slope = -least_squares_slope(&points) / (rho0 * g);
+        let mut densities: Vec<f64> = band.iter().map(|p| p.density as f64).collect();
+        densities.sort_by(f64::total_cmp);
+        let median = densities.get(densities.len() / 2).copied().unwrap_or(rho0);
+        let density_spread = densities
+            .iter()
+            .map(|d| (d / median - 1.0).abs())
+            .fold(0.0, f64::max);
+        let mut speeds: Vec<f64> = particles.iter().map(|p| p.speed() as f64).collect();
+        speeds.sort_by(f64::total_cmp);
+        let speed_p99 = speeds
+            .get(((speeds.len() as f64 * 0.99) as usize).min(speeds.len().saturating_sub(1)))
+            .copied()
+            .unwrap_or(0.0);
+        Self {
+            slope_ratio: if band.len() >= 3 { slope } else { f64::NAN },
+            density_spread,
+            speed_p99,
+            speed_p99_ratio: speed_p99 / (g * fill_height).sqrt().max(1e-12),
+            count: band.len(),
+        }
+    }
+}
+
+impl std::fmt::Display for DepthBand {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "15-85% depth band: slope {:.4} x rho0 g, density within {:.3}% of its median ({} particles); speed p99 {:.4} m/s = {:.4} sqrt(gH)",
+            self.slope_ratio,
+            100.0 * self.density_spread,
+            self.count,
+            self.speed_p99,
+            self.speed_p99_ratio
+        )
+    }
+}
+
+/// The slope b of y ~ a + b x by least squares over (x, y) points.
+fn least_squares_slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
+    for &(x, y) in points {
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
+    }
+    (n * sxy - sx * sy) / (n * sxx - sx * sx)
+}
+
+/// The fill depth of a tank scene: the top of its highest fluid block above the floor.
+pub fn fill_height(scene: &Scene) -> f64 {
+    scene
+        .fluids
+        .iter()
+        .map(|f| f.region.max.y)
+        .fold(f32::MIN, f32::max) as f64
+        - scene.domain.min.y as f64
 }
 
 /// Fraction of particles whose surface (a sphere of half a spacing) is within half a spacing of
@@ -107,15 +202,11 @@ impl HydrostaticState {
 
         // p = a + b y by least squares; depth grows as y falls, so the slope is -b.
         let n = interior.len() as f64;
-        let (mut sy, mut sp, mut syy, mut syp) = (0.0, 0.0, 0.0, 0.0);
-        for p in &interior {
-            let (y, pr) = (p.position[1] as f64, p.pressure as f64);
-            sy += y;
-            sp += pr;
-            syy += y * y;
-            syp += y * pr;
-        }
-        let b = (n * syp - sy * sp) / (n * syy - sy * sy);
+        let points: Vec<(f64, f64)> = interior
+            .iter()
+            .map(|p| (p.position[1] as f64, p.pressure as f64))
+            .collect();
+        let b = least_squares_slope(&points);
         let ratio = |p: &&Particle| p.density as f64 / rho0;
         let interior_density_deviation = interior
             .iter()
@@ -141,6 +232,7 @@ impl HydrostaticState {
             wall_contact_fraction: wall_contact_fraction(scene, particles),
             interior_count: interior.len(),
             wall_layer_count: wall_layer.len(),
+            band: DepthBand::measure(scene, particles, fill_height(scene)),
         }
     }
 }

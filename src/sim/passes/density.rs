@@ -23,10 +23,7 @@ impl Density {
         let pass = BoundKernel::new(
             device,
             "density",
-            &boundary_source(
-                include_str!("../../../shaders/density.wgsl"),
-                spec.boundary_particles,
-            ),
+            &boundary_source(include_str!("../../../shaders/density.wgsl"), spec),
             &entries,
             &[
                 ("EOS", spec.eos as f64),

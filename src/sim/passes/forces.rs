@@ -25,6 +25,9 @@ impl Forces {
             entries.push((9, StorageRead, normals));
         }
         entries.extend(correction_binding(data));
+        if let Some(wall_state) = data.boundary.as_ref().and_then(|b| b.wall_state.as_ref()) {
+            entries.push((15, StorageRead, wall_state));
+        }
         let pass = BoundKernel::new(
             device,
             "forces",

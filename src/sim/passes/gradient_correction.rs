@@ -21,7 +21,7 @@ impl GradientCorrection {
             "gradient_correction",
             &boundary_source(
                 include_str!("../../../shaders/gradient_correction.wgsl"),
-                spec.boundary_particles,
+                spec,
             ),
             &entries,
             &[],

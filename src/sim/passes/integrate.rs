@@ -1,4 +1,5 @@
-//! Gravity, symplectic Euler and the impulse box boundary; writes the next state.
+//! Gravity, symplectic Euler, the periodic wrap and the box clamp (the impulse boundary's
+//! collision, or the particle walls' counted guard); writes the next state.
 
 use crate::gpu::COMMON_WGSL;
 use crate::gpu::{Binding, BoundKernel};
@@ -22,8 +23,9 @@ impl Integrate {
             Some(_) => include_str!("../../../shaders/obstacles_guard.wgsl"),
             None => include_str!("../../../shaders/obstacles_none.wgsl"),
         };
+        let [px, py, pz] = spec.periodic;
         let source = format!(
-            "{COMMON_WGSL}\n{clock_source}\n{obstacle_source}\n{}",
+            "{COMMON_WGSL}\nconst PERIODIC = vec3<bool>({px}, {py}, {pz});\n{clock_source}\n{obstacle_source}\n{}",
             include_str!("../../../shaders/integrate.wgsl")
         );
         let mut entries = vec![
@@ -38,6 +40,7 @@ impl Integrate {
         if let Some(obstacles) = &data.obstacles {
             entries.push((5, StorageRead, obstacles));
         }
+        entries.push((6, StorageReadWrite, &data.guard_events));
         let pass = BoundKernel::new(
             device,
             "integrate",

@@ -18,6 +18,7 @@ pub mod sort_cells;
 pub mod step_stats;
 pub mod surface_normals;
 pub mod time_step;
+pub mod wall_pressure;
 pub mod watchdog;
 
 use crate::gpu::COMMON_WGSL;
@@ -38,20 +39,38 @@ pub(crate) fn reduce_source(pass: &str) -> String {
 /// Grid neighbour lookup, for the passes that sum over neighbours.
 const NEIGHBOURS_WGSL: &str = include_str!("../../../shaders/neighbours.wgsl");
 
-/// A neighbour-summing pass's source: shared SPH code, grid lookup, then the pass.
-pub(crate) fn neighbour_source(pass: &str) -> String {
-    format!("{COMMON_WGSL}\n{NEIGHBOURS_WGSL}\n{pass}")
+/// A neighbour-summing pass's source: shared SPH code, the scene's smoothing kernel (`KERNEL`)
+/// and periodic axes (`PERIODIC`, so a scene without them compiles no wrapping) as constants,
+/// the kernels, grid lookup, then the pass.
+pub(crate) fn neighbour_source(pass: &str, spec: crate::sim::params::Specialisation) -> String {
+    let [x, y, z] = spec.periodic;
+    format!(
+        "{COMMON_WGSL}\nconst KERNEL: u32 = {}u;\nconst PERIODIC = vec3<bool>({x}, {y}, {z});\n{}\n{NEIGHBOURS_WGSL}\n{pass}",
+        spec.kernel.shader_id(),
+        include_str!("../../../shaders/kernels.wgsl")
+    )
 }
 
 /// A pass that also sums over the boundary: with boundary particles it gets their lookup and
-/// bindings 6-8, otherwise functions that add nothing.
-pub(crate) fn boundary_source(pass: &str, boundary_particles: bool) -> String {
-    let boundary = if boundary_particles {
-        include_str!("../../../shaders/boundary_particles.wgsl")
+/// bindings 6-8 (and for dummy-particle walls the wall state at 15), otherwise functions that
+/// add nothing.
+pub(crate) fn boundary_source(pass: &str, spec: crate::sim::params::Specialisation) -> String {
+    let boundary = if spec.boundary_particles {
+        let wall_state = if spec.wall_pressure {
+            include_str!("../../../shaders/boundary_wall_state.wgsl")
+        } else {
+            include_str!("../../../shaders/boundary_wall_mirror.wgsl")
+        };
+        format!(
+            "const WALL_PRESSURE: bool = {};\nconst WALL_VISCOSITY: u32 = {}u;\n{wall_state}\n{}",
+            spec.wall_pressure,
+            if spec.no_slip { spec.viscosity } else { 0 },
+            include_str!("../../../shaders/boundary_particles.wgsl")
+        )
     } else {
-        include_str!("../../../shaders/boundary_none.wgsl")
+        include_str!("../../../shaders/boundary_none.wgsl").to_string()
     };
-    format!("{COMMON_WGSL}\n{NEIGHBOURS_WGSL}\n{boundary}\n{pass}")
+    neighbour_source(&format!("{boundary}\n{pass}"), spec)
 }
 
 /// The corrected pressure gradient of a pass that applies pressure: the correction matrices
@@ -88,7 +107,7 @@ pub(crate) fn forces_source(pass: &str, spec: crate::sim::params::Specialisation
     format!(
         "{tension}\n{}\n{}",
         correction_wgsl(spec.gradient_correction),
-        boundary_source(pass, spec.boundary_particles)
+        boundary_source(pass, spec)
     )
 }
 
@@ -141,7 +160,7 @@ pub(crate) fn dfsph_shader(pass: &str, spec: crate::sim::params::Specialisation)
         clock_wgsl(spec.adaptive),
         correction_wgsl(spec.gradient_correction),
         include_str!("../../../shaders/dfsph_common.wgsl"),
-        boundary_source(pass, spec.boundary_particles)
+        boundary_source(pass, spec)
     )
 }
 

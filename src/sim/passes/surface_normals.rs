@@ -2,6 +2,7 @@
 
 use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
+use crate::sim::params::Specialisation;
 use crate::sim::passes::neighbour_source;
 
 pub struct SurfaceNormals {
@@ -9,13 +10,13 @@ pub struct SurfaceNormals {
 }
 
 impl SurfaceNormals {
-    pub fn new(device: &wgpu::Device, data: &SimData) -> Option<Self> {
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
         use Binding::*;
         let normals = data.normals.as_ref()?;
         let kernel = Kernel::new(
             device,
             "surface_normals",
-            &neighbour_source(include_str!("../../../shaders/surface_normals.wgsl")),
+            &neighbour_source(include_str!("../../../shaders/surface_normals.wgsl"), spec),
             &[
                 Uniform,
                 StorageRead,

@@ -21,6 +21,7 @@ impl Watchdog {
                 (0, Uniform, &data.params),
                 (1, StorageRead, &data.particles),
                 (2, StorageReadWrite, &data.watchdog_report),
+                (3, StorageRead, &data.guard_events),
             ],
             &[],
         );

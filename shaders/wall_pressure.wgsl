@@ -1,0 +1,98 @@
+// Dummy-particle walls (Adami, Hu & Adams 2012, eqs. 27-28): every wall particle takes the
+// pressure the fluid around it implies, Shepard-interpolated with the hydrostatic term for
+// gravity (static walls: no wall acceleration),
+//   p_w = (sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf) / sum_f W_wf,
+// the density the equation of state gives that pressure, and without slip the velocity
+// 2 v_wall - v_f = -sum_f v_f W_wf / sum_f W_wf. A wall particle with no fluid in reach rests.
+
+// As in density.wgsl: 0 Yan, 1 ideal gas, 2 Tait.
+override EOS: u32 = 2u;
+
+@group(0) @binding(1) var<storage, read> particles: array<Particle>;
+@group(0) @binding(8) var<storage, read> boundary_samples: array<vec4<f32>>;
+@group(0) @binding(15) var<storage, read_write> wall_state: array<WallState>;
+
+// The density at which the equation of state gives pressure p (density.wgsl's pressure_of,
+// inverted); a tension beyond what the model can give is held at a tenth of its reach.
+fn density_of(p: f32) -> f32 {
+    let rho0 = params.rest_density;
+    if (EOS == 1u) {
+        return max(rho0 + p / params.stiffness, 0.1 * rho0);
+    }
+    let relative = max(1.0 + p / params.stiffness, 0.1);
+    if (EOS == 2u) {
+        return rho0 * pow(relative, 1.0 / 7.0);
+    }
+    return rho0 * pow(relative, 1.0 / 3.0);
+}
+
+// As density.wgsl's.
+fn pressure_of(density: f32) -> f32 {
+    var p: f32;
+    let ratio = density / params.rest_density;
+    if (EOS == 1u) {
+        p = params.stiffness * (density - params.rest_density);
+    } else if (EOS == 2u) {
+        let r2 = ratio * ratio;
+        p = params.stiffness * (r2 * r2 * r2 * ratio - 1.0);
+    } else {
+        p = params.stiffness * (ratio * ratio * ratio - 1.0);
+    }
+    if (params.clamp_negative_pressure != 0u) {
+        p = max(p, 0.0);
+    }
+    return p;
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let b = linear_index(gid, nwg);
+    if (b >= arrayLength(&wall_state)) {
+        return;
+    }
+    let xb = boundary_samples[b].xyz;
+    let home = cell_coord(xb);
+    var weight = 0.0;
+    var pressure = 0.0;
+    var density_moment = vec3<f32>(0.0);
+    var velocity = vec3<f32>(0.0);
+    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
+        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
+            for (var part = 0u; part < ROW_PARTS; part++) {
+                let range = row_range(home, dy, dz, part);
+                for (var j = range.start; j < range.end; j++) {
+                    let pj = particles[j];
+                    let r = separation(xb, pj.position);
+                    let w = kernel_w(dot(r, r));
+                    weight += w;
+                    pressure += pj.pressure * w;
+                    density_moment += pj.density * w * r;
+                    velocity += pj.velocity * w;
+                }
+            }
+        }
+    }
+    var velocity_out = vec3<f32>(0.0);
+    var p = 0.0;
+    var rho = params.rest_density;
+    let rest = wall_state[b].rest_fluid_density;
+    if (CONSERVATIVE) {
+        // A wall particle too deep to hold a share of the fluid (stored as zero) never pushes.
+        if (rest > 0.0) {
+            rho = params.rest_density * params.mass * weight / rest;
+            p = pressure_of(rho);
+        }
+    } else if (weight > 0.0) {
+        p = (pressure + dot(params.gravity, density_moment)) / weight;
+        if (params.clamp_negative_pressure != 0u) {
+            p = max(p, 0.0);
+        }
+        rho = density_of(p);
+    }
+    if (NO_SLIP && weight > 0.0) {
+        velocity_out = -velocity / weight;
+    }
+    wall_state[b].velocity = velocity_out;
+    wall_state[b].pressure = p;
+    wall_state[b].density = rho;
+}

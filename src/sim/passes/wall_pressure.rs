@@ -1,0 +1,52 @@
+//! Dummy-particle walls: each wall particle's pressure, density and velocity extrapolated from
+//! the fluid around it (Adami et al. 2012), after density and before the forces read them.
+
+use crate::gpu::{Binding, BoundKernel};
+use crate::sim::data::SimData;
+use crate::sim::params::Specialisation;
+use crate::sim::passes::neighbour_source;
+
+pub struct WallPressure {
+    pass: BoundKernel,
+    wall_particles: u32,
+}
+
+impl WallPressure {
+    /// None unless the scene's walls are dummy particles.
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
+        use Binding::*;
+        let boundary = data.boundary.as_ref()?;
+        let wall_state = boundary.wall_state.as_ref()?;
+        let source = neighbour_source(
+            &format!(
+                "const NO_SLIP: bool = {};\nconst CONSERVATIVE: bool = {};\n{}",
+                spec.no_slip,
+                spec.conservative_walls,
+                include_str!("../../../shaders/wall_pressure.wgsl")
+            ),
+            spec,
+        );
+        let pass = BoundKernel::new(
+            device,
+            "wall_pressure",
+            &source,
+            &[
+                (0, Uniform, &data.params),
+                (1, StorageRead, &data.sorted),
+                (2, StorageRead, &data.cell_start),
+                (3, StorageRead, &data.cell_count),
+                (8, StorageRead, &boundary.samples),
+                (15, StorageReadWrite, wall_state),
+            ],
+            &[("EOS", spec.eos as f64)],
+        );
+        Some(Self {
+            pass,
+            wall_particles: boundary.sample_count,
+        })
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.pass.dispatch(encoder, self.wall_particles);
+    }
+}
