@@ -195,15 +195,18 @@ pub fn pass_costs(ctx: &GpuContext, sim: &Simulation, repeats: u32) -> Result<Pa
 }
 
 /// The scene with each optional effect varied: as written, without viscosity, with each
-/// viscosity method, and without gravity.
+/// viscosity method, without gravity, and (WCSPH scenes) with each kind of wall.
 pub fn effect_variants(scene: &Scene) -> Vec<(String, Scene)> {
-    use crate::scene::{ArtificialViscosity, MullerViscosity, Viscosity, XsphViscosity};
+    use crate::scene::{
+        ArtificialViscosity, BoundaryMethod, BoundarySampling, DummyBoundary, ImpulseBoundary,
+        MullerViscosity, ParticleBoundary, Slip, Viscosity, WallPressure, XsphViscosity,
+    };
     let with = |label: &str, edit: &dyn Fn(&mut Scene)| {
         let mut s = scene.clone();
         edit(&mut s);
         (label.to_string(), s)
     };
-    vec![
+    let mut variants = vec![
         with("no viscosity", &|s| s.effects.viscosity = None),
         with("muller (mu 0.5)", &|s| {
             s.effects.viscosity = Some(Viscosity::Muller(MullerViscosity { mu: 0.5 }))
@@ -221,7 +224,51 @@ pub fn effect_variants(scene: &Scene) -> Vec<(String, Scene)> {
             s.effects.viscosity = Some(Viscosity::Muller(MullerViscosity { mu: 0.5 }));
             s.effects.gravity = None;
         }),
-    ]
+    ];
+    if scene.effects.pressure.dfsph().is_some() {
+        return variants;
+    }
+    let walls = |boundary: BoundaryMethod| move |s: &mut Scene| s.effects.boundary = boundary;
+    let particles = |sampling| {
+        BoundaryMethod::Particles(ParticleBoundary {
+            friction: 0.0,
+            volume_scale: None,
+            sampling,
+        })
+    };
+    let dummy = |slip, pressure| BoundaryMethod::DummyParticles(DummyBoundary { slip, pressure });
+    if scene.obstacles.is_empty() {
+        variants.push(with(
+            "impulse walls",
+            &walls(BoundaryMethod::Impulse(ImpulseBoundary {
+                restitution: 0.3,
+                wall_density_scale: None,
+            })),
+        ));
+    }
+    variants.extend([
+        with(
+            "akinci walls",
+            &walls(particles(BoundarySampling::Surface)),
+        ),
+        with(
+            "lattice walls",
+            &walls(particles(BoundarySampling::Lattice)),
+        ),
+        with(
+            "dummy walls",
+            &walls(dummy(Slip::Free, WallPressure::Conservative)),
+        ),
+        with(
+            "dummy, extrapolated",
+            &walls(dummy(Slip::Free, WallPressure::Extrapolated)),
+        ),
+        with(
+            "dummy, no slip",
+            &walls(dummy(Slip::No, WallPressure::Conservative)),
+        ),
+    ]);
+    variants
 }
 
 /// A markdown table: one row per pass, one column per variant, milliseconds per step.

@@ -430,6 +430,7 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
     progress.finish_and_clear();
     let files = crate::study::write_outputs(&args.out, &study, &adapter, &points)?;
     print!("{}", crate::study::markdown(&adapter, &points));
+    print!("{}", crate::study::convergence_markdown(&study, &points));
     println!("\nwrote {} files in {}", files.len(), args.out.display());
     Ok(())
 }

@@ -37,6 +37,9 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         if e.gradient_correction.is_some() {
             expected.push(GradientCorrection);
         }
+        if matches!(e.boundary, wgsph::scene::BoundaryMethod::DummyParticles(_)) {
+            expected.push(WallPressure);
+        }
         let dfsph = e.pressure.dfsph();
         if let Some(d) = dfsph {
             expected.push(DfsphFactor);
@@ -62,7 +65,11 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         );
         assert_eq!(
             plan.buffers.iter().any(|b| b.name == "boundary samples"),
-            e.boundary.method() == "particles"
+            e.boundary.has_particles()
+        );
+        assert_eq!(
+            plan.buffers.iter().any(|b| b.name == "wall state"),
+            e.boundary.method() == "dummy_particles"
         );
         assert_eq!(
             plan.buffers.iter().any(|b| b.name == "gradient correction"),

@@ -453,9 +453,21 @@ fn dummy_wall_particles_match_the_reference() {
                 g.pressure,
                 r.pressure
             );
-            assert!((g.density as f64 - r.density).abs() <= 1e-5 * r.density);
+            // Relative to rho0: a wall particle with one fluid neighbour near the cut-off has a
+            // tiny density whose own relative round-off is large.
+            let rho0 = sim.params.rest_density as f64;
+            assert!(
+                (g.density as f64 - r.density).abs() <= 1e-5 * r.density.max(rho0),
+                "seed {seed}: {label}: wall density {} against {}",
+                g.density,
+                r.density
+            );
             let v = glam::Vec3::from(g.velocity).as_dvec3();
-            assert!((v - r.velocity).length() <= 1e-5 * (1.0 + r.velocity.length()));
+            assert!(
+                (v - r.velocity).length() <= 1e-5 * (1.0 + r.velocity.length()),
+                "seed {seed}: {label}: wall velocity {v} against {}",
+                r.velocity
+            );
             pushing += (r.pressure > 0.0) as usize;
         }
         assert!(

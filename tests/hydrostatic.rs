@@ -5,7 +5,11 @@
 //! - every frame's interior density within 1% of rho0;
 //! - no gap at the walls: every particle next to a side wall or the floor (centre within one
 //!   spacing, below the two surface kernel radii) within 4% of rho0;
-//! - at rest: rms speed under 1% of sqrt(2 g H), and kinetic energy not growing.
+//! - at rest: rms speed under 1% of sqrt(2 g H), and no energy gained in the free phase: the
+//!   total energy (kinetic, potential, compression) of the last frame at most that of the end
+//!   of settling (to 1e-5 of it, the f32 positions' resolution of the potential energy). The
+//!   kinetic energy alone may rise from the damped phase's floor to the free tank's noise while
+//!   potential and compression energy fall.
 //!
 //! With dummy walls, measured as a user would over every particle between 15% and 85% of the
 //! depth (no wall band left out): the slope averaged over the frames within 5% of rho0 g
@@ -23,6 +27,7 @@ mod common;
 
 use common::*;
 use wgsph::scene::{BoundaryMethod, PressureModel};
+use wgsph::validation::energy::total_energy;
 use wgsph::validation::HydrostaticState;
 use wgsph::{SimOptions, Simulation};
 
@@ -70,7 +75,7 @@ fn settle_to_the_hydrostatic_state(path: &str) {
             None => println!("t = {t:.2}: {state}; {}", state.band),
         }
         if energy_after_settling.is_none() && t >= settle_end - 1e-9 {
-            energy_after_settling = Some(state.kinetic_energy);
+            energy_after_settling = Some(total_energy(&scene, &particles));
         }
         if t >= duration - 0.25 - 1e-9 {
             measured.push(state);
@@ -103,10 +108,11 @@ fn settle_to_the_hydrostatic_state(path: &str) {
         );
     }
     let settled = energy_after_settling.expect("frames after the settling phase");
-    let last = measured.last().unwrap().kinetic_energy;
+    let last = total_energy(&scene, &sim.read_particles(&ctx).unwrap());
+    println!("total energy after settling {settled:.6e} J/kg, at the end {last:.6e} J/kg");
     assert!(
-        last <= settled,
-        "kinetic energy grew after settling: {settled:.3e} -> {last:.3e} J/kg"
+        last <= settled * (1.0 + 1e-5),
+        "the tank gained energy after settling: {settled:.6e} -> {last:.6e} J/kg"
     );
     assert!(
         (slope - 1.0).abs() < 0.03,

@@ -316,11 +316,11 @@ impl Plan {
             }
             BoundaryMethod::DummyParticles(d) => {
                 density.push(format!(
-                    "dummy particles: density of {} wall particles on the fluid lattice, one kernel radius deep (a fluid particle's mass each)",
+                    "boundary dummy_particles: density of {} wall particles on the fluid lattice, one kernel radius deep (a fluid particle's mass each)",
                     boundary.samples
                 ));
                 forces.push(format!(
-                    "dummy particles: pressure force with each wall particle's pressure and density (monaghan form), contact repulsion within {} spacings{}",
+                    "boundary dummy_particles: pressure force with each wall particle's pressure and density (monaghan form), contact repulsion within {} spacings{}",
                     crate::sim::params::CONTACT_RADIUS,
                     match (d.slip, effects.viscosity) {
                         (crate::scene::Slip::No, Some(_)) =>

@@ -17,8 +17,9 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
 use crate::scene::{
-    AdaptiveTimeStep, BoundaryMethod, BoundarySampling, DfsphParams, EquationOfStateParams,
-    ImpulseBoundary, ParticleBoundary, PressureForce, PressureModel, Scene, Viscosity,
+    AdaptiveTimeStep, BoundaryMethod, BoundarySampling, DfsphParams, DummyBoundary,
+    EquationOfStateParams, ImpulseBoundary, ParticleBoundary, PressureForce, PressureModel, Scene,
+    Viscosity, WallPressure,
 };
 use measures::Measure;
 
@@ -74,6 +75,10 @@ pub struct Sweep {
     /// "harada" or "monaghan".
     #[serde(default)]
     pub pressure_force: Vec<String>,
+    /// Dummy-particle walls' pressure: "conservative" or "extrapolated" (the scene's walls
+    /// become dummy particles if they are not).
+    #[serde(default)]
+    pub wall_pressure: Vec<String>,
     /// The DFSPH solver instead of the scene's equation of state, as [density tolerance,
     /// largest step in s] pairs: the walls (boundary particles) are sampled on the fluid
     /// lattice, artificial viscosity keeps the speed of sound it had.
@@ -91,6 +96,7 @@ pub enum Setting {
     SpeedOfSound(f32),
     Boundary(String),
     PressureForce(String),
+    WallPressure(String),
     Dfsph { tolerance: f32, dt: f32 },
 }
 
@@ -105,6 +111,7 @@ impl Setting {
             Setting::SpeedOfSound(v) => format!("c {v}"),
             Setting::Boundary(v) => format!("boundary {v}"),
             Setting::PressureForce(v) => format!("force {v}"),
+            Setting::WallPressure(v) => format!("walls {v}"),
             Setting::Dfsph { tolerance, dt } => format!("dfsph tol {tolerance} dt {dt}"),
         }
     }
@@ -195,6 +202,26 @@ impl Setting {
                     }
                 }
             }
+            Setting::WallPressure(name) => {
+                let pressure = match name.as_str() {
+                    "conservative" => WallPressure::Conservative,
+                    "extrapolated" => WallPressure::Extrapolated,
+                    other => {
+                        return Err(format!(
+                            "wall_pressure {other:?} is not one of \"conservative\", \"extrapolated\""
+                        ))
+                    }
+                };
+                let slip = match scene.effects.boundary {
+                    BoundaryMethod::DummyParticles(d) => d.slip,
+                    _ => Default::default(),
+                };
+                if scene.effects.pressure.dfsph().is_some() {
+                    return Err("wall_pressure: DFSPH runs on lattice boundary particles".into());
+                }
+                scene.effects.boundary =
+                    BoundaryMethod::DummyParticles(DummyBoundary { slip, pressure });
+            }
             Setting::Dfsph { tolerance, dt } => {
                 let c = scene.effects.pressure.speed_of_sound(rho0);
                 if let Some(Viscosity::Artificial(a)) = &mut scene.effects.viscosity {
@@ -204,9 +231,19 @@ impl Setting {
                     density_tolerance: *tolerance,
                     ..Default::default()
                 });
-                if let BoundaryMethod::Particles(p) = &mut scene.effects.boundary {
-                    p.sampling = BoundarySampling::Lattice;
+                match &mut scene.effects.boundary {
+                    BoundaryMethod::Particles(p) => p.sampling = BoundarySampling::Lattice,
+                    // DFSPH solves against lattice samples, with the paper's kernels.
+                    BoundaryMethod::DummyParticles(_) => {
+                        scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
+                            friction: 0.0,
+                            volume_scale: None,
+                            sampling: BoundarySampling::Lattice,
+                        })
+                    }
+                    BoundaryMethod::Impulse(_) => {}
                 }
+                scene.kernel = crate::scene::SmoothingKernel::Muller;
                 scene.dt = *dt;
             }
         }
@@ -233,6 +270,7 @@ impl Sweep {
                 .cloned()
                 .map(Setting::PressureForce),
         );
+        out.extend(self.wall_pressure.iter().cloned().map(Setting::WallPressure));
         out.extend(
             self.dfsph
                 .iter()
@@ -610,12 +648,16 @@ pub fn write_outputs(
     let md_path = out.join(format!("{}.md", study.name));
     files.push(crate::export::write_text(
         &md_path,
-        &format!(
-            "{}{}",
-            markdown(adapter, points),
-            convergence_markdown(study, points)
-        ),
+        &markdown(adapter, points),
     )?);
+    let convergence = convergence_markdown(study, points);
+    if !convergence.is_empty() {
+        let path = out.join(format!("{}_convergence.md", study.name));
+        files.push(crate::export::write_text(
+            &path,
+            &format!("Adapter: {adapter}\n{convergence}"),
+        )?);
+    }
     for case in &study.cases {
         for (index, error) in case.measure.error_names().iter().enumerate() {
             let path = out.join(format!("{}_{}.png", case.name, error));
