@@ -165,7 +165,7 @@ fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {
                     }
                     let dist = sqrt(r2);
                     g.force += s.w * kernel_gradient(dist) * (r / dist);
-                    g.density += s.w * density_kernel_slope(r2) * r;
+                    g.density += scaled_density_kernel_slope(s.w, r2) * r;
                 }
             }
         }

@@ -1,11 +1,7 @@
 // Density (paper eq. 4, W_poly6) over the 27 surrounding cells, plus the paper's pseudo wall
 // particle (section 3.1.4) when the boundary is the impulse one, or the boundary particles'
-// density; then pressure from the selected
-// equation of state.
+// density; then pressure from the selected equation of state (eos.wgsl).
 
-// 0: Yan et al. 2009 (eq. 6), 1: ideal gas (eq. 5), 2: Tait, p = B((rho/rho0)^7 - 1);
-// 3: DFSPH, no equation of state (its solves set the pressure).
-override EOS: u32 = 0u;
 // The paper's ablation: search all particles instead of the grid.
 override ALL_PAIRS: bool = false;
 // The impulse boundary's pseudo wall particle.
@@ -18,29 +14,16 @@ fn wall_density(x: vec3<f32>) -> f32 {
     let to_min = x - params.domain_min;
     let to_max = params.domain_max - x;
     var w = 0.0;
+    let periodic = PERIODIC;
     for (var axis = 0u; axis < 3u; axis++) {
+        // A periodic axis has no walls.
+        if (periodic[axis]) {
+            continue;
+        }
         w += kernel_w(to_min[axis] * to_min[axis]);
         w += kernel_w(to_max[axis] * to_max[axis]);
     }
     return params.wall_density_scale * params.mass * w;
-}
-
-fn pressure_of(density: f32) -> f32 {
-    var p: f32;
-    if (EOS == 1u) {
-        p = params.stiffness * (density - params.rest_density);
-    } else if (EOS == 2u) {
-        let ratio = density / params.rest_density;
-        let r2 = ratio * ratio;
-        p = params.stiffness * (r2 * r2 * r2 * ratio - 1.0);
-    } else {
-        let ratio = density / params.rest_density;
-        p = params.stiffness * (ratio * ratio * ratio - 1.0);
-    }
-    if (params.clamp_negative_pressure != 0u) {
-        p = max(p, 0.0);
-    }
-    return p;
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)

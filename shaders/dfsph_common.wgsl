@@ -112,7 +112,11 @@ fn static_gradients(x: vec3<f32>) -> StaticGradients {
     var g = StaticGradients(b.force, b.density);
     if (WALL_DENSITY) {
         let psi = params.wall_density_scale * params.mass;
+        let periodic = PERIODIC;
         for (var axis = 0u; axis < 3u; axis++) {
+            if (periodic[axis]) {
+                continue;
+            }
             let to_min = x[axis] - params.domain_min[axis];
             let to_max = params.domain_max[axis] - x[axis];
             var e = vec3<f32>(0.0);

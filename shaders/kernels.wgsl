@@ -31,12 +31,18 @@ fn kernel_gradient(r: f32) -> f32 {
 
 // -grad_i W(x_i - x_j) of the density kernel is this times (x_i - x_j), for r^2 < h^2.
 fn density_kernel_slope(r2: f32) -> f32 {
+    return scaled_density_kernel_slope(1.0, r2);
+}
+
+// scale times density_kernel_slope, multiplied in the order the paper's kernel always was
+// (scale first), so its sums round as they did.
+fn scaled_density_kernel_slope(scale: f32, r2: f32) -> f32 {
     if (KERNEL == 1u) {
         let d = 1.0 - sqrt(r2) / params.h;
-        return params.gradient_kernel_coef * d * d * d;
+        return scale * params.gradient_kernel_coef * d * d * d;
     }
     let d = params.h2 - r2;
-    return 6.0 * params.density_kernel_coef * d * d;
+    return scale * 6.0 * params.density_kernel_coef * d * d;
 }
 
 // One neighbour's share of the gradient correction matrix (gradient_correction.wgsl),

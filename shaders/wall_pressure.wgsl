@@ -5,44 +5,9 @@
 // the density the equation of state gives that pressure, and without slip the velocity
 // 2 v_wall - v_f = -sum_f v_f W_wf / sum_f W_wf. A wall particle with no fluid in reach rests.
 
-// As in density.wgsl: 0 Yan, 1 ideal gas, 2 Tait.
-override EOS: u32 = 2u;
-
 @group(0) @binding(1) var<storage, read> particles: array<Particle>;
 @group(0) @binding(8) var<storage, read> boundary_samples: array<vec4<f32>>;
 @group(0) @binding(15) var<storage, read_write> wall_state: array<WallState>;
-
-// The density at which the equation of state gives pressure p (density.wgsl's pressure_of,
-// inverted); a tension beyond what the model can give is held at a tenth of its reach.
-fn density_of(p: f32) -> f32 {
-    let rho0 = params.rest_density;
-    if (EOS == 1u) {
-        return max(rho0 + p / params.stiffness, 0.1 * rho0);
-    }
-    let relative = max(1.0 + p / params.stiffness, 0.1);
-    if (EOS == 2u) {
-        return rho0 * pow(relative, 1.0 / 7.0);
-    }
-    return rho0 * pow(relative, 1.0 / 3.0);
-}
-
-// As density.wgsl's.
-fn pressure_of(density: f32) -> f32 {
-    var p: f32;
-    let ratio = density / params.rest_density;
-    if (EOS == 1u) {
-        p = params.stiffness * (density - params.rest_density);
-    } else if (EOS == 2u) {
-        let r2 = ratio * ratio;
-        p = params.stiffness * (r2 * r2 * r2 * ratio - 1.0);
-    } else {
-        p = params.stiffness * (ratio * ratio * ratio - 1.0);
-    }
-    if (params.clamp_negative_pressure != 0u) {
-        p = max(p, 0.0);
-    }
-    return p;
-}
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {

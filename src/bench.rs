@@ -247,10 +247,7 @@ pub fn effect_variants(scene: &Scene) -> Vec<(String, Scene)> {
         ));
     }
     variants.extend([
-        with(
-            "akinci walls",
-            &walls(particles(BoundarySampling::Surface)),
-        ),
+        with("akinci walls", &walls(particles(BoundarySampling::Surface))),
         with(
             "lattice walls",
             &walls(particles(BoundarySampling::Lattice)),

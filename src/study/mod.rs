@@ -79,6 +79,9 @@ pub struct Sweep {
     /// become dummy particles if they are not).
     #[serde(default)]
     pub wall_pressure: Vec<String>,
+    /// The smoothing kernels: "muller" or "wendland".
+    #[serde(default)]
+    pub kernel: Vec<String>,
     /// The DFSPH solver instead of the scene's equation of state, as [density tolerance,
     /// largest step in s] pairs: the walls (boundary particles) are sampled on the fluid
     /// lattice, artificial viscosity keeps the speed of sound it had.
@@ -97,6 +100,7 @@ pub enum Setting {
     Boundary(String),
     PressureForce(String),
     WallPressure(String),
+    Kernel(String),
     Dfsph { tolerance: f32, dt: f32 },
 }
 
@@ -112,6 +116,7 @@ impl Setting {
             Setting::Boundary(v) => format!("boundary {v}"),
             Setting::PressureForce(v) => format!("force {v}"),
             Setting::WallPressure(v) => format!("walls {v}"),
+            Setting::Kernel(v) => format!("kernel {v}"),
             Setting::Dfsph { tolerance, dt } => format!("dfsph tol {tolerance} dt {dt}"),
         }
     }
@@ -202,15 +207,29 @@ impl Setting {
                     }
                 }
             }
+            Setting::Kernel(name) => {
+                scene.kernel = match name.as_str() {
+                    "muller" => crate::scene::SmoothingKernel::Muller,
+                    "wendland" => crate::scene::SmoothingKernel::Wendland,
+                    other => {
+                        return Err(format!(
+                            "kernel {other:?} is not one of \"muller\", \"wendland\""
+                        ))
+                    }
+                };
+                if scene.effects.pressure.dfsph().is_some()
+                    && scene.kernel != crate::scene::SmoothingKernel::Muller
+                {
+                    return Err("kernel: DFSPH runs with the paper's kernels".into());
+                }
+            }
             Setting::WallPressure(name) => {
                 let pressure = match name.as_str() {
                     "conservative" => WallPressure::Conservative,
                     "extrapolated" => WallPressure::Extrapolated,
-                    other => {
-                        return Err(format!(
-                            "wall_pressure {other:?} is not one of \"conservative\", \"extrapolated\""
-                        ))
-                    }
+                    other => return Err(format!(
+                        "wall_pressure {other:?} is not one of \"conservative\", \"extrapolated\""
+                    )),
                 };
                 let slip = match scene.effects.boundary {
                     BoundaryMethod::DummyParticles(d) => d.slip,
@@ -270,7 +289,13 @@ impl Sweep {
                 .cloned()
                 .map(Setting::PressureForce),
         );
-        out.extend(self.wall_pressure.iter().cloned().map(Setting::WallPressure));
+        out.extend(
+            self.wall_pressure
+                .iter()
+                .cloned()
+                .map(Setting::WallPressure),
+        );
+        out.extend(self.kernel.iter().cloned().map(Setting::Kernel));
         out.extend(
             self.dfsph
                 .iter()

@@ -33,6 +33,19 @@ fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
     }
 }
 
+/// A log axis's range around positive `values`, widened by `pad` on each side ((1e-3, 1) when
+/// there are none).
+fn log_range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if lo.is_finite() && hi > 0.0 {
+        (lo / pad, hi * pad)
+    } else {
+        (1e-3, 1.0)
+    }
+}
+
 /// Draws error `index` of `case`'s runs against their wall time and writes it to `path`.
 pub fn write_plot(
     path: &Path,
@@ -54,18 +67,8 @@ pub fn write_plot(
         .and_then(|p| p.errors.get(index))
         .map(|(n, _)| *n)
         .unwrap_or("error");
-    let bounds = |values: &mut dyn Iterator<Item = f64>| {
-        let (lo, hi) = values.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-        if lo.is_finite() && hi > 0.0 {
-            (lo / 2.0, hi * 2.0)
-        } else {
-            (1e-3, 1.0)
-        }
-    };
-    let (t_lo, t_hi) = bounds(&mut runs.iter().map(|p| p.wall_seconds.max(1e-3)));
-    let (e_lo, e_hi) = bounds(&mut stable.iter().map(|p| value(p)));
+    let (t_lo, t_hi) = log_range(runs.iter().map(|p| p.wall_seconds.max(1e-3)), 2.0);
+    let (e_lo, e_hi) = log_range(stable.iter().map(|p| value(p)), 2.0);
 
     let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
     {
@@ -157,18 +160,8 @@ pub fn write_convergence_plot(
         .and_then(|p| p.errors.get(index))
         .map(|(n, _)| *n)
         .unwrap_or("error");
-    let span = |values: &mut dyn Iterator<Item = f64>| {
-        let (lo, hi) = values.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-        if lo.is_finite() && hi > 0.0 {
-            (lo / 1.6, hi * 1.6)
-        } else {
-            (1e-3, 1.0)
-        }
-    };
-    let (s_lo, s_hi) = span(&mut runs.iter().map(|p| p.spacing as f64));
-    let (e_lo, e_hi) = span(&mut stable.iter().map(|p| value(p)));
+    let (s_lo, s_hi) = log_range(runs.iter().map(|p| p.spacing as f64), 1.6);
+    let (e_lo, e_hi) = log_range(stable.iter().map(|p| value(p)), 1.6);
     let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();

@@ -23,7 +23,14 @@ impl Density {
         let pass = BoundKernel::new(
             device,
             "density",
-            &boundary_source(include_str!("../../../shaders/density.wgsl"), spec),
+            &boundary_source(
+                &format!(
+                    "{}\n{}",
+                    include_str!("../../../shaders/eos.wgsl"),
+                    include_str!("../../../shaders/density.wgsl")
+                ),
+                spec,
+            ),
             &entries,
             &[
                 ("EOS", spec.eos as f64),

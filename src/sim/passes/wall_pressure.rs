@@ -19,9 +19,10 @@ impl WallPressure {
         let wall_state = boundary.wall_state.as_ref()?;
         let source = neighbour_source(
             &format!(
-                "const NO_SLIP: bool = {};\nconst CONSERVATIVE: bool = {};\n{}",
+                "const NO_SLIP: bool = {};\nconst CONSERVATIVE: bool = {};\n{}\n{}",
                 spec.no_slip,
                 spec.conservative_walls,
+                include_str!("../../../shaders/eos.wgsl"),
                 include_str!("../../../shaders/wall_pressure.wgsl")
             ),
             spec,
