@@ -417,7 +417,22 @@ fn dummy_wall_particles_match_the_reference() {
         (WallPressure::Conservative, SmoothingKernel::Wendland),
         (WallPressure::Extrapolated, SmoothingKernel::Muller),
     ] {
-        let (mut scene, particles) = random_scene_and_particles(seed);
+        let (mut scene, mut particles) = random_scene_and_particles(seed);
+        // Half as many again, anywhere up to the wall faces, so the fluid at the walls is
+        // compressed and many wall particles push (uniform positions half a spacing off the
+        // faces fill the first layer thinner than the lattice).
+        let mut rng = Rng::new(seed ^ 0x5eed);
+        let extra = random_particles(
+            &mut rng,
+            particles.len() / 2,
+            scene.domain.min.to_array(),
+            scene.domain.max.to_array(),
+        );
+        let first = particles.len() as u32;
+        particles.extend(extra.into_iter().enumerate().map(|(k, mut p)| {
+            p.id = first + k as u32;
+            p
+        }));
         scene.kernel = kernel;
         scene.effects.boundary = BoundaryMethod::DummyParticles(DummyBoundary {
             slip: Slip::No,
@@ -471,8 +486,9 @@ fn dummy_wall_particles_match_the_reference() {
             pushing += (r.pressure > 0.0) as usize;
         }
         assert!(
-            pushing > 50,
-            "{label}: too few wall particles push: {pushing}"
+            pushing > 200,
+            "{label}: too few wall particles push: {pushing} of {}",
+            gpu_walls.len()
         );
         sim.run_recorded(&ctx, |e| sim.record_forces(e));
         let gpu_accel = sim.read_acceleration(&ctx).unwrap();

@@ -227,9 +227,11 @@ impl Setting {
                 let pressure = match name.as_str() {
                     "conservative" => WallPressure::Conservative,
                     "extrapolated" => WallPressure::Extrapolated,
-                    other => return Err(format!(
+                    other => {
+                        return Err(format!(
                         "wall_pressure {other:?} is not one of \"conservative\", \"extrapolated\""
-                    )),
+                    ))
+                    }
                 };
                 let slip = match scene.effects.boundary {
                     BoundaryMethod::DummyParticles(d) => d.slip,
