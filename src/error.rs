@@ -70,6 +70,10 @@ pub enum Error {
         last_good: Option<PathBuf>,
     },
 
+    /// A bug: the program broke one of its own rules.
+    #[error("internal error: {0} (please report it)")]
+    Internal(String),
+
     #[error("writing {path} failed: {message}")]
     Write { path: PathBuf, message: String },
 }

@@ -337,7 +337,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             "dt_max_s": stats.dt_max,
             "guard_events": stepper.frame_guard_events,
             "dfsph": stats.dfsph,
-            "dfsph_steps": sim.dfsph_frame_log().map(|log| &log.steps),
+            "dfsph_steps": sim.dfsph_frame_log().map(|log| log.steps),
         }));
         if let Some(renderer) = &renderer {
             let rgba = renderer.render(ctx, sim.particle_buffer(), sim.particle_count())?;

@@ -111,7 +111,7 @@ fn stages_match(impulse: bool, compliant: Option<f32>, correction: Option<&str>)
     sim.run_recorded(&ctx, |e| {
         sim.record_sort(e);
         sim.record_density(e);
-        sim.record_pass(e, PassKind::DfsphFactor);
+        assert!(sim.record_pass(e, PassKind::DfsphFactor));
     });
     reference.sort();
     reference.density();
@@ -126,7 +126,9 @@ fn stages_match(impulse: bool, compliant: Option<f32>, correction: Option<&str>)
     println!("{label}: factor worst relative error {worst:.2e}");
     assert!(worst < 1e-4, "{label}: alpha off by {worst:e} (relative)");
 
-    sim.run_recorded(&ctx, |e| sim.record_pass(e, PassKind::DivergenceSolve));
+    sim.run_recorded(&ctx, |e| {
+        assert!(sim.record_pass(e, PassKind::DivergenceSolve))
+    });
     reference.divergence_solve();
     let err = velocity_error(&sim.read_sorted(&ctx).unwrap(), &reference.sorted);
     println!(
@@ -136,8 +138,8 @@ fn stages_match(impulse: bool, compliant: Option<f32>, correction: Option<&str>)
 
     sim.run_recorded(&ctx, |e| {
         sim.record_forces(e);
-        sim.record_pass(e, PassKind::DfsphPredict);
-        sim.record_pass(e, PassKind::DensitySolve);
+        assert!(sim.record_pass(e, PassKind::DfsphPredict));
+        assert!(sim.record_pass(e, PassKind::DensitySolve));
     });
     reference.forces();
     reference.dfsph_predict();
@@ -186,11 +188,11 @@ fn stages_match(impulse: bool, compliant: Option<f32>, correction: Option<&str>)
     sim.run_recorded(&ctx, |e| {
         sim.record_sort(e);
         sim.record_density(e);
-        sim.record_pass(e, PassKind::DfsphFactor);
-        sim.record_pass(e, PassKind::DivergenceSolve);
+        assert!(sim.record_pass(e, PassKind::DfsphFactor));
+        assert!(sim.record_pass(e, PassKind::DivergenceSolve));
         sim.record_forces(e);
-        sim.record_pass(e, PassKind::DfsphPredict);
-        sim.record_pass(e, PassKind::DensitySolve);
+        assert!(sim.record_pass(e, PassKind::DfsphPredict));
+        assert!(sim.record_pass(e, PassKind::DensitySolve));
     });
     reference.sort();
     reference.density();

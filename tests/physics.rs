@@ -5,8 +5,9 @@ mod common;
 
 use common::*;
 use glam::Vec3;
-use wgsph::sim::init::{lattice_kernel_sum, lattice_particles};
-use wgsph::sim::params::poly6_coef;
+use wgsph::sim::calibration::lattice_kernel_sum;
+use wgsph::sim::init::lattice_particles;
+use wgsph::sim::smoothing::poly6_coef;
 use wgsph::{NeighbourSearch, Particle, Simulation};
 
 #[test]

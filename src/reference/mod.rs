@@ -252,7 +252,7 @@ impl ReferenceSolver {
         } else {
             p.pressure
         };
-        let lap = crate::sim::params::visc_laplacian_coef(h);
+        let lap = crate::sim::smoothing::visc_laplacian_coef(h);
         let rho0 = self.params.rest_density as f64;
         let friction = self.params.boundary_friction as f64;
         let mut a_pressure = DVec3::ZERO;
@@ -297,7 +297,7 @@ impl ReferenceSolver {
         let rho_mean = 0.5 * (p.density + w.density);
         match self.spec.viscosity {
             1 => {
-                let lap = crate::sim::params::visc_laplacian_coef(h) * (h - dist);
+                let lap = crate::sim::smoothing::visc_laplacian_coef(h) * (h - dist);
                 strength * m / w.density * (w.velocity - p.velocity) * lap / p.density
             }
             2 => {
@@ -556,7 +556,7 @@ impl ReferenceSolver {
         let strength = self.params.viscosity_strength as f64;
         let dt = self.params.dt as f64;
         let c = self.params.speed_of_sound as f64;
-        let lap = crate::sim::params::visc_laplacian_coef(h);
+        let lap = crate::sim::smoothing::visc_laplacian_coef(h);
         let mut acceleration = Vec::with_capacity(self.sorted.len());
         let mut scale = Vec::with_capacity(self.sorted.len());
         for (i, pi) in self.sorted.iter().enumerate() {

@@ -294,6 +294,13 @@ pub const MAX_DFSPH_ITERATIONS: u32 = 1000;
 pub const MAX_DFSPH_KERNEL_RATIO: f32 = 2.0;
 
 impl Scene {
+    /// Whether a point lies inside an obstacle or closer than `margin` to one.
+    pub fn in_obstacle(&self, p: Vec3, margin: f32) -> bool {
+        self.obstacles
+            .iter()
+            .any(|b| p.cmpgt(b.min - margin).all() && p.cmplt(b.max + margin).all())
+    }
+
     /// Loads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::SceneRead {

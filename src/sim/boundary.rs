@@ -203,7 +203,7 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
     let rho0 = scene.material.rest_density as f64;
     if params.sampling == BoundarySampling::Lattice {
         let scale = params.volume_scale.unwrap_or(1.0) as f64;
-        let mass = crate::sim::init::lattice_calibrated_mass(scene) as f64;
+        let mass = crate::sim::calibration::lattice_calibrated_mass(scene) as f64;
         let positions = lattice_positions(scene);
         let psi = vec![scale * mass; positions.len()];
         let mut samples = sorted_samples(scene, grid, &positions, &psi, scale as f32);
@@ -307,7 +307,7 @@ fn fluid_sites(scene: &Scene) -> Vec<DVec3> {
         for j in 0..counts.y as i64 {
             for i in 0..counts.x as i64 {
                 let p = origin + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * s;
-                if !in_obstacle(scene, p.as_vec3(), 0.0) {
+                if !scene.in_obstacle(p.as_vec3(), 0.0) {
                     out.push(p);
                 }
             }
@@ -368,14 +368,6 @@ fn rest_fluid_density(scene: &Scene, mass: f64, samples: &[[f32; 4]]) -> Vec<f32
         .collect()
 }
 
-/// Whether a point lies inside an obstacle or closer than `margin` to one.
-pub fn in_obstacle(scene: &Scene, p: Vec3, margin: f32) -> bool {
-    scene
-        .obstacles
-        .iter()
-        .any(|b| p.cmpgt(b.min - margin).all() && p.cmplt(b.max + margin).all())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -415,7 +407,7 @@ mod tests {
     /// rho / rho0 of a lattice site at `p` in a box filled with lattice: fluid plus samples.
     fn density_at(scene: &Scene, p: DVec3) -> f64 {
         let h = scene.kernel_radius as f64;
-        let mass = crate::sim::init::lattice_calibrated_mass(scene) as f64;
+        let mass = crate::sim::calibration::lattice_calibrated_mass(scene) as f64;
         let fluid: f64 = crate::sim::init::lattice_particles(scene)
             .iter()
             .map(|q| {

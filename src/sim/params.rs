@@ -1,7 +1,6 @@
 //! `#[repr(C)]` Pod mirrors of the WGSL structs in shaders/common.wgsl.
 
 use bytemuck::{Pod, Zeroable};
-use std::f64::consts::PI;
 
 use crate::scene::{BoundaryMethod, Effects, PressureModel, Scene, Viscosity};
 
@@ -162,17 +161,6 @@ pub struct WallState {
     pub _pad: [f32; 2],
 }
 
-/// Kernel normalisations (Müller et al. 2003).
-pub fn poly6_coef(h: f64) -> f64 {
-    315.0 / (64.0 * PI * h.powi(9))
-}
-pub fn spiky_grad_coef(h: f64) -> f64 {
-    45.0 / (PI * h.powi(6))
-}
-pub fn visc_laplacian_coef(h: f64) -> f64 {
-    45.0 / (PI * h.powi(6))
-}
-
 /// Which variant of each pass a scene's effects need: the values of the pipeline-overridable
 /// constants, so an absent effect is compiled out rather than branched over.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -297,7 +285,7 @@ impl SimParams {
             BoundaryMethod::Impulse(b) => (
                 b.restitution,
                 b.wall_density_scale.unwrap_or_else(|| {
-                    super::init::calibrated_wall_density_scale(
+                    crate::sim::calibration::calibrated_wall_density_scale(
                         scene.kernel,
                         scene.spacing as f64,
                         h,
@@ -332,7 +320,7 @@ impl SimParams {
             wall_density_scale,
             density_kernel_coef: scene.kernel.density_coef(h) as f32,
             gradient_kernel_coef: scene.kernel.gradient_coef(h) as f32,
-            visc_laplacian_coef: visc_laplacian_coef(h) as f32,
+            visc_laplacian_coef: crate::sim::smoothing::visc_laplacian_coef(h) as f32,
             wall_margin: wall_margin(scene),
             clamp_negative_pressure: effects.pressure.clamp_negative() as u32,
             speed_of_sound,

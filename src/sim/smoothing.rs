@@ -5,6 +5,18 @@ use std::f64::consts::PI;
 
 pub use crate::scene::SmoothingKernel;
 
+/// The paper's kernel normalisations (Müller et al. 2003): poly6, the spiky gradient and the
+/// viscosity Laplacian.
+pub fn poly6_coef(h: f64) -> f64 {
+    SmoothingKernel::Muller.density_coef(h)
+}
+pub fn spiky_grad_coef(h: f64) -> f64 {
+    SmoothingKernel::Muller.gradient_coef(h)
+}
+pub fn visc_laplacian_coef(h: f64) -> f64 {
+    45.0 / (PI * h.powi(6))
+}
+
 impl SmoothingKernel {
     /// `KERNEL` in kernels.wgsl.
     pub fn shader_id(self) -> u32 {

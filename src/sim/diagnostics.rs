@@ -1,0 +1,165 @@
+//! Read-backs of intermediate buffers and a diagnostic neighbour-list kernel: what the
+//! stage-by-stage tests and `wgsph bench` inspect; a run never calls them.
+
+use crate::error::Result;
+use crate::gpu::{read_buffer_as, GpuContext};
+use crate::sim::{params, passes, truncate, Particle, Simulation};
+
+impl Simulation {
+    /// The state as the last sort left it (with density and pressure after the density pass).
+    pub fn read_sorted(&self, ctx: &GpuContext) -> Result<Vec<Particle>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.sorted)
+            .map(|v| truncate(v, self.particle_count()))
+    }
+
+    pub fn read_cell_counts(&self, ctx: &GpuContext) -> Result<Vec<u32>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.cell_count)
+            .map(|v| truncate(v, self.params.cell_count))
+    }
+
+    pub fn read_cell_starts(&self, ctx: &GpuContext) -> Result<Vec<u32>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.cell_start)
+            .map(|v| truncate(v, self.params.cell_count))
+    }
+
+    /// The cell index the count pass gave each particle of the unsorted state.
+    pub fn read_particle_cells(&self, ctx: &GpuContext) -> Result<Vec<u32>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.particle_cell)
+            .map(|v| truncate(v, self.particle_count()))
+    }
+
+    /// Per-particle acceleration from the last forces pass (pressure + viscosity, no gravity).
+    pub fn read_acceleration(&self, ctx: &GpuContext) -> Result<Vec<[f32; 4]>> {
+        read_buffer_as(&ctx.device, &ctx.queue, &self.data.acceleration)
+            .map(|v| truncate(v, self.particle_count()))
+    }
+
+    /// For each particle of `sorted`, the ids of its neighbours within h as the grid finds them
+    /// (diagnostic: builds its pass and buffers on demand). Lists longer than `max` come back
+    /// truncated, with their true length in the second vector.
+    pub fn neighbour_lists(&self, ctx: &GpuContext, max: u32) -> Result<(Vec<Vec<u32>>, Vec<u32>)> {
+        use crate::gpu::{Binding::*, Kernel};
+        let device = &ctx.device;
+        let n = self.particle_count() as u64;
+        let buffer = |label, size: u64| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size.max(16),
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            })
+        };
+        let counts = buffer("neighbour count", n * 4);
+        let ids = buffer("neighbour ids", n * max as u64 * 4);
+        let kernel = Kernel::new(
+            device,
+            "neighbour_list",
+            &passes::neighbour_source(
+                include_str!("../../shaders/neighbour_list.wgsl"),
+                self.plan.specialisation,
+            ),
+            &[
+                Uniform,
+                StorageRead,
+                StorageRead,
+                StorageRead,
+                StorageReadWrite,
+                StorageReadWrite,
+            ],
+            &[("MAX_NEIGHBOURS", max as f64)],
+        );
+        let bind_group = kernel.bind(
+            device,
+            &[
+                &self.data.params,
+                &self.data.sorted,
+                &self.data.cell_start,
+                &self.data.cell_count,
+                &counts,
+                &ids,
+            ],
+        );
+        self.run_recorded(ctx, |e| {
+            kernel.dispatch(
+                e,
+                &bind_group,
+                self.particle_count(),
+                crate::gpu::WORKGROUP_SIZE,
+            )
+        });
+        let counts: Vec<u32> = truncate(
+            read_buffer_as(device, &ctx.queue, &counts)?,
+            self.particle_count(),
+        );
+        let ids: Vec<u32> = read_buffer_as(device, &ctx.queue, &ids)?;
+        let lists = counts
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| {
+                let start = i * max as usize;
+                ids[start..start + c.min(max) as usize].to_vec()
+            })
+            .collect();
+        Ok((lists, counts))
+    }
+
+    /// Dummy-particle walls: each wall particle's state from the last wall_pressure pass, in
+    /// the order of the boundary samples.
+    pub fn read_wall_state(&self, ctx: &GpuContext) -> Result<Option<Vec<params::WallState>>> {
+        match self
+            .data
+            .boundary
+            .as_ref()
+            .and_then(|b| b.wall_state.as_ref())
+        {
+            Some(b) => Ok(Some(read_buffer_as(&ctx.device, &ctx.queue, b)?)),
+            None => Ok(None),
+        }
+    }
+
+    /// Surface normals of the sorted particles (surface tension only).
+    pub fn read_normals(&self, ctx: &GpuContext) -> Result<Option<Vec<[f32; 4]>>> {
+        match &self.data.normals {
+            Some(b) => Ok(Some(truncate(
+                read_buffer_as(&ctx.device, &ctx.queue, b)?,
+                self.particle_count(),
+            ))),
+            None => Ok(None),
+        }
+    }
+
+    /// `[gradient_correction]`: the correction matrix L_i of each sorted particle from the last
+    /// gradient_correction pass, as three columns (the fourth entry of each is padding).
+    pub fn read_gradient_correction(&self, ctx: &GpuContext) -> Result<Option<Vec<[[f32; 4]; 3]>>> {
+        match &self.data.correction {
+            Some(b) => Ok(Some(truncate(
+                read_buffer_as(&ctx.device, &ctx.queue, b)?,
+                self.particle_count(),
+            ))),
+            None => Ok(None),
+        }
+    }
+
+    /// The cell a position falls in, computed as the shaders do (the test oracle for the sort).
+    pub fn cell_of(&self, position: [f32; 3]) -> u32 {
+        let p = &self.params;
+        let mut c = [0u32; 3];
+        for axis in 0..3 {
+            let f = ((position[axis] - p.domain_min[axis]) / p.cell_size).floor();
+            let max = p.grid_dims[axis] as i64 - 1;
+            c[axis] = (f as i64).clamp(0, max) as u32;
+        }
+        c[0] + p.grid_dims[0] * (c[1] + p.grid_dims[1] * c[2])
+    }
+
+    /// DFSPH: alpha_i of the sorted particles from the last dfsph_factor pass.
+    pub fn read_dfsph_factor(&self, ctx: &GpuContext) -> Result<Option<Vec<f32>>> {
+        match &self.data.dfsph {
+            Some(d) => Ok(Some(truncate(
+                read_buffer_as(&ctx.device, &ctx.queue, &d.factor)?,
+                self.particle_count(),
+            ))),
+            None => Ok(None),
+        }
+    }
+}
