@@ -16,10 +16,6 @@ fn plan_of(scene: &Scene) -> Plan {
     Simulation::plan(scene, lattice_particle_count(scene), SimOptions::default())
 }
 
-fn buffer_named(plan: &Plan, word: &str) -> bool {
-    plan.buffers.iter().any(|b| b.name.contains(word))
-}
-
 #[test]
 fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
     let mut checked = 0;
@@ -59,55 +55,34 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         }
         expected.push(Integrate);
         assert_eq!(kinds, expected, "{}", path.display());
+        // Each optional buffer group exists exactly when its effect is named.
+        let b = &plan.buffers;
+        let at = path.display();
+        assert_eq!(b.adaptive.is_some(), scene.adaptive.is_some(), "{at}");
+        assert_eq!(b.boundary.is_some(), e.boundary.has_particles(), "{at}");
         assert_eq!(
-            plan.buffers.iter().any(|b| b.name == "clock"),
-            scene.adaptive.is_some()
+            b.boundary.as_ref().and_then(|b| b.wall_state).is_some(),
+            matches!(e.boundary, wgsph::scene::BoundaryMethod::DummyParticles(_)),
+            "{at}"
         );
         assert_eq!(
-            plan.buffers.iter().any(|b| b.name == "boundary samples"),
-            e.boundary.has_particles()
-        );
-        assert_eq!(
-            plan.buffers.iter().any(|b| b.name == "wall state"),
-            e.boundary.method() == "dummy_particles"
-        );
-        assert_eq!(
-            plan.buffers.iter().any(|b| b.name == "gradient correction"),
+            b.gradient_correction.is_some(),
             e.gradient_correction.is_some(),
-            "{}",
-            path.display()
+            "{at}"
         );
-        let e = &scene.effects;
         assert_eq!(
-            plan.applies("viscosity"),
-            e.viscosity.is_some(),
-            "{}",
-            path.display()
+            b.surface_normals.is_some(),
+            e.surface_tension.is_some(),
+            "{at}"
         );
-        if let Some(v) = e.viscosity {
-            assert!(
-                plan.applies(&format!("viscosity: {}", v.method())),
-                "{plan}"
-            );
-        }
-        assert_eq!(
-            plan.applies("gravity"),
-            e.gravity.is_some(),
-            "{}",
-            path.display()
-        );
-        match dfsph {
-            None => assert!(plan.applies(&format!("pressure: {}", e.pressure.method()))),
-            Some(_) => assert!(plan.applies("constant-density solve"), "{plan}"),
-        }
-        // The solver's buffers exist exactly when the scene names DFSPH.
-        assert_eq!(
-            plan.buffers.iter().any(|b| b.name.starts_with("dfsph")),
-            dfsph.is_some(),
-            "{}",
-            path.display()
-        );
-        assert!(plan.applies(&format!("boundary {}", e.boundary.method())));
+        assert_eq!(b.dfsph.is_some(), dfsph.is_some(), "{at}");
+        assert_eq!(b.obstacles.is_some(), !scene.obstacles.is_empty(), "{at}");
+        // And each term is compiled in exactly when its effect is named.
+        let spec = plan.specialisation;
+        assert_eq!(spec.viscosity != 0, e.viscosity.is_some(), "{at}");
+        assert_eq!(spec.gravity, e.gravity.is_some(), "{at}");
+        assert_eq!(spec.damping, e.damping.is_some(), "{at}");
+        assert_eq!(spec.surface_tension, e.surface_tension.is_some(), "{at}");
         checked += 1;
     }
     assert!(checked >= 5, "only {checked} scenes found");
@@ -118,18 +93,17 @@ fn a_scene_without_viscosity_plans_no_viscosity_and_no_buffer_for_it() {
     let mut scene = load_scene("scenes/hydrostatic_tank.toml");
     scene.effects.viscosity = None;
     let plan = plan_of(&scene);
-    assert!(!plan.applies("viscosity"), "{plan}");
     assert_eq!(
         plan.specialisation.viscosity, 0,
         "the viscosity code is compiled in"
     );
-    assert!(!buffer_named(&plan, "viscosity"));
-    // The same scene with viscosity plans it, with the same buffers: viscosity needs none.
+    // The same scene with viscosity compiles it in, with the same buffers: viscosity needs none.
     let mut viscous = scene.clone();
     viscous.effects.viscosity = Some(Viscosity::Muller(MullerViscosity { mu: 0.5 }));
     let viscous_plan = plan_of(&viscous);
-    assert!(viscous_plan.applies("viscosity: muller"));
+    assert_ne!(viscous_plan.specialisation.viscosity, 0);
     assert_eq!(viscous_plan.buffers, plan.buffers);
+    assert_eq!(viscous_plan.passes.len(), plan.passes.len());
 }
 
 #[test]
@@ -137,12 +111,19 @@ fn a_scene_without_gravity_plans_no_gravity_and_no_buffer_for_it() {
     let scene = load_scene("scenes/zero_gravity_collision.toml");
     assert!(scene.effects.gravity.is_none());
     let plan = plan_of(&scene);
-    assert!(!plan.applies("gravity"), "{plan}");
     assert!(
         !plan.specialisation.gravity,
         "the gravity term is compiled in"
     );
-    assert!(!buffer_named(&plan, "gravity"));
+    // With gravity the term is compiled in and nothing else changes: no buffer, no pass.
+    let mut heavy = scene.clone();
+    heavy.effects.gravity = Some(Gravity {
+        acceleration: [0.0, -9.81, 0.0],
+    });
+    let heavy_plan = plan_of(&heavy);
+    assert!(heavy_plan.specialisation.gravity);
+    assert_eq!(heavy_plan.buffers, plan.buffers);
+    assert_eq!(heavy_plan.passes.len(), plan.passes.len());
 }
 
 fn run(scene: &Scene, steps: u32) -> Vec<Particle> {
@@ -228,10 +209,7 @@ fn damping_is_planned_only_when_named_and_stops_at_its_end() {
     let base = load_scene("tests/scenes/tiny.toml");
     assert!(base.effects.damping.is_none());
     let plan = plan_of(&base);
-    assert!(
-        !plan.applies("damping") && !plan.specialisation.damping,
-        "{plan}"
-    );
+    assert!(!plan.specialisation.damping, "{plan}");
     let with = |rate: f32, until: f32| {
         let mut scene = base.clone();
         scene.effects.damping = Some(Damping { rate, until });
@@ -239,10 +217,7 @@ fn damping_is_planned_only_when_named_and_stops_at_its_end() {
     };
     let damped = with(50.0, 1.0);
     let damped_plan = plan_of(&damped);
-    assert!(
-        damped_plan.applies("damping: velocities decay at 50 /s"),
-        "{damped_plan}"
-    );
+    assert!(damped_plan.specialisation.damping, "{damped_plan}");
     assert_eq!(damped_plan.buffers, plan.buffers, "damping needs no buffer");
 
     let energy = |particles: &[Particle]| particles.iter().map(|p| p.speed().powi(2)).sum::<f32>();
@@ -293,14 +268,13 @@ fn obstacles_are_sampled_kept_free_of_fluid_and_not_entered() {
         },
     ];
     let plan = plan_of(&scene);
-    assert!(plan.applies("obstacle"), "{plan}");
-    assert!(plan.buffers.iter().any(|b| b.name == "obstacles"));
+    assert_eq!(plan.buffers.obstacles.map(|b| b.bytes), Some(2 * 32));
     let without = {
         let mut s = scene.clone();
         s.obstacles.clear();
         plan_of(&s)
     };
-    assert!(without.buffers.iter().all(|b| b.name != "obstacles"));
+    assert!(without.buffers.obstacles.is_none());
     let inside = |p: &Particle| {
         scene.obstacles.iter().any(|b| {
             let x = glam::Vec3::from(p.position);

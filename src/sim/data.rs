@@ -5,11 +5,8 @@ use wgpu::BufferUsages as U;
 
 use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
+use crate::sim::layout::{BufferLayout, BufferSize};
 use crate::sim::params::{Grid, Particle, SimParams};
-use crate::sim::plan::Plan;
-
-/// Scan blocks hold this many values; must match `BLOCK` in the scan shaders.
-pub const SCAN_BLOCK: u32 = 256;
 
 pub struct SimData {
     pub params: wgpu::Buffer,
@@ -85,23 +82,17 @@ pub struct ScanLevel {
     pub sums_prefix: wgpu::Buffer,
 }
 
-fn storage(device: &wgpu::Device, label: &str, size: u64, extra: U) -> wgpu::Buffer {
+fn storage(device: &wgpu::Device, buffer: BufferSize, extra: U) -> wgpu::Buffer {
+    sized_storage(device, buffer.name, buffer.bytes, extra)
+}
+
+fn sized_storage(device: &wgpu::Device, label: &str, size: u64, extra: U) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
         size: size.max(16),
         usage: U::STORAGE | U::COPY_SRC | U::COPY_DST | extra,
         mapped_at_creation: false,
     })
-}
-
-/// Block counts of each scan level for `len` values, bottom up, until one block remains.
-pub fn scan_level_lengths(len: u32) -> Vec<u32> {
-    let mut lengths = vec![len];
-    while *lengths.last().unwrap() > SCAN_BLOCK {
-        let next = lengths.last().unwrap().div_ceil(SCAN_BLOCK);
-        lengths.push(next);
-    }
-    lengths
 }
 
 /// Checks that every buffer fits the adapter before anything is allocated.
@@ -133,10 +124,10 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
 }
 
 impl SimData {
-    /// Allocates exactly the buffers `plan` lists, at the sizes it gives.
+    /// Allocates exactly the buffers of `layout`, at its sizes.
     pub fn new(
         ctx: &GpuContext,
-        plan: &Plan,
+        layout: &BufferLayout,
         params: &SimParams,
         particles: &[Particle],
         boundary: Option<&crate::sim::boundary::BoundarySamples>,
@@ -144,124 +135,97 @@ impl SimData {
         dfsph: Option<&crate::sim::dfsph::DfsphSettings>,
     ) -> Self {
         let device = &ctx.device;
-        let size = |name| plan.buffer_bytes(name);
+        let queue = &ctx.queue;
         let params_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("sim params"),
+            label: Some(layout.params.name),
             contents: bytemuck::bytes_of(params),
             usage: U::UNIFORM | U::COPY_DST,
         });
-        let particle_buffer = storage(device, "particles", size("particles"), U::VERTEX);
-        ctx.queue
-            .write_buffer(&particle_buffer, 0, bytemuck::cast_slice(particles));
-
-        debug_assert!(size("scan levels") > 0);
-        let scan_levels = scan_level_lengths(params.cell_count)
-            .into_iter()
-            .map(|len| {
-                let blocks = len.div_ceil(SCAN_BLOCK) as u64;
+        let particle_buffer = storage(device, layout.particles, U::VERTEX);
+        queue.write_buffer(&particle_buffer, 0, bytemuck::cast_slice(particles));
+        let scan_levels = layout
+            .scan_levels
+            .iter()
+            .map(|level| {
+                let block_bytes = level.blocks as u64 * 4;
                 ScanLevel {
-                    len,
+                    len: level.len,
                     uniform: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                         label: Some("scan params"),
-                        contents: bytemuck::cast_slice(&[len, 0, 0, 0]),
+                        contents: bytemuck::cast_slice(&[level.len, 0, 0, 0]),
                         usage: U::UNIFORM,
                     }),
-                    sums: storage(device, "scan block sums", blocks * 4, U::empty()),
-                    sums_prefix: storage(device, "scan block prefix", blocks * 4, U::empty()),
+                    sums: sized_storage(device, "scan block sums", block_bytes, U::empty()),
+                    sums_prefix: sized_storage(
+                        device,
+                        "scan block prefix",
+                        block_bytes,
+                        U::empty(),
+                    ),
                 }
             })
             .collect();
-
+        // Uploads `bytes` into a buffer of the layout's size for it.
+        let upload = |buffer: BufferSize, bytes: &[u8]| {
+            debug_assert_eq!(bytes.len() as u64, buffer.bytes, "{}", buffer.name);
+            let made = storage(device, buffer, U::empty());
+            queue.write_buffer(&made, 0, bytes);
+            made
+        };
         Self {
             params: params_buffer,
             particles: particle_buffer,
-            sorted: storage(
-                device,
-                "sorted particles",
-                size("sorted particles"),
-                U::VERTEX,
-            ),
-            acceleration: storage(device, "acceleration", size("acceleration"), U::empty()),
-            particle_cell: storage(device, "particle cell", size("particle cell"), U::empty()),
-            particle_rank: storage(device, "particle rank", size("particle rank"), U::empty()),
-            cell_count: storage(device, "cell count", size("cell count"), U::empty()),
-            cell_start: storage(device, "cell start", size("cell start"), U::empty()),
+            sorted: storage(device, layout.sorted, U::VERTEX),
+            acceleration: storage(device, layout.acceleration, U::empty()),
+            particle_cell: storage(device, layout.particle_cell, U::empty()),
+            particle_rank: storage(device, layout.particle_rank, U::empty()),
+            cell_count: storage(device, layout.cell_count, U::empty()),
+            cell_start: storage(device, layout.cell_start, U::empty()),
             scan_levels,
-            watchdog_report: storage(
-                device,
-                "watchdog report",
-                size("watchdog report"),
-                U::empty(),
-            ),
-            checkpoint: storage(device, "checkpoint", size("checkpoint"), U::empty()),
-            guard_events: storage(device, "guard events", size("guard events"), U::empty()),
-            obstacles: (!obstacles.is_empty()).then(|| {
+            watchdog_report: storage(device, layout.watchdog_report, U::empty()),
+            checkpoint: storage(device, layout.checkpoint, U::empty()),
+            guard_events: storage(device, layout.guard_events, U::empty()),
+            obstacles: layout.obstacles.map(|buffer| {
                 let boxes: Vec<[f32; 4]> = obstacles
                     .iter()
                     .flat_map(|b| [b.min.extend(0.0).to_array(), b.max.extend(0.0).to_array()])
                     .collect();
-                let buffer = storage(device, "obstacles", size("obstacles"), U::empty());
-                ctx.queue
-                    .write_buffer(&buffer, 0, bytemuck::cast_slice(&boxes));
-                buffer
+                upload(buffer, bytemuck::cast_slice(&boxes))
             }),
-            normals: plan.specialisation.surface_tension.then(|| {
-                storage(
-                    device,
-                    "surface normals",
-                    size("surface normals"),
-                    U::empty(),
-                )
+            normals: layout
+                .surface_normals
+                .map(|buffer| storage(device, buffer, U::empty())),
+            correction: layout
+                .gradient_correction
+                .map(|buffer| storage(device, buffer, U::empty())),
+            adaptive: layout.adaptive.as_ref().map(|a| AdaptiveBuffers {
+                stats: storage(device, a.step_stats, U::empty()),
+                clock: storage(device, a.clock, U::empty()),
             }),
-            correction: (plan.specialisation.gradient_correction != 0).then(|| {
-                storage(
-                    device,
-                    "gradient correction",
-                    size("gradient correction"),
-                    U::empty(),
-                )
-            }),
-            adaptive: plan.specialisation.adaptive.then(|| AdaptiveBuffers {
-                stats: storage(device, "step stats", size("step stats"), U::empty()),
-                clock: storage(device, "clock", size("clock"), U::empty()),
-            }),
-            dfsph: dfsph.map(|settings| {
-                let settings_buffer =
-                    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some("dfsph settings"),
+            dfsph: layout.dfsph.as_ref().zip(dfsph).map(|(d, settings)| {
+                debug_assert_eq!(d.settings.bytes, std::mem::size_of_val(settings) as u64);
+                DfsphBuffers {
+                    settings: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some(d.settings.name),
                         contents: bytemuck::bytes_of(settings),
                         usage: U::UNIFORM,
-                    });
-                debug_assert_eq!(
-                    size("dfsph settings"),
-                    std::mem::size_of_val(settings) as u64
-                );
-                DfsphBuffers {
-                    settings: settings_buffer,
-                    log: storage(device, "dfsph log", size("dfsph log"), U::empty()),
-                    factor: storage(device, "dfsph factor", size("dfsph factor"), U::empty()),
-                    kappa: storage(device, "dfsph kappa", size("dfsph kappa"), U::empty()),
-                    dispatch: storage(
-                        device,
-                        "dfsph dispatch",
-                        size("dfsph dispatch"),
-                        U::INDIRECT,
-                    ),
+                    }),
+                    log: storage(device, d.log, U::empty()),
+                    factor: storage(device, d.factor, U::empty()),
+                    kappa: storage(device, d.kappa, U::empty()),
+                    dispatch: storage(device, d.dispatch, U::INDIRECT),
                 }
             }),
-            boundary: boundary.map(|b| {
-                let upload = |name: &'static str, bytes: &[u8]| {
-                    debug_assert_eq!(bytes.len() as u64, size(name));
-                    let buffer = storage(device, name, size(name), U::empty());
-                    ctx.queue.write_buffer(&buffer, 0, bytes);
-                    buffer
-                };
-                BoundaryBuffers {
-                    samples: upload("boundary samples", bytemuck::cast_slice(&b.samples)),
+            boundary: layout
+                .boundary
+                .as_ref()
+                .zip(boundary)
+                .map(|(l, b)| BoundaryBuffers {
+                    samples: upload(l.samples, bytemuck::cast_slice(&b.samples)),
                     sample_count: b.samples.len() as u32,
-                    cell_start: upload("boundary cell start", bytemuck::cast_slice(&b.cell_start)),
-                    cell_count: upload("boundary cell count", bytemuck::cast_slice(&b.cell_count)),
-                    wall_state: plan.specialisation.wall_pressure.then(|| {
+                    cell_start: upload(l.cell_start, bytemuck::cast_slice(&b.cell_start)),
+                    cell_count: upload(l.cell_count, bytemuck::cast_slice(&b.cell_count)),
+                    wall_state: l.wall_state.map(|buffer| {
                         let rest: Vec<crate::sim::params::WallState> = b
                             .rest_fluid_density
                             .iter()
@@ -273,23 +237,9 @@ impl SimData {
                                 _pad: [0.0; 2],
                             })
                             .collect();
-                        upload("wall state", bytemuck::cast_slice(&rest))
+                        upload(buffer, bytemuck::cast_slice(&rest))
                     }),
-                }
-            }),
+                }),
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::scan_level_lengths;
-
-    #[test]
-    fn scan_levels_shrink_to_one_block() {
-        assert_eq!(scan_level_lengths(100), vec![100]);
-        assert_eq!(scan_level_lengths(256), vec![256]);
-        assert_eq!(scan_level_lengths(257), vec![257, 2]);
-        assert_eq!(scan_level_lengths(70_000), vec![70_000, 274, 2]);
     }
 }

@@ -8,6 +8,7 @@ pub mod dfsph;
 pub mod dfsph_solver;
 mod diagnostics;
 pub mod init;
+pub mod layout;
 mod options;
 pub mod params;
 pub mod passes;
@@ -130,7 +131,7 @@ impl Simulation {
         let plan = Self::plan_with(scene, particles.len() as u64, options, samples.as_ref());
         let data = SimData::new(
             ctx,
-            &plan,
+            &plan.buffers,
             &params,
             particles,
             samples.as_ref(),

@@ -12,9 +12,9 @@
 use std::fmt;
 
 use crate::scene::{BoundaryMethod, Scene, Viscosity};
-use crate::sim::data::scan_level_lengths;
 use crate::sim::dfsph::Solve;
-use crate::sim::params::{Grid, Particle, Specialisation};
+use crate::sim::layout::{scan_level_lengths, BufferLayout};
+use crate::sim::params::{Grid, Specialisation};
 use crate::sim::{CellOrder, NeighbourSearch};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,12 +80,6 @@ pub struct PlannedPass {
     pub applies: Vec<String>,
 }
 
-#[derive(Debug, Clone, PartialEq)]
-pub struct BufferSpec {
-    pub name: &'static str,
-    pub bytes: u64,
-}
-
 /// What the plan says about the boundary beyond the scene's own numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BoundaryInfo {
@@ -105,7 +99,7 @@ pub struct Plan {
     pub cell_order: CellOrder,
     pub specialisation: Specialisation,
     pub passes: Vec<PlannedPass>,
-    pub buffers: Vec<BufferSpec>,
+    pub buffers: BufferLayout,
 }
 
 fn pass(kind: PassKind, over: &'static str, applies: Vec<String>) -> PlannedPass {
@@ -437,135 +431,7 @@ impl Plan {
         }
         passes.push(pass(PassKind::Integrate, "per particle", integrate));
 
-        let n = particles;
-        let cells = grid.cell_count();
-        let particle_bytes = n * std::mem::size_of::<Particle>() as u64;
-        let mut buffers = vec![
-            BufferSpec {
-                name: "sim params",
-                bytes: std::mem::size_of::<crate::sim::params::SimParams>() as u64,
-            },
-            BufferSpec {
-                name: "particles",
-                bytes: particle_bytes,
-            },
-            BufferSpec {
-                name: "sorted particles",
-                bytes: particle_bytes,
-            },
-            BufferSpec {
-                name: "acceleration",
-                bytes: n * 16,
-            },
-            BufferSpec {
-                name: "particle cell",
-                bytes: n * 4,
-            },
-            BufferSpec {
-                name: "particle rank",
-                bytes: n * 4,
-            },
-            BufferSpec {
-                name: "cell count",
-                bytes: cells * 4,
-            },
-            BufferSpec {
-                name: "cell start",
-                bytes: cells * 4,
-            },
-        ];
-        // The run's watchdog: its report, and the last good frame's state to go back to.
-        buffers.push(BufferSpec {
-            name: "watchdog report",
-            bytes: std::mem::size_of::<crate::sim::watchdog::WatchdogReport>() as u64,
-        });
-        buffers.push(BufferSpec {
-            name: "checkpoint",
-            bytes: particle_bytes,
-        });
-        buffers.push(BufferSpec {
-            name: "guard events",
-            bytes: 4,
-        });
-        let scan_bytes: u64 = scan_level_lengths(cells as u32)
-            .iter()
-            .map(|&len| 16 + 2 * (len.div_ceil(crate::sim::data::SCAN_BLOCK) as u64 * 4).max(16))
-            .sum();
-        buffers.push(BufferSpec {
-            name: "scan levels",
-            bytes: scan_bytes,
-        });
-        if !scene.obstacles.is_empty() {
-            buffers.push(BufferSpec {
-                name: "obstacles",
-                bytes: scene.obstacles.len() as u64 * 32,
-            });
-        }
-        if effects.gradient_correction.is_some() {
-            buffers.push(BufferSpec {
-                name: "gradient correction",
-                bytes: n * 48,
-            });
-        }
-        if effects.surface_tension.is_some() {
-            buffers.push(BufferSpec {
-                name: "surface normals",
-                bytes: n * 16,
-            });
-        }
-        if dfsph.is_some() {
-            buffers.push(BufferSpec {
-                name: "dfsph settings",
-                bytes: std::mem::size_of::<crate::sim::dfsph::DfsphSettings>() as u64,
-            });
-            buffers.push(BufferSpec {
-                name: "dfsph log",
-                bytes: crate::sim::dfsph::LOG_BYTES,
-            });
-            buffers.push(BufferSpec {
-                name: "dfsph factor",
-                bytes: n * 4,
-            });
-            buffers.push(BufferSpec {
-                name: "dfsph kappa",
-                bytes: n * 4,
-            });
-            buffers.push(BufferSpec {
-                name: "dfsph dispatch",
-                bytes: 16,
-            });
-        }
-        if scene.adaptive.is_some() {
-            buffers.push(BufferSpec {
-                name: "step stats",
-                bytes: 8,
-            });
-            buffers.push(BufferSpec {
-                name: "clock",
-                bytes: std::mem::size_of::<crate::sim::params::Clock>() as u64,
-            });
-        }
-        if boundary.samples > 0 {
-            buffers.push(BufferSpec {
-                name: "boundary samples",
-                bytes: boundary.samples as u64 * 16,
-            });
-            buffers.push(BufferSpec {
-                name: "boundary cell start",
-                bytes: cells * 4,
-            });
-            buffers.push(BufferSpec {
-                name: "boundary cell count",
-                bytes: cells * 4,
-            });
-            if matches!(effects.boundary, BoundaryMethod::DummyParticles(_)) {
-                buffers.push(BufferSpec {
-                    name: "wall state",
-                    bytes: boundary.samples as u64
-                        * std::mem::size_of::<crate::sim::params::WallState>() as u64,
-                });
-            }
-        }
+        let buffers = BufferLayout::new(scene, particles, grid, boundary.samples);
 
         Plan {
             scene: scene.name.clone(),
@@ -593,17 +459,7 @@ impl Plan {
     }
 
     pub fn total_buffer_bytes(&self) -> u64 {
-        self.buffers.iter().map(|b| b.bytes).sum()
-    }
-
-    /// Bytes of the buffer called `name`; panics on a buffer the plan does not hold, so nothing
-    /// is allocated that the plan does not list.
-    pub fn buffer_bytes(&self, name: &str) -> u64 {
-        self.buffers
-            .iter()
-            .find(|b| b.name == name)
-            .unwrap_or_else(|| panic!("the plan has no buffer {name:?}"))
-            .bytes
+        self.buffers.total_bytes()
     }
 }
 
@@ -641,7 +497,7 @@ impl fmt::Display for Plan {
             "  buffers: {total} bytes in all, {:.1} per particle:",
             total as f64 / self.particles.max(1) as f64
         )?;
-        for b in &self.buffers {
+        for b in self.buffers.buffers() {
             write!(f, "\n    {:<17} {:>12} B", b.name, b.bytes)?;
         }
         Ok(())

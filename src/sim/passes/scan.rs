@@ -3,7 +3,8 @@
 //! one workgroup each; the block totals are scanned by the next level and added back down.
 
 use crate::gpu::{Binding, Kernel};
-use crate::sim::data::{SimData, SCAN_BLOCK};
+use crate::sim::data::SimData;
+use crate::sim::layout::SCAN_BLOCK;
 
 pub struct Scan {
     blocks: Kernel,

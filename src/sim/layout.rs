@@ -1,0 +1,214 @@
+//! The buffer layout a plan makes: every buffer's label and size as a typed field, optional
+//! groups for the effects that need them, and the scan's levels. `SimData` allocates exactly
+//! this, so what `wgsph run --plan` lists is what the GPU holds.
+
+use crate::scene::{BoundaryMethod, Scene};
+use crate::sim::params::{Clock, Grid, Particle, SimParams, WallState};
+
+/// Scan blocks hold this many values; must match `BLOCK` in the scan shaders.
+pub const SCAN_BLOCK: u32 = 256;
+
+/// One buffer: its label and size in bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BufferSize {
+    pub name: &'static str,
+    pub bytes: u64,
+}
+
+const fn buffer(name: &'static str, bytes: u64) -> BufferSize {
+    BufferSize { name, bytes }
+}
+
+/// One level of the multi-level scan: `len` values in `blocks` blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ScanLevelSize {
+    pub len: u32,
+    pub blocks: u32,
+}
+
+impl ScanLevelSize {
+    /// Its uniform (16 bytes) and its block sums and their prefix (each at least 16 bytes).
+    pub fn bytes(&self) -> u64 {
+        16 + 2 * (self.blocks as u64 * 4).max(16)
+    }
+}
+
+/// Block counts of each scan level for `len` values, bottom up, until one block remains.
+pub fn scan_level_lengths(len: u32) -> Vec<u32> {
+    let mut lengths = vec![len];
+    while *lengths.last().unwrap() > SCAN_BLOCK {
+        let next = lengths.last().unwrap().div_ceil(SCAN_BLOCK);
+        lengths.push(next);
+    }
+    lengths
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct AdaptiveLayout {
+    pub step_stats: BufferSize,
+    pub clock: BufferSize,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DfsphLayout {
+    pub settings: BufferSize,
+    pub log: BufferSize,
+    pub factor: BufferSize,
+    pub kappa: BufferSize,
+    pub dispatch: BufferSize,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BoundaryLayout {
+    pub samples: BufferSize,
+    pub cell_start: BufferSize,
+    pub cell_count: BufferSize,
+    /// Dummy-particle walls only.
+    pub wall_state: Option<BufferSize>,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BufferLayout {
+    pub params: BufferSize,
+    pub particles: BufferSize,
+    pub sorted: BufferSize,
+    pub acceleration: BufferSize,
+    pub particle_cell: BufferSize,
+    pub particle_rank: BufferSize,
+    pub cell_count: BufferSize,
+    pub cell_start: BufferSize,
+    pub watchdog_report: BufferSize,
+    pub checkpoint: BufferSize,
+    pub guard_events: BufferSize,
+    pub scan_levels: Vec<ScanLevelSize>,
+    pub obstacles: Option<BufferSize>,
+    pub gradient_correction: Option<BufferSize>,
+    pub surface_normals: Option<BufferSize>,
+    pub dfsph: Option<DfsphLayout>,
+    pub adaptive: Option<AdaptiveLayout>,
+    pub boundary: Option<BoundaryLayout>,
+}
+
+impl BufferLayout {
+    /// The buffers a scene's step needs for `particles` particles in `grid`, with
+    /// `boundary_samples` static wall samples (zero without).
+    pub fn new(scene: &Scene, particles: u64, grid: Grid, boundary_samples: usize) -> Self {
+        let n = particles;
+        let cells = grid.cell_count();
+        let particle_bytes = n * std::mem::size_of::<Particle>() as u64;
+        let effects = &scene.effects;
+        let size_of = |bytes: usize| bytes as u64;
+        Self {
+            params: buffer("sim params", size_of(std::mem::size_of::<SimParams>())),
+            particles: buffer("particles", particle_bytes),
+            sorted: buffer("sorted particles", particle_bytes),
+            acceleration: buffer("acceleration", n * 16),
+            particle_cell: buffer("particle cell", n * 4),
+            particle_rank: buffer("particle rank", n * 4),
+            cell_count: buffer("cell count", cells * 4),
+            cell_start: buffer("cell start", cells * 4),
+            watchdog_report: buffer(
+                "watchdog report",
+                size_of(std::mem::size_of::<crate::sim::watchdog::WatchdogReport>()),
+            ),
+            checkpoint: buffer("checkpoint", particle_bytes),
+            guard_events: buffer("guard events", 4),
+            scan_levels: scan_level_lengths(cells as u32)
+                .into_iter()
+                .map(|len| ScanLevelSize {
+                    len,
+                    blocks: len.div_ceil(SCAN_BLOCK),
+                })
+                .collect(),
+            obstacles: (!scene.obstacles.is_empty())
+                .then(|| buffer("obstacles", scene.obstacles.len() as u64 * 32)),
+            gradient_correction: effects
+                .gradient_correction
+                .is_some()
+                .then(|| buffer("gradient correction", n * 48)),
+            surface_normals: effects
+                .surface_tension
+                .is_some()
+                .then(|| buffer("surface normals", n * 16)),
+            dfsph: effects.pressure.dfsph().map(|_| DfsphLayout {
+                settings: buffer(
+                    "dfsph settings",
+                    size_of(std::mem::size_of::<crate::sim::dfsph::DfsphSettings>()),
+                ),
+                log: buffer("dfsph log", crate::sim::dfsph::LOG_BYTES),
+                factor: buffer("dfsph factor", n * 4),
+                kappa: buffer("dfsph kappa", n * 4),
+                dispatch: buffer("dfsph dispatch", 16),
+            }),
+            adaptive: scene.adaptive.is_some().then(|| AdaptiveLayout {
+                step_stats: buffer("step stats", 8),
+                clock: buffer("clock", size_of(std::mem::size_of::<Clock>())),
+            }),
+            boundary: (boundary_samples > 0).then(|| BoundaryLayout {
+                samples: buffer("boundary samples", boundary_samples as u64 * 16),
+                cell_start: buffer("boundary cell start", cells * 4),
+                cell_count: buffer("boundary cell count", cells * 4),
+                wall_state: matches!(effects.boundary, BoundaryMethod::DummyParticles(_)).then(
+                    || {
+                        buffer(
+                            "wall state",
+                            boundary_samples as u64 * size_of(std::mem::size_of::<WallState>()),
+                        )
+                    },
+                ),
+            }),
+        }
+    }
+
+    /// Every buffer in the order the plan lists them, the scan's levels as one entry.
+    pub fn buffers(&self) -> Vec<BufferSize> {
+        let mut out = vec![
+            self.params,
+            self.particles,
+            self.sorted,
+            self.acceleration,
+            self.particle_cell,
+            self.particle_rank,
+            self.cell_count,
+            self.cell_start,
+            self.watchdog_report,
+            self.checkpoint,
+            self.guard_events,
+            buffer(
+                "scan levels",
+                self.scan_levels.iter().map(ScanLevelSize::bytes).sum(),
+            ),
+        ];
+        out.extend(self.obstacles);
+        out.extend(self.gradient_correction);
+        out.extend(self.surface_normals);
+        if let Some(d) = &self.dfsph {
+            out.extend([d.settings, d.log, d.factor, d.kappa, d.dispatch]);
+        }
+        if let Some(a) = &self.adaptive {
+            out.extend([a.step_stats, a.clock]);
+        }
+        if let Some(b) = &self.boundary {
+            out.extend([b.samples, b.cell_start, b.cell_count]);
+            out.extend(b.wall_state);
+        }
+        out
+    }
+
+    pub fn total_bytes(&self) -> u64 {
+        self.buffers().iter().map(|b| b.bytes).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::scan_level_lengths;
+
+    #[test]
+    fn scan_levels_shrink_to_one_block() {
+        assert_eq!(scan_level_lengths(100), vec![100]);
+        assert_eq!(scan_level_lengths(256), vec![256]);
+        assert_eq!(scan_level_lengths(257), vec![257, 2]);
+        assert_eq!(scan_level_lengths(70_000), vec![70_000, 274, 2]);
+    }
+}
