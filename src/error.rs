@@ -4,10 +4,11 @@ use std::path::PathBuf;
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error("cannot read scene file {path}: {source}")]
+    /// `reason` is not a `source`: the message already carries it, once.
+    #[error("cannot read scene file {path}: {reason}")]
     SceneRead {
         path: PathBuf,
-        source: std::io::Error,
+        reason: std::io::Error,
     },
 
     /// The TOML parser's message already names the key, line and column.
@@ -46,10 +47,10 @@ pub enum Error {
     #[error("GPU read-back failed: {0}")]
     Readback(String),
 
-    #[error("output folder {path} cannot be used: {source}")]
+    #[error("output folder {path} cannot be used: {reason}")]
     OutputDir {
         path: PathBuf,
-        source: std::io::Error,
+        reason: std::io::Error,
     },
 
     #[error(

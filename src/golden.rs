@@ -163,14 +163,14 @@ pub fn check_scene(
     show_progress: bool,
 ) -> Result<CheckReport> {
     if bless {
-        std::fs::create_dir_all(dir).map_err(|source| Error::OutputDir {
+        std::fs::create_dir_all(dir).map_err(|reason| Error::OutputDir {
             path: dir.to_path_buf(),
-            source,
+            reason,
         })?;
     } else if !dir.is_dir() {
         return Err(Error::OutputDir {
             path: dir.to_path_buf(),
-            source: std::io::Error::new(
+            reason: std::io::Error::new(
                 std::io::ErrorKind::NotFound,
                 "no golden folder here; make one with --bless",
             ),

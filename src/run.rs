@@ -121,9 +121,9 @@ impl std::fmt::Display for RunSummary {
 }
 
 fn make_dir(path: &Path) -> Result<()> {
-    std::fs::create_dir_all(path).map_err(|source| Error::OutputDir {
+    std::fs::create_dir_all(path).map_err(|reason| Error::OutputDir {
         path: path.to_path_buf(),
-        source,
+        reason,
     })
 }
 

@@ -43,6 +43,13 @@ fn adaptive_steps_follow_the_cfl_condition_and_land_on_every_frame() {
             "dt {} above the CFL bound {cfl_bound}",
             stats.dt_max
         );
+        // And from below: the largest step reaches the bound its speeds allow (v_max < c
+        // here, so at least half of h / c), not a floor.
+        assert!(
+            stats.dt_max >= 0.5 * cfl_bound,
+            "dt {} far below the CFL bound {cfl_bound}",
+            stats.dt_max
+        );
         assert!(stats.dt_min > 0.0 && stats.steps >= (t / 3.0 / cfl_bound as f64) as u64);
         total += stats.steps;
         let particles = sim.read_particles(&ctx).unwrap();

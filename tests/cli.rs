@@ -178,14 +178,10 @@ fn tiny_scene_text() -> String {
     std::fs::read_to_string(scene_path("tests/scenes/tiny.toml")).unwrap()
 }
 
+/// How the binary refuses a bad scene; what each refusal says is tested on `Scene::from_toml`
+/// (src/scene/rejections.rs).
 #[test]
-fn malformed_toml_is_rejected_with_its_position() {
-    let text = tiny_scene_text().replace("spacing = 0.02", "spacing = = 0.02");
-    assert_rejected(&text, &["bad.toml", "line"]);
-}
-
-#[test]
-fn unknown_key_is_rejected_by_name() {
+fn a_refused_scene_exits_1_naming_the_key_and_writes_nothing() {
     let text = tiny_scene_text().replace(
         "rest_density = 1000.0",
         "rest_density = 1000.0\nrest_densty = 0.2",
@@ -194,33 +190,13 @@ fn unknown_key_is_rejected_by_name() {
 }
 
 #[test]
-fn negative_spacing_is_rejected() {
-    let text = tiny_scene_text().replace("spacing = 0.02", "spacing = -0.02");
-    assert_rejected(&text, &["bad.toml", "particles.spacing", "positive"]);
-}
-
-#[test]
-fn bad_damping_is_rejected() {
-    let text = format!(
-        "{}\n[damping]\nrate = -1.0\nuntil = 0.5\n",
-        tiny_scene_text()
-    );
-    assert_rejected(&text, &["bad.toml", "damping.rate", "zero or positive"]);
-    let text = format!("{}\n[damping]\nrate = 10.0\n", tiny_scene_text());
-    assert_rejected(&text, &["bad.toml", "damping", "until"]);
-}
-
-#[test]
-fn fluid_block_outside_the_domain_is_rejected() {
-    let text = tiny_scene_text().replace("max = [0.1, 0.16, 0.1]", "max = [0.1, 0.16, 0.5]");
-    assert_rejected(&text, &["bad.toml", "fluid[0]", "outside the domain"]);
-}
-
-#[test]
 fn missing_scene_file_is_rejected() {
     let result = wgsph(&["run", "/nonexistent/scene.toml"]);
     assert!(!result.status.success());
-    assert!(String::from_utf8_lossy(&result.stderr).contains("/nonexistent/scene.toml"));
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(stderr.contains("/nonexistent/scene.toml"), "{stderr}");
+    // The operating system's reason, once.
+    assert_eq!(stderr.matches("os error").count(), 1, "{stderr}");
 }
 
 #[test]
@@ -252,30 +228,6 @@ fn bad_size_is_rejected() {
     let result = wgsph(&["run", scene.to_str().unwrap(), "--size", "big"]);
     assert!(!result.status.success());
     assert!(String::from_utf8_lossy(&result.stderr).contains("--size"));
-}
-
-#[test]
-fn unknown_method_parameter_is_rejected_naming_the_method() {
-    let text = tiny_scene_text().replace("mu = 0.5", "mux = 0.5");
-    assert_rejected(
-        &text,
-        &["bad.toml", "viscosity", "\"muller\"", "mux", "line"],
-    );
-}
-
-#[test]
-fn unknown_method_is_rejected_with_the_valid_ones() {
-    let text = tiny_scene_text().replace("method = \"muller\"", "method = \"mueller\"");
-    assert_rejected(
-        &text,
-        &["bad.toml", "viscosity", "mueller", "xsph", "artificial"],
-    );
-}
-
-#[test]
-fn missing_pressure_model_is_rejected() {
-    let text = tiny_scene_text().replace("[pressure]\nmethod = \"yan\"\nstiffness = 20000.0\n", "");
-    assert_rejected(&text, &["bad.toml", "pressure", "yan"]);
 }
 
 #[test]
@@ -350,13 +302,4 @@ fn a_scene_too_large_for_the_adapter_is_rejected_before_anything_is_allocated_or
         "{stderr}"
     );
     assert!(!out.exists(), "output written for a scene that cannot run");
-}
-
-#[test]
-fn an_obstacle_without_boundary_particles_is_rejected() {
-    let text = format!(
-        "{}\n[[obstacle]]\nmin = [0.15, 0.0, 0.0]\nmax = [0.2, 0.05, 0.1]\n",
-        tiny_scene_text()
-    );
-    assert_rejected(&text, &["bad.toml", "obstacle[0]", "particles"]);
 }

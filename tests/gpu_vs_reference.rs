@@ -1,5 +1,5 @@
-//! Each GPU stage against the CPU f64 reference on fresh random configurations (the seed is
-//! printed; set WGSPH_SEED to replay one), stage by stage with the same input, and a short run
+//! Each GPU stage against the CPU f64 reference on random configurations (a fixed seed,
+//! printed; WGSPH_SEED=<n> or WGSPH_SEED=random for others), stage by stage with the same input, and a short run
 //! whose trajectories agree.
 //!
 //! Bounds, with f32's unit round-off u = 2^-24 = 6e-8:

@@ -20,10 +20,9 @@ fn quick_study_writes_a_row_per_run_a_table_and_plots() {
     let stdout = String::from_utf8_lossy(&result.stdout);
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(result.status.success(), "{stdout}{stderr}");
-    assert!(
-        stderr.contains("llvmpipe") || stderr.contains(" on "),
-        "{stderr}"
-    );
+    // The study names the adapter it measured on, as this machine's adapter reports itself.
+    let adapter = gpu().adapter_summary();
+    assert!(stderr.contains(&adapter), "{adapter:?} not in {stderr}");
 
     let study = wgsph::study::Study::load(&definition, true).unwrap();
     let runs = study.run_count();

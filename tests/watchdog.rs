@@ -152,7 +152,20 @@ fn an_adaptive_run_retries_a_failed_frame_with_a_smaller_step() {
     let error = run_scene(&ctx, &scene, &options(dir.path())).unwrap_err();
     println!("{error}");
     assert!(matches!(error, Error::Unstable { frame: 1, .. }), "{error}");
-    assert_eq!(MAX_FRAME_RETRIES, 3);
+    // Frame by frame: the failed frame was retried the allowed number of times, each retry
+    // halving the CFL factor.
+    let mut stepper = wgsph::run::FrameStepper::new(&ctx, &scene).unwrap();
+    let error = loop {
+        match stepper.advance(&ctx, &scene) {
+            Ok(Some(_)) => continue,
+            Ok(None) => panic!("the exploding scene ran to its end"),
+            Err(error) => break error,
+        }
+    };
+    assert!(matches!(error, Error::Unstable { frame: 1, .. }), "{error}");
+    assert_eq!(stepper.retries, MAX_FRAME_RETRIES);
+    let halved = 0.4 / 2f32.powi(MAX_FRAME_RETRIES as i32);
+    assert!((stepper.sim.params.cfl - halved).abs() < 1e-6, "cfl {}", stepper.sim.params.cfl);
 }
 
 #[test]

@@ -4,6 +4,8 @@
 //! every value is checked with a message that names the file, the key and what would be valid.
 
 pub mod effects;
+#[cfg(test)]
+mod rejections;
 
 use std::path::{Path, PathBuf};
 
@@ -303,9 +305,9 @@ impl Scene {
 
     /// Loads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::SceneRead {
+        let text = std::fs::read_to_string(path).map_err(|reason| Error::SceneRead {
             path: path.to_path_buf(),
-            source,
+            reason,
         })?;
         Self::from_toml(&text, path)
     }

@@ -327,9 +327,9 @@ pub struct Study {
 
 impl Study {
     pub fn load(path: &Path, quick: bool) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::SceneRead {
+        let text = std::fs::read_to_string(path).map_err(|reason| Error::SceneRead {
             path: path.to_path_buf(),
-            source,
+            reason,
         })?;
         let raw: RawStudy = toml::from_str(&text).map_err(|e| Error::SceneParse {
             path: path.to_path_buf(),
@@ -665,9 +665,9 @@ pub fn write_outputs(
     adapter: &str,
     points: &[Point],
 ) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(out).map_err(|source| Error::OutputDir {
+    std::fs::create_dir_all(out).map_err(|reason| Error::OutputDir {
         path: out.to_path_buf(),
-        source,
+        reason,
     })?;
     let mut files = Vec::new();
     let csv_path = out.join(format!("{}.csv", study.name));

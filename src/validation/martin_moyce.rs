@@ -48,9 +48,9 @@ pub fn load_front_data(path: &Path) -> Result<Vec<(f64, f64)>> {
         key: "T,Z".into(),
         problem: message,
     };
-    let text = std::fs::read_to_string(path).map_err(|source| Error::SceneRead {
+    let text = std::fs::read_to_string(path).map_err(|reason| Error::SceneRead {
         path: path.to_path_buf(),
-        source,
+        reason,
     })?;
     let mut points = Vec::new();
     for (n, line) in text.lines().enumerate() {

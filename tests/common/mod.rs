@@ -23,6 +23,9 @@ pub fn load_scene(name: &str) -> Scene {
     Scene::load(&scene_path(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
+/// The seed randomised tests use unless WGSPH_SEED says otherwise.
+pub const FIXED_SEED: u64 = 0x5eed_2026;
+
 /// A small deterministic generator (xorshift64*); tests print the seed they used.
 pub struct Rng(u64);
 
@@ -31,17 +34,20 @@ impl Rng {
         Self(seed.max(1))
     }
 
-    /// A seed that differs per run (time-based), unless WGSPH_SEED is set.
+    /// The seed of a randomised test: `FIXED_SEED`, so that every run (CI's included) tests
+    /// the same case; `WGSPH_SEED=<n>` picks another, `WGSPH_SEED=random` a fresh one from the
+    /// clock, to search for failing cases locally.
     pub fn seed_from_env() -> u64 {
-        std::env::var("WGSPH_SEED")
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or_else(|| {
-                std::time::SystemTime::now()
-                    .duration_since(std::time::UNIX_EPOCH)
-                    .map(|d| d.as_nanos() as u64)
-                    .unwrap_or(1)
-            })
+        match std::env::var("WGSPH_SEED").ok().as_deref() {
+            None | Some("") => FIXED_SEED,
+            Some("random") => std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_nanos() as u64)
+                .unwrap_or(1),
+            Some(text) => text
+                .parse()
+                .unwrap_or_else(|_| panic!("WGSPH_SEED={text}: give a number or \"random\"")),
+        }
     }
 
     pub fn next_u64(&mut self) -> u64 {

@@ -1,0 +1,114 @@
+//! Scene files that must be refused: each case edits the tiny test scene and names what the
+//! error must say (the file, the key, what would be valid). The CLI's exit code and the absence
+//! of output for a refused scene are tested once, in tests/cli.rs.
+
+use std::path::Path;
+
+use super::Scene;
+
+const TINY: &str = include_str!("../../tests/scenes/tiny.toml");
+
+enum Edit {
+    Replace(&'static str, &'static str),
+    Append(&'static str),
+}
+
+struct Case {
+    name: &'static str,
+    edit: Edit,
+    needles: &'static [&'static str],
+}
+
+const CASES: &[Case] = &[
+    Case {
+        name: "malformed TOML, with its position",
+        edit: Edit::Replace("spacing = 0.02", "spacing = = 0.02"),
+        needles: &["line"],
+    },
+    Case {
+        name: "an unknown key, by name",
+        edit: Edit::Replace(
+            "rest_density = 1000.0",
+            "rest_density = 1000.0\nrest_densty = 0.2",
+        ),
+        needles: &["rest_densty", "line"],
+    },
+    Case {
+        name: "a negative spacing",
+        edit: Edit::Replace("spacing = 0.02", "spacing = -0.02"),
+        needles: &["particles.spacing", "positive"],
+    },
+    Case {
+        name: "a negative damping rate",
+        edit: Edit::Append("[damping]\nrate = -1.0\nuntil = 0.5\n"),
+        needles: &["damping.rate", "zero or positive"],
+    },
+    Case {
+        name: "damping without its end",
+        edit: Edit::Append("[damping]\nrate = 10.0\n"),
+        needles: &["damping", "until"],
+    },
+    Case {
+        name: "a fluid block outside the domain",
+        edit: Edit::Replace("max = [0.1, 0.16, 0.1]", "max = [0.1, 0.16, 0.5]"),
+        needles: &["fluid[0]", "outside the domain"],
+    },
+    Case {
+        name: "an unknown parameter of a method, naming the method",
+        edit: Edit::Replace("mu = 0.5", "mux = 0.5"),
+        needles: &["viscosity", "\"muller\"", "mux", "line"],
+    },
+    Case {
+        name: "an unknown method, with the valid ones",
+        edit: Edit::Replace("method = \"muller\"", "method = \"mueller\""),
+        needles: &["viscosity", "mueller", "xsph", "artificial"],
+    },
+    Case {
+        name: "no pressure model",
+        edit: Edit::Replace("[pressure]\nmethod = \"yan\"\nstiffness = 20000.0\n", ""),
+        needles: &["pressure", "yan"],
+    },
+    Case {
+        name: "an obstacle without boundary particles",
+        edit: Edit::Append("[[obstacle]]\nmin = [0.15, 0.0, 0.0]\nmax = [0.2, 0.05, 0.1]\n"),
+        needles: &["obstacle[0]", "particles"],
+    },
+    Case {
+        name: "a periodic axis that is not an axis",
+        edit: Edit::Replace("max = [0.3, 0.2, 0.1]\n", "max = [0.3, 0.2, 0.1]\nperiodic = [\"w\"]\n"),
+        needles: &["domain.periodic", "\"x\""],
+    },
+    Case {
+        name: "an unknown kernel",
+        edit: Edit::Replace("spacing = 0.02\n", "spacing = 0.02\nkernel = \"gauss\"\n"),
+        needles: &["kernel", "gauss", "wendland"],
+    },
+];
+
+#[test]
+fn bad_scenes_are_refused_naming_the_file_the_key_and_what_is_valid() {
+    let path = Path::new("scenes/bad.toml");
+    for case in CASES {
+        let text = match case.edit {
+            Edit::Replace(from, to) => {
+                assert!(TINY.contains(from), "{}: the tiny scene lacks {from:?}", case.name);
+                TINY.replace(from, to)
+            }
+            Edit::Append(tail) => format!("{TINY}\n{tail}"),
+        };
+        // The unedited scene loads, so each refusal is the edit's.
+        Scene::from_toml(TINY, path).unwrap();
+        let message = match Scene::from_toml(&text, path) {
+            Ok(_) => panic!("{}: accepted", case.name),
+            Err(e) => e.to_string(),
+        };
+        assert!(message.contains("bad.toml"), "{}: {message}", case.name);
+        for needle in case.needles {
+            assert!(
+                message.contains(needle),
+                "{}: the message lacks {needle:?}: {message}",
+                case.name
+            );
+        }
+    }
+}
