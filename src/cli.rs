@@ -109,12 +109,13 @@ pub struct CheckArgs {
 
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
-    /// The dam-break scene; its first fluid block is the column.
-    #[arg(default_value = "scenes/martin_moyce.toml")]
-    pub scene: PathBuf,
-    /// Measured front positions, T,Z.
-    #[arg(long, default_value = "validation/martin_moyce_1952_front_n2_2.csv")]
-    pub data: PathBuf,
+    /// The dam-break scene; its first fluid block is the column [default: the bundled
+    /// scenes/martin_moyce.toml].
+    pub scene: Option<PathBuf>,
+    /// Measured front positions, T,Z [default: the bundled Martin & Moyce (1952) fronts,
+    /// validation/martin_moyce_1952_front_n2_2.csv].
+    #[arg(long)]
+    pub data: Option<PathBuf>,
     /// Where the CSV, table and plot go.
     #[arg(long, default_value = "out/validation")]
     pub out: PathBuf,
@@ -122,9 +123,9 @@ pub struct ValidateArgs {
 
 #[derive(Debug, Args)]
 pub struct StudyArgs {
-    /// The study definition (TOML).
-    #[arg(default_value = "scenes/studies/default.toml")]
-    pub study: PathBuf,
+    /// The study definition (TOML) [default: the bundled scenes/studies/default.toml, with the
+    /// scenes and data it names].
+    pub study: Option<PathBuf>,
     /// Run each case's `quick` sweep and duration: a few minutes on a software GPU.
     #[arg(long)]
     pub quick: bool,
@@ -387,7 +388,10 @@ fn bench_sizes_command(
 }
 
 fn study(args: StudyArgs) -> anyhow::Result<()> {
-    let study = crate::study::Study::load(&args.study, args.quick)?;
+    let study = match &args.study {
+        Some(path) => crate::study::Study::load(path, args.quick)?,
+        None => crate::study::Study::default_study(args.quick)?,
+    };
     let ctx = GpuContext::new()?;
     let adapter = ctx.adapter_summary();
     eprintln!(
@@ -486,8 +490,18 @@ fn inspect(args: InspectArgs) -> anyhow::Result<()> {
 }
 
 fn validate(args: ValidateArgs) -> anyhow::Result<()> {
-    let scene = Scene::load(&args.scene)?;
-    let data = crate::validation::load_front_data(&args.data)?;
+    use crate::bundled::{Source, VALIDATION_DATA, VALIDATION_SCENE};
+    use std::path::Path;
+    let scene = match &args.scene {
+        Some(path) => Scene::load(path)?,
+        None => Scene::load_from(Source::Bundled, Path::new(VALIDATION_SCENE))?,
+    };
+    let data = match &args.data {
+        Some(path) => crate::validation::load_front_data(path)?,
+        None => {
+            crate::validation::load_front_data_from(Source::Bundled, Path::new(VALIDATION_DATA))?
+        }
+    };
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("output folder {}", args.out.display()))?;
     let ctx = GpuContext::new()?;
@@ -496,7 +510,7 @@ fn validate(args: ValidateArgs) -> anyhow::Result<()> {
     let csv = args.out.join("martin_moyce.csv");
     crate::export::write_text(&csv, &result.samples_csv())?;
     let png = args.out.join("martin_moyce.png");
-    crate::export::png::write_png(&png, &result.plot_rgba(640, 480), 640, 480)?;
+    result.write_plot(&png)?;
     let table = result.markdown();
     let md = args.out.join("martin_moyce.md");
     crate::export::write_text(&md, &table)?;

@@ -5,6 +5,7 @@
 //! VTK/PLY. Writers never reach into the simulation; the simulation never knows about files.
 
 pub mod bench;
+pub mod bundled;
 pub mod cli;
 pub mod error;
 pub mod export;

@@ -165,7 +165,11 @@ fn an_adaptive_run_retries_a_failed_frame_with_a_smaller_step() {
     assert!(matches!(error, Error::Unstable { frame: 1, .. }), "{error}");
     assert_eq!(stepper.retries, MAX_FRAME_RETRIES);
     let halved = 0.4 / 2f32.powi(MAX_FRAME_RETRIES as i32);
-    assert!((stepper.sim.params.cfl - halved).abs() < 1e-6, "cfl {}", stepper.sim.params.cfl);
+    assert!(
+        (stepper.sim.params.cfl - halved).abs() < 1e-6,
+        "cfl {}",
+        stepper.sim.params.cfl
+    );
 }
 
 #[test]

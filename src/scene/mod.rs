@@ -22,8 +22,6 @@ pub use effects::{
 };
 
 /// The bundled default scene, so `wgsph run` works from any folder.
-pub const DEFAULT_SCENE_TOML: &str = include_str!("../../scenes/dam_break.toml");
-pub const DEFAULT_SCENE_NAME: &str = "scenes/dam_break.toml";
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -305,17 +303,21 @@ impl Scene {
 
     /// Loads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|reason| Error::SceneRead {
-            path: path.to_path_buf(),
-            reason,
-        })?;
-        Self::from_toml(&text, path)
+        Self::load_from(crate::bundled::Source::Files, path)
+    }
+
+    /// Loads and validates a scene from the file system or the bundled copies.
+    pub fn load_from(source: crate::bundled::Source, path: &Path) -> Result<Self> {
+        Self::from_toml(&source.read(path)?, path)
     }
 
     /// The bundled default dam break.
     pub fn default_scene() -> Self {
-        Self::from_toml(DEFAULT_SCENE_TOML, Path::new(DEFAULT_SCENE_NAME))
-            .expect("the bundled default scene is valid")
+        Self::load_from(
+            crate::bundled::Source::Bundled,
+            Path::new(crate::bundled::DEFAULT_SCENE),
+        )
+        .expect("the bundled default scene is valid")
     }
 
     /// Parses and validates scene text; `path` is used for messages and the default name.

@@ -75,7 +75,10 @@ const CASES: &[Case] = &[
     },
     Case {
         name: "a periodic axis that is not an axis",
-        edit: Edit::Replace("max = [0.3, 0.2, 0.1]\n", "max = [0.3, 0.2, 0.1]\nperiodic = [\"w\"]\n"),
+        edit: Edit::Replace(
+            "max = [0.3, 0.2, 0.1]\n",
+            "max = [0.3, 0.2, 0.1]\nperiodic = [\"w\"]\n",
+        ),
         needles: &["domain.periodic", "\"x\""],
     },
     Case {
@@ -91,7 +94,11 @@ fn bad_scenes_are_refused_naming_the_file_the_key_and_what_is_valid() {
     for case in CASES {
         let text = match case.edit {
             Edit::Replace(from, to) => {
-                assert!(TINY.contains(from), "{}: the tiny scene lacks {from:?}", case.name);
+                assert!(
+                    TINY.contains(from),
+                    "{}: the tiny scene lacks {from:?}",
+                    case.name
+                );
                 TINY.replace(from, to)
             }
             Edit::Append(tail) => format!("{TINY}\n{tail}"),

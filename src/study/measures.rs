@@ -12,7 +12,7 @@ use crate::scene::Scene;
 use crate::sim::params::Grid;
 use crate::sim::{boundary, SimOptions, Simulation};
 use crate::validation::energy::total_energy;
-use crate::validation::{load_front_data, surge_front, HydrostaticState};
+use crate::validation::{surge_front, HydrostaticState};
 
 use super::Case;
 
@@ -70,8 +70,8 @@ pub fn measure(ctx: &GpuContext, case: &Case, scene: &Scene) -> Result<Measured>
     match case.measure {
         Measure::Hydrostatic => hydrostatic(ctx, scene),
         Measure::DamBreakFront => {
-            let data = load_front_data(case.data.as_deref().expect("checked on load"))?;
-            let result = surge_front(ctx, scene, &data)?;
+            let data = case.data.as_deref().unwrap_or_default();
+            let result = surge_front(ctx, scene, data)?;
             // The residual column at the back wall, H / a, beside the front: where it was
             // when the front reached the far wall's last measured point, and at the end.
             let last = result.samples.last();

@@ -131,15 +131,26 @@ impl Setting {
                 let ratio = scene.kernel_radius / scene.spacing;
                 scene.spacing = *s;
                 scene.kernel_radius = ratio * s;
+                // A periodic axis (a plane flow's width) becomes the least whole number of
+                // spacings that holds three kernel radii, if it is now too narrow or not a
+                // whole number of spacings; fluid blocks that spanned it span it still.
                 for axis in (0..3).filter(|&a| scene.periodic[a]) {
-                    let layers = scene.domain.size()[axis] / s;
-                    if (layers - layers.round()).abs() > 1e-3
-                        || layers.round() * s < 3.0 * scene.kernel_radius - 1e-6
-                    {
-                        return Err(format!(
-                            "spacing {s}: a periodic axis needs a whole number of spacings, at least three kernel radii ({layers:.3} spacings here)"
-                        ));
+                    let (min, max) = (scene.domain.min[axis], scene.domain.max[axis]);
+                    let layers = (max - min) / s;
+                    let whole = (layers - layers.round()).abs() <= 1e-3;
+                    let least = (3.0 * scene.kernel_radius / s - 1e-3).ceil();
+                    if whole && layers.round() >= least {
+                        continue;
                     }
+                    let width = least.max(layers.round()) * s;
+                    for fluid in &mut scene.fluids {
+                        if (fluid.region.min[axis] - min).abs() < 1e-6
+                            && (fluid.region.max[axis] - max).abs() < 1e-6
+                        {
+                            fluid.region.max[axis] = min + width;
+                        }
+                    }
+                    scene.domain.max[axis] = min + width;
                 }
             }
             Setting::Dt(dt) => scene.dt = *dt,
@@ -313,7 +324,8 @@ pub struct Case {
     pub name: String,
     pub scene: Scene,
     pub measure: Measure,
-    pub data: Option<PathBuf>,
+    /// The measurements a dam-break case is compared with (T, Z), read on load.
+    pub data: Option<Vec<(f64, f64)>>,
     pub steps: u32,
     pub settings: Vec<Setting>,
 }
@@ -327,10 +339,18 @@ pub struct Study {
 
 impl Study {
     pub fn load(path: &Path, quick: bool) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|reason| Error::SceneRead {
-            path: path.to_path_buf(),
-            reason,
-        })?;
+        Self::load_from(crate::bundled::Source::Files, path, quick)
+    }
+
+    /// The bundled default study, with the scenes and data it names.
+    pub fn default_study(quick: bool) -> Result<Self> {
+        let path = Path::new(crate::bundled::DEFAULT_STUDY);
+        Self::load_from(crate::bundled::Source::Bundled, path, quick)
+    }
+
+    /// Loads a study and everything it names from the file system or the bundled copies.
+    pub fn load_from(source: crate::bundled::Source, path: &Path, quick: bool) -> Result<Self> {
+        let text = source.read(path)?;
         let raw: RawStudy = toml::from_str(&text).map_err(|e| Error::SceneParse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
@@ -347,7 +367,7 @@ impl Study {
         let mut cases = Vec::new();
         for (i, raw_case) in raw.cases.into_iter().enumerate() {
             let key = |field: &str| format!("case[{i}].{field}");
-            let mut scene = Scene::load(&dir.join(&raw_case.scene))?;
+            let mut scene = Scene::load_from(source, &dir.join(&raw_case.scene))?;
             let duration = if quick {
                 raw_case.quick_duration.or(raw_case.duration)
             } else {
@@ -362,7 +382,10 @@ impl Study {
                 }
                 scene.duration = d;
             }
-            let data = raw_case.data.map(|d| dir.join(d));
+            let data = raw_case
+                .data
+                .map(|d| crate::validation::load_front_data_from(source, &dir.join(d)))
+                .transpose()?;
             if raw_case.measure == Measure::DamBreakFront && data.is_none() {
                 return Err(invalid(
                     key("data"),
@@ -702,4 +725,18 @@ pub fn write_outputs(
         }
     }
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    /// The bundled default study resolves every scene and data file it names without the
+    /// repository's files, quick or not.
+    #[test]
+    fn the_bundled_default_study_loads_from_anywhere() {
+        for quick in [true, false] {
+            let study = super::Study::default_study(quick).unwrap();
+            assert!(study.run_count() > 0);
+            assert!(study.cases.iter().any(|c| c.data.is_some()));
+        }
+    }
 }

@@ -43,15 +43,20 @@ pub struct SurgeComparison {
 
 /// Reads a `T,Z` CSV (lines starting with '#' and the header are skipped).
 pub fn load_front_data(path: &Path) -> Result<Vec<(f64, f64)>> {
+    load_front_data_from(crate::bundled::Source::Files, path)
+}
+
+/// Reads a `T,Z` CSV from the file system or the bundled copies.
+pub fn load_front_data_from(
+    source: crate::bundled::Source,
+    path: &Path,
+) -> Result<Vec<(f64, f64)>> {
     let bad = |message: String| Error::SceneInvalid {
         path: path.to_path_buf(),
         key: "T,Z".into(),
         problem: message,
     };
-    let text = std::fs::read_to_string(path).map_err(|reason| Error::SceneRead {
-        path: path.to_path_buf(),
-        reason,
-    })?;
+    let text = source.read(path)?;
     let mut points = Vec::new();
     for (n, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -198,73 +203,92 @@ impl SurgeComparison {
         out
     }
 
-    /// A plot without text (axes explained in the caption): T from 0 to 4 across, Z (front,
-    /// blue line; measurements, black squares) and H (column height, orange line) from 0 to 5
-    /// up, with a grid line at every unit.
-    pub fn plot_rgba(&self, width: u32, height: u32) -> Vec<u8> {
-        let (w, h) = (width as i64, height as i64);
-        let mut img = vec![255u8; (width * height * 4) as usize];
-        let margin = 30i64;
-        let (t_max, z_max) = (4.0, 5.0);
-        let to_px = |t: f64, z: f64| {
-            let x = margin + ((t / t_max) * (w - 2 * margin) as f64) as i64;
-            let y = h - margin - ((z / z_max) * (h - 2 * margin) as f64) as i64;
-            (x, y)
+    /// The simulated front Z and residual column H against T beside the measured fronts,
+    /// with a title, labelled axes and a legend, written as a PNG.
+    pub fn write_plot(&self, path: &Path) -> Result<std::path::PathBuf> {
+        use plotters::prelude::*;
+        const WIDTH: u32 = 800;
+        const HEIGHT: u32 = 560;
+        crate::study::plot::register_font();
+        let failed = |e: &dyn std::fmt::Display| Error::Write {
+            path: path.to_path_buf(),
+            message: format!("plotting failed: {e}"),
         };
-        let mut put = |x: i64, y: i64, c: [u8; 3]| {
-            if x >= 0 && y >= 0 && x < w && y < h {
-                let i = ((y * w + x) * 4) as usize;
-                img[i..i + 3].copy_from_slice(&c);
-            }
-        };
-        let grey = [215, 215, 215];
-        for k in 0..=4 {
-            let (x, _) = to_px(k as f64, 0.0);
-            for y in margin..=h - margin {
-                put(x, y, grey);
-            }
+        let t_max = self
+            .samples
+            .iter()
+            .map(|s| s.big_t)
+            .chain(self.points.iter().map(|p| p.0))
+            .fold(1.0, f64::max);
+        let z_max = self
+            .samples
+            .iter()
+            .map(|s| s.front.max(s.column))
+            .chain(self.points.iter().map(|p| p.1))
+            .fold(1.0, f64::max)
+            * 1.05;
+        let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| failed(&e))?;
+            let mut chart = ChartBuilder::on(&root)
+                .caption(
+                    format!(
+                        "Dam break against Martin & Moyce (1952), {} particles: RMS front error {:.1}%",
+                        self.particles,
+                        100.0 * self.rms_relative_error
+                    ),
+                    ("sans-serif", 18),
+                )
+                .margin(16)
+                .x_label_area_size(44)
+                .y_label_area_size(56)
+                .build_cartesian_2d(0.0..t_max, 0.0..z_max)
+                .map_err(|e| failed(&e))?;
+            chart
+                .configure_mesh()
+                .x_desc("T = t sqrt(2g/a) (dimensionless time)")
+                .y_desc("distance / a (dimensionless)")
+                .label_style(("sans-serif", 14))
+                .draw()
+                .map_err(|e| failed(&e))?;
+            let blue = RGBColor(30, 90, 200);
+            let orange = RGBColor(230, 130, 30);
+            chart
+                .draw_series(LineSeries::new(
+                    self.samples.iter().map(|s| (s.big_t, s.front)),
+                    blue.stroke_width(2),
+                ))
+                .map_err(|e| failed(&e))?
+                .label("simulated surge front Z")
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], blue));
+            chart
+                .draw_series(LineSeries::new(
+                    self.samples.iter().map(|s| (s.big_t, s.column)),
+                    orange.stroke_width(2),
+                ))
+                .map_err(|e| failed(&e))?
+                .label("simulated residual column H at the back wall")
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], orange));
+            chart
+                .draw_series(
+                    self.points
+                        .iter()
+                        .map(|&(t, z, _)| Circle::new((t, z), 4, BLACK.filled())),
+                )
+                .map_err(|e| failed(&e))?
+                .label("measured surge front Z (Martin & Moyce)")
+                .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .border_style(BLACK)
+                .background_style(WHITE.mix(0.8))
+                .label_font(("sans-serif", 13))
+                .draw()
+                .map_err(|e| failed(&e))?;
+            root.present().map_err(|e| failed(&e))?;
         }
-        for k in 0..=5 {
-            let (_, y) = to_px(0.0, k as f64);
-            for x in margin..=w - margin {
-                put(x, y, grey);
-            }
-        }
-        let axis = [60, 60, 60];
-        for x in margin..=w - margin {
-            put(x, h - margin, axis);
-        }
-        for y in margin..=h - margin {
-            put(margin, y, axis);
-        }
-        let mut line = |values: &dyn Fn(&SurgeSample) -> f64, c: [u8; 3]| {
-            for pair in self.samples.windows(2) {
-                let (x0, y0) = to_px(pair[0].big_t, values(&pair[0]));
-                let (x1, y1) = to_px(pair[1].big_t, values(&pair[1]));
-                let n = (x1 - x0).abs().max((y1 - y0).abs()).max(1);
-                for k in 0..=n {
-                    let x = x0 + (x1 - x0) * k / n;
-                    let y = y0 + (y1 - y0) * k / n;
-                    if x > w - margin || y < margin {
-                        continue;
-                    }
-                    for d in -1..=1 {
-                        put(x, y + d, c);
-                        put(x + d, y, c);
-                    }
-                }
-            }
-        };
-        line(&|s| s.front, [30, 90, 200]);
-        line(&|s| s.column, [230, 130, 30]);
-        for &(t, z, _) in &self.points {
-            let (x, y) = to_px(t, z);
-            for dy in -3..=3 {
-                for dx in -3..=3 {
-                    put(x + dx, y + dy, [0, 0, 0]);
-                }
-            }
-        }
-        img
+        crate::export::png::write_rgb_png(path, &rgb, WIDTH, HEIGHT)
     }
 }

@@ -7,4 +7,6 @@ pub mod hydrostatic;
 pub mod martin_moyce;
 
 pub use hydrostatic::{wall_contact_fraction, HydrostaticState, WallContact};
-pub use martin_moyce::{load_front_data, surge_front, SurgeComparison, SurgeSample};
+pub use martin_moyce::{
+    load_front_data, load_front_data_from, surge_front, SurgeComparison, SurgeSample,
+};
