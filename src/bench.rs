@@ -598,3 +598,28 @@ pub fn write_sizes_plot(
     }
     crate::export::png::write_rgb_png(path, &rgb, width, height)
 }
+
+/// The neighbour-search variants `wgsph bench` times: the default grid, and on request the grid
+/// of half-kernel-radius cells and the grid without the in-cell sort by id.
+pub fn search_variants(half_cells: bool, arbitrary_order: bool) -> Vec<(&'static str, SimOptions)> {
+    let mut variants = vec![("grid", SimOptions::default())];
+    if half_cells {
+        variants.push((
+            "grid of h/2 cells",
+            SimOptions {
+                cell_size: crate::sim::CellSize::HalfKernelRadius,
+                ..Default::default()
+            },
+        ));
+    }
+    if arbitrary_order {
+        variants.push((
+            "grid, arbitrary in-cell order",
+            SimOptions {
+                cell_order: crate::sim::CellOrder::Arbitrary,
+                ..Default::default()
+            },
+        ));
+    }
+    variants
+}

@@ -7,6 +7,7 @@
 pub mod bench;
 pub mod bundled;
 pub mod cli;
+pub mod commands;
 pub mod error;
 pub mod export;
 pub mod golden;

@@ -159,11 +159,16 @@ impl WallContact {
     }
 }
 
-/// Distance from `x` to the nearest of the domain box's four side walls (x and z faces).
+/// Distance from `x` to the nearest of the domain box's side walls (x and z faces; a periodic
+/// axis has none).
 fn side_wall_distance(scene: &Scene, x: Vec3) -> f32 {
     let lo = x - scene.domain.min;
     let hi = scene.domain.max - x;
-    lo.x.min(lo.z).min(hi.x).min(hi.z)
+    [0, 2]
+        .into_iter()
+        .filter(|&axis| !scene.periodic[axis])
+        .map(|axis| lo[axis].min(hi[axis]))
+        .fold(f32::INFINITY, f32::min)
 }
 
 /// Distance from `x` to the nearest side wall or the floor.

@@ -5,8 +5,10 @@
 pub mod energy;
 pub mod hydrostatic;
 pub mod martin_moyce;
+pub mod summary;
 
 pub use hydrostatic::{wall_contact_fraction, HydrostaticState, WallContact};
 pub use martin_moyce::{
     load_front_data, load_front_data_from, surge_front, SurgeComparison, SurgeSample,
 };
+pub use summary::StateSummary;

@@ -1,0 +1,125 @@
+//! `wgsph bench`: step throughput, per-pass costs and the size sweep.
+
+use anyhow::{bail, Context};
+
+use crate::bench::{bench_scene, effect_variants, markdown_table, pass_cost_table, pass_costs};
+use crate::cli::BenchArgs;
+use crate::gpu::GpuContext;
+use crate::scene::Scene;
+use crate::sim::init::lattice_particle_count;
+use crate::sim::{CellOrder, NeighbourSearch, SimOptions, Simulation};
+
+pub fn execute(args: BenchArgs) -> anyhow::Result<()> {
+    let scenes = if args.scenes.is_empty() {
+        vec![Scene::default_scene()]
+    } else {
+        args.scenes
+            .iter()
+            .map(|p| Scene::load(p))
+            .collect::<Result<Vec<_>, _>>()?
+    };
+    let ctx = GpuContext::new()?;
+    if let Some(sizes) = &args.sizes {
+        return bench_sizes_command(&ctx, &args, &scenes, sizes);
+    }
+    if args.per_pass {
+        for scene in &scenes {
+            let mut columns = Vec::new();
+            let mut variants = vec![("as written".to_string(), scene.clone())];
+            variants.extend(effect_variants(scene));
+            for (label, variant) in variants {
+                eprintln!("bench: {} per pass, {label}", scene.name);
+                let mut sim = Simulation::new(&ctx, &variant, SimOptions::default())?;
+                sim.step(&ctx, args.warmup);
+                ctx.wait_idle();
+                // One untimed round first: the first run of each pipeline pays for its setup.
+                pass_costs(&ctx, &sim, 1)?;
+                columns.push((label, pass_costs(&ctx, &sim, args.steps)?));
+            }
+            println!(
+                "### {} ({} particles)\n",
+                scene.name,
+                lattice_particle_count(scene)
+            );
+            print!("{}", pass_cost_table(&ctx.adapter_summary(), &columns));
+            println!();
+        }
+        return Ok(());
+    }
+    let mut results = Vec::new();
+    for scene in &scenes {
+        for (label, options) in crate::bench::search_variants(args.half_cells, args.arbitrary_order)
+        {
+            eprintln!("bench: {} ({label})", scene.name);
+            results.push(bench_scene(&ctx, scene, options, args.warmup, args.steps)?);
+        }
+        if args.all_pairs {
+            eprintln!("bench: {} (all-pairs)", scene.name);
+            let steps = args.all_pairs_steps.unwrap_or(args.steps);
+            results.push(bench_scene(
+                &ctx,
+                scene,
+                SimOptions {
+                    search: NeighbourSearch::AllPairs,
+                    cell_order: CellOrder::Arbitrary,
+                    ..Default::default()
+                },
+                args.warmup.min(1),
+                steps,
+            )?);
+        }
+    }
+    print!("{}", markdown_table(&ctx.adapter_summary(), &results));
+    Ok(())
+}
+
+fn bench_sizes_command(
+    ctx: &GpuContext,
+    args: &BenchArgs,
+    scenes: &[Scene],
+    sizes: &[u64],
+) -> anyhow::Result<()> {
+    let [base] = scenes else {
+        bail!("--sizes scales one scene; give one (or none for the bundled dam break)");
+    };
+    if sizes.is_empty() || sizes.contains(&0) {
+        bail!("invalid option --sizes: give positive particle counts, e.g. 10000,40000");
+    }
+    // Every size must fit before any is run.
+    for &size in sizes {
+        let scene = crate::bench::scaled_scene(base, size);
+        crate::sim::data::check_limits(
+            ctx,
+            lattice_particle_count(&scene),
+            crate::sim::params::Grid::for_scene(&scene),
+        )?;
+    }
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("output folder {}", args.out.display()))?;
+    let adapter = ctx.adapter_summary();
+    let results = crate::bench::bench_sizes(ctx, base, sizes, args.warmup, args.steps, |r| {
+        eprintln!(
+            "bench: {} particles, {:.3} ms per step, {:.3e} particle-steps/s",
+            r.particles,
+            r.ms_per_step(),
+            r.particle_steps_per_second()
+        );
+    })?;
+    let largest = results.last().map(|r| r.particles as u64).unwrap_or(1);
+    // Large enough to leave the caches; a copy of less measures cache bandwidth.
+    let bandwidth = crate::bench::copy_bandwidth(ctx, (largest * 48).max(64 << 20));
+    let table = crate::bench::sizes_markdown(&adapter, &results, bandwidth);
+    let files = [
+        crate::export::write_text(
+            &args.out.join("sizes.csv"),
+            &crate::bench::sizes_csv(&results),
+        )?,
+        crate::export::write_text(&args.out.join("sizes.md"), &table)?,
+        crate::bench::write_sizes_plot(&args.out.join("sizes.png"), &adapter, &results)?,
+    ];
+    print!("{table}");
+    for f in files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
