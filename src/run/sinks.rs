@@ -1,0 +1,123 @@
+//! The run's outputs as sinks for each frame: PNG frames and the GIF from one render, VTU
+//! files with their .pvd series, PLY files. The folders are made when the sinks open.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+use crate::export::{gif::GifWriter, ply, png, vtk};
+use crate::gpu::GpuContext;
+use crate::render::Renderer;
+use crate::run::frame_file;
+use crate::scene::{Outputs, Scene};
+use crate::sim::Simulation;
+
+pub struct OutputSinks {
+    outputs: Outputs,
+    out: PathBuf,
+    name: String,
+    renderer: Option<Renderer>,
+    gif: Option<GifWriter>,
+    pvd_entries: Vec<vtk::PvdEntry>,
+    /// Every file written so far.
+    pub files: Vec<PathBuf>,
+}
+
+fn make_dir(path: &Path) -> Result<()> {
+    std::fs::create_dir_all(path).map_err(|reason| Error::OutputDir {
+        path: path.to_path_buf(),
+        reason,
+    })
+}
+
+impl OutputSinks {
+    /// Makes the output folders and opens the GIF.
+    pub fn open(ctx: &GpuContext, scene: &Scene, outputs: Outputs, out: &Path) -> Result<Self> {
+        make_dir(out)?;
+        for (wanted, sub) in [
+            (outputs.png, "frames"),
+            (outputs.vtk, "vtk"),
+            (outputs.ply, "ply"),
+        ] {
+            if wanted {
+                make_dir(&out.join(sub))?;
+            }
+        }
+        let gif = match outputs.gif {
+            true => Some(GifWriter::create(
+                &out.join(format!("{}.gif", scene.name)),
+                scene.camera.width,
+                scene.camera.height,
+                scene.frame_rate,
+            )?),
+            false => None,
+        };
+        Ok(Self {
+            outputs,
+            out: out.to_path_buf(),
+            name: scene.name.clone(),
+            renderer: outputs.any_image().then(|| Renderer::new(ctx, scene)),
+            gif,
+            pvd_entries: Vec::new(),
+            files: Vec::new(),
+        })
+    }
+
+    /// Writes output frame `frame` of the current state.
+    pub fn write_frame(&mut self, ctx: &GpuContext, sim: &Simulation, frame: u32) -> Result<()> {
+        let outputs = self.outputs;
+        if let Some(renderer) = &self.renderer {
+            let rgba = renderer.render(ctx, sim.particle_buffer(), sim.particle_count())?;
+            if outputs.png {
+                let path = self.out.join("frames").join(frame_file(frame, "png"));
+                self.files.push(png::write_png(
+                    &path,
+                    &rgba,
+                    renderer.width,
+                    renderer.height,
+                )?);
+            }
+            if let Some(gif) = self.gif.as_mut() {
+                gif.add_frame(&rgba)?;
+            }
+        }
+        if outputs.vtk || outputs.ply {
+            let particles = sim.read_particles(ctx)?;
+            if outputs.vtk {
+                let name = frame_file(frame, "vtu");
+                let title = format!("{} t={:.5}", self.name, sim.simulated_time());
+                self.files.push(vtk::write_vtu(
+                    &self.out.join("vtk").join(&name),
+                    &particles,
+                    &title,
+                )?);
+                self.pvd_entries.push(vtk::PvdEntry {
+                    time: sim.simulated_time(),
+                    file: format!("vtk/{name}"),
+                });
+                // Rewritten each frame so an interrupted run still opens in ParaView.
+                vtk::write_pvd(&self.pvd_path(), &self.pvd_entries)?;
+            }
+            if outputs.ply {
+                let path = self.out.join("ply").join(frame_file(frame, "ply"));
+                self.files.push(ply::write_ply(&path, &particles)?);
+            }
+        }
+        Ok(())
+    }
+
+    fn pvd_path(&self) -> PathBuf {
+        self.out.join(format!("{}.pvd", self.name))
+    }
+
+    /// Closes the GIF; returns every file written.
+    pub fn finish(mut self) -> Result<Vec<PathBuf>> {
+        if self.outputs.vtk {
+            let pvd = self.pvd_path();
+            self.files.push(pvd);
+        }
+        if let Some(gif) = self.gif {
+            self.files.push(gif.finish()?);
+        }
+        Ok(self.files)
+    }
+}

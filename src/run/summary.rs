@@ -1,0 +1,150 @@
+//! What a run did: its summary as printed, and as run.json.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use crate::gpu::GpuContext;
+use crate::run::FrameStepper;
+use crate::scene::{BoundaryMethod, Scene};
+
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    pub adapter: String,
+    pub particles: u32,
+    pub frames: u32,
+    pub steps: u64,
+    pub simulated_time: f64,
+    pub wall_time: Duration,
+    /// Frames the watchdog sent back for a smaller step (adaptive runs).
+    pub retried_frames: u32,
+    /// Particles integrate's box or obstacle clamp moved over the whole run: with particle
+    /// walls a guard that should never act; for the impulse boundary its collisions.
+    pub guard_events: u64,
+    /// Whether the clamp is the boundary's own collision (impulse) rather than a guard.
+    pub clamp_is_boundary: bool,
+    /// DFSPH: frames redone because a solve needed more iterations than were recorded.
+    pub dfsph_redone_frames: Option<u32>,
+    pub out_dir: PathBuf,
+    pub files: Vec<PathBuf>,
+}
+
+impl RunSummary {
+    /// The summary of a finished run of `scene`.
+    pub fn new(
+        ctx: &GpuContext,
+        scene: &Scene,
+        stepper: &FrameStepper,
+        wall_time: Duration,
+        out: &Path,
+        files: Vec<PathBuf>,
+    ) -> Self {
+        let sim = &stepper.sim;
+        Self {
+            adapter: ctx.adapter_summary(),
+            particles: sim.particle_count(),
+            frames: scene.frame_count(),
+            steps: sim.steps_done(),
+            simulated_time: sim.simulated_time(),
+            wall_time,
+            retried_frames: stepper.retries,
+            guard_events: stepper.guard_events,
+            clamp_is_boundary: matches!(scene.effects.boundary, BoundaryMethod::Impulse(_)),
+            dfsph_redone_frames: scene
+                .effects
+                .pressure
+                .dfsph()
+                .map(|_| sim.dfsph_redone_frames()),
+            out_dir: out.to_path_buf(),
+            files,
+        }
+    }
+
+    /// run.json: the summary, the scene's identity and the per-frame log.
+    pub fn json(&self, scene: &Scene, frame_log: Vec<serde_json::Value>) -> String {
+        let record = serde_json::json!({
+            "scene": scene.source,
+            "name": scene.name,
+            "adapter": self.adapter,
+            "pressure_model": scene.effects.pressure.method(),
+            "particles": self.particles,
+            "frames": self.frames,
+            "steps": self.steps,
+            "simulated_time_s": self.simulated_time,
+            "wall_time_s": self.wall_time.as_secs_f64(),
+            "particle_steps_per_second": self.particle_steps_per_second(),
+            "retried_frames": self.retried_frames,
+            "guard_events": self.guard_events,
+            "clamp_is_boundary": self.clamp_is_boundary,
+            "dfsph_redone_frames": self.dfsph_redone_frames,
+            "frame_log": frame_log,
+        });
+        serde_json::to_string_pretty(&record).expect("json of plain values")
+    }
+
+    pub fn particle_steps_per_second(&self) -> f64 {
+        self.particles as f64 * self.steps as f64 / self.wall_time.as_secs_f64().max(1e-9)
+    }
+
+    pub fn files_with_extension(&self, ext: &str) -> usize {
+        self.files
+            .iter()
+            .filter(|f| f.extension().is_some_and(|e| e == ext))
+            .count()
+    }
+}
+
+impl std::fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "adapter          {}", self.adapter)?;
+        writeln!(f, "particles        {}", self.particles)?;
+        writeln!(f, "frames           {}", self.frames)?;
+        writeln!(f, "steps            {}", self.steps)?;
+        writeln!(f, "simulated time   {:.4} s", self.simulated_time)?;
+        writeln!(f, "wall time        {:.2} s", self.wall_time.as_secs_f64())?;
+        writeln!(
+            f,
+            "particle-steps/s {:.3e}",
+            self.particle_steps_per_second()
+        )?;
+        writeln!(
+            f,
+            "watchdog         {} frames checked, {} retried with a smaller step",
+            self.frames, self.retried_frames
+        )?;
+        if self.clamp_is_boundary {
+            writeln!(
+                f,
+                "wall impulses    {} (the impulse boundary's collisions)",
+                self.guard_events
+            )?;
+        } else {
+            writeln!(
+                f,
+                "guard events     {} (particles the box or obstacle clamp had to move)",
+                self.guard_events
+            )?;
+        }
+        if let Some(n) = self.dfsph_redone_frames {
+            writeln!(
+                f,
+                "dfsph            {n} frames redone with every iteration recorded"
+            )?;
+        }
+        let kinds: Vec<String> = ["png", "gif", "vtu", "pvd", "ply"]
+            .iter()
+            .map(|ext| (ext, self.files_with_extension(ext)))
+            .filter(|(_, n)| *n > 0)
+            .map(|(ext, n)| format!("{n} {ext}"))
+            .collect();
+        write!(
+            f,
+            "files written    {} in {}",
+            if kinds.is_empty() {
+                "none".to_string()
+            } else {
+                kinds.join(", ")
+            },
+            self.out_dir.display()
+        )
+    }
+}
