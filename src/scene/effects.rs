@@ -3,6 +3,10 @@
 
 use serde::Deserialize;
 
+use super::validate::Validator;
+use super::MAX_DFSPH_ITERATIONS;
+use crate::error::Result;
+
 fn default_true() -> bool {
     true
 }
@@ -525,6 +529,148 @@ impl Effects {
         self.gravity
             .map(|g| glam::Vec3::from(g.acceleration))
             .unwrap_or(glam::Vec3::ZERO)
+    }
+}
+
+// Each effect's own rules, beside its parameter block: what a scene file may give it.
+
+impl PressureModel {
+    pub(super) fn validate(&self, v: &Validator) -> Result<()> {
+        match self {
+            PressureModel::Yan(p) | PressureModel::IdealGas(p) => {
+                v.positive("pressure.stiffness", p.stiffness)?;
+            }
+            PressureModel::Tait(t) => {
+                v.positive("pressure.speed_of_sound", t.speed_of_sound)?;
+            }
+            PressureModel::Dfsph(d) => {
+                v.positive("pressure.density_tolerance", d.density_tolerance)?;
+                v.positive("pressure.divergence_tolerance", d.divergence_tolerance)?;
+                if let Some(c) = d.speed_of_sound {
+                    v.positive("pressure.speed_of_sound", c)?;
+                }
+                if !(1..=MAX_DFSPH_ITERATIONS).contains(&d.max_iterations) {
+                    return Err(v.invalid(
+                        "pressure.max_iterations",
+                        format!(
+                            "must be between 1 and {MAX_DFSPH_ITERATIONS}, got {}",
+                            d.max_iterations
+                        ),
+                    ));
+                }
+                if d.min_iterations > d.max_iterations {
+                    return Err(v.invalid(
+                        "pressure.min_iterations",
+                        format!(
+                            "must be at most max_iterations ({}), got {}",
+                            d.max_iterations, d.min_iterations
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Viscosity {
+    pub(super) fn validate(&self, v: &Validator, pressure: &PressureModel) -> Result<()> {
+        match self {
+            Viscosity::Muller(m) => {
+                v.non_negative("viscosity.mu", m.mu)?;
+            }
+            Viscosity::Xsph(x) if !(0.0..=1.0).contains(&x.epsilon) => {
+                return Err(v.invalid(
+                    "viscosity.epsilon",
+                    format!("must be between 0 and 1, got {}", x.epsilon),
+                ));
+            }
+            Viscosity::Artificial(a) => {
+                v.non_negative("viscosity.alpha", a.alpha)?;
+                match a.speed_of_sound {
+                    Some(c) => {
+                        v.positive("viscosity.speed_of_sound", c)?;
+                    }
+                    None if pressure.dfsph().is_some() => {
+                        return Err(v.invalid(
+                            "viscosity.speed_of_sound",
+                            "is needed with [pressure] method = \"dfsph\", which has no speed of sound of its own: give the c of alpha c h (about ten times the flow's peak speed)",
+                        ))
+                    }
+                    None => {}
+                }
+            }
+            Viscosity::Xsph(_) => {}
+        }
+        Ok(())
+    }
+}
+
+impl SurfaceTension {
+    pub(super) fn validate(&self, v: &Validator) -> Result<()> {
+        v.non_negative("surface_tension.gamma", self.gamma())?;
+        Ok(())
+    }
+}
+
+impl Gravity {
+    pub(super) fn validate(&self, v: &Validator) -> Result<()> {
+        v.finite3("gravity.acceleration", self.acceleration)?;
+        Ok(())
+    }
+}
+
+impl Damping {
+    pub(super) fn validate(&self, v: &Validator) -> Result<()> {
+        v.non_negative("damping.rate", self.rate)?;
+        v.non_negative("damping.until", self.until)?;
+        Ok(())
+    }
+}
+
+impl GradientCorrection {
+    pub(super) fn validate(&self, v: &Validator) -> Result<()> {
+        let d = self.min_determinant();
+        if !(d > 0.0 && d < 1.0) {
+            return Err(v.invalid(
+                "gradient_correction.min_determinant",
+                format!("must be between 0 and 1 (exclusive), got {d}"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl BoundaryMethod {
+    pub(super) fn validate(&self, v: &Validator, pressure: &PressureModel) -> Result<()> {
+        match self {
+            BoundaryMethod::Impulse(b) => {
+                if !(0.0..=1.0).contains(&b.restitution) {
+                    return Err(v.invalid(
+                        "boundary.restitution",
+                        format!("must be between 0 and 1, got {}", b.restitution),
+                    ));
+                }
+                if let Some(scale) = b.wall_density_scale {
+                    v.non_negative("boundary.wall_density_scale", scale)?;
+                }
+            }
+            BoundaryMethod::Particles(b) => {
+                v.non_negative("boundary.friction", b.friction)?;
+                if let Some(scale) = b.volume_scale {
+                    v.positive("boundary.volume_scale", scale)?;
+                }
+            }
+            BoundaryMethod::DummyParticles(_) => {
+                if pressure.dfsph().is_some() {
+                    return Err(v.invalid(
+                        "boundary.method",
+                        "\"dummy_particles\" extrapolates the pressure of an equation of state; with [pressure] method = \"dfsph\" use method = \"particles\" with sampling = \"lattice\"",
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 }
 

@@ -1,0 +1,127 @@
+//! The scene file's TOML schema as parsed, before validation (`validate.rs`).
+
+use serde::Deserialize;
+
+use super::{AdaptiveTimeStep, Outputs, SmoothingKernel};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawScene {
+    pub(super) name: Option<String>,
+    pub(super) domain: RawDomain,
+    pub(super) particles: RawParticles,
+    #[serde(rename = "fluid")]
+    pub(super) fluids: Vec<RawFluid>,
+    /// Static boxes inside the domain (need a boundary made of particles).
+    #[serde(rename = "obstacle", default)]
+    pub(super) obstacles: Vec<RawBox>,
+    pub(super) material: RawMaterial,
+    // Effect tables are typed in a second step, so errors can name the method.
+    pub(super) pressure: Option<toml::Value>,
+    pub(super) viscosity: Option<toml::Value>,
+    pub(super) surface_tension: Option<toml::Value>,
+    pub(super) gravity: Option<toml::Value>,
+    pub(super) damping: Option<toml::Value>,
+    pub(super) gradient_correction: Option<toml::Value>,
+    pub(super) boundary: Option<toml::Value>,
+    pub(super) time: RawTime,
+    pub(super) camera: RawCamera,
+    #[serde(default)]
+    pub(super) render: RawRender,
+    #[serde(default)]
+    pub(super) output: Outputs,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawDomain {
+    pub(super) min: [f32; 3],
+    pub(super) max: [f32; 3],
+    /// Axes along which the domain wraps around ("x", "y", "z"): no walls there.
+    #[serde(default)]
+    pub(super) periodic: Vec<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawBox {
+    pub(super) min: [f32; 3],
+    pub(super) max: [f32; 3],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawParticles {
+    pub(super) spacing: f32,
+    /// Kernel radius h in metres; give this or `kernel_radius_factor`, not both.
+    pub(super) kernel_radius: Option<f32>,
+    /// Kernel radius as a multiple of the spacing.
+    pub(super) kernel_radius_factor: Option<f32>,
+    /// "muller" (default) or "wendland".
+    #[serde(default)]
+    pub(super) kernel: SmoothingKernel,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawFluid {
+    pub(super) min: [f32; 3],
+    pub(super) max: [f32; 3],
+    #[serde(default)]
+    pub(super) velocity: [f32; 3],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawMaterial {
+    pub(super) rest_density: f32,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawTime {
+    pub(super) dt: f32,
+    pub(super) duration: f32,
+    pub(super) frame_rate: f32,
+    pub(super) adaptive: Option<AdaptiveTimeStep>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawCamera {
+    pub(super) position: [f32; 3],
+    pub(super) target: [f32; 3],
+    #[serde(default = "default_up")]
+    pub(super) up: [f32; 3],
+    #[serde(default = "default_fov")]
+    pub(super) fov_degrees: f32,
+    #[serde(default = "default_width")]
+    pub(super) width: u32,
+    #[serde(default = "default_height")]
+    pub(super) height: u32,
+}
+
+#[derive(Debug, Clone, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawRender {
+    pub(super) background: Option<[f32; 3]>,
+    /// Pressure shown darkest; defaults to rho0 * |g| * fluid height.
+    pub(super) pressure_max: Option<f32>,
+    /// Speed shown lightest; defaults to sqrt(2 |g| fluid height).
+    pub(super) speed_max: Option<f32>,
+    /// Sphere radius as a multiple of the spacing.
+    pub(super) radius_factor: Option<f32>,
+}
+
+fn default_up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn default_fov() -> f32 {
+    45.0
+}
+fn default_width() -> u32 {
+    640
+}
+fn default_height() -> u32 {
+    480
+}
