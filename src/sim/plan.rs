@@ -123,6 +123,289 @@ fn guard_description(scene: &Scene, place: &str) -> String {
     text
 }
 
+/// The sort's passes: count, scan, scatter and the in-cell order, or the all-pairs copy.
+fn sort_passes(grid: Grid, search: NeighbourSearch, cell_order: CellOrder) -> Vec<PlannedPass> {
+    let mut passes = Vec::new();
+    match search {
+        NeighbourSearch::Grid => {
+            let levels = scan_level_lengths(grid.cell_count() as u32).len();
+            passes.push(pass(
+                PassKind::GridCount,
+                "per particle",
+                vec![match grid.cells_per_kernel_radius {
+                    1 => "bin into cells one kernel radius wide (atomic count)".to_string(),
+                    k => format!("bin into cells 1/{k} kernel radius wide (atomic count)"),
+                }],
+            ));
+            passes.push(pass(
+                PassKind::Scan,
+                "per cell",
+                vec![format!(
+                    "parallel exclusive prefix sum of the cell counts ({levels} level{})",
+                    if levels == 1 { "" } else { "s" }
+                )],
+            ));
+            passes.push(pass(
+                PassKind::Reorder,
+                "per particle",
+                vec!["scatter into cell order".into()],
+            ));
+            if cell_order == CellOrder::ById {
+                passes.push(pass(
+                    PassKind::SortCells,
+                    "per cell",
+                    vec!["order each cell by particle id (bit-reproducible runs)".into()],
+                ));
+            }
+        }
+        NeighbourSearch::AllPairs => passes.push(pass(
+            PassKind::CopyUnsorted,
+            "buffer copy",
+            vec!["no sort: every particle against every other".into()],
+        )),
+    }
+
+    passes
+}
+
+/// What density, forces, the velocity update and integrate apply, in words, before the
+/// boundary's share.
+struct StageProse {
+    density: Vec<String>,
+    forces: Vec<String>,
+    /// Gravity and damping: integrate's, or with DFSPH dfsph_predict's.
+    velocity: Vec<String>,
+    integrate: Vec<String>,
+}
+
+fn stage_prose(scene: &Scene) -> StageProse {
+    let effects = &scene.effects;
+    let pressure = &effects.pressure;
+    let dfsph = pressure.dfsph();
+    let mut density = vec![match scene.kernel {
+        crate::scene::SmoothingKernel::Muller => {
+            "density (W_poly6 over the neighbours)".to_string()
+        }
+        crate::scene::SmoothingKernel::Wendland => {
+            "density (Wendland C2 over the neighbours)".to_string()
+        }
+    }];
+    let axes: Vec<&str> = ["x", "y", "z"]
+        .iter()
+        .zip(scene.periodic)
+        .filter(|(_, p)| *p)
+        .map(|(a, _)| *a)
+        .collect();
+    if !axes.is_empty() {
+        density.push(format!(
+            "periodic along {}: neighbours across the seam",
+            axes.join(", ")
+        ));
+    }
+    let mut forces = Vec::new();
+    match dfsph {
+        None => {
+            density.push(format!(
+                "pressure: {} (k = {} Pa, c = {:.2} m/s{})",
+                pressure.method(),
+                pressure.stiffness(scene.material.rest_density),
+                pressure.speed_of_sound(scene.material.rest_density),
+                if pressure.clamp_negative() {
+                    ", negative pressure clamped"
+                } else {
+                    ""
+                }
+            ));
+            forces.push(format!(
+                "pressure force ({} form, {} gradient)",
+                match effects.pressure.force() {
+                    crate::scene::PressureForce::Harada => "harada",
+                    crate::scene::PressureForce::Monaghan => "monaghan",
+                },
+                match scene.kernel {
+                    crate::scene::SmoothingKernel::Muller => "spiky",
+                    crate::scene::SmoothingKernel::Wendland => "wendland",
+                }
+            ));
+        }
+        Some(_) => {
+            density.push("no equation of state (DFSPH solves for the pressure)".into());
+            forces.push("no pressure term (DFSPH: the non-pressure forces only)".into());
+        }
+    }
+    if let Some(v) = effects.viscosity {
+        forces.push(match v {
+            Viscosity::Muller(m) => format!("viscosity: muller (mu = {})", m.mu),
+            Viscosity::Xsph(x) => format!("viscosity: xsph (epsilon = {})", x.epsilon),
+            Viscosity::Artificial(a) => format!(
+                "viscosity: artificial (alpha = {}, c = {} m/s)",
+                a.alpha,
+                a.speed_of_sound.unwrap_or_else(|| effects
+                    .pressure
+                    .speed_of_sound(scene.material.rest_density))
+            ),
+        });
+    }
+    if let Some(t) = effects.surface_tension {
+        forces.push(format!(
+            "surface tension: akinci (gamma = {}; cohesion + curvature)",
+            t.gamma()
+        ));
+    }
+    // Gravity and damping advance the velocity: in integrate, or with DFSPH in dfsph_predict
+    // (before the constant-density solve), where integrate only moves the particles.
+    let mut velocity = Vec::new();
+    if let Some(g) = effects.gravity {
+        velocity.push(format!("gravity {:?} m/s^2", g.acceleration));
+    }
+    if let Some(d) = effects.damping {
+        velocity.push(format!(
+            "damping: velocities decay at {} /s until t = {} s",
+            d.rate, d.until
+        ));
+    }
+    let mut integrate = match dfsph {
+        None => std::mem::take(&mut velocity),
+        Some(_) => {
+            velocity.push("v* = v + dt a (non-pressure forces)".to_string());
+            vec!["positions only (the velocity is advanced)".to_string()]
+        }
+    };
+    if !axes.is_empty() {
+        integrate.push(format!("positions wrap along {}", axes.join(", ")));
+    }
+    match scene.adaptive {
+        Some(_) => integrate.push("symplectic Euler (dt from the clock)".to_string()),
+        None => integrate.push(format!("symplectic Euler (dt = {} s)", scene.dt)),
+    }
+    StageProse {
+        density,
+        forces,
+        velocity,
+        integrate,
+    }
+}
+
+/// The boundary's share of density, forces and integrate, in words.
+fn boundary_prose(scene: &Scene, boundary: &BoundaryInfo, prose: &mut StageProse) {
+    let effects = &scene.effects;
+    let dfsph = effects.pressure.dfsph();
+    let StageProse {
+        density,
+        forces,
+        integrate,
+        ..
+    } = prose;
+    match effects.boundary {
+        BoundaryMethod::Impulse(b) => {
+            density.push(format!(
+                "boundary impulse: pseudo wall particle (scale {:.3})",
+                boundary.wall_density_scale
+            ));
+            integrate.push(format!(
+                "boundary impulse: collision with restitution {}",
+                b.restitution
+            ));
+        }
+        BoundaryMethod::Particles(b) => {
+            density.push(match b.sampling {
+                crate::scene::BoundarySampling::Surface => format!(
+                    "boundary particles: density of {} samples (Akinci volumes x {:.3})",
+                    boundary.samples, boundary.volume_scale
+                ),
+                crate::scene::BoundarySampling::Lattice => format!(
+                    "boundary particles: density of {} samples on the fluid lattice, one kernel radius deep (a fluid particle's mass x {:.3})",
+                    boundary.samples, boundary.volume_scale
+                ),
+            });
+            forces.push(format!(
+                "boundary particles: {}{}",
+                if dfsph.is_some() {
+                    "no pressure force here (the DFSPH solves push against the samples)"
+                } else {
+                    "pressure force"
+                },
+                if b.friction > 0.0 {
+                    format!(", friction {}", b.friction)
+                } else {
+                    String::new()
+                }
+            ));
+            integrate.push(guard_description(scene, "half a spacing inside the walls"));
+        }
+        BoundaryMethod::DummyParticles(d) => {
+            density.push(format!(
+                "boundary dummy_particles: density of {} wall particles on the fluid lattice, one kernel radius deep (a fluid particle's mass each)",
+                boundary.samples
+            ));
+            forces.push(format!(
+                "boundary dummy_particles: pressure force with each wall particle's pressure and density (monaghan form), contact repulsion within {} spacings{}",
+                crate::sim::params::CONTACT_RADIUS,
+                match (d.slip, effects.viscosity) {
+                    (crate::scene::Slip::No, Some(_)) =>
+                        ", viscosity against the extrapolated wall velocity (no slip)",
+                    (crate::scene::Slip::No, None) => ", no slip (no viscosity to apply it)",
+                    (crate::scene::Slip::Free, _) => ", free slip",
+                }
+            ));
+            integrate.push(guard_description(scene, "at the wall faces"));
+        }
+    }
+}
+
+/// Dummy-particle walls: the wall_pressure pass, in words.
+fn wall_pressure_pass(scene: &Scene) -> Option<PlannedPass> {
+    let effects = &scene.effects;
+    if let BoundaryMethod::DummyParticles(d) = effects.boundary {
+        let state = match d.pressure {
+            crate::scene::WallPressure::Conservative => {
+                "wall density rho_w = rho0 sum_f m W / (its rest lattice's sum), pressure from the equation of state (conservative)".to_string()
+            }
+            crate::scene::WallPressure::Extrapolated => format!(
+                "wall pressure p_w = (sum_f p_f W + (g . sum_f rho_f (x_w - x_f) W)) / sum_f W over the fluid (Adami 2012){}, density from the equation of state",
+                if effects.pressure.clamp_negative() { ", clamped at zero" } else { "" }
+            ),
+        };
+        return Some(pass(
+            PassKind::WallPressure,
+            "per sample",
+            vec![format!(
+                "{state}{}",
+                match d.slip {
+                    crate::scene::Slip::No => "; velocity -sum_f v_f W / sum_f W (no slip)",
+                    crate::scene::Slip::Free => "",
+                }
+            )],
+        ));
+    }
+    None
+}
+
+fn solve_description(solve: Solve, d: &crate::scene::DfsphParams) -> Vec<String> {
+    let (what, residual, tolerance) = match solve {
+        Solve::Divergence => (
+            "divergence-free solve",
+            "max(D rho/Dt, 0) dt / rho0",
+            d.divergence_tolerance,
+        ),
+        Solve::Density => (
+            "constant-density solve",
+            "max(rho* - rho0, 0) / rho0",
+            d.density_tolerance,
+        ),
+    };
+    vec![format!(
+            "{what}: {}Jacobi iterations of dfsph_source + dfsph_correct until the average {residual} <= {tolerance} ({} to {} iterations; convergence judged on the GPU by dfsph_check)",
+            if d.warm_start {
+                "warm start from the last step's pressure, then "
+            } else {
+                ""
+            },
+            d.min_iterations,
+            d.max_iterations,
+        )]
+}
+
 impl Plan {
     pub fn new(
         scene: &Scene,
@@ -133,199 +416,16 @@ impl Plan {
         boundary: &BoundaryInfo,
     ) -> Self {
         let effects = &scene.effects;
-        let mut passes = Vec::new();
-        match search {
-            NeighbourSearch::Grid => {
-                let levels = scan_level_lengths(grid.cell_count() as u32).len();
-                passes.push(pass(
-                    PassKind::GridCount,
-                    "per particle",
-                    vec![match grid.cells_per_kernel_radius {
-                        1 => "bin into cells one kernel radius wide (atomic count)".to_string(),
-                        k => format!("bin into cells 1/{k} kernel radius wide (atomic count)"),
-                    }],
-                ));
-                passes.push(pass(
-                    PassKind::Scan,
-                    "per cell",
-                    vec![format!(
-                        "parallel exclusive prefix sum of the cell counts ({levels} level{})",
-                        if levels == 1 { "" } else { "s" }
-                    )],
-                ));
-                passes.push(pass(
-                    PassKind::Reorder,
-                    "per particle",
-                    vec!["scatter into cell order".into()],
-                ));
-                if cell_order == CellOrder::ById {
-                    passes.push(pass(
-                        PassKind::SortCells,
-                        "per cell",
-                        vec!["order each cell by particle id (bit-reproducible runs)".into()],
-                    ));
-                }
-            }
-            NeighbourSearch::AllPairs => passes.push(pass(
-                PassKind::CopyUnsorted,
-                "buffer copy",
-                vec!["no sort: every particle against every other".into()],
-            )),
-        }
-
-        let pressure = &effects.pressure;
-        let dfsph = pressure.dfsph();
-        let mut density = vec![match scene.kernel {
-            crate::scene::SmoothingKernel::Muller => {
-                "density (W_poly6 over the neighbours)".to_string()
-            }
-            crate::scene::SmoothingKernel::Wendland => {
-                "density (Wendland C2 over the neighbours)".to_string()
-            }
-        }];
-        let axes: Vec<&str> = ["x", "y", "z"]
-            .iter()
-            .zip(scene.periodic)
-            .filter(|(_, p)| *p)
-            .map(|(a, _)| *a)
-            .collect();
-        if !axes.is_empty() {
-            density.push(format!(
-                "periodic along {}: neighbours across the seam",
-                axes.join(", ")
-            ));
-        }
-        let mut forces = Vec::new();
-        match dfsph {
-            None => {
-                density.push(format!(
-                    "pressure: {} (k = {} Pa, c = {:.2} m/s{})",
-                    pressure.method(),
-                    pressure.stiffness(scene.material.rest_density),
-                    pressure.speed_of_sound(scene.material.rest_density),
-                    if pressure.clamp_negative() {
-                        ", negative pressure clamped"
-                    } else {
-                        ""
-                    }
-                ));
-                forces.push(format!(
-                    "pressure force ({} form, {} gradient)",
-                    match effects.pressure.force() {
-                        crate::scene::PressureForce::Harada => "harada",
-                        crate::scene::PressureForce::Monaghan => "monaghan",
-                    },
-                    match scene.kernel {
-                        crate::scene::SmoothingKernel::Muller => "spiky",
-                        crate::scene::SmoothingKernel::Wendland => "wendland",
-                    }
-                ));
-            }
-            Some(_) => {
-                density.push("no equation of state (DFSPH solves for the pressure)".into());
-                forces.push("no pressure term (DFSPH: the non-pressure forces only)".into());
-            }
-        }
-        if let Some(v) = effects.viscosity {
-            forces.push(match v {
-                Viscosity::Muller(m) => format!("viscosity: muller (mu = {})", m.mu),
-                Viscosity::Xsph(x) => format!("viscosity: xsph (epsilon = {})", x.epsilon),
-                Viscosity::Artificial(a) => format!(
-                    "viscosity: artificial (alpha = {}, c = {} m/s)",
-                    a.alpha,
-                    a.speed_of_sound.unwrap_or_else(|| effects
-                        .pressure
-                        .speed_of_sound(scene.material.rest_density))
-                ),
-            });
-        }
-        if let Some(t) = effects.surface_tension {
-            forces.push(format!(
-                "surface tension: akinci (gamma = {}; cohesion + curvature)",
-                t.gamma()
-            ));
-        }
-        // Gravity and damping advance the velocity: in integrate, or with DFSPH in dfsph_predict
-        // (before the constant-density solve), where integrate only moves the particles.
-        let mut velocity = Vec::new();
-        if let Some(g) = effects.gravity {
-            velocity.push(format!("gravity {:?} m/s^2", g.acceleration));
-        }
-        if let Some(d) = effects.damping {
-            velocity.push(format!(
-                "damping: velocities decay at {} /s until t = {} s",
-                d.rate, d.until
-            ));
-        }
-        let mut integrate = match dfsph {
-            None => std::mem::take(&mut velocity),
-            Some(_) => {
-                velocity.push("v* = v + dt a (non-pressure forces)".to_string());
-                vec!["positions only (the velocity is advanced)".to_string()]
-            }
-        };
-        if !axes.is_empty() {
-            integrate.push(format!("positions wrap along {}", axes.join(", ")));
-        }
-        match scene.adaptive {
-            Some(_) => integrate.push("symplectic Euler (dt from the clock)".to_string()),
-            None => integrate.push(format!("symplectic Euler (dt = {} s)", scene.dt)),
-        }
-        match effects.boundary {
-            BoundaryMethod::Impulse(b) => {
-                density.push(format!(
-                    "boundary impulse: pseudo wall particle (scale {:.3})",
-                    boundary.wall_density_scale
-                ));
-                integrate.push(format!(
-                    "boundary impulse: collision with restitution {}",
-                    b.restitution
-                ));
-            }
-            BoundaryMethod::Particles(b) => {
-                density.push(match b.sampling {
-                    crate::scene::BoundarySampling::Surface => format!(
-                        "boundary particles: density of {} samples (Akinci volumes x {:.3})",
-                        boundary.samples, boundary.volume_scale
-                    ),
-                    crate::scene::BoundarySampling::Lattice => format!(
-                        "boundary particles: density of {} samples on the fluid lattice, one kernel radius deep (a fluid particle's mass x {:.3})",
-                        boundary.samples, boundary.volume_scale
-                    ),
-                });
-                forces.push(format!(
-                    "boundary particles: {}{}",
-                    if dfsph.is_some() {
-                        "no pressure force here (the DFSPH solves push against the samples)"
-                    } else {
-                        "pressure force"
-                    },
-                    if b.friction > 0.0 {
-                        format!(", friction {}", b.friction)
-                    } else {
-                        String::new()
-                    }
-                ));
-                integrate.push(guard_description(scene, "half a spacing inside the walls"));
-            }
-            BoundaryMethod::DummyParticles(d) => {
-                density.push(format!(
-                    "boundary dummy_particles: density of {} wall particles on the fluid lattice, one kernel radius deep (a fluid particle's mass each)",
-                    boundary.samples
-                ));
-                forces.push(format!(
-                    "boundary dummy_particles: pressure force with each wall particle's pressure and density (monaghan form), contact repulsion within {} spacings{}",
-                    crate::sim::params::CONTACT_RADIUS,
-                    match (d.slip, effects.viscosity) {
-                        (crate::scene::Slip::No, Some(_)) =>
-                            ", viscosity against the extrapolated wall velocity (no slip)",
-                        (crate::scene::Slip::No, None) => ", no slip (no viscosity to apply it)",
-                        (crate::scene::Slip::Free, _) => ", free slip",
-                    }
-                ));
-                integrate.push(guard_description(scene, "at the wall faces"));
-            }
-        }
+        let dfsph = effects.pressure.dfsph();
+        let mut passes = sort_passes(grid, search, cell_order);
+        let mut prose = stage_prose(scene);
+        boundary_prose(scene, boundary, &mut prose);
+        let StageProse {
+            density,
+            forces,
+            velocity,
+            integrate,
+        } = prose;
         passes.push(pass(PassKind::Density, "per particle", density));
         if let Some(c) = effects.gradient_correction {
             passes.push(pass(
@@ -338,52 +438,7 @@ impl Plan {
                 )],
             ));
         }
-        if let BoundaryMethod::DummyParticles(d) = effects.boundary {
-            let state = match d.pressure {
-                crate::scene::WallPressure::Conservative => {
-                    "wall density rho_w = rho0 sum_f m W / (its rest lattice's sum), pressure from the equation of state (conservative)".to_string()
-                }
-                crate::scene::WallPressure::Extrapolated => format!(
-                    "wall pressure p_w = (sum_f p_f W + (g . sum_f rho_f (x_w - x_f) W)) / sum_f W over the fluid (Adami 2012){}, density from the equation of state",
-                    if effects.pressure.clamp_negative() { ", clamped at zero" } else { "" }
-                ),
-            };
-            passes.push(pass(
-                PassKind::WallPressure,
-                "per sample",
-                vec![format!(
-                    "{state}{}",
-                    match d.slip {
-                        crate::scene::Slip::No => "; velocity -sum_f v_f W / sum_f W (no slip)",
-                        crate::scene::Slip::Free => "",
-                    }
-                )],
-            ));
-        }
-        let solve_description = |solve: Solve, d: &crate::scene::DfsphParams| {
-            let (what, residual, tolerance) = match solve {
-                Solve::Divergence => (
-                    "divergence-free solve",
-                    "max(D rho/Dt, 0) dt / rho0",
-                    d.divergence_tolerance,
-                ),
-                Solve::Density => (
-                    "constant-density solve",
-                    "max(rho* - rho0, 0) / rho0",
-                    d.density_tolerance,
-                ),
-            };
-            vec![format!(
-                "{what}: {}Jacobi iterations of dfsph_source + dfsph_correct until the average {residual} <= {tolerance} ({} to {} iterations; convergence judged on the GPU by dfsph_check)",
-                if d.warm_start {
-                    "warm start from the last step's pressure, then "
-                } else {
-                    ""
-                },
-                d.min_iterations,
-                d.max_iterations,
-            )]
-        };
+        passes.extend(wall_pressure_pass(scene));
         if let Some(d) = &dfsph {
             passes.push(pass(
                 PassKind::DfsphFactor,

@@ -127,32 +127,7 @@ impl Setting {
         let rho0 = scene.material.rest_density;
         match self {
             Setting::Base => {}
-            Setting::Spacing(s) => {
-                let ratio = scene.kernel_radius / scene.spacing;
-                scene.spacing = *s;
-                scene.kernel_radius = ratio * s;
-                // A periodic axis (a plane flow's width) becomes the least whole number of
-                // spacings that holds three kernel radii, if it is now too narrow or not a
-                // whole number of spacings; fluid blocks that spanned it span it still.
-                for axis in (0..3).filter(|&a| scene.periodic[a]) {
-                    let (min, max) = (scene.domain.min[axis], scene.domain.max[axis]);
-                    let layers = (max - min) / s;
-                    let whole = (layers - layers.round()).abs() <= 1e-3;
-                    let least = (3.0 * scene.kernel_radius / s - 1e-3).ceil();
-                    if whole && layers.round() >= least {
-                        continue;
-                    }
-                    let width = least.max(layers.round()) * s;
-                    for fluid in &mut scene.fluids {
-                        if (fluid.region.min[axis] - min).abs() < 1e-6
-                            && (fluid.region.max[axis] - max).abs() < 1e-6
-                        {
-                            fluid.region.max[axis] = min + width;
-                        }
-                    }
-                    scene.domain.max[axis] = min + width;
-                }
-            }
+            Setting::Spacing(s) => apply_spacing(&mut scene, *s),
             Setting::Dt(dt) => scene.dt = *dt,
             Setting::Cfl(cfl) => {
                 let adaptive = scene.adaptive.unwrap_or(AdaptiveTimeStep {
@@ -178,28 +153,7 @@ impl Setting {
                     return Err("speed_of_sound: DFSPH has no equation of state".into())
                 }
             },
-            Setting::Boundary(method) => {
-                scene.effects.boundary = match method.as_str() {
-                    "impulse" => BoundaryMethod::Impulse(ImpulseBoundary {
-                        restitution: 0.3,
-                        wall_density_scale: None,
-                    }),
-                    "particles" => BoundaryMethod::Particles(ParticleBoundary {
-                        friction: 0.0,
-                        volume_scale: None,
-                        sampling: Default::default(),
-                    }),
-                    "dummy_particles" => BoundaryMethod::DummyParticles(Default::default()),
-                    other => {
-                        return Err(format!(
-                            "boundary {other:?} is not one of \"impulse\", \"particles\", \"dummy_particles\""
-                        ))
-                    }
-                };
-                if !scene.obstacles.is_empty() && method == "impulse" {
-                    return Err("obstacles need boundary particles".into());
-                }
-            }
+            Setting::Boundary(method) => apply_boundary(&mut scene, method)?,
             Setting::PressureForce(form) => {
                 let force = match form.as_str() {
                     "harada" => PressureForce::Harada,
@@ -254,33 +208,90 @@ impl Setting {
                 scene.effects.boundary =
                     BoundaryMethod::DummyParticles(DummyBoundary { slip, pressure });
             }
-            Setting::Dfsph { tolerance, dt } => {
-                let c = scene.effects.pressure.speed_of_sound(rho0);
-                if let Some(Viscosity::Artificial(a)) = &mut scene.effects.viscosity {
-                    a.speed_of_sound = a.speed_of_sound.or((c > 0.0).then_some(c));
-                }
-                scene.effects.pressure = PressureModel::Dfsph(DfsphParams {
-                    density_tolerance: *tolerance,
-                    ..Default::default()
-                });
-                match &mut scene.effects.boundary {
-                    BoundaryMethod::Particles(p) => p.sampling = BoundarySampling::Lattice,
-                    // DFSPH solves against lattice samples, with the paper's kernels.
-                    BoundaryMethod::DummyParticles(_) => {
-                        scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
-                            friction: 0.0,
-                            volume_scale: None,
-                            sampling: BoundarySampling::Lattice,
-                        })
-                    }
-                    BoundaryMethod::Impulse(_) => {}
-                }
-                scene.kernel = crate::scene::SmoothingKernel::Muller;
-                scene.dt = *dt;
-            }
+            Setting::Dfsph { tolerance, dt } => apply_dfsph(&mut scene, *tolerance, *dt),
         }
         Ok(scene)
     }
+}
+
+/// A new spacing with the kernel radius's ratio to it kept.
+fn apply_spacing(scene: &mut Scene, s: f32) {
+    let ratio = scene.kernel_radius / scene.spacing;
+    scene.spacing = s;
+    scene.kernel_radius = ratio * s;
+    // A periodic axis (a plane flow's width) becomes the least whole number of
+    // spacings that holds three kernel radii, if it is now too narrow or not a
+    // whole number of spacings; fluid blocks that spanned it span it still.
+    for axis in (0..3).filter(|&a| scene.periodic[a]) {
+        let (min, max) = (scene.domain.min[axis], scene.domain.max[axis]);
+        let layers = (max - min) / s;
+        let whole = (layers - layers.round()).abs() <= 1e-3;
+        let least = (3.0 * scene.kernel_radius / s - 1e-3).ceil();
+        if whole && layers.round() >= least {
+            continue;
+        }
+        let width = least.max(layers.round()) * s;
+        for fluid in &mut scene.fluids {
+            if (fluid.region.min[axis] - min).abs() < 1e-6
+                && (fluid.region.max[axis] - max).abs() < 1e-6
+            {
+                fluid.region.max[axis] = min + width;
+            }
+        }
+        scene.domain.max[axis] = min + width;
+    }
+}
+
+fn apply_boundary(scene: &mut Scene, method: &str) -> std::result::Result<(), String> {
+    scene.effects.boundary = match method {
+        "impulse" => BoundaryMethod::Impulse(ImpulseBoundary {
+            restitution: 0.3,
+            wall_density_scale: None,
+        }),
+        "particles" => BoundaryMethod::Particles(ParticleBoundary {
+            friction: 0.0,
+            volume_scale: None,
+            sampling: Default::default(),
+        }),
+        "dummy_particles" => BoundaryMethod::DummyParticles(Default::default()),
+        other => {
+            return Err(format!(
+                "boundary {other:?} is not one of \"impulse\", \"particles\", \"dummy_particles\""
+            ))
+        }
+    };
+    if !scene.obstacles.is_empty() && method == "impulse" {
+        return Err("obstacles need boundary particles".into());
+    }
+    Ok(())
+}
+
+/// DFSPH at `tolerance` with a largest step `dt`, on lattice boundary particles and the paper's
+/// kernels.
+fn apply_dfsph(scene: &mut Scene, tolerance: f32, dt: f32) {
+    let rho0 = scene.material.rest_density;
+    let c = scene.effects.pressure.speed_of_sound(rho0);
+    if let Some(Viscosity::Artificial(a)) = &mut scene.effects.viscosity {
+        a.speed_of_sound = a.speed_of_sound.or((c > 0.0).then_some(c));
+    }
+    scene.effects.pressure = PressureModel::Dfsph(DfsphParams {
+        density_tolerance: tolerance,
+        ..Default::default()
+    });
+    match &mut scene.effects.boundary {
+        BoundaryMethod::Particles(p) => p.sampling = BoundarySampling::Lattice,
+        // DFSPH solves against lattice samples, with the paper's kernels.
+        BoundaryMethod::DummyParticles(_) => {
+            scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
+                friction: 0.0,
+                volume_scale: None,
+                sampling: BoundarySampling::Lattice,
+            })
+        }
+        BoundaryMethod::Impulse(_) => {}
+    }
+    scene.kernel = crate::scene::SmoothingKernel::Muller;
+    scene.dt = dt;
 }
 
 impl Sweep {
