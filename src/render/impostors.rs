@@ -32,7 +32,7 @@ impl Renderer {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("impostor"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/impostor.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(crate::sim::passes::shaders::impostor().into()),
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("impostor"),

@@ -54,10 +54,7 @@ impl Simulation {
         let kernel = Kernel::new(
             device,
             "neighbour_list",
-            &passes::neighbour_source(
-                include_str!("../../shaders/neighbour_list.wgsl"),
-                self.plan.specialisation,
-            ),
+            &passes::shaders::neighbour_list(self.plan.specialisation),
             &[
                 Uniform,
                 StorageRead,

@@ -205,6 +205,8 @@ pub struct Specialisation {
     /// pass after density, and forces and the DFSPH passes composed with
     /// gradient_correction_binding.wgsl).
     pub gradient_correction: u32,
+    /// Obstacles: integrate is composed with their guard (obstacles_guard.wgsl).
+    pub obstacles: bool,
 }
 
 impl Specialisation {
@@ -257,6 +259,8 @@ impl Specialisation {
                 Some(crate::scene::GradientCorrection::Particle(_)) => 1,
                 Some(crate::scene::GradientCorrection::Symmetric(_)) => 2,
             },
+            // A scene-level setting, filled in by the plan.
+            obstacles: false,
         }
     }
 }
@@ -382,17 +386,5 @@ pub fn wall_margin(scene: &Scene) -> f32 {
     match scene.effects.boundary {
         BoundaryMethod::DummyParticles(_) => 0.0,
         _ => 0.5 * scene.spacing,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn layouts_match_wgsl() {
-        assert_eq!(std::mem::size_of::<Particle>(), 48);
-        assert_eq!(std::mem::size_of::<SimParams>(), 176);
-        assert_eq!(std::mem::size_of::<WallState>(), 32);
     }
 }

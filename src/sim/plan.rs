@@ -498,6 +498,7 @@ impl Plan {
                 adaptive: scene.adaptive.is_some(),
                 periodic: scene.periodic,
                 kernel: scene.kernel,
+                obstacles: !scene.obstacles.is_empty(),
                 ..Specialisation::for_effects(effects)
             },
             passes,

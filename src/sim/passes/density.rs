@@ -4,7 +4,8 @@
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_source, neighbour_bindings};
+use crate::sim::passes::neighbour_bindings;
+use crate::sim::passes::shaders;
 use crate::sim::NeighbourSearch;
 
 pub struct Density {
@@ -23,14 +24,7 @@ impl Density {
         let pass = BoundKernel::new(
             device,
             "density",
-            &boundary_source(
-                &format!(
-                    "{}\n{}",
-                    include_str!("../../../shaders/eos.wgsl"),
-                    include_str!("../../../shaders/density.wgsl")
-                ),
-                spec,
-            ),
+            &shaders::density(spec),
             &entries,
             &[
                 ("EOS", spec.eos as f64),

@@ -5,7 +5,8 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{dfsph_constants, dfsph_shader};
+use crate::sim::passes::dfsph_constants;
+use crate::sim::passes::shaders;
 
 /// `STAGE` in dfsph_check.wgsl.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -33,7 +34,7 @@ impl DfsphCheck {
                 (0, Uniform, &data.params),
                 (5, StorageReadWrite, &dfsph.log),
                 (12, Uniform, &dfsph.settings),
-                (13, StorageReadWrite, &dfsph.dispatch),
+                (16, StorageReadWrite, &dfsph.dispatch),
             ];
             if let Some(a) = &data.adaptive {
                 entries.push((4, StorageRead, &a.clock));
@@ -43,7 +44,7 @@ impl DfsphCheck {
             BoundKernel::new(
                 device,
                 "dfsph_check",
-                &dfsph_shader(include_str!("../../../shaders/dfsph_check.wgsl"), spec),
+                &shaders::dfsph_check(spec),
                 &entries,
                 &constants,
             )

@@ -4,9 +4,8 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{
-    correction_binding, dfsph_constants, dfsph_shader, neighbour_bindings, PerSolve,
-};
+use crate::sim::passes::shaders;
+use crate::sim::passes::{correction_binding, dfsph_constants, neighbour_bindings, PerSolve};
 
 pub struct DfsphCorrect {
     passes: PerSolve,
@@ -26,7 +25,7 @@ impl DfsphCorrect {
             BoundKernel::new(
                 device,
                 "dfsph_correct",
-                &dfsph_shader(include_str!("../../../shaders/dfsph_correct.wgsl"), spec),
+                &shaders::dfsph_correct(spec),
                 &entries,
                 &dfsph_constants(spec, solve),
             )

@@ -4,7 +4,8 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{correction_binding, dfsph_constants, dfsph_shader, neighbour_bindings};
+use crate::sim::passes::shaders;
+use crate::sim::passes::{correction_binding, dfsph_constants, neighbour_bindings};
 
 pub struct DfsphFactor {
     pass: BoundKernel,
@@ -20,7 +21,7 @@ impl DfsphFactor {
         let pass = BoundKernel::new(
             device,
             "dfsph_factor",
-            &dfsph_shader(include_str!("../../../shaders/dfsph_factor.wgsl"), spec),
+            &shaders::dfsph_factor(spec),
             &entries,
             &dfsph_constants(spec, Solve::Density),
         );

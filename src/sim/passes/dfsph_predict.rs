@@ -4,7 +4,8 @@
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_bindings, dfsph_shader};
+use crate::sim::passes::boundary_bindings;
+use crate::sim::passes::shaders;
 
 pub struct DfsphPredict {
     pass: BoundKernel,
@@ -23,7 +24,7 @@ impl DfsphPredict {
             entries.push((4, StorageRead, &a.clock));
         }
         entries.extend(boundary_bindings(data));
-        let source = dfsph_shader(include_str!("../../../shaders/dfsph_predict.wgsl"), spec);
+        let source = shaders::dfsph_predict(spec);
         let pass = BoundKernel::new(
             device,
             "dfsph_predict",

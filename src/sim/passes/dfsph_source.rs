@@ -4,7 +4,8 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{dfsph_constants, dfsph_rate_shader, neighbour_bindings, PerSolve};
+use crate::sim::passes::shaders;
+use crate::sim::passes::{dfsph_constants, neighbour_bindings, PerSolve};
 
 pub struct DfsphSource {
     passes: PerSolve,
@@ -26,7 +27,7 @@ impl DfsphSource {
             BoundKernel::new(
                 device,
                 "dfsph_source",
-                &dfsph_rate_shader(include_str!("../../../shaders/dfsph_source.wgsl"), spec),
+                &shaders::dfsph_source(spec),
                 &entries,
                 &dfsph_constants(spec, solve),
             )

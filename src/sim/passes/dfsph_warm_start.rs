@@ -4,7 +4,8 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{dfsph_constants, dfsph_shader, PerSolve};
+use crate::sim::passes::shaders;
+use crate::sim::passes::{dfsph_constants, PerSolve};
 
 pub struct DfsphWarmStart {
     passes: PerSolve,
@@ -18,7 +19,7 @@ impl DfsphWarmStart {
             BoundKernel::new(
                 device,
                 "dfsph_warm_start",
-                &dfsph_shader(include_str!("../../../shaders/dfsph_warm_start.wgsl"), spec),
+                &shaders::dfsph_warm_start(spec),
                 &[
                     (0, Uniform, &data.params),
                     (1, StorageReadWrite, &data.sorted),

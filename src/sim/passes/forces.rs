@@ -4,7 +4,8 @@
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{correction_binding, forces_source, neighbour_bindings};
+use crate::sim::passes::shaders;
+use crate::sim::passes::{correction_binding, neighbour_bindings};
 use crate::sim::NeighbourSearch;
 
 pub struct Forces {
@@ -31,7 +32,7 @@ impl Forces {
         let pass = BoundKernel::new(
             device,
             "forces",
-            &forces_source(include_str!("../../../shaders/forces.wgsl"), spec),
+            &shaders::forces(spec),
             &entries,
             &[
                 ("ALL_PAIRS", search.all_pairs_constant()),

@@ -4,7 +4,8 @@
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::{boundary_source, neighbour_bindings};
+use crate::sim::passes::neighbour_bindings;
+use crate::sim::passes::shaders;
 
 pub struct GradientCorrection {
     pass: BoundKernel,
@@ -19,10 +20,7 @@ impl GradientCorrection {
         let pass = BoundKernel::new(
             device,
             "gradient_correction",
-            &boundary_source(
-                include_str!("../../../shaders/gradient_correction.wgsl"),
-                spec,
-            ),
+            &shaders::gradient_correction(spec),
             &entries,
             &[],
         );

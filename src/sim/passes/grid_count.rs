@@ -2,7 +2,7 @@
 
 use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
-use crate::sim::passes::sph_source;
+use crate::sim::passes::shaders;
 
 pub struct GridCount {
     pass: BoundKernel,
@@ -14,7 +14,7 @@ impl GridCount {
         let kernel = Kernel::new(
             device,
             "grid_count",
-            &sph_source(include_str!("../../../shaders/grid_count.wgsl")),
+            &shaders::grid_count(),
             &[
                 Uniform,
                 StorageRead,

@@ -1,10 +1,10 @@
 //! Gravity, symplectic Euler, the periodic wrap and the box clamp (the impulse boundary's
 //! collision, or the particle walls' counted guard); writes the next state.
 
-use crate::gpu::COMMON_WGSL;
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
+use crate::sim::passes::shaders;
 
 pub struct Integrate {
     pass: BoundKernel,
@@ -15,19 +15,7 @@ impl Integrate {
         use Binding::*;
         // Adaptive runs read their step from the clock; fixed ones never bind it.
         let clock = data.adaptive.as_ref().map(|a| &a.clock);
-        let clock_source = match clock {
-            Some(_) => include_str!("../../../shaders/clock_binding.wgsl"),
-            None => include_str!("../../../shaders/clock_none.wgsl"),
-        };
-        let obstacle_source = match &data.obstacles {
-            Some(_) => include_str!("../../../shaders/obstacles_guard.wgsl"),
-            None => include_str!("../../../shaders/obstacles_none.wgsl"),
-        };
-        let [px, py, pz] = spec.periodic;
-        let source = format!(
-            "{COMMON_WGSL}\nconst PERIODIC = vec3<bool>({px}, {py}, {pz});\n{clock_source}\n{obstacle_source}\n{}",
-            include_str!("../../../shaders/integrate.wgsl")
-        );
+        let source = shaders::integrate(spec);
         let mut entries = vec![
             (0, Uniform, &data.params),
             (1, StorageRead, &data.sorted),

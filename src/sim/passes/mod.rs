@@ -1,4 +1,4 @@
-//! One module per GPU pass, each beside `shaders/<name>.wgsl`. A pass holds its kernel and the
+//! One module per GPU pass, each beside `shaders/passes/<name>.wgsl` (composed by `shaders.rs`). A pass holds its kernel and the
 //! bind group that ties it to `SimData`; `record` appends its dispatch to an encoder.
 
 pub mod density;
@@ -14,78 +14,13 @@ pub mod grid_count;
 pub mod integrate;
 pub mod reorder;
 pub mod scan;
+pub mod shaders;
 pub mod sort_cells;
 pub mod step_stats;
 pub mod surface_normals;
 pub mod time_step;
 pub mod wall_pressure;
 pub mod watchdog;
-
-use crate::gpu::COMMON_WGSL;
-
-/// A pass's source with the shared SPH code in front.
-pub(crate) fn sph_source(pass: &str) -> String {
-    format!("{COMMON_WGSL}\n{pass}")
-}
-
-/// A reducing pass's source: shared SPH code, the workgroup max reduction, then the pass.
-pub(crate) fn reduce_source(pass: &str) -> String {
-    format!(
-        "{COMMON_WGSL}\n{}\n{pass}",
-        include_str!("../../../shaders/reduce_max.wgsl")
-    )
-}
-
-/// Grid neighbour lookup, for the passes that sum over neighbours.
-const NEIGHBOURS_WGSL: &str = include_str!("../../../shaders/neighbours.wgsl");
-
-/// A neighbour-summing pass's source: shared SPH code, the scene's smoothing kernel (`KERNEL`)
-/// and periodic axes (`PERIODIC`, so a scene without them compiles no wrapping) as constants,
-/// the kernels, grid lookup, then the pass.
-pub(crate) fn neighbour_source(pass: &str, spec: crate::sim::params::Specialisation) -> String {
-    let [x, y, z] = spec.periodic;
-    format!(
-        "{COMMON_WGSL}\nconst KERNEL: u32 = {}u;\nconst PERIODIC = vec3<bool>({x}, {y}, {z});\n{}\n{NEIGHBOURS_WGSL}\n{pass}",
-        spec.kernel.shader_id(),
-        include_str!("../../../shaders/kernels.wgsl")
-    )
-}
-
-/// A pass that also sums over the boundary: with boundary particles it gets their lookup and
-/// bindings 6-8 (and for dummy-particle walls the wall state at 15), otherwise functions that
-/// add nothing.
-pub(crate) fn boundary_source(pass: &str, spec: crate::sim::params::Specialisation) -> String {
-    let boundary = if spec.boundary_particles {
-        let wall_state = if spec.wall_pressure {
-            include_str!("../../../shaders/boundary_wall_state.wgsl")
-        } else {
-            include_str!("../../../shaders/boundary_wall_mirror.wgsl")
-        };
-        format!(
-            "const WALL_PRESSURE: bool = {};\nconst WALL_VISCOSITY: u32 = {}u;\n{wall_state}\n{}",
-            spec.wall_pressure,
-            if spec.no_slip { spec.viscosity } else { 0 },
-            include_str!("../../../shaders/boundary_particles.wgsl")
-        )
-    } else {
-        include_str!("../../../shaders/boundary_none.wgsl").to_string()
-    };
-    neighbour_source(&format!("{boundary}\n{pass}"), spec)
-}
-
-/// The corrected pressure gradient of a pass that applies pressure: the correction matrices
-/// (binding 13) with `[gradient_correction]` (`Specialisation::gradient_correction`),
-/// otherwise the plain gradient.
-pub(crate) fn correction_wgsl(gradient_correction: u32) -> String {
-    match gradient_correction {
-        0 => include_str!("../../../shaders/gradient_correction_none.wgsl").to_string(),
-        form => format!(
-            "const SYMMETRIC_CORRECTION: bool = {};\n{}",
-            form == 2,
-            include_str!("../../../shaders/gradient_correction_binding.wgsl")
-        ),
-    }
-}
 
 /// The gradient correction matrices (binding 13), when the scene corrects.
 pub(crate) fn correction_binding(
@@ -94,21 +29,6 @@ pub(crate) fn correction_binding(
     data.correction
         .as_ref()
         .map(|c| (13, crate::gpu::Binding::StorageRead, c))
-}
-
-/// The forces pass's source: as `boundary_source`, plus the surface tension pair term (or one
-/// that adds nothing) and the pressure gradient's correction (or none).
-pub(crate) fn forces_source(pass: &str, spec: crate::sim::params::Specialisation) -> String {
-    let tension = if spec.surface_tension {
-        include_str!("../../../shaders/surface_tension.wgsl")
-    } else {
-        include_str!("../../../shaders/surface_tension_none.wgsl")
-    };
-    format!(
-        "{tension}\n{}\n{}",
-        correction_wgsl(spec.gradient_correction),
-        boundary_source(pass, spec)
-    )
 }
 
 /// The boundary particles' bindings (6: cell start, 7: cell count, 8: samples), when present.
@@ -141,33 +61,6 @@ pub(crate) fn neighbour_bindings(
     ];
     entries.extend(boundary_bindings(data));
     entries
-}
-
-/// The clock's step for adaptive runs (binding 4), or the scene's fixed step.
-pub(crate) fn clock_wgsl(adaptive: bool) -> &'static str {
-    if adaptive {
-        include_str!("../../../shaders/clock_binding.wgsl")
-    } else {
-        include_str!("../../../shaders/clock_none.wgsl")
-    }
-}
-
-/// A DFSPH pass's source: shared SPH code, grid lookup, the boundary's terms, the clock, the
-/// solver's shared code (dfsph_common.wgsl), then the pass.
-pub(crate) fn dfsph_shader(pass: &str, spec: crate::sim::params::Specialisation) -> String {
-    format!(
-        "{}\n{}\n{}\n{}",
-        clock_wgsl(spec.adaptive),
-        correction_wgsl(spec.gradient_correction),
-        include_str!("../../../shaders/dfsph_common.wgsl"),
-        boundary_source(pass, spec)
-    )
-}
-
-/// A DFSPH pass that measures the velocities' compression (dfsph_rate.wgsl).
-pub(crate) fn dfsph_rate_shader(pass: &str, spec: crate::sim::params::Specialisation) -> String {
-    let rate = include_str!("../../../shaders/dfsph_rate.wgsl");
-    dfsph_shader(&format!("{rate}\n{pass}"), spec)
 }
 
 /// The overridable constants of a DFSPH pass for one solve.

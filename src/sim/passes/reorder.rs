@@ -2,7 +2,7 @@
 
 use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
-use crate::sim::passes::sph_source;
+use crate::sim::passes::shaders;
 
 pub struct Reorder {
     pass: BoundKernel,
@@ -14,7 +14,7 @@ impl Reorder {
         let kernel = Kernel::new(
             device,
             "reorder",
-            &sph_source(include_str!("../../../shaders/reorder.wgsl")),
+            &shaders::reorder(),
             &[
                 Uniform,
                 StorageRead,

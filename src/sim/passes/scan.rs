@@ -5,6 +5,7 @@
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::layout::SCAN_BLOCK;
+use crate::sim::passes::shaders;
 
 pub struct Scan {
     blocks: Kernel,
@@ -19,14 +20,14 @@ impl Scan {
         let blocks = Kernel::new(
             device,
             "scan_blocks",
-            include_str!("../../../shaders/scan_blocks.wgsl"),
+            shaders::scan_blocks(),
             &[Uniform, StorageRead, StorageReadWrite, StorageReadWrite],
             &[],
         );
         let add = Kernel::new(
             device,
             "scan_add",
-            include_str!("../../../shaders/scan_add.wgsl"),
+            shaders::scan_add(),
             &[Uniform, StorageReadWrite, StorageRead],
             &[],
         );

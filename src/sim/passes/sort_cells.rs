@@ -2,7 +2,7 @@
 
 use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
-use crate::sim::passes::sph_source;
+use crate::sim::passes::shaders;
 
 pub struct SortCells {
     pass: BoundKernel,
@@ -14,7 +14,7 @@ impl SortCells {
         let kernel = Kernel::new(
             device,
             "sort_cells",
-            &sph_source(include_str!("../../../shaders/sort_cells.wgsl")),
+            &shaders::sort_cells(),
             &[Uniform, StorageReadWrite, StorageRead, StorageRead],
             &[],
         );

@@ -2,7 +2,7 @@
 
 use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
-use crate::sim::passes::reduce_source;
+use crate::sim::passes::shaders;
 
 pub struct StepStats {
     pass: BoundKernel,
@@ -15,7 +15,7 @@ impl StepStats {
         let kernel = Kernel::new(
             device,
             "step_stats",
-            &reduce_source(include_str!("../../../shaders/step_stats.wgsl")),
+            &shaders::step_stats(),
             &[Uniform, StorageRead, StorageRead, StorageReadWrite],
             &[],
         );

@@ -3,7 +3,7 @@
 use crate::gpu::{Binding, BoundKernel, Kernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::neighbour_source;
+use crate::sim::passes::shaders;
 
 pub struct SurfaceNormals {
     pass: BoundKernel,
@@ -16,7 +16,7 @@ impl SurfaceNormals {
         let kernel = Kernel::new(
             device,
             "surface_normals",
-            &neighbour_source(include_str!("../../../shaders/surface_normals.wgsl"), spec),
+            &shaders::surface_normals(spec),
             &[
                 Uniform,
                 StorageRead,

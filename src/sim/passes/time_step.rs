@@ -2,7 +2,7 @@
 
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
-use crate::sim::passes::sph_source;
+use crate::sim::passes::shaders;
 
 pub struct TimeStep {
     kernel: Kernel,
@@ -16,7 +16,7 @@ impl TimeStep {
         let kernel = Kernel::new(
             device,
             "time_step",
-            &sph_source(include_str!("../../../shaders/time_step.wgsl")),
+            &shaders::time_step(),
             &[Uniform, StorageRead, StorageReadWrite],
             &[],
         );

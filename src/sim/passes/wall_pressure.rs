@@ -4,7 +4,7 @@
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::neighbour_source;
+use crate::sim::passes::shaders;
 
 pub struct WallPressure {
     pass: BoundKernel,
@@ -17,16 +17,7 @@ impl WallPressure {
         use Binding::*;
         let boundary = data.boundary.as_ref()?;
         let wall_state = boundary.wall_state.as_ref()?;
-        let source = neighbour_source(
-            &format!(
-                "const NO_SLIP: bool = {};\nconst CONSERVATIVE: bool = {};\n{}\n{}",
-                spec.no_slip,
-                spec.conservative_walls,
-                include_str!("../../../shaders/eos.wgsl"),
-                include_str!("../../../shaders/wall_pressure.wgsl")
-            ),
-            spec,
-        );
+        let source = shaders::wall_pressure(spec);
         let pass = BoundKernel::new(
             device,
             "wall_pressure",

@@ -3,7 +3,7 @@
 
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
-use crate::sim::passes::reduce_source;
+use crate::sim::passes::shaders;
 use crate::sim::watchdog::WatchdogReport;
 
 pub struct Watchdog {
@@ -16,7 +16,7 @@ impl Watchdog {
         let pass = BoundKernel::new(
             device,
             "watchdog",
-            &reduce_source(include_str!("../../../shaders/watchdog.wgsl")),
+            &shaders::watchdog(),
             &[
                 (0, Uniform, &data.params),
                 (1, StorageRead, &data.particles),

@@ -11,7 +11,7 @@
 override STAGE: u32 = 0u;
 
 @group(0) @binding(5) var<storage, read_write> log: DfsphLog;
-@group(0) @binding(13) var<storage, read_write> dispatch: array<u32, 3>;
+@group(0) @binding(16) var<storage, read_write> dispatch: array<u32, 3>;
 
 fn stand_still() -> bool {
     if (SOLVE == 0u) {

@@ -35,13 +35,6 @@ fn boundary_density(x: vec3<f32>) -> f32 {
     return sum;
 }
 
-// The boundary's accelerations on a fluid particle, kept apart so that the pressure's gradient
-// can be corrected (gradient_correction_binding.wgsl) and the friction's not.
-struct BoundaryForce {
-    pressure: vec3<f32>,
-    friction: vec3<f32>,
-}
-
 // Akinci samples: pressure -sum_b psi_b p_i / rho_i^2 grad W_ib (the particle's own pressure
 // mirrored); friction, a viscosity against walls at rest, boundary_friction * sum_b
 // (psi_b / rho0) (0 - v_i) lap W_ib / rho_i.
@@ -144,11 +137,6 @@ fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
 }
 
 // DFSPH: sum_b psi_b (-grad W_force) and sum_b psi_b (-grad W_density) at x (dfsph_common.wgsl).
-struct BoundaryGradients {
-    force: vec3<f32>,
-    density: vec3<f32>,
-}
-
 fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {
     let home = cell_coord(x);
     var g = BoundaryGradients(vec3<f32>(0.0), vec3<f32>(0.0));

@@ -4,22 +4,12 @@ fn boundary_density(x: vec3<f32>) -> f32 {
     return 0.0;
 }
 
-struct BoundaryForce {
-    pressure: vec3<f32>,
-    friction: vec3<f32>,
-}
-
 fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32) -> BoundaryForce {
     return BoundaryForce(vec3<f32>(0.0), vec3<f32>(0.0));
 }
 
 fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
     return mat3x3<f32>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
-}
-
-struct BoundaryGradients {
-    force: vec3<f32>,
-    density: vec3<f32>,
 }
 
 fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {

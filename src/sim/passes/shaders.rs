@@ -1,0 +1,271 @@
+//! The shader composer: every compute shader of the step as one function of the scene's
+//! `Specialisation`, from the four folders of `shaders/`:
+//!
+//! - `lib/`: code shared by many passes (structs and helpers, kernels, the neighbour search,
+//!   the equation of state, the workgroup reduction, DFSPH's shared code);
+//! - `passes/`: one entry point per pass, named as its Rust module;
+//! - `variants/`: pairs that give one function or binding two ways, chosen by an effect (the
+//!   boundary's, the clock's, the obstacles', surface tension's, the gradient correction's);
+//! - `render/` and `debug/`: the renderer's impostors and the diagnostic neighbour list.
+//!
+//! A pass's module binds what its composed source declares; `tests/shaders.rs` parses and
+//! validates every composition with naga, without a GPU.
+
+use crate::sim::params::Specialisation;
+
+macro_rules! wgsl {
+    ($path:literal) => {
+        include_str!(concat!("../../../shaders/", $path))
+    };
+}
+
+/// Structs and helpers every pass shares.
+pub const COMMON: &str = wgsl!("lib/common.wgsl");
+
+/// A pass's source with the shared code in front.
+fn with_common(pass: &str) -> String {
+    format!("{COMMON}\n{pass}")
+}
+
+/// A reducing pass's source: shared code, the workgroup max reduction, then the pass.
+fn with_reduction(pass: &str) -> String {
+    format!("{COMMON}\n{}\n{pass}", wgsl!("lib/reduce_max.wgsl"))
+}
+
+/// The periodic axes as a constant, so a scene without them compiles no wrapping.
+fn periodic_constant(spec: Specialisation) -> String {
+    let [x, y, z] = spec.periodic;
+    format!("const PERIODIC = vec3<bool>({x}, {y}, {z});")
+}
+
+/// A neighbour-summing pass's source: shared code, the smoothing kernel (`KERNEL`) and periodic
+/// axes as constants, the kernels, the grid's neighbour search, then the pass.
+pub fn with_neighbours(pass: &str, spec: Specialisation) -> String {
+    format!(
+        "{COMMON}\nconst KERNEL: u32 = {}u;\n{}\n{}\n{}\n{pass}",
+        spec.kernel.shader_id(),
+        periodic_constant(spec),
+        wgsl!("lib/kernels.wgsl"),
+        wgsl!("lib/neighbours.wgsl"),
+    )
+}
+
+/// A pass that also sums over the boundary: with boundary particles their lookup and bindings
+/// 6-8 (for dummy-particle walls also the wall state at 15), otherwise functions that add
+/// nothing.
+fn with_boundary(pass: &str, spec: Specialisation) -> String {
+    let boundary = if spec.boundary_particles {
+        let wall_state = if spec.wall_pressure {
+            wgsl!("variants/boundary_wall_state.wgsl")
+        } else {
+            wgsl!("variants/boundary_wall_mirror.wgsl")
+        };
+        format!(
+            "const WALL_PRESSURE: bool = {};\nconst WALL_VISCOSITY: u32 = {}u;\n{wall_state}\n{}",
+            spec.wall_pressure,
+            if spec.no_slip { spec.viscosity } else { 0 },
+            wgsl!("variants/boundary_particles.wgsl")
+        )
+    } else {
+        wgsl!("variants/boundary_none.wgsl").to_string()
+    };
+    with_neighbours(
+        &format!("{}\n{boundary}\n{pass}", wgsl!("lib/boundary.wgsl")),
+        spec,
+    )
+}
+
+/// The corrected pressure gradient (the matrices at binding 13) or the plain one.
+fn gradient_correction_variant(spec: Specialisation) -> String {
+    match spec.gradient_correction {
+        0 => wgsl!("variants/gradient_correction_none.wgsl").to_string(),
+        form => format!(
+            "const SYMMETRIC_CORRECTION: bool = {};\n{}",
+            form == 2,
+            wgsl!("variants/gradient_correction_binding.wgsl")
+        ),
+    }
+}
+
+/// The clock's step for adaptive runs (binding 4), or the scene's fixed step.
+fn clock_variant(spec: Specialisation) -> &'static str {
+    if spec.adaptive {
+        wgsl!("variants/clock_binding.wgsl")
+    } else {
+        wgsl!("variants/clock_none.wgsl")
+    }
+}
+
+/// A DFSPH pass's source: the clock, the gradient correction, the solver's shared code, the
+/// boundary's terms, then the pass.
+fn dfsph(pass: &str, spec: Specialisation) -> String {
+    format!(
+        "{}\n{}\n{}\n{}",
+        clock_variant(spec),
+        gradient_correction_variant(spec),
+        wgsl!("lib/dfsph_common.wgsl"),
+        with_boundary(pass, spec)
+    )
+}
+
+/// A DFSPH pass that measures the velocities' compression.
+fn dfsph_with_rate(pass: &str, spec: Specialisation) -> String {
+    dfsph(&format!("{}\n{pass}", wgsl!("lib/dfsph_rate.wgsl")), spec)
+}
+
+pub fn grid_count() -> String {
+    with_common(wgsl!("passes/grid_count.wgsl"))
+}
+
+pub fn scan_blocks() -> &'static str {
+    wgsl!("passes/scan_blocks.wgsl")
+}
+
+pub fn scan_add() -> &'static str {
+    wgsl!("passes/scan_add.wgsl")
+}
+
+pub fn reorder() -> String {
+    with_common(wgsl!("passes/reorder.wgsl"))
+}
+
+pub fn sort_cells() -> String {
+    with_common(wgsl!("passes/sort_cells.wgsl"))
+}
+
+pub fn density(spec: Specialisation) -> String {
+    with_boundary(
+        &format!(
+            "{}\n{}",
+            wgsl!("lib/eos.wgsl"),
+            wgsl!("passes/density.wgsl")
+        ),
+        spec,
+    )
+}
+
+pub fn gradient_correction(spec: Specialisation) -> String {
+    with_boundary(wgsl!("passes/gradient_correction.wgsl"), spec)
+}
+
+pub fn wall_pressure(spec: Specialisation) -> String {
+    with_neighbours(
+        &format!(
+            "const NO_SLIP: bool = {};\nconst CONSERVATIVE: bool = {};\n{}\n{}",
+            spec.no_slip,
+            spec.conservative_walls,
+            wgsl!("lib/eos.wgsl"),
+            wgsl!("passes/wall_pressure.wgsl")
+        ),
+        spec,
+    )
+}
+
+pub fn surface_normals(spec: Specialisation) -> String {
+    with_neighbours(wgsl!("passes/surface_normals.wgsl"), spec)
+}
+
+/// Forces: the boundary's terms, surface tension's pair term (or one that adds nothing) and the
+/// pressure gradient's correction (or none).
+pub fn forces(spec: Specialisation) -> String {
+    let tension = if spec.surface_tension {
+        wgsl!("variants/surface_tension.wgsl")
+    } else {
+        wgsl!("variants/surface_tension_none.wgsl")
+    };
+    format!(
+        "{tension}\n{}\n{}",
+        gradient_correction_variant(spec),
+        with_boundary(wgsl!("passes/forces.wgsl"), spec)
+    )
+}
+
+pub fn step_stats() -> String {
+    with_reduction(wgsl!("passes/step_stats.wgsl"))
+}
+
+pub fn time_step() -> String {
+    with_common(wgsl!("passes/time_step.wgsl"))
+}
+
+/// Integrate: the clock (adaptive runs) and the obstacle guard (scenes with obstacles) bound
+/// only where used.
+pub fn integrate(spec: Specialisation) -> String {
+    let obstacles = if spec.obstacles {
+        wgsl!("variants/obstacles_guard.wgsl")
+    } else {
+        wgsl!("variants/obstacles_none.wgsl")
+    };
+    format!(
+        "{COMMON}\n{}\n{}\n{obstacles}\n{}",
+        periodic_constant(spec),
+        clock_variant(spec),
+        wgsl!("passes/integrate.wgsl")
+    )
+}
+
+pub fn watchdog() -> String {
+    with_reduction(wgsl!("passes/watchdog.wgsl"))
+}
+
+pub fn dfsph_factor(spec: Specialisation) -> String {
+    dfsph(wgsl!("passes/dfsph_factor.wgsl"), spec)
+}
+
+pub fn dfsph_warm_start(spec: Specialisation) -> String {
+    dfsph(wgsl!("passes/dfsph_warm_start.wgsl"), spec)
+}
+
+pub fn dfsph_source(spec: Specialisation) -> String {
+    dfsph_with_rate(wgsl!("passes/dfsph_source.wgsl"), spec)
+}
+
+pub fn dfsph_correct(spec: Specialisation) -> String {
+    dfsph(wgsl!("passes/dfsph_correct.wgsl"), spec)
+}
+
+pub fn dfsph_check(spec: Specialisation) -> String {
+    dfsph(wgsl!("passes/dfsph_check.wgsl"), spec)
+}
+
+pub fn dfsph_predict(spec: Specialisation) -> String {
+    dfsph(wgsl!("passes/dfsph_predict.wgsl"), spec)
+}
+
+/// The diagnostic neighbour-list kernel (`Simulation::neighbour_lists`).
+pub fn neighbour_list(spec: Specialisation) -> String {
+    with_neighbours(wgsl!("debug/neighbour_list.wgsl"), spec)
+}
+
+/// The renderer's impostor shader (vertex and fragment).
+pub fn impostor() -> &'static str {
+    wgsl!("render/impostor.wgsl")
+}
+
+/// Every compute shader a step with `spec` can build, by pass name (DFSPH's passes and the
+/// diagnostic kernel included), as composed.
+pub fn every_compute_shader(spec: Specialisation) -> Vec<(&'static str, String)> {
+    vec![
+        ("grid_count", grid_count()),
+        ("scan_blocks", scan_blocks().to_string()),
+        ("scan_add", scan_add().to_string()),
+        ("reorder", reorder()),
+        ("sort_cells", sort_cells()),
+        ("density", density(spec)),
+        ("gradient_correction", gradient_correction(spec)),
+        ("wall_pressure", wall_pressure(spec)),
+        ("surface_normals", surface_normals(spec)),
+        ("forces", forces(spec)),
+        ("step_stats", step_stats()),
+        ("time_step", time_step()),
+        ("integrate", integrate(spec)),
+        ("watchdog", watchdog()),
+        ("dfsph_factor", dfsph_factor(spec)),
+        ("dfsph_warm_start", dfsph_warm_start(spec)),
+        ("dfsph_source", dfsph_source(spec)),
+        ("dfsph_correct", dfsph_correct(spec)),
+        ("dfsph_check", dfsph_check(spec)),
+        ("dfsph_predict", dfsph_predict(spec)),
+        ("neighbour_list", neighbour_list(spec)),
+    ]
+}

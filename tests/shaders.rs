@@ -1,0 +1,295 @@
+//! Every composed compute shader, in every variant the scene's effects can select, parsed and
+//! validated by naga without a GPU: each binding slot declared once per module, a `main` entry
+//! point, and every `#[repr(C)]` mirror of a WGSL struct with the same fields at the same
+//! offsets.
+
+use std::collections::{HashMap, HashSet};
+
+use wgsph::sim::params::{Clock, Particle, SimParams, Specialisation, WallState};
+use wgsph::sim::passes::shaders::{self, every_compute_shader};
+use wgsph::sim::smoothing::SmoothingKernel;
+
+/// One way an axis sets a specialisation.
+type Setter = Box<dyn Fn(&mut Specialisation)>;
+
+/// One axis of variation: the ways it can set a specialisation.
+struct Axis {
+    name: &'static str,
+    values: Vec<Setter>,
+}
+
+fn axis(name: &'static str, values: Vec<Setter>) -> Axis {
+    Axis { name, values }
+}
+
+/// Everything that changes a composed shader's text.
+fn axes() -> Vec<Axis> {
+    let mut boundary: Vec<Setter> = vec![
+        Box::new(|_| {}),
+        Box::new(|s| s.wall_density = true),
+        Box::new(|s| s.boundary_particles = true),
+    ];
+    for conservative in [true, false] {
+        for wall_viscosity in [None, Some(0), Some(1), Some(2), Some(3)] {
+            boundary.push(Box::new(move |s| {
+                s.boundary_particles = true;
+                s.wall_pressure = true;
+                s.conservative_walls = conservative;
+                s.no_slip = wall_viscosity.is_some();
+                s.viscosity = wall_viscosity.unwrap_or(0);
+            }));
+        }
+    }
+    vec![
+        axis("boundary", boundary),
+        axis(
+            "surface tension",
+            vec![Box::new(|_| {}), Box::new(|s| s.surface_tension = true)],
+        ),
+        axis(
+            "gradient correction",
+            vec![
+                Box::new(|_| {}),
+                Box::new(|s| s.gradient_correction = 1),
+                Box::new(|s| s.gradient_correction = 2),
+            ],
+        ),
+        axis(
+            "adaptive",
+            vec![Box::new(|_| {}), Box::new(|s| s.adaptive = true)],
+        ),
+        axis(
+            "obstacles",
+            vec![Box::new(|_| {}), Box::new(|s| s.obstacles = true)],
+        ),
+        axis(
+            "periodic",
+            vec![
+                Box::new(|_| {}),
+                Box::new(|s| s.periodic = [false, false, true]),
+                Box::new(|s| s.periodic = [true, true, true]),
+            ],
+        ),
+        axis(
+            "kernel",
+            vec![
+                Box::new(|s| s.kernel = SmoothingKernel::Muller),
+                Box::new(|s| s.kernel = SmoothingKernel::Wendland),
+            ],
+        ),
+    ]
+}
+
+fn base() -> Specialisation {
+    let scene = wgsph::Scene::default_scene();
+    Specialisation::for_effects(&scene.effects)
+}
+
+fn shader_of(spec: Specialisation, pass: &str) -> String {
+    every_compute_shader(spec)
+        .into_iter()
+        .find(|(name, _)| *name == pass)
+        .map(|(_, source)| source)
+        .unwrap()
+}
+
+/// Every combination of the axes that change `pass`'s text (an axis that changes nothing from
+/// the base leaves it alone), each composed once.
+fn variants_of(pass: &str, axes: &[Axis]) -> Vec<(String, String)> {
+    let base = base();
+    let plain = shader_of(base, pass);
+    let relevant: Vec<&Axis> = axes
+        .iter()
+        .filter(|a| {
+            a.values.iter().any(|set| {
+                let mut s = base;
+                set(&mut s);
+                shader_of(s, pass) != plain
+            })
+        })
+        .collect();
+    let mut out = Vec::new();
+    let mut seen = HashSet::new();
+    let mut choice = vec![0usize; relevant.len()];
+    loop {
+        let mut spec = base;
+        let mut label = Vec::new();
+        for (a, &k) in relevant.iter().zip(&choice) {
+            (a.values[k])(&mut spec);
+            label.push(format!("{} #{k}", a.name));
+        }
+        let source = shader_of(spec, pass);
+        if seen.insert(source.clone()) {
+            out.push((label.join(", "), source));
+        }
+        // The next combination, the last axis fastest.
+        let mut i = relevant.len();
+        loop {
+            if i == 0 {
+                return out;
+            }
+            i -= 1;
+            choice[i] += 1;
+            if choice[i] < relevant[i].values.len() {
+                break;
+            }
+            choice[i] = 0;
+        }
+    }
+}
+
+fn parse_and_validate(pass: &str, label: &str, source: &str) -> naga::Module {
+    let module = naga::front::wgsl::parse_str(source).unwrap_or_else(|e| {
+        panic!(
+            "{pass} ({label}) does not parse:\n{}",
+            e.emit_to_string(source)
+        )
+    });
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| {
+        panic!(
+            "{pass} ({label}) does not validate:\n{}",
+            e.emit_to_string(source)
+        )
+    });
+    module
+}
+
+#[test]
+fn every_variant_of_every_pass_parses_validates_and_declares_each_slot_once() {
+    let axes = axes();
+    let mut modules = 0;
+    for (pass, _) in every_compute_shader(base()) {
+        let variants = variants_of(pass, &axes);
+        for (label, source) in &variants {
+            let module = parse_and_validate(pass, label, source);
+            assert!(
+                module
+                    .entry_points
+                    .iter()
+                    .any(|e| e.name == "main" && e.stage == naga::ShaderStage::Compute),
+                "{pass} ({label}) has no compute entry point main"
+            );
+            let mut slots: HashMap<(u32, u32), String> = HashMap::new();
+            for (_, global) in module.global_variables.iter() {
+                let Some(binding) = &global.binding else {
+                    continue;
+                };
+                let name = global.name.clone().unwrap_or_default();
+                if let Some(other) = slots.insert((binding.group, binding.binding), name.clone()) {
+                    panic!(
+                        "{pass} ({label}): binding {} declared twice, as {other} and as {name}",
+                        binding.binding
+                    );
+                }
+            }
+            modules += 1;
+        }
+        println!("{pass}: {} variants", variants.len());
+    }
+    println!("{modules} modules validated");
+    // The render shader too.
+    parse_and_validate("impostor", "render", shaders::impostor());
+}
+
+/// The offset of every member of WGSL struct `name` in a module that declares it.
+fn wgsl_layout(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
+    let (_, ty) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no WGSL struct {name}"));
+    match &ty.inner {
+        naga::TypeInner::Struct { members, span } => (
+            members
+                .iter()
+                .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                .collect(),
+            *span,
+        ),
+        other => panic!("{name} is not a struct: {other:?}"),
+    }
+}
+
+/// Rust field offsets, by name.
+macro_rules! rust_layout {
+    ($ty:ty; $($field:ident),* $(,)?) => {
+        (
+            vec![$((stringify!($field).to_string(), std::mem::offset_of!($ty, $field) as u32)),*],
+            std::mem::size_of::<$ty>() as u32,
+        )
+    };
+}
+
+fn assert_mirror(module: &naga::Module, wgsl: &str, rust: (Vec<(String, u32)>, u32)) {
+    let (members, span) = wgsl_layout(module, wgsl);
+    let (fields, size) = rust;
+    // Padding is named `_pad` in Rust and `pad`/`_pad...` in WGSL: compare the real fields.
+    let real = |name: &str| !name.trim_start_matches('_').starts_with("pad");
+    let members: Vec<_> = members.into_iter().filter(|(n, _)| real(n)).collect();
+    let fields: Vec<_> = fields.into_iter().filter(|(n, _)| real(n)).collect();
+    assert_eq!(
+        members, fields,
+        "{wgsl}: WGSL members (left) and the Rust mirror's fields (right) differ in name, order or offset"
+    );
+    assert_eq!(span, size, "{wgsl}: WGSL size {span}, Rust size {size}");
+}
+
+#[test]
+fn every_rust_mirror_matches_its_wgsl_struct_field_by_field() {
+    let mut spec = base();
+    spec.adaptive = true;
+    let common = parse_and_validate("dfsph_check", "layouts", &shaders::dfsph_check(spec));
+    assert_mirror(
+        &common,
+        "Particle",
+        rust_layout!(Particle; position, id, velocity, density, pressure, kappa_density, kappa_divergence),
+    );
+    assert_mirror(
+        &common,
+        "SimParams",
+        rust_layout!(SimParams;
+            domain_min, particle_count, domain_max, cell_size, grid_dims, cell_count, gravity, dt,
+            h, h2, mass, rest_density, stiffness, viscosity_strength, restitution,
+            wall_density_scale, density_kernel_coef, gradient_kernel_coef, visc_laplacian_coef,
+            wall_margin, clamp_negative_pressure, speed_of_sound, boundary_friction,
+            eos_speed_of_sound, cfl, force_factor, viscous_dt_limit, min_dt, surface_tension,
+            damping_rate, cell_reach, correction_min_determinant, period, contact_radius),
+    );
+    assert_mirror(
+        &common,
+        "WallState",
+        rust_layout!(WallState; velocity, pressure, density, rest_fluid_density),
+    );
+    assert_mirror(
+        &common,
+        "Clock",
+        rust_layout!(Clock; time, dt, frame_end, steps, dt_min, dt_max),
+    );
+    use wgsph::sim::dfsph::{DfsphSettings, StepRecord};
+    assert_mirror(
+        &common,
+        "DfsphSettings",
+        rust_layout!(DfsphSettings;
+            density_tolerance, divergence_tolerance, min_iterations, max_iterations,
+            residual_scale, warm_start, dispatch_x, dispatch_y, compliance, relaxation),
+    );
+    assert_mirror(
+        &common,
+        "StepRecord",
+        rust_layout!(StepRecord;
+            divergence_iterations, divergence_residual, density_iterations, density_residual),
+    );
+    let watchdog = parse_and_validate("watchdog", "layouts", &shaders::watchdog());
+    use wgsph::sim::watchdog::WatchdogReport;
+    assert_mirror(
+        &watchdog,
+        "Report",
+        rust_layout!(WatchdogReport;
+            non_finite, outside, first_bad, max_speed_bits, max_density_bits, guard_events),
+    );
+}
