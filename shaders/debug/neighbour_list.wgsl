@@ -17,20 +17,15 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let xi = particles[i].position;
     let home = cell_coord(xi);
     var found = 0u;
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = row_range(home, dy, dz, part);
-                for (var j = range.start; j < range.end; j++) {
-                    let r = separation(xi, particles[j].position);
-                    if (j != i && dot(r, r) < params.h2) {
-                        if (found < MAX_NEIGHBOURS) {
-                            neighbour_ids[i * MAX_NEIGHBOURS + found] = particles[j].id;
-                        }
-                        found += 1u;
-                    }
-                }
+    var walk = walk_cells(home);
+    while (next_neighbour(&walk)) {
+        let j = walk.index;
+        let r = separation(xi, particles[j].position);
+        if (j != i && dot(r, r) < params.h2) {
+            if (found < MAX_NEIGHBOURS) {
+                neighbour_ids[i * MAX_NEIGHBOURS + found] = particles[j].id;
             }
+            found += 1u;
         }
     }
     neighbour_count[i] = found;

@@ -9,20 +9,15 @@ fn density_rate(i: u32) -> f32 {
     let vi = particles[i].velocity;
     var rate = 0.0;
     let home = cell_coord(xi);
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = row_range(home, dy, dz, part);
-                for (var j = range.start; j < range.end; j++) {
-                    let r = separation(xi, particles[j].position);
-                    let r2 = dot(r, r);
-                    if (j == i || r2 >= params.h2) {
-                        continue;
-                    }
-                    rate += params.mass * dot(particles[j].velocity - vi, grad_density(r, r2));
-                }
-            }
+    var walk = walk_cells(home);
+    while (next_neighbour(&walk)) {
+        let j = walk.index;
+        let r = separation(xi, particles[j].position);
+        let r2 = dot(r, r);
+        if (j == i || r2 >= params.h2) {
+            continue;
         }
+        rate += params.mass * dot(particles[j].velocity - vi, grad_density(r, r2));
     }
     return rate - dot(vi, static_gradients(xi).density);
 }

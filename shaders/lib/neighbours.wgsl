@@ -71,6 +71,67 @@ fn row_range(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> CellRange {
     return CellRange(cell_start[row.first], cell_start[row.last] + cell_count[row.last]);
 }
 
+// The one neighbour loop: a walk over the rows (dz, dy, part) of cells around `home`, then the
+// sorted entries of each row, in the order of nested loops over dz, dy, part and the row's
+// range (so sums keep their order). Used as
+//     var walk = walk_cells(home);
+//     while (next_neighbour(&walk)) { let j = walk.index; ... }
+// and for boundary samples with next_boundary_sample (variants/boundary_particles.wgsl).
+struct CellWalk {
+    home: vec3<i32>,
+    dz: i32,
+    dy: i32,
+    part: u32,
+    // Before the first row: the walk has not begun.
+    fresh: bool,
+    // The entry a true next_* returned, the next to visit and the end of the row's range.
+    index: u32,
+    next: u32,
+    end: u32,
+}
+
+fn walk_cells(home: vec3<i32>) -> CellWalk {
+    return CellWalk(home, -cell_reach(), -cell_reach(), 0u, true, 0u, 0u, 0u);
+}
+
+// Moves to the next row part; false once the walk is past the last.
+fn next_row(walk: ptr<function, CellWalk>) -> bool {
+    if ((*walk).fresh) {
+        (*walk).fresh = false;
+        return true;
+    }
+    (*walk).part += 1u;
+    if ((*walk).part < ROW_PARTS) {
+        return true;
+    }
+    (*walk).part = 0u;
+    (*walk).dy += 1;
+    if ((*walk).dy <= cell_reach()) {
+        return true;
+    }
+    (*walk).dy = -cell_reach();
+    (*walk).dz += 1;
+    return (*walk).dz <= cell_reach();
+}
+
+// The next fluid particle around the walk's home cell in `walk.index`; false when none is left.
+fn next_neighbour(walk: ptr<function, CellWalk>) -> bool {
+    loop {
+        if ((*walk).next < (*walk).end) {
+            (*walk).index = (*walk).next;
+            (*walk).next += 1u;
+            return true;
+        }
+        if (!next_row(walk)) {
+            return false;
+        }
+        let range = row_range((*walk).home, (*walk).dy, (*walk).dz, (*walk).part);
+        (*walk).next = range.start;
+        (*walk).end = range.end;
+    }
+    return false;
+}
+
 // x_a - x_b, across the seam to the nearest image along periodic axes.
 fn separation(a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
     let r = a - b;

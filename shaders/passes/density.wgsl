@@ -41,16 +41,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         }
     } else {
         let home = cell_coord(xi);
-        for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-            for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-                for (var part = 0u; part < ROW_PARTS; part++) {
-                    let range = row_range(home, dy, dz, part);
-                    for (var j = range.start; j < range.end; j++) {
-                        let r = separation(xi, particles[j].position);
-                        sum += kernel_w(dot(r, r));
-                    }
-                }
-            }
+        var walk = walk_cells(home);
+        while (next_neighbour(&walk)) {
+            let j = walk.index;
+            let r = separation(xi, particles[j].position);
+            sum += kernel_w(dot(r, r));
         }
     }
     var density = params.mass * sum + boundary_density(xi);

@@ -20,21 +20,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let ki = kappa[i] / rho_i;
     var push = vec3<f32>(0.0);
     let home = cell_coord(xi);
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = row_range(home, dy, dz, part);
-                for (var j = range.start; j < range.end; j++) {
-                    let r = separation(xi, particles[j].position);
-                    let r2 = dot(r, r);
-                    if (j == i || r2 >= params.h2) {
-                        continue;
-                    }
-                    let kj = kappa[j] / particles[j].density;
-                    push += params.mass * (ki + kj) * corrected_pair(i, j, grad_force(r, sqrt(r2), id_i, particles[j].id));
-                }
-            }
+    var walk = walk_cells(home);
+    while (next_neighbour(&walk)) {
+        let j = walk.index;
+        let r = separation(xi, particles[j].position);
+        let r2 = dot(r, r);
+        if (j == i || r2 >= params.h2) {
+            continue;
         }
+        let kj = kappa[j] / particles[j].density;
+        push += params.mass * (ki + kj) * corrected_pair(i, j, grad_force(r, sqrt(r2), id_i, particles[j].id));
     }
     if (ki != 0.0) {
         push += ki * corrected_own(i, static_gradients(xi).force);

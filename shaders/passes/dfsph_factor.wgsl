@@ -17,25 +17,20 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var grad_d = vec3<f32>(0.0);
     var pairs = 0.0;
     let home = cell_coord(pi.position);
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = row_range(home, dy, dz, part);
-                for (var j = range.start; j < range.end; j++) {
-                    let r = separation(pi.position, particles[j].position);
-                    let r2 = dot(r, r);
-                    if (j == i || r2 >= params.h2) {
-                        continue;
-                    }
-                    let g = grad_force(r, sqrt(r2), pi.id, particles[j].id);
-                    let gd = m * grad_density(r, r2);
-                    grad_f += m * corrected_pair(i, j, g);
-                    grad_d += gd;
-                    // kappa_i moves j along the gradient j's sum gives the pair.
-                    pairs += dot(m * corrected_pair(j, i, g), gd);
-                }
-            }
+    var walk = walk_cells(home);
+    while (next_neighbour(&walk)) {
+        let j = walk.index;
+        let r = separation(pi.position, particles[j].position);
+        let r2 = dot(r, r);
+        if (j == i || r2 >= params.h2) {
+            continue;
         }
+        let g = grad_force(r, sqrt(r2), pi.id, particles[j].id);
+        let gd = m * grad_density(r, r2);
+        grad_f += m * corrected_pair(i, j, g);
+        grad_d += gd;
+        // kappa_i moves j along the gradient j's sum gives the pair.
+        pairs += dot(m * corrected_pair(j, i, g), gd);
     }
     let walls = static_gradients(pi.position);
     let denominator = dot(grad_f + corrected_own(i, walls.force), grad_d + walls.density) + pairs;

@@ -23,20 +23,15 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let xi = particles[i].position;
     let home = cell_coord(xi);
     var m = boundary_correction_matrix(xi);
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = row_range(home, dy, dz, part);
-                for (var j = range.start; j < range.end; j++) {
-                    let r = separation(xi, particles[j].position);
-                    let r2 = dot(r, r);
-                    if (j == i || r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-                        continue;
-                    }
-                    m += correction_term(r, sqrt(r2), params.mass / particles[j].density);
-                }
-            }
+    var walk = walk_cells(home);
+    while (next_neighbour(&walk)) {
+        let j = walk.index;
+        let r = separation(xi, particles[j].position);
+        let r2 = dot(r, r);
+        if (j == i || r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+            continue;
         }
+        m += correction_term(r, sqrt(r2), params.mass / particles[j].density);
     }
     let det = determinant(m);
     var l = mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));

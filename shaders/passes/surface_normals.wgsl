@@ -14,20 +14,15 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let xi = particles[i].position;
     let home = cell_coord(xi);
     var n = vec3<f32>(0.0);
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = row_range(home, dy, dz, part);
-                for (var j = range.start; j < range.end; j++) {
-                    let r = separation(xi, particles[j].position);
-                    let r2 = dot(r, r);
-                    if (j == i || r2 >= params.h2) {
-                        continue;
-                    }
-                    n += params.mass / particles[j].density * (-density_kernel_slope(r2)) * r;
-                }
-            }
+    var walk = walk_cells(home);
+    while (next_neighbour(&walk)) {
+        let j = walk.index;
+        let r = separation(xi, particles[j].position);
+        let r2 = dot(r, r);
+        if (j == i || r2 >= params.h2) {
+            continue;
         }
+        n += params.mass / particles[j].density * (-density_kernel_slope(r2)) * r;
     }
     // The colour field rises into the fluid; its negative gradient points out of it.
     normals[i] = vec4<f32>(-params.h * n, 0.0);

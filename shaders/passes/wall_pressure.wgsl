@@ -21,21 +21,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var pressure = 0.0;
     var density_moment = vec3<f32>(0.0);
     var velocity = vec3<f32>(0.0);
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = row_range(home, dy, dz, part);
-                for (var j = range.start; j < range.end; j++) {
-                    let pj = particles[j];
-                    let r = separation(xb, pj.position);
-                    let w = kernel_w(dot(r, r));
-                    weight += w;
-                    pressure += pj.pressure * w;
-                    density_moment += pj.density * w * r;
-                    velocity += pj.velocity * w;
-                }
-            }
-        }
+    var walk = walk_cells(home);
+    while (next_neighbour(&walk)) {
+        let j = walk.index;
+        let pj = particles[j];
+        let r = separation(xb, pj.position);
+        let w = kernel_w(dot(r, r));
+        weight += w;
+        pressure += pj.pressure * w;
+        density_moment += pj.density * w * r;
+        velocity += pj.velocity * w;
     }
     var velocity_out = vec3<f32>(0.0);
     var p = 0.0;

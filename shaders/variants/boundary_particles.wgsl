@@ -16,21 +16,35 @@ fn boundary_row(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> CellRange {
     return CellRange(boundary_start[row.first], boundary_start[row.last] + boundary_count[row.last]);
 }
 
+// The next boundary sample around the walk's home cell in `walk.index` (as next_neighbour, on
+// the samples' own grid); false when none is left.
+fn next_boundary_sample(walk: ptr<function, CellWalk>) -> bool {
+    loop {
+        if ((*walk).next < (*walk).end) {
+            (*walk).index = (*walk).next;
+            (*walk).next += 1u;
+            return true;
+        }
+        if (!next_row(walk)) {
+            return false;
+        }
+        let range = boundary_row((*walk).home, (*walk).dy, (*walk).dz, (*walk).part);
+        (*walk).next = range.start;
+        (*walk).end = range.end;
+    }
+    return false;
+}
+
 // rho_i += sum_b psi_b W(x_i - x_b).
 fn boundary_density(x: vec3<f32>) -> f32 {
     let home = cell_coord(x);
     var sum = 0.0;
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = boundary_row(home, dy, dz, part);
-                for (var b = range.start; b < range.end; b++) {
-                    let s = boundary_samples[b];
-                    let r = separation(x, s.xyz);
-                    sum += s.w * kernel_w(dot(r, r));
-                }
-            }
-        }
+    var walk = walk_cells(home);
+    while (next_boundary_sample(&walk)) {
+        let b = walk.index;
+        let s = boundary_samples[b];
+        let r = separation(x, s.xyz);
+        sum += s.w * kernel_w(dot(r, r));
     }
     return sum;
 }
@@ -45,30 +59,25 @@ fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32
     let home = cell_coord(x);
     var a = vec3<f32>(0.0);
     var friction = vec3<f32>(0.0);
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = boundary_row(home, dy, dz, part);
-                for (var b = range.start; b < range.end; b++) {
-                    let s = boundary_samples[b];
-                    let r = separation(x, s.xyz);
-                    let r2 = dot(r, r);
-                    if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-                        continue;
-                    }
-                    let dist = sqrt(r2);
-                    if (WALL_PRESSURE) {
-                        let w = wall_state_of(b);
-                        let weight = pressure / (density * density) + w.pressure / (w.density * w.density);
-                        a += s.w * weight * kernel_gradient(dist) * (r / dist);
-                        friction += wall_viscosity(v, density, w, s.w, r, r2, dist);
-                        friction += wall_contact(r, dist);
-                    } else {
-                        a += s.w * pressure / (density * density) * kernel_gradient(dist) * (r / dist);
-                        friction += s.w / params.rest_density * (-v) * visc_laplacian(dist);
-                    }
-                }
-            }
+    var walk = walk_cells(home);
+    while (next_boundary_sample(&walk)) {
+        let b = walk.index;
+        let s = boundary_samples[b];
+        let r = separation(x, s.xyz);
+        let r2 = dot(r, r);
+        if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+            continue;
+        }
+        let dist = sqrt(r2);
+        if (WALL_PRESSURE) {
+            let w = wall_state_of(b);
+            let weight = pressure / (density * density) + w.pressure / (w.density * w.density);
+            a += s.w * weight * kernel_gradient(dist) * (r / dist);
+            friction += wall_viscosity(v, density, w, s.w, r, r2, dist);
+            friction += wall_contact(r, dist);
+        } else {
+            a += s.w * pressure / (density * density) * kernel_gradient(dist) * (r / dist);
+            friction += s.w / params.rest_density * (-v) * visc_laplacian(dist);
         }
     }
     if (WALL_PRESSURE) {
@@ -117,21 +126,16 @@ fn wall_viscosity(v: vec3<f32>, density: f32, w: WallState, m: f32, r: vec3<f32>
 fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
     let home = cell_coord(x);
     var m = mat3x3<f32>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = boundary_row(home, dy, dz, part);
-                for (var b = range.start; b < range.end; b++) {
-                    let s = boundary_samples[b];
-                    let r = separation(x, s.xyz);
-                    let r2 = dot(r, r);
-                    if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-                        continue;
-                    }
-                    m += correction_term(r, sqrt(r2), s.w / params.rest_density);
-                }
-            }
+    var walk = walk_cells(home);
+    while (next_boundary_sample(&walk)) {
+        let b = walk.index;
+        let s = boundary_samples[b];
+        let r = separation(x, s.xyz);
+        let r2 = dot(r, r);
+        if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+            continue;
         }
+        m += correction_term(r, sqrt(r2), s.w / params.rest_density);
     }
     return m;
 }
@@ -140,23 +144,18 @@ fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
 fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {
     let home = cell_coord(x);
     var g = BoundaryGradients(vec3<f32>(0.0), vec3<f32>(0.0));
-    for (var dz = -cell_reach(); dz <= cell_reach(); dz++) {
-        for (var dy = -cell_reach(); dy <= cell_reach(); dy++) {
-            for (var part = 0u; part < ROW_PARTS; part++) {
-                let range = boundary_row(home, dy, dz, part);
-                for (var b = range.start; b < range.end; b++) {
-                    let s = boundary_samples[b];
-                    let r = separation(x, s.xyz);
-                    let r2 = dot(r, r);
-                    if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-                        continue;
-                    }
-                    let dist = sqrt(r2);
-                    g.force += s.w * kernel_gradient(dist) * (r / dist);
-                    g.density += scaled_density_kernel_slope(s.w, r2) * r;
-                }
-            }
+    var walk = walk_cells(home);
+    while (next_boundary_sample(&walk)) {
+        let b = walk.index;
+        let s = boundary_samples[b];
+        let r = separation(x, s.xyz);
+        let r2 = dot(r, r);
+        if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+            continue;
         }
+        let dist = sqrt(r2);
+        g.force += s.w * kernel_gradient(dist) * (r / dist);
+        g.density += scaled_density_kernel_slope(s.w, r2) * r;
     }
     return g;
 }
