@@ -1,4 +1,4 @@
-//! The f64 twin of the DFSPH passes (shaders/dfsph_*.wgsl), stage by stage under the same
+//! The f64 twin of the DFSPH passes (shaders/passes/dfsph_*.wgsl), stage by stage under the same
 //! names, naive over the static boundary. Same formulas as dfsph_common.wgsl: gD = -grad
 //! W_poly6, gF = -grad W_spiky, alpha_i = rho_i / (GF.GD + sum m^2 gF.gD), and a correction
 //! dv_i = dt sum_j m (kappa_i / rho_i + kappa_j / rho_j) gF_ij + dt kappa_i / rho_i sum_b psi_b gF_ib.

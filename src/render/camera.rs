@@ -3,7 +3,7 @@ use glam::{Mat4, Vec3};
 
 use crate::scene::{Camera, RenderSettings};
 
-/// The renderer's uniform block, laid out as `RenderParams` in shaders/impostor.wgsl.
+/// The renderer's uniform block, laid out as `RenderParams` in shaders/render/impostor.wgsl.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct RenderParams {

@@ -1,4 +1,4 @@
-//! The paper's colour gradient, CPU twin of `particle_colour` in shaders/impostor.wgsl.
+//! The paper's colour gradient, CPU twin of `particle_colour` in shaders/render/impostor.wgsl.
 //!
 //! Pressure and speed are weighted per RGB channel: a bilinear blend in (low pressure, speed)
 //! whose corners are the paper's four colours. Slow, high-pressure particles (deep inside) are

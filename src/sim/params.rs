@@ -1,4 +1,4 @@
-//! `#[repr(C)]` Pod mirrors of the WGSL structs in shaders/common.wgsl.
+//! `#[repr(C)]` Pod mirrors of the WGSL structs in shaders/lib/common.wgsl (checked field by field in tests/shaders.rs).
 
 use bytemuck::{Pod, Zeroable};
 

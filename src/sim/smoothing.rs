@@ -1,4 +1,4 @@
-//! The smoothing kernels in f64 (shaders/kernels.wgsl holds their f32 twins): the density
+//! The smoothing kernels in f64 (shaders/lib/kernels.wgsl holds their f32 twins): the density
 //! kernel W and the magnitude of the gradient the forces use, for each `SmoothingKernel`.
 
 use std::f64::consts::PI;

@@ -10,7 +10,7 @@ use crate::sim::params::{Particle, SimParams, Specialisation};
 /// Courant number dt (c + v_max) / h above which explicit SPH is no longer stable.
 pub const COURANT_LIMIT: f32 = 1.0;
 
-/// The GPU's reduced report, laid out as `Report` in shaders/watchdog.wgsl.
+/// The GPU's reduced report, laid out as `Report` in shaders/passes/watchdog.wgsl.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct WatchdogReport {
