@@ -12,16 +12,16 @@
 //!   potential and compression energy fall.
 //!
 //! With dummy walls, measured as a user would over every particle between 15% and 85% of the
-//! depth (no wall band left out): the slope averaged over the frames within 5% of rho0 g
-//! (measured: 1.03; the lattice's discrete gradient with a kernel of two spacings is 5% short),
+//! depth (no wall band left out): the slope averaged over the frames within 2% of rho0 g
+//! (with the scene's lattice-normalised gradient; with the kernel's own, whose lattice sum falls
+//! 5% short at two spacings, the slope was 2-5% steep at every spacing),
 //! every frame's density within 1% of its median, the 99th percentile speed under
 //! 0.02 sqrt(g H), and not one guard event.
 //!
 //! The same tank with DFSPH and a compliant constraint of the same c
 //! (scenes/hydrostatic_tank_dfsph_compliant.toml: lattice walls, which DFSPH needs, the kernel
 //! gradient correction and a density tolerance of 0.001%) is held to the same bounds. Measured
-//! on lavapipe: slope 1.018 rho0 g, interior within 0.80% (docs/validation.md, "DFSPH"; with a
-//! tolerance of 0.01% the slope was 1.035 and zero-pressure pockets 1.4% under rho0 stayed).
+//! on lavapipe: docs/validation.md, "DFSPH".
 
 mod common;
 
@@ -123,8 +123,8 @@ fn settle_to_the_hydrostatic_state(path: &str) {
             measured.iter().map(|s| s.band.slope_ratio).sum::<f64>() / measured.len() as f64;
         println!("15-85% depth band, mean slope over the last quarter second: {band_slope:.4}");
         assert!(
-            (band_slope - 1.0).abs() < 0.05,
-            "depth-band slope {band_slope:.4} x rho0 g (bound: within 5%)"
+            (band_slope - 1.0).abs() < 0.02,
+            "depth-band slope {band_slope:.4} x rho0 g (bound: within 2%)"
         );
         for s in &measured {
             assert!(s.band.count > 1000, "band too small: {}", s.band);

@@ -2,7 +2,8 @@
 // chosen by KERNEL (composed in front): 0, Müller et al. 2003, the paper's: W_poly6 (eq. 9) for
 // the density and the spiky kernel's gradient (eq. 10, with Müller's 1/h^6 normalisation) for
 // the pressure and the other pair forces; 1, Wendland C2 for the density and every gradient.
-// Coefficients in params: density_kernel_coef, gradient_kernel_coef.
+// Coefficients in params: density_kernel_coef, gradient_kernel_coef (the force gradient's, with
+// `[particles] gradient = "lattice"` times the lattice factor, src/sim/calibration.rs).
 
 // W of the density kernel, from a squared distance.
 fn kernel_w(r2: f32) -> f32 {
@@ -38,8 +39,10 @@ fn density_kernel_slope(r2: f32) -> f32 {
 // (scale first), so its sums round as they did.
 fn scaled_density_kernel_slope(scale: f32, r2: f32) -> f32 {
     if (KERNEL == 1u) {
+        // The density kernel's own derivative (20 C / h^2 (1 - q)^3), not the force gradient,
+        // which `[particles] gradient = "lattice"` rescales.
         let d = 1.0 - sqrt(r2) / params.h;
-        return scale * params.gradient_kernel_coef * d * d * d;
+        return scale * 20.0 * params.density_kernel_coef / params.h2 * d * d * d;
     }
     let d = params.h2 - r2;
     return scale * 6.0 * params.density_kernel_coef * d * d;

@@ -484,9 +484,13 @@ impl ReferenceSolver {
         self.spec.kernel.w(r2, self.h())
     }
 
-    /// |grad W| of the scene's force kernel at 0 < r < h (kernels.wgsl `kernel_gradient`).
+    /// |grad W| of the scene's force kernel at 0 < r < h (kernels.wgsl `kernel_gradient`), with
+    /// the scene's gradient normalisation (the GPU's coefficient over the kernel's own: exactly
+    /// one unless `[particles] gradient = "lattice"`).
     pub fn kernel_gradient(&self, r: f64) -> f64 {
-        self.spec.kernel.gradient(r, self.h())
+        let own = self.spec.kernel.gradient_coef(self.h()) as f32;
+        let scale = self.params.gradient_kernel_coef as f64 / own as f64;
+        self.spec.kernel.gradient(r, self.h()) * scale
     }
 
     /// The paper's pseudo wall particle: one particle's density per wall within h, scaled.

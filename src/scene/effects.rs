@@ -15,6 +15,20 @@ fn default_restitution() -> f32 {
     0.3
 }
 
+/// `[particles] gradient`: how the force kernel's gradient is normalised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GradientNormalisation {
+    /// The kernel's own normalisation (the continuum's).
+    #[default]
+    Kernel,
+    /// Scaled so that the discrete gradient of a linear field is exact on the rest lattice, as
+    /// the particle mass is calibrated so that the rest lattice has the rest density: with a
+    /// kernel radius of two spacings the Wendland kernel's lattice sum falls 5% short, and a
+    /// tank at rest then carries a pressure slope 5% too steep at every resolution.
+    Lattice,
+}
+
 /// `[particles] kernel`: the smoothing kernel pair of density and forces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -18,9 +18,9 @@ use crate::error::{Error, Result};
 pub use effects::{
     AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, BoundarySampling, Damping,
     DfsphParams, DummyBoundary, Effects, EquationOfStateParams, GradientCorrection,
-    GradientCorrectionParams, Gravity, ImpulseBoundary, MullerViscosity, ParticleBoundary,
-    PressureForce, PressureModel, Slip, SmoothingKernel, SurfaceTension, TaitParams, Viscosity,
-    WallPressure, XsphViscosity,
+    GradientCorrectionParams, GradientNormalisation, Gravity, ImpulseBoundary, MullerViscosity,
+    ParticleBoundary, PressureForce, PressureModel, Slip, SmoothingKernel, SurfaceTension,
+    TaitParams, Viscosity, WallPressure, XsphViscosity,
 };
 use raw::RawScene;
 use validate::Validator;
@@ -144,6 +144,8 @@ pub struct Scene {
     pub kernel_radius: f32,
     /// The smoothing kernel of density and forces.
     pub kernel: SmoothingKernel,
+    /// How the force kernel's gradient is normalised.
+    pub gradient: GradientNormalisation,
     pub fluids: Vec<FluidBlock>,
     /// Static boxes sampled with boundary particles; no fluid is created in or next to them.
     pub obstacles: Vec<Aabb>,

@@ -2,7 +2,7 @@
 
 use serde::Deserialize;
 
-use super::{AdaptiveTimeStep, Outputs, SmoothingKernel};
+use super::{AdaptiveTimeStep, GradientNormalisation, Outputs, SmoothingKernel};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -60,6 +60,9 @@ pub(super) struct RawParticles {
     /// "muller" (default) or "wendland".
     #[serde(default)]
     pub(super) kernel: SmoothingKernel,
+    /// "kernel" (default) or "lattice".
+    #[serde(default)]
+    pub(super) gradient: GradientNormalisation,
 }
 
 #[derive(Debug, Clone, Deserialize)]

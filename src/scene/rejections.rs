@@ -86,6 +86,11 @@ const CASES: &[Case] = &[
         edit: Edit::Replace("spacing = 0.02\n", "spacing = 0.02\nkernel = \"gauss\"\n"),
         needles: &["kernel", "gauss", "wendland"],
     },
+    Case {
+        name: "an unknown gradient normalisation",
+        edit: Edit::Replace("spacing = 0.02\n", "spacing = 0.02\ngradient = \"exact\"\n"),
+        needles: &["gradient", "exact", "lattice"],
+    },
 ];
 
 #[test]

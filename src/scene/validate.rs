@@ -251,6 +251,7 @@ impl Validator<'_> {
             spacing,
             kernel_radius,
             kernel: raw.particles.kernel,
+            gradient: raw.particles.gradient,
             fluids,
             obstacles,
             material,

@@ -323,7 +323,9 @@ impl SimParams {
             restitution,
             wall_density_scale,
             density_kernel_coef: scene.kernel.density_coef(h) as f32,
-            gradient_kernel_coef: scene.kernel.gradient_coef(h) as f32,
+            gradient_kernel_coef: (scene.kernel.gradient_coef(h)
+                * crate::sim::calibration::gradient_factor(scene))
+                as f32,
             visc_laplacian_coef: crate::sim::smoothing::visc_laplacian_coef(h) as f32,
             wall_margin: wall_margin(scene),
             clamp_negative_pressure: effects.pressure.clamp_negative() as u32,

@@ -82,6 +82,9 @@ pub struct Sweep {
     /// The smoothing kernels: "muller" or "wendland".
     #[serde(default)]
     pub kernel: Vec<String>,
+    /// The force gradient's normalisation: "kernel" or "lattice".
+    #[serde(default)]
+    pub gradient: Vec<String>,
     /// The DFSPH solver instead of the scene's equation of state, as [density tolerance,
     /// largest step in s] pairs: the walls (boundary particles) are sampled on the fluid
     /// lattice, artificial viscosity keeps the speed of sound it had.
@@ -101,6 +104,7 @@ pub enum Setting {
     PressureForce(String),
     WallPressure(String),
     Kernel(String),
+    Gradient(String),
     Dfsph { tolerance: f32, dt: f32 },
 }
 
@@ -117,6 +121,7 @@ impl Setting {
             Setting::PressureForce(v) => format!("force {v}"),
             Setting::WallPressure(v) => format!("walls {v}"),
             Setting::Kernel(v) => format!("kernel {v}"),
+            Setting::Gradient(v) => format!("gradient {v}"),
             Setting::Dfsph { tolerance, dt } => format!("dfsph tol {tolerance} dt {dt}"),
         }
     }
@@ -171,6 +176,17 @@ impl Setting {
                         return Err("pressure_force: DFSPH's is the symmetric form only".into())
                     }
                 }
+            }
+            Setting::Gradient(name) => {
+                scene.gradient = match name.as_str() {
+                    "kernel" => crate::scene::GradientNormalisation::Kernel,
+                    "lattice" => crate::scene::GradientNormalisation::Lattice,
+                    other => {
+                        return Err(format!(
+                            "gradient {other:?} is not one of \"kernel\", \"lattice\""
+                        ))
+                    }
+                };
             }
             Setting::Kernel(name) => {
                 scene.kernel = match name.as_str() {
@@ -291,6 +307,7 @@ fn apply_dfsph(scene: &mut Scene, tolerance: f32, dt: f32) {
         BoundaryMethod::Impulse(_) => {}
     }
     scene.kernel = crate::scene::SmoothingKernel::Muller;
+    scene.gradient = crate::scene::GradientNormalisation::Kernel;
     scene.dt = dt;
 }
 
@@ -320,6 +337,7 @@ impl Sweep {
                 .map(Setting::WallPressure),
         );
         out.extend(self.kernel.iter().cloned().map(Setting::Kernel));
+        out.extend(self.gradient.iter().cloned().map(Setting::Gradient));
         out.extend(
             self.dfsph
                 .iter()
