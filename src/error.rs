@@ -75,6 +75,9 @@ pub enum Error {
     #[error("internal error: {0} (please report it)")]
     Internal(String),
 
+    #[error("reading {path} failed: {message}")]
+    Read { path: PathBuf, message: String },
+
     #[error("writing {path} failed: {message}")]
     Write { path: PathBuf, message: String },
 }

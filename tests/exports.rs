@@ -40,10 +40,11 @@ fn read_vtu_returns_the_state_written() {
     write_vtu(&path, &particles, "test").unwrap();
     assert_eq!(read_vtu(&path).unwrap(), particles);
     std::fs::write(&path, "not xml").unwrap();
-    assert!(read_vtu(&path)
-        .unwrap_err()
-        .to_string()
-        .contains("state.vtu"));
+    let message = read_vtu(&path).unwrap_err().to_string();
+    assert!(
+        message.contains("state.vtu") && message.starts_with("reading"),
+        "{message}"
+    );
 }
 
 #[test]

@@ -97,7 +97,10 @@ fn xml_escape(s: &str) -> String {
 /// `density`, `pressure`), for `wgsph inspect` and analyses of finished runs.
 pub fn read_vtu(path: &Path) -> Result<Vec<Particle>> {
     use vtkio::model::IOBuffer;
-    let bad = |message: String| io_error(path, message);
+    let bad = |message: String| crate::error::Error::Read {
+        path: path.to_path_buf(),
+        message,
+    };
     let vtk = Vtk::import(path).map_err(|e| bad(format!("not a readable VTK file: {e}")))?;
     let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
         return Err(bad("not an UnstructuredGrid".into()));
