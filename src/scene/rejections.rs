@@ -96,6 +96,8 @@ const CASES: &[Case] = &[
 #[test]
 fn bad_scenes_are_refused_naming_the_file_the_key_and_what_is_valid() {
     let path = Path::new("scenes/bad.toml");
+    // The unedited scene loads, so each refusal is the edit's.
+    Scene::from_toml(TINY, path).unwrap();
     for case in CASES {
         let text = match case.edit {
             Edit::Replace(from, to) => {
@@ -108,8 +110,6 @@ fn bad_scenes_are_refused_naming_the_file_the_key_and_what_is_valid() {
             }
             Edit::Append(tail) => format!("{TINY}\n{tail}"),
         };
-        // The unedited scene loads, so each refusal is the edit's.
-        Scene::from_toml(TINY, path).unwrap();
         let message = match Scene::from_toml(&text, path) {
             Ok(_) => panic!("{}: accepted", case.name),
             Err(e) => e.to_string(),

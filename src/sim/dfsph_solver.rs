@@ -102,9 +102,9 @@ impl DfsphSolver {
             && self.recorded_iterations.get() != [self.settings.max_iterations; 2]
     }
 
-    /// After a trimmed frame: whether a solve ran out of its recorded iterations, in which case
-    /// every iteration is recorded for the frame's redo.
-    pub fn needs_redo(&self) -> bool {
+    /// After a trimmed frame: if a solve ran out of its recorded iterations, records every
+    /// iteration from now on and counts the redo; returns whether the frame must be redone.
+    pub fn prepare_redo_if_cut_short(&self) -> bool {
         if self.last_frame.borrow().cut_short == 0 {
             return false;
         }

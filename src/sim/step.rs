@@ -7,7 +7,7 @@ use std::rc::Rc;
 use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
 use crate::sim::data::SimData;
-use crate::sim::dfsph::{DfsphCheck, Solve};
+use crate::sim::dfsph::Solve;
 use crate::sim::dfsph_solver::DfsphSolver;
 use crate::sim::params::SimParams;
 use crate::sim::passes::{
@@ -140,16 +140,18 @@ impl Step {
 
     /// One step with `DfsphCheck::Readback`: each solve submitted `every` iterations at a
     /// time, its state read back before recording more.
-    pub fn run_with_readback(&self, ctx: &GpuContext, data: &SimData, params: &SimParams) {
+    pub fn run_with_readback(
+        &self,
+        ctx: &GpuContext,
+        data: &SimData,
+        params: &SimParams,
+        every: u32,
+    ) {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         for (_, pass) in &self.passes {
             match pass {
                 BuiltPass::Solve(solver, solve) => {
-                    let DfsphCheck::Readback { every } = solver.check_mode else {
-                        record_pass(pass, &mut encoder, data, params);
-                        continue;
-                    };
-                    solver.run_with_readback(ctx, &mut encoder, *solve, every);
+                    solver.run_with_readback(ctx, &mut encoder, *solve, every)
                 }
                 other => record_pass(other, &mut encoder, data, params),
             }

@@ -29,7 +29,7 @@ impl Simulation {
             self.checkpoint(ctx);
         }
         let mut stats = self.advance_frame(ctx, time)?;
-        if trimmed && solver.needs_redo() {
+        if trimmed && solver.prepare_redo_if_cut_short() {
             // Some solve needed more than was recorded: the same frame again, all recorded.
             self.restore_checkpoint(ctx);
             stats = self.advance_frame(ctx, time)?;
@@ -205,9 +205,10 @@ impl Simulation {
 
     fn run_steps(&mut self, ctx: &GpuContext, steps: u32) {
         self.update_damping(ctx);
-        if let Some(DfsphCheck::Readback { .. }) = self.dfsph.as_ref().map(|d| d.check_mode) {
+        if let Some(DfsphCheck::Readback { every }) = self.dfsph.as_ref().map(|d| d.check_mode) {
             for _ in 0..steps {
-                self.step.run_with_readback(ctx, &self.data, &self.params);
+                self.step
+                    .run_with_readback(ctx, &self.data, &self.params, every);
             }
             self.steps_done += steps as u64;
             return;
