@@ -518,11 +518,6 @@ pub fn write_sizes_plot(
     results: &[SizeResult],
 ) -> Result<std::path::PathBuf> {
     use plotters::prelude::*;
-    crate::study::plot::register_font();
-    let fail = |e: &dyn std::fmt::Display| crate::error::Error::Write {
-        path: path.to_path_buf(),
-        message: format!("plotting failed: {e}"),
-    };
     let xy: Vec<(f64, f64)> = results
         .iter()
         .map(|r| (r.particles as f64, r.ms_per_step()))
@@ -541,11 +536,8 @@ pub fn write_sizes_plot(
     let x_max = xy.iter().map(|p| p.0).fold(1.0, f64::max) * 1.1;
     let y_max = xy.iter().map(|p| p.1).fold(1e-3, f64::max) * 1.2;
     let (width, height) = (960u32, 640u32);
-    let mut rgb = vec![0u8; (width * height * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(&e))?;
-        let mut chart = ChartBuilder::on(&root)
+    crate::study::plot::write_canvas(path, width, height, |root| {
+        let mut chart = ChartBuilder::on(root)
             .caption(
                 format!("dam break: time per step against particles ({adapter})"),
                 ("sans-serif", 18),
@@ -553,50 +545,43 @@ pub fn write_sizes_plot(
             .margin(16)
             .x_label_area_size(44)
             .y_label_area_size(70)
-            .build_cartesian_2d(0.0..x_max, 0.0..y_max)
-            .map_err(|e| fail(&e))?;
+            .build_cartesian_2d(0.0..x_max, 0.0..y_max)?;
         chart
             .configure_mesh()
             .x_desc("particles")
             .y_desc("ms per step")
             .x_label_formatter(&|v| format!("{v:.0}"))
             .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(|e| fail(&e))?;
+            .draw()?;
         chart
             .draw_series(LineSeries::new(
                 [(0.0, intercept), (x_max, intercept + slope * x_max)],
                 ShapeStyle::from(&RGBColor(230, 130, 30)).stroke_width(2),
-            ))
-            .map_err(|e| fail(&e))?
+            ))?
             .label(format!(
                 "least squares: {:.2} ns per particle {:+.2} ms",
                 slope * 1e6,
                 intercept
             ))
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RGBColor(230, 130, 30)));
-        chart
-            .draw_series(results.iter().map(|r| {
-                EmptyElement::at((r.particles as f64, r.ms_per_step()))
-                    + Circle::new((0, 0), 5, RGBColor(30, 90, 200).filled())
-                    + Text::new(
-                        format!("{:.2e} p-steps/s", r.particle_steps_per_second()),
-                        (8, -14),
-                        ("sans-serif", 13),
-                    )
-            }))
-            .map_err(|e| fail(&e))?;
+        chart.draw_series(results.iter().map(|r| {
+            EmptyElement::at((r.particles as f64, r.ms_per_step()))
+                + Circle::new((0, 0), 5, RGBColor(30, 90, 200).filled())
+                + Text::new(
+                    format!("{:.2e} p-steps/s", r.particle_steps_per_second()),
+                    (8, -14),
+                    ("sans-serif", 13),
+                )
+        }))?;
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)
             .border_style(BLACK)
             .background_style(WHITE.mix(0.8))
             .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(|e| fail(&e))?;
-        root.present().map_err(|e| fail(&e))?;
-    }
-    crate::export::png::write_rgb_png(path, &rgb, width, height)
+            .draw()?;
+        Ok(())
+    })
 }
 
 /// The neighbour-search variants `wgsph bench` times: the default grid, and on request the grid

@@ -23,6 +23,31 @@ pub(crate) fn register_font() {
     });
 }
 
+/// What a plot's drawing returns: plotters' errors, boxed.
+pub(crate) type DrawResult = std::result::Result<(), Box<dyn std::error::Error>>;
+
+/// Draws on a white `width` x `height` canvas with the bundled font and writes it to `path` as
+/// PNG: the set-up every plot shares.
+pub(crate) fn write_canvas(
+    path: &Path,
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> DrawResult,
+) -> Result<PathBuf> {
+    register_font();
+    let mut rgb = vec![0u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
+        let drawn = root
+            .fill(&WHITE)
+            .map_err(Box::<dyn std::error::Error>::from)
+            .and_then(|()| draw(&root))
+            .and_then(|()| root.present().map_err(Into::into));
+        drawn.map_err(|e| plot_error(path, e))?;
+    }
+    crate::export::png::write_rgb_png(path, &rgb, width, height)
+}
+
 const WIDTH: u32 = 960;
 const HEIGHT: u32 = 640;
 
@@ -54,7 +79,6 @@ pub fn write_plot(
     case: &str,
     index: usize,
 ) -> Result<PathBuf> {
-    register_font();
     let runs: Vec<&Point> = points.iter().filter(|p| p.case == case).collect();
     let value = |p: &Point| p.errors.get(index).map(|(_, e)| *e).unwrap_or(f64::NAN);
     let stable: Vec<&Point> = runs
@@ -70,17 +94,13 @@ pub fn write_plot(
     let (t_lo, t_hi) = log_range(runs.iter().map(|p| p.wall_seconds.max(1e-3)), 2.0);
     let (e_lo, e_hi) = log_range(stable.iter().map(|p| value(p)), 2.0);
 
-    let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
-        let mut chart = ChartBuilder::on(&root)
+    write_canvas(path, WIDTH, HEIGHT, |root| {
+        let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 18))
             .margin(16)
             .x_label_area_size(44)
             .y_label_area_size(76)
-            .build_cartesian_2d((t_lo..t_hi).log_scale(), (e_lo..e_hi).log_scale())
-            .map_err(|e| plot_error(path, e))?;
+            .build_cartesian_2d((t_lo..t_hi).log_scale(), (e_lo..e_hi).log_scale())?;
         chart
             .configure_mesh()
             .x_desc("wall time (s)")
@@ -88,56 +108,48 @@ pub fn write_plot(
             .x_label_formatter(&|v| format!("{v:.3}"))
             .y_label_formatter(&|v| format!("{v:.1e}"))
             .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(|e| plot_error(path, e))?;
+            .draw()?;
         let front = pareto_front(points, case, index);
         chart
             .draw_series(LineSeries::new(
                 front.iter().map(|p| (p.wall_seconds.max(1e-3), value(p))),
                 ShapeStyle::from(&RGBColor(230, 130, 30)).stroke_width(3),
-            ))
-            .map_err(|e| plot_error(path, e))?
+            ))?
             .label("Pareto front")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RGBColor(230, 130, 30)));
-        chart
-            .draw_series(stable.iter().map(|p| {
-                let on_front = front.iter().any(|q| std::ptr::eq(*q, *p));
-                let colour = if on_front {
-                    RGBColor(200, 90, 0)
-                } else {
-                    RGBColor(30, 90, 200)
-                };
-                EmptyElement::at((p.wall_seconds.max(1e-3), value(p)))
-                    + Circle::new((0, 0), 5, colour.filled())
-                    + Text::new(p.setting.label(), (8, -6), ("sans-serif", 13))
-            }))
-            .map_err(|e| plot_error(path, e))?;
+        chart.draw_series(stable.iter().map(|p| {
+            let on_front = front.iter().any(|q| std::ptr::eq(*q, *p));
+            let colour = if on_front {
+                RGBColor(200, 90, 0)
+            } else {
+                RGBColor(30, 90, 200)
+            };
+            EmptyElement::at((p.wall_seconds.max(1e-3), value(p)))
+                + Circle::new((0, 0), 5, colour.filled())
+                + Text::new(p.setting.label(), (8, -6), ("sans-serif", 13))
+        }))?;
         let unstable: Vec<&Point> = runs
             .iter()
             .copied()
             .filter(|p| p.unstable.is_some())
             .collect();
-        chart
-            .draw_series(unstable.iter().map(|p| {
-                EmptyElement::at((p.wall_seconds.max(1e-3), e_hi / 1.2))
-                    + Cross::new((0, 0), 6, RGBColor(210, 30, 30).stroke_width(2))
-                    + Text::new(
-                        format!("{} (unstable)", p.setting.label()),
-                        (8, -6),
-                        ("sans-serif", 13),
-                    )
-            }))
-            .map_err(|e| plot_error(path, e))?;
+        chart.draw_series(unstable.iter().map(|p| {
+            EmptyElement::at((p.wall_seconds.max(1e-3), e_hi / 1.2))
+                + Cross::new((0, 0), 6, RGBColor(210, 30, 30).stroke_width(2))
+                + Text::new(
+                    format!("{} (unstable)", p.setting.label()),
+                    (8, -6),
+                    ("sans-serif", 13),
+                )
+        }))?;
         chart
             .configure_series_labels()
             .border_style(BLACK)
             .background_style(WHITE.mix(0.8))
             .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(|e| plot_error(path, e))?;
-        root.present().map_err(|e| plot_error(path, e))?;
-    }
-    crate::export::png::write_rgb_png(path, &rgb, WIDTH, HEIGHT)
+            .draw()?;
+        Ok(())
+    })
 }
 
 /// Draws error `index` of `runs` (one case's spacing sweep) against the particle spacing,
@@ -148,7 +160,6 @@ pub fn write_convergence_plot(
     runs: &[&Point],
     index: usize,
 ) -> Result<PathBuf> {
-    register_font();
     let value = |p: &Point| p.errors.get(index).map(|(_, e)| *e).unwrap_or(f64::NAN);
     let stable: Vec<&Point> = runs
         .iter()
@@ -162,17 +173,13 @@ pub fn write_convergence_plot(
         .unwrap_or("error");
     let (s_lo, s_hi) = log_range(runs.iter().map(|p| p.spacing as f64), 1.6);
     let (e_lo, e_hi) = log_range(stable.iter().map(|p| value(p)), 1.6);
-    let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
-        let mut chart = ChartBuilder::on(&root)
+    write_canvas(path, WIDTH, HEIGHT, |root| {
+        let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 18))
             .margin(16)
             .x_label_area_size(44)
             .y_label_area_size(76)
-            .build_cartesian_2d((s_lo..s_hi).log_scale(), (e_lo..e_hi).log_scale())
-            .map_err(|e| plot_error(path, e))?;
+            .build_cartesian_2d((s_lo..s_hi).log_scale(), (e_lo..e_hi).log_scale())?;
         chart
             .configure_mesh()
             .x_desc("particle spacing (m)")
@@ -180,36 +187,30 @@ pub fn write_convergence_plot(
             .x_label_formatter(&|v| format!("{v:.4}"))
             .y_label_formatter(&|v| format!("{v:.1e}"))
             .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(|e| plot_error(path, e))?;
+            .draw()?;
         let colour = RGBColor(30, 90, 200);
         chart
             .draw_series(LineSeries::new(
                 stable.iter().map(|p| (p.spacing as f64, value(p))),
                 ShapeStyle::from(&colour).stroke_width(2),
-            ))
-            .map_err(|e| plot_error(path, e))?
+            ))?
             .label("measured error")
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour));
-        chart
-            .draw_series(stable.iter().map(|p| {
-                EmptyElement::at((p.spacing as f64, value(p)))
-                    + Circle::new((0, 0), 5, colour.filled())
-                    + Text::new(
-                        format!("{} particles, {:.1} s", p.particles, p.wall_seconds),
-                        (8, -6),
-                        ("sans-serif", 13),
-                    )
-            }))
-            .map_err(|e| plot_error(path, e))?;
+        chart.draw_series(stable.iter().map(|p| {
+            EmptyElement::at((p.spacing as f64, value(p)))
+                + Circle::new((0, 0), 5, colour.filled())
+                + Text::new(
+                    format!("{} particles, {:.1} s", p.particles, p.wall_seconds),
+                    (8, -6),
+                    ("sans-serif", 13),
+                )
+        }))?;
         chart
             .configure_series_labels()
             .border_style(BLACK)
             .background_style(WHITE.mix(0.8))
             .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(|e| plot_error(path, e))?;
-        root.present().map_err(|e| plot_error(path, e))?;
-    }
-    crate::export::png::write_rgb_png(path, &rgb, WIDTH, HEIGHT)
+            .draw()?;
+        Ok(())
+    })
 }

@@ -209,11 +209,6 @@ impl SurgeComparison {
         use plotters::prelude::*;
         const WIDTH: u32 = 800;
         const HEIGHT: u32 = 560;
-        crate::study::plot::register_font();
-        let failed = |e: &dyn std::fmt::Display| Error::Write {
-            path: path.to_path_buf(),
-            message: format!("plotting failed: {e}"),
-        };
         let t_max = self
             .samples
             .iter()
@@ -227,11 +222,8 @@ impl SurgeComparison {
             .chain(self.points.iter().map(|p| p.1))
             .fold(1.0, f64::max)
             * 1.05;
-        let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| failed(&e))?;
-            let mut chart = ChartBuilder::on(&root)
+        crate::study::plot::write_canvas(path, WIDTH, HEIGHT, |root| {
+            let mut chart = ChartBuilder::on(root)
                 .caption(
                     format!(
                         "Dam break against Martin & Moyce (1952), {} particles: RMS front error {:.1}%",
@@ -244,30 +236,27 @@ impl SurgeComparison {
                 .x_label_area_size(44)
                 .y_label_area_size(56)
                 .build_cartesian_2d(0.0..t_max, 0.0..z_max)
-                .map_err(|e| failed(&e))?;
+                ?;
             chart
                 .configure_mesh()
                 .x_desc("T = t sqrt(2g/a) (dimensionless time)")
                 .y_desc("distance / a (dimensionless)")
                 .label_style(("sans-serif", 14))
-                .draw()
-                .map_err(|e| failed(&e))?;
+                .draw()?;
             let blue = RGBColor(30, 90, 200);
             let orange = RGBColor(230, 130, 30);
             chart
                 .draw_series(LineSeries::new(
                     self.samples.iter().map(|s| (s.big_t, s.front)),
                     blue.stroke_width(2),
-                ))
-                .map_err(|e| failed(&e))?
+                ))?
                 .label("simulated surge front Z")
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], blue));
             chart
                 .draw_series(LineSeries::new(
                     self.samples.iter().map(|s| (s.big_t, s.column)),
                     orange.stroke_width(2),
-                ))
-                .map_err(|e| failed(&e))?
+                ))?
                 .label("simulated residual column H at the back wall")
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], orange));
             chart
@@ -275,8 +264,7 @@ impl SurgeComparison {
                     self.points
                         .iter()
                         .map(|&(t, z, _)| Circle::new((t, z), 4, BLACK.filled())),
-                )
-                .map_err(|e| failed(&e))?
+                )?
                 .label("measured surge front Z (Martin & Moyce)")
                 .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
             chart
@@ -285,10 +273,8 @@ impl SurgeComparison {
                 .border_style(BLACK)
                 .background_style(WHITE.mix(0.8))
                 .label_font(("sans-serif", 13))
-                .draw()
-                .map_err(|e| failed(&e))?;
-            root.present().map_err(|e| failed(&e))?;
-        }
-        crate::export::png::write_rgb_png(path, &rgb, WIDTH, HEIGHT)
+                .draw()?;
+            Ok(())
+        })
     }
 }
