@@ -97,39 +97,63 @@ fn depth_in_box(b: &Aabb, p: DVec3) -> f64 {
         .min_element()
 }
 
-/// The fluid lattice (sites at domain.min + (i + 1/2) spacing) continued through the walls:
-/// every site outside the domain within one kernel radius of it, and every site inside an
-/// obstacle within one kernel radius of its surface. Along a periodic axis the sites stay
-/// inside the domain (the lattice continues across the seam).
-fn lattice_positions(scene: &Scene) -> Vec<DVec3> {
+/// Wall particle sites, each with its volume relative to a fluid particle's (spacing cubed).
+///
+/// Each wall's layers lie at half a spacing, one and a half, ... beyond its own face, so the
+/// fluid meets every face as it meets a lattice-aligned one, whatever the box's size: the
+/// domain walls continue the fluid lattice along each face and step outward from the face
+/// (min - (k + 1/2) s, max + (k + 1/2) s), to one kernel radius; an obstacle box is filled with
+/// a lattice of its own, its spacing along each axis stretched so a whole number of layers
+/// spans the box (a site's volume grows with it), to one kernel radius deep. Along a periodic
+/// axis the sites stay inside the domain (the lattice continues across the seam).
+fn lattice_positions(scene: &Scene) -> Vec<(DVec3, f64)> {
     let s = scene.spacing as f64;
     let h = scene.kernel_radius as f64;
-    let origin = scene.domain.min.as_dvec3();
-    let size = scene.domain.size().as_dvec3();
-    let range = |axis: usize| -> (i64, i64) {
-        if scene.periodic[axis] {
-            (0, (size[axis] / s).round() as i64 - 1)
-        } else {
-            (
-                ((-h / s) - 1.0).floor() as i64,
-                ((size[axis] + h) / s).ceil() as i64,
-            )
+    let (min, max) = (scene.domain.min.as_dvec3(), scene.domain.max.as_dvec3());
+    let layers = (h / s).ceil() as i64 + 1;
+    let coords = |axis: usize| -> Vec<f64> {
+        let mut c = Vec::new();
+        if !scene.periodic[axis] {
+            c.extend((0..layers).rev().map(|k| min[axis] - (k as f64 + 0.5) * s));
         }
+        let inside = if scene.periodic[axis] {
+            (scene.domain.size()[axis] as f64 / s).round() as i64
+        } else {
+            // Every lattice site short of the far face, so the walls along it have no gap.
+            ((max[axis] - min[axis]) / s - 0.5 - 1e-9).floor() as i64 + 1
+        };
+        c.extend((0..inside).map(|i| min[axis] + (i as f64 + 0.5) * s));
+        if !scene.periodic[axis] {
+            c.extend((0..layers).map(|k| max[axis] + (k as f64 + 0.5) * s));
+        }
+        c
     };
-    let (x, y, z) = (range(0), range(1), range(2));
+    let (xs, ys, zs) = (coords(0), coords(1), coords(2));
     let mut out = Vec::new();
-    for k in z.0..=z.1 {
-        for j in y.0..=y.1 {
-            for i in x.0..=x.1 {
-                let p = origin + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * s;
+    for &z in &zs {
+        for &y in &ys {
+            for &x in &xs {
+                let p = DVec3::new(x, y, z);
                 let d = distance_to_box(&scene.domain, p, scene.periodic);
-                let in_wall = d > 0.0 && d < h;
-                let in_obstacle = scene.obstacles.iter().any(|b| {
-                    let depth = depth_in_box(b, p);
-                    depth > 0.0 && depth < h
-                });
-                if in_wall || in_obstacle {
-                    out.push(p);
+                if d > 0.0 && d < h {
+                    out.push((p, 1.0));
+                }
+            }
+        }
+    }
+    for obstacle in &scene.obstacles {
+        let (lo, size) = (obstacle.min.as_dvec3(), obstacle.size().as_dvec3());
+        let counts = (size / s).round().max(DVec3::ONE);
+        let step = size / counts;
+        let volume = step.x * step.y * step.z / (s * s * s);
+        for k in 0..counts.z as i64 {
+            for j in 0..counts.y as i64 {
+                for i in 0..counts.x as i64 {
+                    let p = lo + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * step;
+                    let depth = depth_in_box(obstacle, p);
+                    if depth > 0.0 && depth < h {
+                        out.push((p, volume));
+                    }
                 }
             }
         }
@@ -204,8 +228,9 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
     if params.sampling == BoundarySampling::Lattice {
         let scale = params.volume_scale.unwrap_or(1.0) as f64;
         let mass = crate::sim::calibration::lattice_calibrated_mass(scene) as f64;
-        let positions = lattice_positions(scene);
-        let psi = vec![scale * mass; positions.len()];
+        let (positions, volumes): (Vec<DVec3>, Vec<f64>) =
+            lattice_positions(scene).into_iter().unzip();
+        let psi: Vec<f64> = volumes.iter().map(|v| scale * mass * v).collect();
         let mut samples = sorted_samples(scene, grid, &positions, &psi, scale as f32);
         if matches!(scene.effects.boundary, BoundaryMethod::DummyParticles(_)) {
             samples.rest_fluid_density = rest_fluid_density(scene, mass, &samples.samples);
