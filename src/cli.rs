@@ -73,6 +73,10 @@ pub struct RunArgs {
     /// without simulating.
     #[arg(long)]
     pub plan: bool,
+    /// Go on from the restart file in the output folder (restart.bin) of an interrupted run,
+    /// with the same scene, options and build.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 #[derive(Debug, Args)]
@@ -192,7 +196,12 @@ pub fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            match e.downcast_ref::<crate::error::Error>() {
+                Some(crate::error::Error::Interrupted { signal, .. }) => {
+                    ExitCode::from(crate::run::interrupt::exit_status(signal))
+                }
+                _ => ExitCode::FAILURE,
+            }
         }
     }
 }

@@ -80,6 +80,22 @@ pub enum Error {
 
     #[error("writing {path} failed: {message}")]
     Write { path: PathBuf, message: String },
+
+    /// A restart file that cannot be resumed from: missing, damaged, or another run's.
+    #[error("restart file {path}: {problem}")]
+    Restart { path: PathBuf, problem: String },
+
+    /// SIGINT or SIGTERM: the run stopped after a whole frame, its restart file written.
+    #[error(
+        "interrupted by {signal} after frame {frame}; the restart file {} holds it. Resume with: {resume}",
+        restart.display()
+    )]
+    Interrupted {
+        signal: &'static str,
+        frame: u32,
+        restart: PathBuf,
+        resume: String,
+    },
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -20,8 +20,11 @@ fn options(dir: &std::path::Path) -> RunOptions {
             vtk: true,
             ply: false,
             surface: false,
+            restart_interval: 1,
         },
         show_progress: false,
+        resume: false,
+        resume_command: String::new(),
     }
 }
 

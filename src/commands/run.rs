@@ -17,6 +17,13 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let mut options = RunOptions::for_scene(&scene);
     options.outputs = choose_outputs(scene.outputs, &args)?;
     options.show_progress = !args.quiet;
+    options.resume = args.resume;
+    let mut command: Vec<String> = std::env::args().collect();
+    if !args.resume {
+        command.push("--resume".into());
+    }
+    command[0] = "wgsph".into();
+    options.resume_command = command.join(" ");
     if let Some(out) = args.out {
         options.out_dir = out;
     }
@@ -30,6 +37,7 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let ctx = GpuContext::new()?;
+    crate::run::interrupt::install();
     eprintln!("{plan}");
     eprintln!(
         "wgsph: {} on {}: {} frames, {} steps of {} s",
@@ -77,6 +85,7 @@ pub fn choose_outputs(scene: Outputs, args: &RunArgs) -> anyhow::Result<Outputs>
             vtk: false,
             ply: false,
             surface: false,
+            restart_interval: scene.restart_interval,
         };
         for item in list {
             match item.trim() {

@@ -4,6 +4,31 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 
+/// Temporary files being written, each with whether a restart needs it kept.
+static UNFINISHED: std::sync::Mutex<Vec<(PathBuf, bool)>> = std::sync::Mutex::new(Vec::new());
+
+fn track(temp: &Path, keep: bool) {
+    let mut open = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
+    open.retain(|(p, _)| p != temp);
+    open.push((temp.to_path_buf(), keep));
+}
+
+fn untrack(temp: &Path) {
+    let mut open = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
+    open.retain(|(p, _)| p != temp);
+}
+
+/// Removes every temporary file still being written, except those a restart file needs: for
+/// a process about to stop at once, so that only complete files remain.
+pub fn remove_unfinished_files() {
+    let open = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
+    for (temp, keep) in open.iter() {
+        if !keep {
+            let _ = std::fs::remove_file(temp);
+        }
+    }
+}
+
 /// A file being written under a temporary name beside its final path; `commit` renames it into
 /// place, and dropping it uncommitted removes the temporary file.
 pub struct AtomicFile {
@@ -11,6 +36,8 @@ pub struct AtomicFile {
     path: PathBuf,
     writer: Option<BufWriter<File>>,
     committed: bool,
+    /// A file a restart may continue (the GIF): dropped uncommitted, its temporary file stays.
+    keep_partial: bool,
 }
 
 fn temp_path(path: &Path) -> PathBuf {
@@ -32,12 +59,57 @@ impl AtomicFile {
     pub fn create(path: &Path) -> Result<Self> {
         let temp = temp_path(path);
         let file = File::create(&temp).map_err(|e| write_error(path, e))?;
+        track(&temp, false);
         Ok(Self {
             temp,
             path: path.to_path_buf(),
             writer: Some(BufWriter::new(file)),
             committed: false,
+            keep_partial: false,
         })
+    }
+
+    /// Reopens the temporary file of an interrupted run's `path`, cut back to its first `len`
+    /// bytes (what a restart file recorded), to go on writing at its end; it is kept if
+    /// dropped uncommitted.
+    pub fn resume(path: &Path, len: u64) -> Result<Self> {
+        use std::io::{Seek, SeekFrom};
+        let temp = temp_path(path);
+        let missing = |found: String| {
+            Error::Write {
+            path: path.to_path_buf(),
+            message: format!(
+                "cannot resume it: its partial file {} {found} (the restart file needs {len} bytes of it); run without --resume, or without this output",
+                temp.display()
+            ),
+        }
+        };
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(&temp)
+            .map_err(|e| missing(format!("cannot be opened ({e})")))?;
+        let have = file.metadata().map_err(|e| write_error(path, e))?.len();
+        if have < len {
+            return Err(missing(format!("has only {have} bytes")));
+        }
+        file.set_len(len).map_err(|e| write_error(path, e))?;
+        file.seek(SeekFrom::End(0))
+            .map_err(|e| write_error(path, e))?;
+        track(&temp, true);
+        Ok(Self {
+            temp,
+            path: path.to_path_buf(),
+            writer: Some(BufWriter::new(file)),
+            committed: false,
+            keep_partial: true,
+        })
+    }
+
+    /// Keeps the temporary file when dropped uncommitted, for a restart to continue.
+    pub fn keep_partial(&mut self) {
+        self.keep_partial = true;
+        track(&self.temp, true);
     }
 
     pub fn writer(&mut self) -> &mut BufWriter<File> {
@@ -66,15 +138,19 @@ impl AtomicFile {
         file.sync_all().map_err(|e| write_error(&self.path, e))?;
         std::fs::rename(&self.temp, &self.path).map_err(|e| write_error(&self.path, e))?;
         self.committed = true;
+        untrack(&self.temp);
         Ok(self.path.clone())
     }
 }
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
-        if !self.committed {
+        if !self.committed && !self.keep_partial {
             self.writer.take();
             let _ = std::fs::remove_file(&self.temp);
+        }
+        if !self.committed {
+            untrack(&self.temp);
         }
     }
 }

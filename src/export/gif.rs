@@ -1,12 +1,36 @@
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::Result;
 use crate::export::atomic::io_error;
 use crate::export::AtomicFile;
 
+/// The GIF's stream: the file, and a count of bytes still to drop. A resumed GIF's encoder
+/// writes its header again; the file has it already.
+struct GifStream {
+    file: BufWriter<File>,
+    skip: u64,
+}
+
+impl Write for GifStream {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.skip > 0 {
+            let dropped = (self.skip as usize).min(buf.len());
+            self.skip -= dropped as u64;
+            return Ok(dropped);
+        }
+        self.file.write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
 /// A looping GIF written frame by frame; it appears under its name only when finished.
 pub struct GifWriter {
-    encoder: gif::Encoder<std::io::BufWriter<std::fs::File>>,
+    encoder: gif::Encoder<GifStream>,
     file_path: PathBuf,
     file: Option<AtomicFile>,
     width: u16,
@@ -14,22 +38,58 @@ pub struct GifWriter {
     delay_centiseconds: u16,
 }
 
+fn dimensions(path: &Path, width: u32, height: u32) -> Result<(u16, u16)> {
+    Ok((
+        u16::try_from(width).map_err(|_| io_error(path, "GIF images are at most 65535 wide"))?,
+        u16::try_from(height).map_err(|_| io_error(path, "GIF images are at most 65535 high"))?,
+    ))
+}
+
+/// An encoder on `stream` with the header written (a looping animation, no global palette).
+fn encoder<W: Write>(path: &Path, stream: W, w: u16, h: u16) -> Result<gif::Encoder<W>> {
+    let mut encoder = gif::Encoder::new(stream, w, h, &[]).map_err(|e| io_error(path, e))?;
+    encoder
+        .set_repeat(gif::Repeat::Infinite)
+        .map_err(|e| io_error(path, e))?;
+    Ok(encoder)
+}
+
 impl GifWriter {
     pub fn create(path: &Path, width: u32, height: u32, frame_rate: f32) -> Result<Self> {
-        let (w, h) = (
-            u16::try_from(width)
-                .map_err(|_| io_error(path, "GIF images are at most 65535 wide"))?,
-            u16::try_from(height)
-                .map_err(|_| io_error(path, "GIF images are at most 65535 high"))?,
-        );
-        let mut atomic = AtomicFile::create(path)?;
-        let stream = atomic.take_writer();
-        let mut encoder = gif::Encoder::new(stream, w, h, &[]).map_err(|e| io_error(path, e))?;
-        encoder
-            .set_repeat(gif::Repeat::Infinite)
-            .map_err(|e| io_error(path, e))?;
+        let atomic = AtomicFile::create(path)?;
+        Self::on(path, atomic, width, height, frame_rate, 0)
+    }
+
+    /// Goes on with an interrupted run's GIF, cut back to the `bytes` its restart recorded.
+    pub fn resume(
+        path: &Path,
+        width: u32,
+        height: u32,
+        frame_rate: f32,
+        bytes: u64,
+    ) -> Result<Self> {
+        let (w, h) = dimensions(path, width, height)?;
+        // The encoder writes its trailer when dropped: measure the header before.
+        let header = encoder(path, Vec::new(), w, h)?.get_ref().len() as u64;
+        let atomic = AtomicFile::resume(path, bytes)?;
+        Self::on(path, atomic, width, height, frame_rate, header)
+    }
+
+    fn on(
+        path: &Path,
+        mut atomic: AtomicFile,
+        width: u32,
+        height: u32,
+        frame_rate: f32,
+        skip: u64,
+    ) -> Result<Self> {
+        let (w, h) = dimensions(path, width, height)?;
+        let stream = GifStream {
+            file: atomic.take_writer(),
+            skip,
+        };
         Ok(Self {
-            encoder,
+            encoder: encoder(path, stream, w, h)?,
             file_path: path.to_path_buf(),
             file: Some(atomic),
             width: w,
@@ -48,12 +108,28 @@ impl GifWriter {
             .map_err(|e| io_error(&self.file_path, e))
     }
 
+    /// Flushes what is written and returns the partial file's length, for a restart file; the
+    /// partial file is kept from now on should the run stop unfinished.
+    pub fn flushed_len(&mut self) -> Result<u64> {
+        if let Some(file) = self.file.as_mut() {
+            file.keep_partial();
+        }
+        let stream = self.encoder.get_mut();
+        stream.flush().map_err(|e| io_error(&self.file_path, e))?;
+        Ok(stream
+            .file
+            .get_ref()
+            .metadata()
+            .map_err(|e| io_error(&self.file_path, e))?
+            .len())
+    }
+
     pub fn finish(mut self) -> Result<PathBuf> {
         let stream = self
             .encoder
             .into_inner()
             .map_err(|e| io_error(&self.file_path, e))?;
         let file = self.file.take().expect("finish once");
-        file.commit_with(stream)
+        file.commit_with(stream.file)
     }
 }

@@ -1,13 +1,15 @@
 //! A whole run: the frame stepper under the watchdog feeding the output sinks, every output
 //! frame of a scene, then the summary and run.json.
 
+pub mod interrupt;
 mod probe_log;
+pub mod restart;
 mod sinks;
 mod stepper;
 mod summary;
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -20,11 +22,17 @@ pub use sinks::OutputSinks;
 pub use stepper::{FrameStepper, MAX_FRAME_RETRIES};
 pub use summary::RunSummary;
 
+use restart::{restart_path, Fingerprints, Restart};
+
 #[derive(Debug, Clone)]
 pub struct RunOptions {
     pub out_dir: PathBuf,
     pub outputs: Outputs,
     pub show_progress: bool,
+    /// Go on from the restart file in `out_dir` instead of starting at frame 0.
+    pub resume: bool,
+    /// The command that resumes this run, for the message an interruption prints.
+    pub resume_command: String,
 }
 
 impl RunOptions {
@@ -34,6 +42,8 @@ impl RunOptions {
             out_dir: Path::new("out").join(&scene.name),
             outputs: scene.outputs,
             show_progress: true,
+            resume: false,
+            resume_command: format!("wgsph run {} --resume", scene.source.display()),
         }
     }
 }
@@ -68,16 +78,66 @@ fn say(progress: &ProgressBar, line: String) {
     }
 }
 
-/// Runs `scene` on `ctx` and writes the chosen outputs into `options.out_dir`.
+/// The fingerprints a restart file of this run must carry: the scene, the outputs and the
+/// shaders this build composes for the scene.
+pub fn fingerprints(scene: &Scene, outputs: Outputs, sim: &crate::sim::Simulation) -> Fingerprints {
+    let mut shaders: Vec<String> =
+        crate::sim::passes::shaders::every_compute_shader(sim.plan.specialisation)
+            .into_iter()
+            .map(|(_, source)| source)
+            .collect();
+    shaders.push(crate::sim::passes::shaders::impostor().to_string());
+    shaders.push(crate::sim::passes::shaders::surface());
+    Fingerprints::new(scene, outputs, &shaders)
+}
+
+/// Runs `scene` on `ctx` and writes the chosen outputs into `options.out_dir`; with
+/// `options.resume`, goes on from the restart file there.
 pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
     let out = &options.out_dir;
+    let restart_file = restart_path(out);
     // The simulation first: a scene too large for the adapter fails before any file exists.
     let start = Instant::now();
     let mut stepper = FrameStepper::new(ctx, scene)?;
-    let mut sinks = OutputSinks::open(ctx, scene, options.outputs, out)?;
+    let expected = fingerprints(scene, options.outputs, &stepper.sim);
+    let resumed = match options.resume {
+        true => Some(Restart::read(&restart_file, expected)?),
+        false => None,
+    };
+    let mut frame_log = Vec::new();
+    let mut earlier = Duration::ZERO;
+    if let Some(restart) = &resumed {
+        stepper.resume(ctx, restart)?;
+        frame_log = restart.frame_log.clone();
+        earlier = Duration::from_secs_f64(restart.elapsed_s);
+    } else if restart_file.exists() {
+        // A fresh run: an earlier run's restart file no longer describes these outputs.
+        std::fs::remove_file(&restart_file).map_err(|e| crate::error::Error::Write {
+            path: restart_file.clone(),
+            message: format!("cannot remove the earlier run's restart file: {e}"),
+        })?;
+    }
+    let mut sinks = OutputSinks::open(
+        ctx,
+        scene,
+        options.outputs,
+        out,
+        resumed.as_ref().map(|r| &r.sinks),
+    )?;
     let frames = scene.frame_count();
     let progress = frame_progress(options.show_progress, frames);
-    let mut frame_log = Vec::new();
+    progress.set_position(stepper.next_frame() as u64);
+    if let Some(restart) = &resumed {
+        say(
+            &progress,
+            format!(
+                "resuming after frame {} of {frames} from {}",
+                restart.frame,
+                restart_file.display()
+            ),
+        );
+    }
+    let interval = options.outputs.restart_interval;
     loop {
         let (frame, stats) = match stepper.advance(ctx, scene) {
             Ok(Some(next)) => next,
@@ -117,6 +177,34 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         sinks.write_frame(ctx, sim, frame)?;
         progress.set_message(format!("t = {:.3} s", sim.simulated_time()));
         progress.inc(1);
+        let signal = interrupt::requested();
+        let last = frame + 1 == frames;
+        if signal.is_some() || (interval > 0 && (frame + 1) % interval == 0 && !last) {
+            Restart {
+                fingerprints: expected,
+                frame,
+                elapsed_s: (earlier + start.elapsed()).as_secs_f64(),
+                retries: stepper.retries,
+                guard_events: stepper.guard_events,
+                frame_log: frame_log.clone(),
+                probe_rows: stepper
+                    .probe_log
+                    .as_ref()
+                    .map_or_else(Vec::new, |log| log.rows.clone()),
+                sinks: sinks.state()?,
+                sim: stepper.sim.snapshot(ctx)?,
+            }
+            .write(&restart_file)?;
+        }
+        if let Some(signal) = signal {
+            progress.finish_and_clear();
+            return Err(crate::error::Error::Interrupted {
+                signal,
+                frame,
+                restart: restart_file,
+                resume: options.resume_command.clone(),
+            });
+        }
     }
     ctx.wait_idle();
     let mut files = sinks.finish()?;
@@ -124,10 +212,17 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         files.extend(log.write(out, &scene.name)?);
     }
     progress.finish_and_clear();
-    let mut summary = RunSummary::new(ctx, scene, &stepper, start.elapsed(), out, files);
+    let mut summary = RunSummary::new(ctx, scene, &stepper, earlier + start.elapsed(), out, files);
     let text = summary.json(scene, frame_log);
     summary
         .files
         .push(crate::export::write_text(&out.join("run.json"), &text)?);
+    // The run is whole: nothing is left to resume.
+    if restart_file.exists() {
+        std::fs::remove_file(&restart_file).map_err(|e| crate::error::Error::Write {
+            path: restart_file.clone(),
+            message: format!("cannot remove the finished run's restart file: {e}"),
+        })?;
+    }
     Ok(summary)
 }

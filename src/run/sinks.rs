@@ -8,6 +8,7 @@ use crate::export::{gif::GifWriter, ply, png, surface, vtk};
 use crate::gpu::GpuContext;
 use crate::render::Renderer;
 use crate::run::frame_file;
+use crate::run::restart::SinkState;
 use crate::scene::{Outputs, Scene};
 use crate::sim::params::Particle;
 use crate::sim::Simulation;
@@ -41,8 +42,15 @@ struct Meshing {
 }
 
 impl OutputSinks {
-    /// Makes the output folders and opens the GIF.
-    pub fn open(ctx: &GpuContext, scene: &Scene, outputs: Outputs, out: &Path) -> Result<Self> {
+    /// Makes the output folders and opens the GIF; with `resume`, goes on from a restart
+    /// file's state (the GIF cut back to its length there, the `.pvd` series as it was).
+    pub fn open(
+        ctx: &GpuContext,
+        scene: &Scene,
+        outputs: Outputs,
+        out: &Path,
+        resume: Option<&SinkState>,
+    ) -> Result<Self> {
         make_dir(out)?;
         for (wanted, sub) in [
             (outputs.png, "frames"),
@@ -54,18 +62,30 @@ impl OutputSinks {
                 make_dir(&out.join(sub))?;
             }
         }
-        let gif = match outputs.gif {
-            true => Some(GifWriter::create(
-                &out.join(format!("{}.gif", scene.name)),
-                scene.camera.width,
-                scene.camera.height,
+        let gif_path = out.join(format!("{}.gif", scene.name));
+        let (width, height) = (scene.camera.width, scene.camera.height);
+        let gif = match (outputs.gif, resume) {
+            (false, _) => None,
+            (true, Some(state)) => Some(GifWriter::resume(
+                &gif_path,
+                width,
+                height,
+                scene.frame_rate,
+                state.gif_bytes.ok_or_else(|| Error::Write {
+                    path: gif_path.clone(),
+                    message: "the restart file has no GIF to go on with".into(),
+                })?,
+            )?),
+            (true, None) => Some(GifWriter::create(
+                &gif_path,
+                width,
+                height,
                 scene.frame_rate,
             )?),
-            false => None,
         };
+        let mut files = resume.map_or_else(Vec::new, |state| state.files.clone());
         // The obstacles do not move: once, beside the frames, for ParaView to show with them.
-        let mut files = Vec::new();
-        if outputs.vtk && !scene.obstacles.is_empty() {
+        if outputs.vtk && !scene.obstacles.is_empty() && resume.is_none() {
             files.push(vtk::write_obstacles_vtu(
                 &out.join("vtk").join("obstacles.vtu"),
                 &scene.obstacles,
@@ -82,10 +102,10 @@ impl OutputSinks {
                 rest_density: scene.material.rest_density,
                 settings: scene.surface,
             },
-            surface_entries: Vec::new(),
+            surface_entries: resume.map_or_else(Vec::new, |s| s.surface_entries.clone()),
             renderer: outputs.any_image().then(|| Renderer::new(ctx, scene)),
             gif,
-            pvd_entries: Vec::new(),
+            pvd_entries: resume.map_or_else(Vec::new, |s| s.pvd_entries.clone()),
             files,
         })
     }
@@ -162,6 +182,16 @@ impl OutputSinks {
         });
         vtk::write_pvd(&self.surface_pvd_path(), &self.surface_entries)?;
         Ok(())
+    }
+
+    /// What a restart file needs to go on from here (flushes the GIF).
+    pub fn state(&mut self) -> Result<SinkState> {
+        Ok(SinkState {
+            pvd_entries: self.pvd_entries.clone(),
+            surface_entries: self.surface_entries.clone(),
+            files: self.files.clone(),
+            gif_bytes: self.gif.as_mut().map(GifWriter::flushed_len).transpose()?,
+        })
     }
 
     fn pvd_path(&self) -> PathBuf {

@@ -100,6 +100,27 @@ impl FrameStepper {
         }
     }
 
+    /// Takes up an interrupted run at the frame after its restart file's.
+    pub fn resume(
+        &mut self,
+        ctx: &GpuContext,
+        restart: &crate::run::restart::Restart,
+    ) -> Result<()> {
+        self.sim.restore(ctx, &restart.sim)?;
+        self.next_frame = restart.frame + 1;
+        self.retries = restart.retries;
+        self.guard_events = restart.guard_events;
+        if let Some(log) = &mut self.probe_log {
+            log.rows = restart.probe_rows.clone();
+        }
+        Ok(())
+    }
+
+    /// The next frame `advance` steps to.
+    pub fn next_frame(&self) -> u32 {
+        self.next_frame
+    }
+
     /// Messages about retried frames since the last call.
     pub fn take_notes(&mut self) -> Vec<String> {
         std::mem::take(&mut self.notes)

@@ -75,6 +75,13 @@ pub struct Outputs {
     /// A surface mesh per frame (`[surface]`), `.vtu` series with its `.pvd` and PLY.
     #[serde(default)]
     pub surface: bool,
+    /// Write `restart.bin` (for `wgsph run --resume`) after every this many frames; 0: never.
+    #[serde(default = "default_restart_interval")]
+    pub restart_interval: u32,
+}
+
+fn default_restart_interval() -> u32 {
+    1
 }
 
 impl Default for Outputs {
@@ -85,6 +92,7 @@ impl Default for Outputs {
             vtk: true,
             ply: true,
             surface: false,
+            restart_interval: default_restart_interval(),
         }
     }
 }

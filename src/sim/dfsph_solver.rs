@@ -90,6 +90,12 @@ impl DfsphSolver {
         self.redone_frames.get()
     }
 
+    /// Takes up a resumed run's recording and redo count.
+    pub fn resume_from(&self, recorded: [u32; 2], redone: u32) {
+        self.recorded_iterations.set(recorded);
+        self.redone_frames.set(redone);
+    }
+
     /// The per-step records of the frame last read.
     pub fn last_frame(&self) -> DfsphFrameLog {
         self.last_frame.borrow().clone()

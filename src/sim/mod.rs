@@ -15,6 +15,7 @@ pub mod passes;
 pub mod plan;
 pub mod probes;
 pub mod smoothing;
+pub mod snapshot;
 pub mod step;
 pub(crate) mod stepping;
 pub mod watchdog;
