@@ -77,6 +77,10 @@ pub struct RunArgs {
     /// with the same scene, options and build.
     #[arg(long)]
     pub resume: bool,
+    /// Write the restart file after every N frames, overriding [output] restart_interval
+    /// (0: never).
+    #[arg(long, value_name = "N")]
+    pub restart_interval: Option<u32>,
 }
 
 #[derive(Debug, Args)]

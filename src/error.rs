@@ -34,14 +34,12 @@ pub enum Error {
     #[error("the GPU device could not be created: {0}")]
     Device(String),
 
-    #[error(
-        "the scene needs {needed} for {what}, but this adapter allows at most {allowed} bytes per \
-         storage buffer"
-    )]
+    #[error("the scene needs {needed} for {what}, but this adapter allows at most {allowed}")]
     TooLarge {
         what: String,
         needed: String,
-        allowed: u64,
+        /// The limit with its unit, e.g. "134217728 bytes per storage buffer".
+        allowed: String,
     },
 
     #[error("GPU read-back failed: {0}")]

@@ -89,6 +89,7 @@ fn run_record(bytes: &[u8]) -> serde_json::Value {
     let map = record.as_object_mut().unwrap();
     map.remove("wall_time_s");
     map.remove("particle_steps_per_second");
+    map.remove("restart_time_s");
     record
 }
 
@@ -280,4 +281,62 @@ fn damaged_and_foreign_restart_files_are_refused() {
         "{}",
         text(&output)
     );
+}
+
+#[test]
+fn a_write_that_fails_mid_run_keeps_the_restart_file_and_resume_finishes_the_run() {
+    // A file-size limit (bash's ulimit -f, in KiB) the GIF outgrows part way: the write fails as on a
+    // full disk, and the run stops with an error naming the file.
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, limited) = (dir.path().join("whole"), dir.path().join("limited"));
+    let scene = "scenes/dam_break.toml";
+    let size = ["--frames", "30", "--size", "320x240"];
+    let args = |out: &Path| -> Vec<String> {
+        let mut args = vec!["run".to_string(), "--quiet".into()];
+        args.extend(size.iter().map(|s| s.to_string()));
+        args.extend([
+            "--out".into(),
+            out.display().to_string(),
+            scene_path(scene).display().to_string(),
+        ]);
+        args
+    };
+    let run_args = |out: &Path, limit: Option<u32>, resume: bool| -> Output {
+        let mut line = args(out).join(" ");
+        if resume {
+            line.push_str(" --resume");
+        }
+        let limit = limit.map_or(String::new(), |kib| format!("ulimit -f {kib}; "));
+        Command::new("bash")
+            .arg("-c")
+            .arg(format!(
+                "{limit}exec {} {line}",
+                env!("CARGO_BIN_EXE_wgsph")
+            ))
+            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+            .output()
+            .unwrap()
+    };
+    assert!(run_args(&whole, None, false).status.success());
+    let gif = std::fs::metadata(whole.join("dam_break.gif"))
+        .unwrap()
+        .len();
+    let limit_kib = 300;
+    assert!(
+        gif > limit_kib * 1024,
+        "the GIF ({gif} bytes) must outgrow the limit"
+    );
+
+    let output = run_args(&limited, Some(limit_kib as u32), false);
+    let said = text(&output);
+    assert_eq!(output.status.code(), Some(1), "{said}");
+    assert!(!said.contains("panicked"), "{said}");
+    assert!(said.contains("dam_break.gif"), "names the file: {said}");
+    assert!(said.contains("restart file"), "{said}");
+    assert!(said.contains("--resume"), "{said}");
+    assert!(!limited.join("dam_break.gif").exists());
+
+    let output = run_args(&limited, None, true);
+    assert!(output.status.success(), "{}", text(&output));
+    assert_same_outputs(&whole, &limited);
 }

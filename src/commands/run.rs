@@ -105,5 +105,8 @@ pub fn choose_outputs(scene: Outputs, args: &RunArgs) -> anyhow::Result<Outputs>
     outputs.gif &= !args.no_gif;
     outputs.vtk &= !args.no_vtk;
     outputs.ply &= !args.no_ply;
+    if let Some(interval) = args.restart_interval {
+        outputs.restart_interval = interval;
+    }
     Ok(outputs)
 }

@@ -78,6 +78,27 @@ fn say(progress: &ProgressBar, line: String) {
     }
 }
 
+/// A failed write (a full disk, a lost folder, a file-size limit) says what is kept and how to
+/// go on once the trouble is fixed.
+fn with_resume_hint(
+    error: crate::error::Error,
+    last_restart: Option<u32>,
+    restart_file: &Path,
+    options: &RunOptions,
+) -> crate::error::Error {
+    match (error, last_restart) {
+        (crate::error::Error::Write { path, message }, Some(frame)) => crate::error::Error::Write {
+            path,
+            message: format!(
+                "{message}. Every complete output and the restart file {} (after frame {frame}) are kept: once there is room, resume with: {}",
+                restart_file.display(),
+                options.resume_command
+            ),
+        },
+        (error, _) => error,
+    }
+}
+
 /// The fingerprints a restart file of this run must carry: the scene, the outputs and the
 /// shaders this build composes for the scene.
 pub fn fingerprints(scene: &Scene, outputs: Outputs, sim: &crate::sim::Simulation) -> Fingerprints {
@@ -97,6 +118,9 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     let out = &options.out_dir;
     let restart_file = restart_path(out);
     // The simulation first: a scene too large for the adapter fails before any file exists.
+    if options.outputs.any_image() {
+        crate::render::check_limits(&ctx.limits, scene.camera.width, scene.camera.height)?;
+    }
     let start = Instant::now();
     let mut stepper = FrameStepper::new(ctx, scene)?;
     let expected = fingerprints(scene, options.outputs, &stepper.sim);
@@ -138,6 +162,8 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         );
     }
     let interval = options.outputs.restart_interval;
+    let (mut restart_writes, mut restart_time) = (0u32, Duration::ZERO);
+    let mut last_restart = resumed.as_ref().map(|r| r.frame);
     loop {
         let (frame, stats) = match stepper.advance(ctx, scene) {
             Ok(Some(next)) => next,
@@ -174,12 +200,24 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             "dfsph": stats.dfsph,
             "dfsph_steps": sim.dfsph_frame_log().map(|log| log.steps),
         }));
-        sinks.write_frame(ctx, sim, frame)?;
+        if let Err(error) = sinks.write_frame(ctx, sim, frame) {
+            progress.finish_and_clear();
+            return Err(with_resume_hint(
+                error,
+                last_restart,
+                &restart_file,
+                options,
+            ));
+        }
         progress.set_message(format!("t = {:.3} s", sim.simulated_time()));
         progress.inc(1);
         let signal = interrupt::requested();
         let last = frame + 1 == frames;
         if signal.is_some() || (interval > 0 && (frame + 1) % interval == 0 && !last) {
+            let started = Instant::now();
+            let hint = |e| with_resume_hint(e, last_restart, &restart_file, options);
+            let sink_state = sinks.state().map_err(hint)?;
+            let sim_state = stepper.sim.snapshot(ctx)?;
             Restart {
                 fingerprints: expected,
                 frame,
@@ -191,10 +229,14 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
                     .probe_log
                     .as_ref()
                     .map_or_else(Vec::new, |log| log.rows.clone()),
-                sinks: sinks.state()?,
-                sim: stepper.sim.snapshot(ctx)?,
+                sinks: sink_state,
+                sim: sim_state,
             }
-            .write(&restart_file)?;
+            .write(&restart_file)
+            .map_err(hint)?;
+            last_restart = Some(frame);
+            restart_writes += 1;
+            restart_time += started.elapsed();
         }
         if let Some(signal) = signal {
             progress.finish_and_clear();
@@ -213,6 +255,8 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     }
     progress.finish_and_clear();
     let mut summary = RunSummary::new(ctx, scene, &stepper, earlier + start.elapsed(), out, files);
+    summary.restart_writes = restart_writes;
+    summary.restart_time = restart_time;
     let text = summary.json(scene, frame_log);
     summary
         .files

@@ -137,10 +137,7 @@ impl Restart {
         out.extend_from_slice(&VERSION.to_le_bytes());
         put_section(&mut out, Some(header.as_bytes()));
         put_section(&mut out, Some(bytemuck::bytes_of(&self.sim.params)));
-        put_section(
-            &mut out,
-            self.sim.clock.as_ref().map(bytemuck::bytes_of),
-        );
+        put_section(&mut out, self.sim.clock.as_ref().map(bytemuck::bytes_of));
         put_section(&mut out, Some(&self.sim.particles));
         put_section(&mut out, self.sim.probe_state.as_deref());
         let rows: Vec<u8> = self

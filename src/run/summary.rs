@@ -30,6 +30,9 @@ pub struct RunSummary {
     pub probe_samples: usize,
     pub out_dir: PathBuf,
     pub files: Vec<PathBuf>,
+    /// Restart files this piece of the run wrote, and the time spent on them.
+    pub restart_writes: u32,
+    pub restart_time: Duration,
 }
 
 impl RunSummary {
@@ -65,6 +68,8 @@ impl RunSummary {
             probe_samples: stepper.probe_log.as_ref().map_or(0, |log| log.rows.len()),
             out_dir: out.to_path_buf(),
             files,
+            restart_writes: 0,
+            restart_time: Duration::ZERO,
         }
     }
 
@@ -80,6 +85,7 @@ impl RunSummary {
             "steps": self.steps,
             "simulated_time_s": self.simulated_time,
             "wall_time_s": self.wall_time.as_secs_f64(),
+            "restart_time_s": self.restart_time.as_secs_f64(),
             "particle_steps_per_second": self.particle_steps_per_second(),
             "retried_frames": self.retried_frames,
             "guard_events": self.guard_events,
@@ -133,6 +139,15 @@ impl std::fmt::Display for RunSummary {
                 f,
                 "guard events     {} (particles the box or obstacle clamp had to move)",
                 self.guard_events
+            )?;
+        }
+        if self.restart_writes > 0 {
+            writeln!(
+                f,
+                "restart files    {} written, {:.2} s ({:.1}% of the wall time)",
+                self.restart_writes,
+                self.restart_time.as_secs_f64(),
+                100.0 * self.restart_time.as_secs_f64() / self.wall_time.as_secs_f64().max(1e-9)
             )?;
         }
         if let Some(n) = self.dfsph_redone_frames {

@@ -115,22 +115,80 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
     if particle_bytes > max {
         return Err(Error::TooLarge {
             what: format!("{particle_count} particles"),
-            needed: format!(
-                "{particle_bytes} bytes (at most {} particles fit)",
+            needed: format!("{particle_bytes} bytes"),
+            allowed: format!(
+                "{max} bytes per storage buffer; at most {} particles fit",
                 max / std::mem::size_of::<Particle>() as u64
             ),
-            allowed: max,
         });
     }
     let cell_bytes = grid.cell_count() * 4;
     if cell_bytes > max || grid.cell_count() > u32::MAX as u64 {
         return Err(Error::TooLarge {
             what: format!("a grid of {:?} cells", grid.dims),
-            needed: format!("{cell_bytes} bytes (use a larger kernel radius or a smaller domain)"),
-            allowed: max,
+            needed: format!("{cell_bytes} bytes"),
+            allowed: format!(
+                "{max} bytes per storage buffer; use a larger kernel radius or a smaller domain"
+            ),
         });
     }
     Ok(())
+}
+
+/// Checks every buffer the plan's step allocates (particles, grid, boundary samples and wall
+/// state, DFSPH, probes, ...) against the adapter's buffer and binding limits before any is
+/// allocated. The error names the largest buffer over the limit and how many particles would
+/// fit, or what to change when that buffer does not grow with the particles.
+pub fn check_layout(
+    limits: &wgpu::Limits,
+    scene: &crate::scene::Scene,
+    particles: u64,
+    grid: Grid,
+    boundary_samples: usize,
+) -> Result<()> {
+    let max = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    let layout = |n: u64| BufferLayout::new(scene, n, grid, boundary_samples);
+    // The first of the largest, in the plan's order.
+    let too_large = |n: u64| -> Option<BufferSize> {
+        layout(n)
+            .buffers()
+            .into_iter()
+            .filter(|b| b.bytes > max)
+            .fold(None, |largest: Option<BufferSize>, b| match largest {
+                Some(l) if l.bytes >= b.bytes => Some(l),
+                _ => Some(b),
+            })
+    };
+    let Some(largest) = too_large(particles) else {
+        return Ok(());
+    };
+    let total = layout(particles).total_bytes();
+    let advice = if too_large(0).is_some() {
+        "it does not shrink with fewer particles: use a larger kernel radius or a smaller domain (fewer cells), or a coarser wall (fewer samples)".to_string()
+    } else {
+        // The largest count that fits: every buffer is monotone in the particle count.
+        let (mut fits, mut fails) = (0u64, particles);
+        while fails - fits > 1 {
+            let mid = fits + (fails - fits) / 2;
+            if too_large(mid).is_some() {
+                fails = mid;
+            } else {
+                fits = mid;
+            }
+        }
+        format!("at most {fits} particles fit")
+    };
+    Err(Error::TooLarge {
+        what: format!(
+            "the {} buffer of {particles} particles (all buffers together: {:.1} MiB)",
+            largest.name,
+            total as f64 / (1024.0 * 1024.0)
+        ),
+        needed: format!("{} bytes", largest.bytes),
+        allowed: format!("{max} bytes per storage buffer; {advice}"),
+    })
 }
 
 /// What the buffers start with.

@@ -134,6 +134,13 @@ impl Simulation {
         let mass = calibration::lattice_calibrated_mass(scene);
         let params = SimParams::new(scene, grid, particles.len() as u32, mass);
         let samples = boundary::boundary_samples(scene, grid);
+        data::check_layout(
+            &ctx.limits,
+            scene,
+            particles.len() as u64,
+            grid,
+            samples.as_ref().map_or(0, |s| s.samples.len()),
+        )?;
         let plan = Self::plan_with(scene, particles.len() as u64, options, samples.as_ref());
         let probe_table = scene
             .probes

@@ -1,0 +1,66 @@
+//! Every buffer of a plan is checked against the adapter's limits before allocation, and the
+//! error names the largest buffer over the limit and what would fit (no GPU needed: the limits
+//! are given).
+
+mod common;
+
+use wgsph::sim::boundary::boundary_samples;
+use wgsph::sim::data::check_layout;
+use wgsph::sim::init::lattice_particle_count;
+use wgsph::sim::layout::BufferLayout;
+use wgsph::SimOptions;
+
+fn limits(bytes: u64) -> wgpu::Limits {
+    wgpu::Limits {
+        max_storage_buffer_binding_size: bytes,
+        max_buffer_size: bytes,
+        ..wgpu::Limits::default()
+    }
+}
+
+#[test]
+fn the_largest_buffer_over_the_limit_is_named_with_what_would_fit() {
+    // Dummy walls: the wall samples' state is a buffer that does not grow with the fluid.
+    let scene = common::load_scene("scenes/martin_moyce.toml");
+    let grid = SimOptions::default().grid(&scene);
+    let samples = boundary_samples(&scene, grid).unwrap().samples.len();
+    let particles = lattice_particle_count(&scene);
+    let layout = BufferLayout::new(&scene, particles, grid, samples);
+    let size = |name: &str| {
+        layout
+            .buffers()
+            .iter()
+            .find(|b| b.name == name)
+            .unwrap()
+            .bytes
+    };
+    let (particle_bytes, wall_bytes) = (size("particles"), size("wall state"));
+    assert!(wall_bytes > particle_bytes);
+    check_layout(&limits(wall_bytes), &scene, particles, grid, samples).unwrap();
+
+    let error = check_layout(&limits(wall_bytes - 1), &scene, particles, grid, samples)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("the wall state buffer"), "{error}");
+    assert!(
+        error.contains("does not shrink with fewer particles"),
+        "{error}"
+    );
+
+    // Below the particle buffer: it is named with the count that fits.
+    // Without wall samples, so only buffers that grow with the fluid can be over the limit.
+    let dry = &scene;
+    let limit = particle_bytes / 2;
+    let error = check_layout(&limits(limit), dry, particles, grid, 0)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("the particles buffer"), "{error}");
+    let fits: u64 = error
+        .split(" particles fit")
+        .next()
+        .and_then(|before| before.rsplit(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no count in: {error}"));
+    check_layout(&limits(limit), dry, fits, grid, 0).unwrap();
+    assert!(check_layout(&limits(limit), dry, fits + 1, grid, 0).is_err());
+}
