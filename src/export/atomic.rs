@@ -13,20 +13,32 @@ fn track(temp: &Path, keep: bool) {
     open.push((temp.to_path_buf(), keep));
 }
 
+/// Creates a temporary file and registers it in one step under the registry's lock, so an
+/// exit that removes unfinished files cannot miss it.
+fn create_tracked(temp: &Path) -> std::io::Result<File> {
+    let mut open = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
+    let file = File::create(temp)?;
+    open.retain(|(p, _)| p != temp);
+    open.push((temp.to_path_buf(), false));
+    Ok(file)
+}
+
 fn untrack(temp: &Path) {
     let mut open = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
     open.retain(|(p, _)| p != temp);
 }
 
-/// Removes every temporary file still being written, except those a restart file needs: for
-/// a process about to stop at once, so that only complete files remain.
-pub fn remove_unfinished_files() {
+/// Removes every temporary file still being written, except those a restart file needs, and
+/// exits with `status`: for a process that must stop at once leaving only complete files. The
+/// registry stays locked until the exit, so no other thread starts a file meanwhile.
+pub fn exit_removing_unfinished_files(status: i32) -> ! {
     let open = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
     for (temp, keep) in open.iter() {
         if !keep {
             let _ = std::fs::remove_file(temp);
         }
     }
+    std::process::exit(status)
 }
 
 /// A file being written under a temporary name beside its final path; `commit` renames it into
@@ -58,8 +70,7 @@ fn write_error(path: &Path, e: impl std::fmt::Display) -> Error {
 impl AtomicFile {
     pub fn create(path: &Path) -> Result<Self> {
         let temp = temp_path(path);
-        let file = File::create(&temp).map_err(|e| write_error(path, e))?;
-        track(&temp, false);
+        let file = create_tracked(&temp).map_err(|e| write_error(path, e))?;
         Ok(Self {
             temp,
             path: path.to_path_buf(),

@@ -8,7 +8,7 @@ pub mod png;
 pub mod surface;
 pub mod vtk;
 
-pub use atomic::{remove_unfinished_files, write_atomically, write_text, AtomicFile};
+pub use atomic::{exit_removing_unfinished_files, write_atomically, write_text, AtomicFile};
 
 use crate::sim::params::Particle;
 

@@ -3,6 +3,97 @@
 
 use crate::error::{Error, Result};
 
+/// A copy to the host, recorded into an encoder and not yet waited for: the read-back of one
+/// frame can be in flight while the next frame's steps run.
+pub struct PendingRead {
+    staging: wgpu::Buffer,
+    /// Texture reads: (tight, padded) row lengths in bytes.
+    rows: Option<(usize, usize)>,
+    /// The submission holding the copy, to wait for it alone (not for work submitted after).
+    submission: Option<wgpu::SubmissionIndex>,
+}
+
+impl PendingRead {
+    /// Records a copy of `size` bytes of `buffer` (which needs `COPY_SRC`) from `offset`.
+    pub fn buffer(
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        buffer: &wgpu::Buffer,
+        offset: u64,
+        size: u64,
+    ) -> Self {
+        let staging = staging(device, "readback", size);
+        encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, size);
+        Self {
+            staging,
+            rows: None,
+            submission: None,
+        }
+    }
+
+    /// Records a copy of an RGBA8 texture, rows padded to the copy alignment.
+    pub fn texture(
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+    ) -> Self {
+        let (width, height) = (texture.width(), texture.height());
+        let tight_row = width * 4;
+        let padded_row = tight_row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let staging = staging(
+            device,
+            "texture readback",
+            padded_row as u64 * height as u64,
+        );
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &staging,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        Self {
+            staging,
+            rows: Some((tight_row as usize, padded_row as usize)),
+            submission: None,
+        }
+    }
+
+    /// The copy went out in `submission`: waiting needs no later work to finish.
+    pub fn submitted_in(mut self, submission: wgpu::SubmissionIndex) -> Self {
+        self.submission = Some(submission);
+        self
+    }
+
+    /// Waits until the copy (submitted since) is done and returns its bytes (texture rows
+    /// tight).
+    pub fn wait(self, device: &wgpu::Device) -> Result<Vec<u8>> {
+        let bytes = map_and_copy(device, &self.staging, self.submission)?;
+        Ok(match self.rows {
+            Some((tight, padded)) => unpad_rows(&bytes, tight, padded),
+            None => bytes,
+        })
+    }
+}
+
+fn staging(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
 /// Copies `size` bytes of `buffer` (which needs `COPY_SRC`) from `offset` back to the host.
 pub fn read_buffer(
     device: &wgpu::Device,
@@ -11,16 +102,10 @@ pub fn read_buffer(
     offset: u64,
     size: u64,
 ) -> Result<Vec<u8>> {
-    let staging = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
     let mut encoder = device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, size);
+    let read = PendingRead::buffer(device, &mut encoder, buffer, offset, size);
     queue.submit([encoder.finish()]);
-    map_and_copy(device, &staging)
+    read.wait(device)
 }
 
 /// Reads a whole buffer as a vector of Pod values.
@@ -39,35 +124,10 @@ pub fn read_texture_rgba8(
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
 ) -> Result<Vec<u8>> {
-    let (width, height) = (texture.width(), texture.height());
-    let tight_row = width * 4;
-    let padded_row = tight_row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-    let staging = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("texture readback"),
-        size: padded_row as u64 * height as u64,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
     let mut encoder = device.create_command_encoder(&Default::default());
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &staging,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded_row),
-                rows_per_image: Some(height),
-            },
-        },
-        wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-    );
+    let read = PendingRead::texture(device, &mut encoder, texture);
     queue.submit([encoder.finish()]);
-    let padded = map_and_copy(device, &staging)?;
-    Ok(unpad_rows(&padded, tight_row as usize, padded_row as usize))
+    read.wait(device)
 }
 
 /// Drops the padding at the end of each row.
@@ -79,14 +139,21 @@ pub(crate) fn unpad_rows(padded: &[u8], tight_row: usize, padded_row: usize) -> 
         .collect()
 }
 
-fn map_and_copy(device: &wgpu::Device, staging: &wgpu::Buffer) -> Result<Vec<u8>> {
+fn map_and_copy(
+    device: &wgpu::Device,
+    staging: &wgpu::Buffer,
+    submission: Option<wgpu::SubmissionIndex>,
+) -> Result<Vec<u8>> {
     let slice = staging.slice(..);
     let (sender, receiver) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |r| {
         let _ = sender.send(r);
     });
     device
-        .poll(wgpu::PollType::wait_indefinitely())
+        .poll(wgpu::PollType::Wait {
+            submission_index: submission,
+            timeout: None,
+        })
         .map_err(|e| Error::Readback(e.to_string()))?;
     receiver
         .recv()

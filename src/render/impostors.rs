@@ -1,7 +1,7 @@
 use wgpu::util::DeviceExt;
 
 use crate::error::Result;
-use crate::gpu::{read_texture_rgba8, GpuContext};
+use crate::gpu::{read_texture_rgba8, GpuContext, PendingRead};
 use crate::render::camera::RenderParams;
 use crate::scene::Scene;
 use crate::sim::params::Particle;
@@ -127,16 +127,40 @@ impl Renderer {
         count: u32,
         time: f32,
     ) -> Result<Vec<u8>> {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        let read = self.record_at(ctx, &mut encoder, particles, count, time);
+        ctx.queue.submit([encoder.finish()]);
+        let mut rgba = read.wait(&ctx.device)?;
+        self.overlay(&mut rgba)?;
+        Ok(rgba)
+    }
+
+    /// Records the frame at simulated time `time` and its copy to the host into `encoder`;
+    /// the frame is ready once the copy is waited for and `overlay` has drawn on it.
+    pub fn record_at(
+        &self,
+        ctx: &GpuContext,
+        encoder: &mut wgpu::CommandEncoder,
+        particles: &wgpu::Buffer,
+        count: u32,
+        time: f32,
+    ) -> PendingRead {
         if self.camera.moves() {
+            // Staged now, applied before the encoder's work when it is submitted.
             let params = RenderParams::new(&self.camera.at(time), &self.settings, self.spacing);
             ctx.queue
                 .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
         }
-        let mut rgba = self.render(ctx, particles, count)?;
+        self.record(encoder, particles, count);
+        PendingRead::texture(&ctx.device, encoder, &self.colour)
+    }
+
+    /// What is drawn on the read-back frame on the host: the colour bar, when asked for.
+    pub fn overlay(&self, rgba: &mut [u8]) -> Result<()> {
         if self.settings.colour_bar {
-            crate::render::colour_bar::draw(&mut rgba, self.width, self.height, &self.settings)?;
+            crate::render::colour_bar::draw(rgba, self.width, self.height, &self.settings)?;
         }
-        Ok(rgba)
+        Ok(())
     }
 
     /// The surface style's passes, when the scene renders a surface.
@@ -151,8 +175,15 @@ impl Renderer {
         particles: &wgpu::Buffer,
         count: u32,
     ) -> Result<Vec<u8>> {
-        let view = self.colour.create_view(&Default::default());
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        self.record(&mut encoder, particles, count);
+        ctx.queue.submit([encoder.finish()]);
+        read_texture_rgba8(&ctx.device, &ctx.queue, &self.colour)
+    }
+
+    /// Records the render passes of `count` particles into the colour target.
+    fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: &wgpu::Buffer, count: u32) {
+        let view = self.colour.create_view(&Default::default());
         // The surface style draws the scene behind the fluid into its own target first.
         let scene_target = self.surface.as_ref().map_or(&view, |s| &s.scene);
         {
@@ -197,7 +228,7 @@ impl Renderer {
         }
         if let Some(surface) = &self.surface {
             surface.record(
-                &mut encoder,
+                encoder,
                 &self.bind_group,
                 &self.depth_view,
                 particles,
@@ -205,8 +236,6 @@ impl Renderer {
                 &view,
             );
         }
-        ctx.queue.submit([encoder.finish()]);
-        read_texture_rgba8(&ctx.device, &ctx.queue, &self.colour)
     }
 }
 

@@ -37,12 +37,11 @@ pub fn install() {
         std::thread::sleep(Duration::from_millis(50));
         if SIGNALS.load(Ordering::SeqCst) >= 2 {
             let signal = LAST_SIGNAL.load(Ordering::SeqCst);
-            crate::export::remove_unfinished_files();
             eprintln!(
                 "\nwgsph: second {}: stopped at once; complete files and the last restart file are kept",
                 name(signal)
             );
-            std::process::exit(128 + signal);
+            crate::export::exit_removing_unfinished_files(128 + signal);
         }
     });
 }

@@ -1,12 +1,14 @@
 //! A whole run: the frame stepper under the watchdog feeding the output sinks, every output
 //! frame of a scene, then the summary and run.json.
 
+mod capture;
 pub mod interrupt;
 mod probe_log;
 pub mod restart;
 mod sinks;
 mod stepper;
 mod summary;
+pub mod writer;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -22,7 +24,9 @@ pub use sinks::OutputSinks;
 pub use stepper::{FrameStepper, MAX_FRAME_RETRIES};
 pub use summary::RunSummary;
 
+use capture::{FrameCapture, PendingFrame};
 use restart::{restart_path, Fingerprints, Restart};
+use writer::{OutputWriter, RestartLog, RestartTarget};
 
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -78,27 +82,6 @@ fn say(progress: &ProgressBar, line: String) {
     }
 }
 
-/// A failed write (a full disk, a lost folder, a file-size limit) says what is kept and how to
-/// go on once the trouble is fixed.
-fn with_resume_hint(
-    error: crate::error::Error,
-    last_restart: Option<u32>,
-    restart_file: &Path,
-    options: &RunOptions,
-) -> crate::error::Error {
-    match (error, last_restart) {
-        (crate::error::Error::Write { path, message }, Some(frame)) => crate::error::Error::Write {
-            path,
-            message: format!(
-                "{message}. Every complete output and the restart file {} (after frame {frame}) are kept: once there is room, resume with: {}",
-                restart_file.display(),
-                options.resume_command
-            ),
-        },
-        (error, _) => error,
-    }
-}
-
 /// The fingerprints a restart file of this run must carry: the scene, the outputs and the
 /// shaders this build composes for the scene.
 pub fn fingerprints(scene: &Scene, outputs: Outputs, sim: &crate::sim::Simulation) -> Fingerprints {
@@ -141,13 +124,21 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             message: format!("cannot remove the earlier run's restart file: {e}"),
         })?;
     }
-    let mut sinks = OutputSinks::open(
-        ctx,
+    let sinks = OutputSinks::open(
         scene,
         options.outputs,
         out,
         resumed.as_ref().map(|r| &r.sinks),
     )?;
+    let capture = FrameCapture::new(ctx, scene, options.outputs);
+    let mut writer = OutputWriter::start(
+        sinks,
+        RestartTarget {
+            path: restart_file.clone(),
+            resume_command: options.resume_command.clone(),
+            last_frame: resumed.as_ref().map(|r| r.frame),
+        },
+    );
     let frames = scene.frame_count();
     let progress = frame_progress(options.show_progress, frames);
     progress.set_position(stepper.next_frame() as u64);
@@ -162,14 +153,21 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         );
     }
     let interval = options.outputs.restart_interval;
-    let (mut restart_writes, mut restart_time) = (0u32, Duration::ZERO);
-    let mut last_restart = resumed.as_ref().map(|r| r.frame);
+    // The frame whose read-backs are in flight, with its restart file's log when one is due.
+    let mut in_flight: Option<(PendingFrame, Option<RestartLog>)> = None;
     loop {
-        let (frame, stats) = match stepper.advance(ctx, scene) {
+        let advanced = stepper.advance(ctx, scene);
+        // The previous frame's copies went out before these steps: hand them to the writer.
+        if let Some((pending, log)) = in_flight.take() {
+            let captured = capture.wait(ctx, pending)?;
+            writer.write(captured, log)?;
+        }
+        let (frame, stats) = match advanced {
             Ok(Some(next)) => next,
             Ok(None) => break,
             Err(error) => {
                 progress.finish_and_clear();
+                writer.stop()?;
                 return Err(stepper::with_last_good_state(ctx, &stepper, out, error));
             }
         };
@@ -200,45 +198,28 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             "dfsph": stats.dfsph,
             "dfsph_steps": sim.dfsph_frame_log().map(|log| log.steps),
         }));
-        if let Err(error) = sinks.write_frame(ctx, sim, frame) {
-            progress.finish_and_clear();
-            return Err(with_resume_hint(
-                error,
-                last_restart,
-                &restart_file,
-                options,
-            ));
-        }
-        progress.set_message(format!("t = {:.3} s", sim.simulated_time()));
-        progress.inc(1);
         let signal = interrupt::requested();
         let last = frame + 1 == frames;
-        if signal.is_some() || (interval > 0 && (frame + 1) % interval == 0 && !last) {
-            let started = Instant::now();
-            let hint = |e| with_resume_hint(e, last_restart, &restart_file, options);
-            let sink_state = sinks.state().map_err(hint)?;
-            let sim_state = stepper.sim.snapshot(ctx)?;
-            Restart {
-                fingerprints: expected,
-                frame,
-                elapsed_s: (earlier + start.elapsed()).as_secs_f64(),
-                retries: stepper.retries,
-                guard_events: stepper.guard_events,
-                frame_log: frame_log.clone(),
-                probe_rows: stepper
-                    .probe_log
-                    .as_ref()
-                    .map_or_else(Vec::new, |log| log.rows.clone()),
-                sinks: sink_state,
-                sim: sim_state,
-            }
-            .write(&restart_file)
-            .map_err(hint)?;
-            last_restart = Some(frame);
-            restart_writes += 1;
-            restart_time += started.elapsed();
-        }
+        let restart_due =
+            signal.is_some() || (interval > 0 && (frame + 1) % interval == 0 && !last);
+        let log = restart_due.then(|| RestartLog {
+            fingerprints: expected,
+            elapsed_s: (earlier + start.elapsed()).as_secs_f64(),
+            retries: stepper.retries,
+            guard_events: stepper.guard_events,
+            frame_log: frame_log.clone(),
+            probe_rows: stepper
+                .probe_log
+                .as_ref()
+                .map_or_else(Vec::new, |log| log.rows.clone()),
+        });
+        in_flight = Some((capture.record(ctx, sim, frame, restart_due), log));
+        progress.set_message(format!("t = {:.3} s", sim.simulated_time()));
+        progress.inc(1);
         if let Some(signal) = signal {
+            let (pending, log) = in_flight.take().expect("just recorded");
+            writer.write(capture.wait(ctx, pending)?, log)?;
+            writer.stop()?;
             progress.finish_and_clear();
             return Err(crate::error::Error::Interrupted {
                 signal,
@@ -249,14 +230,15 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         }
     }
     ctx.wait_idle();
-    let mut files = sinks.finish()?;
+    let report = writer.finish()?;
+    let mut files = report.files;
     if let Some(log) = &stepper.probe_log {
         files.extend(log.write(out, &scene.name)?);
     }
     progress.finish_and_clear();
     let mut summary = RunSummary::new(ctx, scene, &stepper, earlier + start.elapsed(), out, files);
-    summary.restart_writes = restart_writes;
-    summary.restart_time = restart_time;
+    summary.restart_writes = report.restart_writes;
+    summary.restart_time = report.restart_time;
     let text = summary.json(scene, frame_log);
     summary
         .files

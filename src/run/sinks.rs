@@ -5,20 +5,19 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::export::{gif::GifWriter, ply, png, surface, vtk};
-use crate::gpu::GpuContext;
-use crate::render::Renderer;
+use crate::run::capture::CapturedFrame;
 use crate::run::frame_file;
 use crate::run::restart::SinkState;
 use crate::scene::{Outputs, Scene};
 use crate::sim::params::Particle;
-use crate::sim::Simulation;
 
 pub struct OutputSinks {
     outputs: Outputs,
     out: PathBuf,
     name: String,
-    renderer: Option<Renderer>,
-    frame_rate: f32,
+    /// The frame's size in pixels.
+    width: u32,
+    height: u32,
     meshing: Meshing,
     surface_entries: Vec<vtk::PvdEntry>,
     gif: Option<GifWriter>,
@@ -45,7 +44,6 @@ impl OutputSinks {
     /// Makes the output folders and opens the GIF; with `resume`, goes on from a restart
     /// file's state (the GIF cut back to its length there, the `.pvd` series as it was).
     pub fn open(
-        ctx: &GpuContext,
         scene: &Scene,
         outputs: Outputs,
         out: &Path,
@@ -96,55 +94,48 @@ impl OutputSinks {
             outputs,
             out: out.to_path_buf(),
             name: scene.name.clone(),
-            frame_rate: scene.frame_rate,
             meshing: Meshing {
                 spacing: scene.spacing,
                 rest_density: scene.material.rest_density,
                 settings: scene.surface,
             },
             surface_entries: resume.map_or_else(Vec::new, |s| s.surface_entries.clone()),
-            renderer: outputs.any_image().then(|| Renderer::new(ctx, scene)),
+            width: scene.camera.width,
+            height: scene.camera.height,
             gif,
             pvd_entries: resume.map_or_else(Vec::new, |s| s.pvd_entries.clone()),
             files,
         })
     }
 
-    /// Writes output frame `frame` of the current state.
-    pub fn write_frame(&mut self, ctx: &GpuContext, sim: &Simulation, frame: u32) -> Result<()> {
+    /// Writes one captured output frame.
+    pub fn write_frame(&mut self, captured: &CapturedFrame) -> Result<()> {
         let outputs = self.outputs;
-        if let Some(renderer) = &self.renderer {
-            let time = frame as f32 / self.frame_rate;
-            let rgba =
-                renderer.render_at(ctx, sim.particle_buffer(), sim.particle_count(), time)?;
+        let (frame, time) = (captured.frame, captured.time);
+        if let Some(rgba) = &captured.rgba {
             if outputs.png {
                 let path = self.out.join("frames").join(frame_file(frame, "png"));
-                self.files.push(png::write_png(
-                    &path,
-                    &rgba,
-                    renderer.width,
-                    renderer.height,
-                )?);
+                self.files
+                    .push(png::write_png(&path, rgba, self.width, self.height)?);
             }
             if let Some(gif) = self.gif.as_mut() {
-                gif.add_frame(&rgba)?;
+                gif.add_frame(rgba)?;
             }
         }
-        if outputs.vtk || outputs.ply || outputs.surface {
-            let particles = sim.read_particles(ctx)?;
+        if let Some(particles) = &captured.particles {
             if outputs.surface {
-                self.write_surface(frame, sim.simulated_time(), &particles)?;
+                self.write_surface(frame, time, particles)?;
             }
             if outputs.vtk {
                 let name = frame_file(frame, "vtu");
-                let title = format!("{} t={:.5}", self.name, sim.simulated_time());
+                let title = format!("{} t={time:.5}", self.name);
                 self.files.push(vtk::write_vtu(
                     &self.out.join("vtk").join(&name),
-                    &particles,
+                    particles,
                     &title,
                 )?);
                 self.pvd_entries.push(vtk::PvdEntry {
-                    time: sim.simulated_time(),
+                    time,
                     file: format!("vtk/{name}"),
                 });
                 // Rewritten each frame so an interrupted run still opens in ParaView.
@@ -152,7 +143,7 @@ impl OutputSinks {
             }
             if outputs.ply {
                 let path = self.out.join("ply").join(frame_file(frame, "ply"));
-                self.files.push(ply::write_ply(&path, &particles)?);
+                self.files.push(ply::write_ply(&path, particles)?);
             }
         }
         Ok(())

@@ -25,22 +25,31 @@ impl Simulation {
     /// Reads the state back from the GPU.
     pub fn snapshot(&self, ctx: &GpuContext) -> Result<SimSnapshot> {
         let whole = |b: &wgpu::Buffer| read_buffer(&ctx.device, &ctx.queue, b, 0, b.size());
-        Ok(SimSnapshot {
+        let mut snapshot = self.host_state();
+        snapshot.particles = whole(&self.data.particles)?;
+        snapshot.probe_state = self.probe_state_buffer().map(whole).transpose()?;
+        Ok(snapshot)
+    }
+
+    /// The part of the state the host holds; the buffers' bytes (`particle_buffer`,
+    /// `probe_state_buffer`) left empty for the caller to read back.
+    pub fn host_state(&self) -> SimSnapshot {
+        SimSnapshot {
             steps_done: self.steps_done,
             clock: self.clock,
             params: self.params,
-            particles: whole(&self.data.particles)?,
-            probe_state: self
-                .data
-                .probes
-                .as_ref()
-                .map(|p| whole(&p.state))
-                .transpose()?,
+            particles: Vec::new(),
+            probe_state: None,
             dfsph: self
                 .dfsph
                 .as_ref()
                 .map(|d| (d.recorded_iterations(), d.redone_frames())),
-        })
+        }
+    }
+
+    /// The probe pass's state buffer, when the scene has probes.
+    pub fn probe_state_buffer(&self) -> Option<&wgpu::Buffer> {
+        self.data.probes.as_ref().map(|p| &p.state)
     }
 
     /// Writes a snapshot of this scene's simulation back; refuses one whose buffers do not
