@@ -184,6 +184,14 @@ pub struct BenchArgs {
     /// --sizes of the dam break scaled to each count (CPU only).
     #[arg(long)]
     pub surface: bool,
+    /// Instead, the per-frame cost of each output (read-back, render, PNG, GIF, VTK, PLY) of
+    /// each scene's initial state.
+    #[arg(long)]
+    pub outputs: bool,
+    /// With --outputs: also run each scene for N frames of one step each with every output,
+    /// with none, and the outputs alone (do the outputs overlap the steps?).
+    #[arg(long, value_name = "N")]
+    pub overlap: Option<u32>,
     /// Where --sizes writes its CSV, table and plot.
     #[arg(long, default_value = "out/bench")]
     pub out: PathBuf,

@@ -12,6 +12,7 @@ pub mod error;
 pub mod export;
 pub mod golden;
 pub mod gpu;
+pub mod output_bench;
 pub mod reference;
 pub mod render;
 pub mod run;

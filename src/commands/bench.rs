@@ -25,6 +25,9 @@ pub fn execute(args: BenchArgs) -> anyhow::Result<()> {
     if args.render {
         return bench_render(&ctx, &scenes);
     }
+    if args.outputs {
+        return bench_outputs(&ctx, &args, &scenes);
+    }
     if let Some(sizes) = &args.sizes {
         return bench_sizes_command(&ctx, &args, &scenes, sizes);
     }
@@ -125,6 +128,66 @@ fn bench_render(ctx: &GpuContext, scenes: &[Scene]) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// Each output's cost per frame, and with --overlap whether a run's outputs overlap its steps.
+fn bench_outputs(ctx: &GpuContext, args: &BenchArgs, scenes: &[Scene]) -> anyhow::Result<()> {
+    let dir = tempfile_dir(&args.out)?;
+    println!(
+        "per-frame cost of each output on {}, best of 3 (ms)\n",
+        ctx.adapter_summary()
+    );
+    println!("| scene | particles | image | particle read-back | render + read-back | PNG | GIF frame | VTK | PLY |");
+    println!("|---|---:|---|---:|---:|---:|---:|---:|---:|");
+    for scene in scenes {
+        eprintln!("bench: outputs of {}", scene.name);
+        let c = crate::output_bench::output_costs(ctx, scene, &dir)?;
+        println!(
+            "| {} | {} | {} x {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} |",
+            c.scene,
+            c.particles,
+            c.image.0,
+            c.image.1,
+            c.readback_ms,
+            c.render_ms,
+            c.png_ms,
+            c.gif_ms,
+            c.vtk_ms,
+            c.ply_ms
+        );
+    }
+    if let Some(frames) = args.overlap {
+        println!("\n{frames} frames of one step each (s); memory: the process's largest resident set in the first and last quarter of the run with every output (MiB)\n");
+        println!("| scene | particles | steps alone | outputs alone | every output | every output / larger part | memory, first / last quarter |");
+        println!("|---|---:|---:|---:|---:|---:|---:|");
+        for scene in scenes {
+            eprintln!(
+                "bench: {} for {frames} frames, with and without outputs",
+                scene.name
+            );
+            let r = crate::output_bench::overlap_run(ctx, scene, frames, &dir)?;
+            println!(
+                "| {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.0} / {:.0} |",
+                r.scene,
+                r.particles,
+                r.steps_only_s,
+                r.outputs_only_s,
+                r.both_s,
+                r.overlap_ratio(),
+                r.rss_first_quarter_kib as f64 / 1024.0,
+                r.rss_last_quarter_kib as f64 / 1024.0
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    Ok(())
+}
+
+/// A fresh folder under `base` for files a benchmark writes and removes.
+fn tempfile_dir(base: &std::path::Path) -> anyhow::Result<std::path::PathBuf> {
+    let dir = base.join(format!("outputs_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    Ok(dir)
 }
 
 /// The surface mesh of each scene's initial lattice (or of the one scene scaled to each of

@@ -82,6 +82,43 @@ fn say(progress: &ProgressBar, line: String) {
     }
 }
 
+/// The outputs alone: `frames` frames of the scene's initial state captured and written as a
+/// run writes them (read-back, encoding, files), with no step between them. For `wgsph bench
+/// --outputs`, beside a run's steps alone and a run with both.
+pub fn write_outputs_only(
+    ctx: &GpuContext,
+    scene: &Scene,
+    options: &RunOptions,
+    frames: u32,
+) -> Result<Duration> {
+    let sim = crate::sim::Simulation::new(ctx, scene, crate::sim::NeighbourSearch::Grid)?;
+    sim.prime(ctx);
+    ctx.wait_idle();
+    let start = Instant::now();
+    let sinks = OutputSinks::open(scene, options.outputs, &options.out_dir, None)?;
+    let capture = FrameCapture::new(ctx, scene, options.outputs);
+    let mut writer = OutputWriter::start(
+        sinks,
+        RestartTarget {
+            path: restart_path(&options.out_dir),
+            resume_command: String::new(),
+            last_frame: None,
+        },
+    );
+    let mut in_flight: Option<PendingFrame> = None;
+    for frame in 0..frames {
+        let pending = capture.record(ctx, &sim, frame, false);
+        if let Some(previous) = in_flight.replace(pending) {
+            writer.write(capture.wait(ctx, previous)?, None)?;
+        }
+    }
+    if let Some(last) = in_flight {
+        writer.write(capture.wait(ctx, last)?, None)?;
+    }
+    writer.finish()?;
+    Ok(start.elapsed())
+}
+
 /// The fingerprints a restart file of this run must carry: the scene, the outputs and the
 /// shaders this build composes for the scene.
 pub fn fingerprints(scene: &Scene, outputs: Outputs, sim: &crate::sim::Simulation) -> Fingerprints {
