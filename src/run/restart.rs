@@ -408,8 +408,11 @@ mod tests {
         let back = Restart::from_bytes(&restart.to_bytes()).unwrap();
         // NaN probe values compare by bits.
         assert_eq!(back.probe_rows[0].values[1].to_bits(), f32::NAN.to_bits());
-        let mut expected = restart;
-        expected.probe_rows = back.probe_rows.clone();
+        let (mut back, mut expected) = (back, restart);
+        assert_eq!(back.probe_rows[0].values[0], 1.0);
+        assert_eq!(back.probe_rows[0].time, 0.25);
+        back.probe_rows.clear();
+        expected.probe_rows.clear();
         assert_eq!(back, expected);
     }
 
