@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use glam::Vec3;
 use wgsph::render::camera::project_to_pixel;
-use wgsph::render::colormap::{lit_colour, particle_colour};
+use wgsph::render::colormap::{field_colour, lit_colour, particle_colour};
 use wgsph::render::Renderer;
 use wgsph::{NeighbourSearch, Particle, Simulation};
 
@@ -169,7 +169,6 @@ fn an_orbiting_camera_moves_and_a_fixed_one_does_not() {
 /// twin says; the colour bar shows the map's middle at its middle.
 #[test]
 fn particles_coloured_by_one_field_match_the_cpu_twin_and_the_bar_shows_the_map() {
-    use wgsph::render::colormap::field_colour;
     let ctx = gpu();
     let mut scene = load_scene("tests/scenes/tiny.toml");
     scene.set_image_size(203, 101).unwrap();
@@ -218,6 +217,71 @@ fn particles_coloured_by_one_field_match_the_cpu_twin_and_the_bar_shows_the_map(
     );
 }
 
+/// A wide pool 0.1 m deep at rest in the surface style (with `render` lines added to its
+/// `[render]` table), seen at 45 degrees onto the middle of its top, far from its edges.
+fn resting_pool(render: &str) -> wgsph::Scene {
+    let text = std::fs::read_to_string(scene_path("scenes/hydrostatic_tank.toml"))
+        .unwrap()
+        .replace("max = [0.15, 0.35, 0.1]", "max = [0.4, 0.15, 0.4]")
+        .replace("max = [0.15, 0.3, 0.1]", "max = [0.4, 0.1, 0.4]")
+        .replace(
+            "[camera]",
+            &format!("[render]\nstyle = \"surface\"\n{render}\n\n[camera]"),
+        );
+    let mut scene = wgsph::Scene::from_toml(&text, &scene_path("pool.toml")).unwrap();
+    scene.set_image_size(160, 120).unwrap();
+    let top = Vec3::new(0.2, 0.1, 0.2);
+    scene.camera.target = top;
+    scene.camera.position = top + Vec3::new(0.0, 0.25, 0.25);
+    scene
+}
+
+/// The chromaticity of a colour: its channels over their sum.
+fn chroma(c: [f32; 3]) -> Vec3 {
+    let v = Vec3::from(c);
+    v / v.element_sum().max(1e-6)
+}
+
+/// `[render] tint`: the surface's water takes the colour_by colour of the fluid, so the same
+/// pool coloured at the top and at the bottom of the map looks like each end.
+#[test]
+fn a_tinted_surface_takes_the_colour_by_colours() {
+    let ctx = gpu();
+    let centre = |range: &str| {
+        let scene = resting_pool(&format!(
+            "colour_by = \"density\"\nrange = {range}\ntint = true"
+        ));
+        let sim = Simulation::new(&ctx, &scene, wgsph::SimOptions::default()).unwrap();
+        // The densities the colours show.
+        sim.prime(&ctx);
+        let rgba = Renderer::new(&ctx, &scene)
+            .render(&ctx, sim.particle_buffer(), sim.particle_count())
+            .unwrap();
+        let p = pixel(&rgba, 160, 80, 60);
+        (
+            chroma([p[0] as f32, p[1] as f32, p[2] as f32]),
+            scene.render.range,
+        )
+    };
+    // Every particle's density is near 1000: far above the first range, below the second.
+    let (high, high_range) = centre("[0.0, 1.0]");
+    let (low, low_range) = centre("[2000.0, 3000.0]");
+    let top = chroma(field_colour(1000.0, high_range));
+    let bottom = chroma(field_colour(1000.0, low_range));
+    println!("tinted centre {high:?} (map top {top:?}), {low:?} (map bottom {bottom:?})");
+    assert!(
+        high.distance(top) < high.distance(bottom),
+        "the high-end tint does not show"
+    );
+    assert!(
+        low.distance(bottom) < low.distance(top),
+        "the low-end tint does not show"
+    );
+    // Tinting is asked for: a scene without it keeps the water's own colour.
+    let plain = resting_pool("");
+    assert!(!plain.render.tint);
+}
+
 /// The surface style over a tank of water at rest: the filtered depth's normals at the image
 /// centre, on the water's flat top, are within 5 degrees of up, and the CPU twin of the
 /// normals is what the shading uses.
@@ -226,23 +290,11 @@ fn a_resting_tank_renders_a_flat_surface() {
     use wgsph::render::camera::{projection_matrix, view_matrix};
     use wgsph::render::surface::surface_normal;
     let ctx = gpu();
-    // The tank's water as a wide pool 0.1 m deep, so that the middle of its top is far from
-    // its edges.
-    let text = std::fs::read_to_string(scene_path("scenes/hydrostatic_tank.toml"))
-        .unwrap()
-        .replace("max = [0.15, 0.35, 0.1]", "max = [0.4, 0.15, 0.4]")
-        .replace("max = [0.15, 0.3, 0.1]", "max = [0.4, 0.1, 0.4]")
-        .replace("[camera]", "[render]\nstyle = \"surface\"\n\n[camera]");
-    let mut scene = wgsph::Scene::from_toml(&text, &scene_path("pool.toml")).unwrap();
+    let scene = resting_pool("");
     assert_eq!(
         scene.render.radius_factor, 1.0,
         "the surface style's default splat"
     );
-    scene.set_image_size(160, 120).unwrap();
-    // Looking down at 45 degrees onto the middle of the water's top.
-    let top = Vec3::new(0.2, 0.1, 0.2);
-    scene.camera.target = top;
-    scene.camera.position = top + Vec3::new(0.0, 0.25, 0.25);
     let sim = Simulation::new(&ctx, &scene, wgsph::SimOptions::default()).unwrap();
     let renderer = Renderer::new(&ctx, &scene);
     let rgba = renderer

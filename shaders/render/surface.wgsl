@@ -53,6 +53,18 @@ fn fs_thickness(in: VertexOut) -> @location(0) vec4<f32> {
     return vec4<f32>(2.0 * rp.radius * sqrt(1.0 - d2), 0.0, 0.0, 0.0);
 }
 
+// Tinted (`[render] tint`): the thickness, and the sphere's colour_by colour weighted by it,
+// so the shading finds the mean colour of the fluid along each ray.
+@fragment
+fn fs_thickness_tinted(in: VertexOut) -> @location(0) vec4<f32> {
+    let d2 = dot(in.uv, in.uv);
+    if (d2 > 1.0) {
+        discard;
+    }
+    let t = 2.0 * rp.radius * sqrt(1.0 - d2);
+    return vec4<f32>(t, t * in.colour);
+}
+
 struct FullscreenOut {
     @builtin(position) clip: vec4<f32>,
 }
@@ -155,6 +167,8 @@ const SKY_GROUND: vec3<f32> = vec3<f32>(0.32, 0.30, 0.28);
 const DEEP_WATER: vec3<f32> = vec3<f32>(0.06, 0.32, 0.52);
 // Absorption per fluid depth scale (red goes first, as in water).
 const ABSORPTION: vec3<f32> = vec3<f32>(1.6, 0.55, 0.25);
+// The tinted surface absorbs every channel alike, so the tint shows as given.
+const TINTED_ABSORPTION: f32 = 1.2;
 
 fn sky(direction: vec3<f32>) -> vec3<f32> {
     if (direction.y < 0.0) {
@@ -163,8 +177,31 @@ fn sky(direction: vec3<f32>) -> vec3<f32> {
     return mix(SKY_HORIZON, SKY_ZENITH, sqrt(direction.y));
 }
 
+// Thickness varies slowly across the image: it is splatted at half the resolution.
+fn load_thickness(pixel: vec2<i32>) -> vec4<f32> {
+    return textureLoad(thickness_in, pixel / 2, 0);
+}
+
 @fragment
 fn fs_shade(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let thickness = load_thickness(vec2<i32>(in.clip.xy)).r;
+    return shade(in, thickness, DEEP_WATER, ABSORPTION);
+}
+
+// Tinted: the water takes the mean colour_by colour along the ray, absorbing evenly.
+@fragment
+fn fs_shade_tinted(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let t = load_thickness(vec2<i32>(in.clip.xy));
+    let tint = t.gba / max(t.r, 1e-6);
+    return shade(in, t.r, tint, vec3<f32>(TINTED_ABSORPTION));
+}
+
+fn shade(
+    in: FullscreenOut,
+    thickness: f32,
+    water_colour: vec3<f32>,
+    absorption: vec3<f32>,
+) -> vec4<f32> {
     let pixel = vec2<i32>(in.clip.xy);
     let behind = textureLoad(scene_in, pixel, 0).rgb;
     let z = load_depth(pixel);
@@ -179,16 +216,14 @@ fn fs_shade(in: FullscreenOut) -> @location(0) vec4<f32> {
     // The reflected ray in world space: the view matrix's rotation is orthonormal.
     let rotation = mat3x3<f32>(rp.view[0].xyz, rp.view[1].xyz, rp.view[2].xyz);
     let reflected = transpose(rotation) * reflect(-to_eye, n);
-    // Thickness varies slowly across the image: it is splatted at half the resolution.
-    let thickness = textureLoad(thickness_in, pixel / 2, 0).r;
     let scale = max(rp.surface_depth, 1e-6);
     // What lies behind, seen through the surface: shifted along the normal by the thickness.
     let size = vec2<i32>(textureDimensions(scene_in));
     let shift = vec2<i32>(n.xy * vec2<f32>(1.0, -1.0) * 0.05 * f32(size.y) * min(thickness / scale, 1.0));
     let refracted = textureLoad(scene_in, clamp(pixel + shift, vec2<i32>(0), size - vec2<i32>(1)), 0).rgb;
-    let transmitted = exp(-ABSORPTION * thickness / scale);
+    let transmitted = exp(-absorption * thickness / scale);
     let lit = 0.55 + 0.45 * max(dot(n, normalize(LIGHT)), 0.0);
-    let water = refracted * transmitted + lit * DEEP_WATER * (vec3<f32>(1.0) - transmitted);
+    let water = refracted * transmitted + lit * water_colour * (vec3<f32>(1.0) - transmitted);
     let half_way = normalize(normalize(LIGHT) + to_eye);
     let specular = pow(max(dot(n, half_way), 0.0), 80.0);
     let colour = mix(water, sky(reflected), fresnel) + vec3<f32>(0.6 * specular);

@@ -93,8 +93,14 @@ impl Renderer {
             )
         });
         let (colour, depth) = frame_targets(device, width, height);
-        let surface = (scene.render.style == crate::scene::RenderStyle::Surface)
-            .then(|| crate::render::surface::SurfacePasses::new(device, &layout, (width, height)));
+        let surface = (scene.render.style == crate::scene::RenderStyle::Surface).then(|| {
+            crate::render::surface::SurfacePasses::new(
+                device,
+                &layout,
+                (width, height),
+                scene.render.tint,
+            )
+        });
         let bg = scene.render.background;
         Self {
             pipeline,

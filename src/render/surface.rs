@@ -6,6 +6,8 @@ use crate::render::impostors::{render_pipeline, sphere_pipeline, PipelineSpec, C
 
 const DISTANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 const THICKNESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+/// Tinted: the thickness and the thickness-weighted colour.
+const TINTED_THICKNESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 /// A target and the view passes draw into and read from.
 struct Target {
@@ -60,11 +62,21 @@ pub struct SurfacePasses {
 }
 
 impl SurfacePasses {
+    /// The passes for frames of `size`; `tinted` shades the water with the colour_by colours.
     pub fn new(
         device: &wgpu::Device,
         params_layout: &wgpu::BindGroupLayout,
         size: (u32, u32),
+        tinted: bool,
     ) -> Self {
+        let (thickness_format, thickness_fragment, shade_fragment) = match tinted {
+            false => (THICKNESS_FORMAT, "fs_thickness", "fs_shade"),
+            true => (
+                TINTED_THICKNESS_FORMAT,
+                "fs_thickness_tinted",
+                "fs_shade_tinted",
+            ),
+        };
         use wgpu::util::DeviceExt;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface"),
@@ -103,7 +115,7 @@ impl SurfacePasses {
         // Half the resolution: thickness varies slowly, and the second splat of every sphere
         // costs a quarter of the pixels.
         let half = (size.0.div_ceil(2), size.1.div_ceil(2));
-        let thickness = target(device, "surface thickness", THICKNESS_FORMAT, half);
+        let thickness = target(device, "surface thickness", thickness_format, half);
         let filtered = [
             target(device, "surface filtered x", DISTANCE_FORMAT, size),
             target(device, "surface filtered", DISTANCE_FORMAT, size),
@@ -160,20 +172,26 @@ impl SurfacePasses {
                 depth,
             )
         };
+        // Every channel summed: the tinted target keeps the colour's blue in alpha.
+        let sum = wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::One,
+            dst_factor: wgpu::BlendFactor::One,
+            operation: wgpu::BlendOperation::Add,
+        };
         let additive = wgpu::BlendState {
-            color: wgpu::BlendComponent {
-                src_factor: wgpu::BlendFactor::One,
-                dst_factor: wgpu::BlendFactor::One,
-                operation: wgpu::BlendOperation::Add,
+            color: sum,
+            alpha: if tinted {
+                sum
+            } else {
+                wgpu::BlendComponent::REPLACE
             },
-            alpha: wgpu::BlendComponent::REPLACE,
         };
         Self {
             depth_pipeline: splat("surface depth", "fs_depth", DISTANCE_FORMAT, None, true),
             thickness_pipeline: splat(
                 "surface thickness",
-                "fs_thickness",
-                THICKNESS_FORMAT,
+                thickness_fragment,
+                thickness_format,
                 Some(additive),
                 false,
             ),
@@ -188,7 +206,7 @@ impl SurfacePasses {
                 device,
                 &module,
                 &layouts,
-                "fs_shade",
+                shade_fragment,
                 COLOR_FORMAT,
             ),
             scene,

@@ -162,6 +162,8 @@ pub struct RenderSettings {
     pub surface_depth: f32,
     /// Draw the tank: its checkered floor and the walls behind the fluid.
     pub tank: bool,
+    /// The surface style's water takes the colour_by colours of the fluid along each ray.
+    pub tint: bool,
 }
 
 /// `[render] style`.

@@ -130,6 +130,8 @@ pub(super) struct RawRender {
     pub(super) style: Option<String>,
     /// Draw the tank's floor and far walls (default: with the surface style).
     pub(super) tank: Option<bool>,
+    /// Tint the surface style's water by colour_by (default false).
+    pub(super) tint: Option<bool>,
 }
 
 fn default_up() -> [f32; 3] {

@@ -169,6 +169,11 @@ const CASES: &[Case] = &[
         needles: &["render.colour_bar", "colour_by"],
     },
     Case {
+        name: "a tint for the particle style",
+        edit: Edit::Append("[render]\ntint = true\n"),
+        needles: &["render.tint", "style = \"surface\""],
+    },
+    Case {
         name: "a colour range the wrong way round",
         edit: Edit::Append("[render]\ncolour_by = \"speed\"\nrange = [2.0, 1.0]\n"),
         needles: &["render.range", "low below high"],

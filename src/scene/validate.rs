@@ -618,6 +618,13 @@ impl Validator<'_> {
                 ))
             }
         };
+        let tint = raw.tint.unwrap_or(false);
+        if tint && style != RenderStyle::Surface {
+            return Err(self.invalid(
+                "render.tint",
+                "tints the surface style's water; with style = \"particles\" the spheres already take the colour_by colours (set style = \"surface\" or drop tint)",
+            ));
+        }
         Ok(RenderSettings {
             colour_by,
             range,
@@ -625,6 +632,7 @@ impl Validator<'_> {
             style,
             surface_depth: fluid_height,
             tank: raw.tank.unwrap_or(style == RenderStyle::Surface),
+            tint,
             background: match raw.background {
                 Some(b) => {
                     let b = self.finite3("render.background", b)?;
