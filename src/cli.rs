@@ -132,9 +132,23 @@ pub struct StudyArgs {
     /// Run each case's `quick` sweep and duration: a few minutes on a software GPU.
     #[arg(long)]
     pub quick: bool,
-    /// Where the CSV, table and plots go.
+    /// Where the CSV, table and plots go (and, with --only or --shard, each run's folder).
     #[arg(long, default_value = "out/study")]
     pub out: PathBuf,
+    /// Print the study's runs, one a line: index and key, then exit.
+    #[arg(long)]
+    pub list: bool,
+    /// Run only these runs (indices from --list), each into OUT/runs/KEY/; a run already
+    /// there is skipped.
+    #[arg(long, value_delimiter = ',', value_name = "I,J,...")]
+    pub only: Option<Vec<usize>>,
+    /// Run the runs whose index modulo N is K (K from 0), as --only does.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Merge the runs' results in DIR (written by --only / --shard) into the CSV, table and
+    /// plots, in DIR; names any run still missing.
+    #[arg(long, value_name = "DIR")]
+    pub collect: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

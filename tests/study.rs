@@ -165,3 +165,94 @@ fn a_run_that_goes_unstable_is_a_marked_point() {
     );
     assert!(out.join("energy_energy_drift.png").exists());
 }
+
+/// The same quick study run in one process and as two shards in two processes, then collected:
+/// the same runs (keys), the same CSV rows but for timings, and bit-equal errors; a collect
+/// with a shard missing names its runs; a shard run again skips its finished runs.
+#[test]
+fn a_sharded_study_collects_to_the_single_process_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let (single, sharded) = (dir.path().join("single"), dir.path().join("sharded"));
+    let definition = scene_path("tests/studies/tiny.toml");
+    let study = |extra: &[&str], out: &std::path::Path| {
+        let mut args = vec!["study", definition.to_str().unwrap(), "--quick", "--out"];
+        args.push(out.to_str().unwrap());
+        args.extend_from_slice(extra);
+        let output = wgsph(&args);
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&output.stdout),
+            String::from_utf8_lossy(&output.stderr)
+        );
+        (output.status.success(), text)
+    };
+    let (ok, listed) = study(&["--list"], &single);
+    assert!(ok, "{listed}");
+    let keys: Vec<String> = listed
+        .lines()
+        .map(|l| l.split('\t').nth(1).unwrap().to_string())
+        .collect();
+    assert_eq!(keys.len(), 8, "{listed}");
+    let unique: std::collections::BTreeSet<_> = keys.iter().collect();
+    assert_eq!(unique.len(), keys.len(), "keys repeat: {listed}");
+
+    let (ok, text) = study(&[], &single);
+    assert!(ok, "{text}");
+    let (ok, text) = study(&["--shard", "0/2"], &sharded);
+    assert!(ok, "{text}");
+    let (ok, text) = study(&["--collect", sharded.to_str().unwrap()], &sharded);
+    assert!(!ok, "collected with a shard missing: {text}");
+    assert!(text.contains("4 of 8 runs have no result"), "{text}");
+    assert!(text.contains(&keys[1]), "names the missing runs: {text}");
+    // The second shard in a process of its own, the first again: nothing left to run there.
+    let (ok, text) = study(&["--shard", "1/2"], &sharded);
+    assert!(ok, "{text}");
+    let (ok, text) = study(&["--shard", "0/2"], &sharded);
+    assert!(
+        ok && text.contains("0 runs done, 4 already complete"),
+        "{text}"
+    );
+    let (ok, text) = study(&["--collect", sharded.to_str().unwrap()], &sharded);
+    assert!(ok, "{text}");
+
+    let rows = |out: &std::path::Path| -> Vec<String> {
+        let csv = std::fs::read_to_string(out.join("tiny.csv")).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let wall = header.iter().position(|h| *h == "wall_s").unwrap();
+        let notes = header.iter().position(|h| *h == "notes").unwrap();
+        csv.lines()
+            .map(|l| {
+                let mut cells: Vec<String> = l.split(',').map(str::to_string).collect();
+                // Wall times differ between runs: the column and the notes that time things.
+                cells[notes] = cells[notes]
+                    .split(';')
+                    .filter(|n| !n.split('=').next().unwrap_or("").ends_with("_seconds"))
+                    .collect::<Vec<_>>()
+                    .join(";");
+                cells.remove(wall);
+                cells.join(",")
+            })
+            .collect()
+    };
+    assert_eq!(rows(&single), rows(&sharded));
+    for key in &keys {
+        let errors = |out: &std::path::Path| -> Vec<u64> {
+            let text =
+                std::fs::read_to_string(out.join("runs").join(key).join("point.json")).unwrap();
+            let point: serde_json::Value = serde_json::from_str(&text).unwrap();
+            point["errors"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|e| e["bits"].as_u64().unwrap())
+                .collect()
+        };
+        assert_eq!(errors(&single), errors(&sharded), "{key}: errors differ");
+    }
+    for file in ["tiny.md", "tiny.csv"] {
+        assert!(
+            sharded.join(file).exists(),
+            "{file} not written by --collect"
+        );
+    }
+}

@@ -8,8 +8,31 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
         Some(path) => crate::study::Study::load(path, args.quick)?,
         None => crate::study::Study::default_study(args.quick)?,
     };
+    if args.list {
+        for run in study.runs() {
+            println!("{}\t{}", run.index, run.key);
+        }
+        return Ok(());
+    }
+    if let Some(dir) = &args.collect {
+        let points = crate::study::shard::collect(&study, dir)?;
+        let adapter = adapters_of(dir, &study)?;
+        let files = crate::study::write_outputs(dir, &study, &adapter, &points)?;
+        print!("{}", crate::study::markdown(&adapter, &points));
+        print!("{}", crate::study::convergence_markdown(&study, &points));
+        println!(
+            "\ncollected {} runs; wrote {} files in {}",
+            points.len(),
+            files.len(),
+            dir.display()
+        );
+        return Ok(());
+    }
     let ctx = GpuContext::new()?;
     let adapter = ctx.adapter_summary();
+    if args.only.is_some() || args.shard.is_some() {
+        return run_some(&ctx, &study, &args);
+    }
     eprintln!(
         "study {} ({} runs{}) on {adapter}",
         study.name,
@@ -48,9 +71,76 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
         progress.inc(1);
     })?;
     progress.finish_and_clear();
+    // Each run's result in its folder too, as the sharded runs leave it.
+    for (run, point) in study.runs().iter().zip(&points) {
+        crate::study::shard::write_point(&args.out, run, point)?;
+    }
     let files = crate::study::write_outputs(&args.out, &study, &adapter, &points)?;
     print!("{}", crate::study::markdown(&adapter, &points));
     print!("{}", crate::study::convergence_markdown(&study, &points));
     println!("\nwrote {} files in {}", files.len(), args.out.display());
     Ok(())
+}
+
+/// `--only` / `--shard`: the chosen runs, each into its own folder under `--out`, skipping
+/// those already there; the adapter is recorded beside them for `--collect`.
+fn run_some(ctx: &GpuContext, study: &crate::study::Study, args: &StudyArgs) -> anyhow::Result<()> {
+    use crate::study::shard;
+    let shard = args
+        .shard
+        .as_deref()
+        .map(shard::parse_shard)
+        .transpose()
+        .map_err(anyhow::Error::msg)?;
+    let runs = study.runs();
+    let chosen = shard::select(&runs, args.only.as_deref(), shard).map_err(anyhow::Error::msg)?;
+    let adapter = ctx.adapter_summary();
+    let (mut ran, mut skipped) = (0, 0);
+    for run in chosen {
+        let path = shard::point_path(&args.out, &run.key);
+        if path.exists() {
+            eprintln!(
+                "run {} {}: already complete ({})",
+                run.index,
+                run.key,
+                path.display()
+            );
+            skipped += 1;
+            continue;
+        }
+        let point = crate::study::run_one(ctx, run.case, run.setting)?;
+        std::fs::create_dir_all(path.parent().expect("a run's folder"))?;
+        crate::export::write_text(&path.with_file_name("adapter.txt"), &format!("{adapter}\n"))?;
+        shard::write_point(&args.out, run, &point)?;
+        eprintln!(
+            "run {} {}: {:.2} s, {}",
+            run.index,
+            run.key,
+            point.wall_seconds,
+            point
+                .errors
+                .iter()
+                .map(|(n, v)| format!("{n} {v:.4e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        ran += 1;
+    }
+    println!(
+        "{ran} runs done, {skipped} already complete, in {}",
+        args.out.join("runs").display()
+    );
+    Ok(())
+}
+
+/// The adapters the collected runs were measured on, as each run's folder records them.
+fn adapters_of(dir: &std::path::Path, study: &crate::study::Study) -> anyhow::Result<String> {
+    let mut adapters = std::collections::BTreeSet::new();
+    for run in study.runs() {
+        let path = crate::study::shard::point_path(dir, &run.key).with_file_name("adapter.txt");
+        if let Ok(text) = std::fs::read_to_string(&path) {
+            adapters.insert(text.trim().to_string());
+        }
+    }
+    Ok(adapters.into_iter().collect::<Vec<_>>().join(" and "))
 }

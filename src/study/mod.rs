@@ -8,6 +8,7 @@
 
 pub mod measures;
 pub mod plot;
+pub mod shard;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -466,6 +467,22 @@ impl Study {
     pub fn run_count(&self) -> usize {
         self.cases.iter().map(|c| c.settings.len()).sum()
     }
+
+    /// Every run in order, each with its stable index and key.
+    pub fn runs(&self) -> Vec<shard::Run<'_>> {
+        let mut out = Vec::new();
+        for case in &self.cases {
+            for setting in &case.settings {
+                out.push(shard::Run {
+                    index: out.len(),
+                    key: shard::run_key(&case.name, setting),
+                    case,
+                    setting,
+                });
+            }
+        }
+        out
+    }
 }
 
 /// One run of a study: its settings, the wall time it took and its errors (or why it failed).
@@ -484,7 +501,7 @@ pub struct Point {
     /// Why the run failed (the watchdog's message), if it did.
     pub unstable: Option<String>,
     /// Extra numbers of the measure, e.g. the f64 reference's wall time.
-    pub notes: Vec<(&'static str, f64)>,
+    pub notes: Vec<(String, f64)>,
 }
 
 /// Runs every case and setting; `progress` is told after each run.
@@ -494,51 +511,59 @@ pub fn run_study(
     mut progress: impl FnMut(&Point),
 ) -> Result<Vec<Point>> {
     let mut points = Vec::new();
-    for case in &study.cases {
-        for setting in &case.settings {
-            let scene = setting
-                .apply(&case.scene)
-                .expect("settings were checked on load");
-            let start = Instant::now();
-            let outcome = measures::measure(ctx, case, &scene);
-            let wall_seconds = start.elapsed().as_secs_f64();
-            let point = match outcome {
-                Ok(m) => Point {
-                    case: case.name.clone(),
-                    measure: case.measure,
-                    setting: setting.clone(),
-                    particles: m.particles,
-                    spacing: scene.spacing,
-                    steps: m.steps,
-                    wall_seconds: m.timed_seconds.unwrap_or(wall_seconds),
-                    unstable: None,
-                    errors: m.errors,
-                    notes: m.notes,
-                },
-                Err(e @ Error::Unstable { .. }) => Point {
-                    case: case.name.clone(),
-                    measure: case.measure,
-                    setting: setting.clone(),
-                    particles: 0,
-                    spacing: scene.spacing,
-                    steps: 0,
-                    wall_seconds,
-                    errors: case
-                        .measure
-                        .error_names()
-                        .iter()
-                        .map(|&n| (n, f64::NAN))
-                        .collect(),
-                    unstable: Some(e.to_string()),
-                    notes: vec![],
-                },
-                Err(e) => return Err(e),
-            };
-            progress(&point);
-            points.push(point);
-        }
+    for run in study.runs() {
+        let point = run_one(ctx, run.case, run.setting)?;
+        progress(&point);
+        points.push(point);
     }
     Ok(points)
+}
+
+/// One run of a case with one setting: its measure, timed; an unstable run is a point with
+/// NaN errors and the watchdog's message.
+pub fn run_one(ctx: &GpuContext, case: &Case, setting: &Setting) -> Result<Point> {
+    let scene = setting
+        .apply(&case.scene)
+        .expect("settings were checked on load");
+    let start = Instant::now();
+    let outcome = measures::measure(ctx, case, &scene);
+    let wall_seconds = start.elapsed().as_secs_f64();
+    Ok(match outcome {
+        Ok(m) => Point {
+            case: case.name.clone(),
+            measure: case.measure,
+            setting: setting.clone(),
+            particles: m.particles,
+            spacing: scene.spacing,
+            steps: m.steps,
+            wall_seconds: m.timed_seconds.unwrap_or(wall_seconds),
+            unstable: None,
+            errors: m.errors,
+            notes: m
+                .notes
+                .into_iter()
+                .map(|(n, v)| (n.to_string(), v))
+                .collect(),
+        },
+        Err(e @ Error::Unstable { .. }) => Point {
+            case: case.name.clone(),
+            measure: case.measure,
+            setting: setting.clone(),
+            particles: 0,
+            spacing: scene.spacing,
+            steps: 0,
+            wall_seconds,
+            errors: case
+                .measure
+                .error_names()
+                .iter()
+                .map(|&n| (n, f64::NAN))
+                .collect(),
+            unstable: Some(e.to_string()),
+            notes: vec![],
+        },
+        Err(e) => return Err(e),
+    })
 }
 
 /// `case,measure,setting,particles,steps,wall_s,<two errors>,notes,unstable`, one row per run;
