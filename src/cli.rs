@@ -36,6 +36,37 @@ pub enum Command {
     Inspect(InspectArgs),
     /// Measure simulation throughput (particle-steps/s), grid search against all-pairs.
     Bench(BenchArgs),
+    /// Write (and with --submit, submit) a Slurm job array that runs a study's runs as tasks,
+    /// and a job after it that collects them.
+    Slurm(SlurmArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct SlurmArgs {
+    /// The study definition (TOML) [default: the bundled scenes/studies/default.toml].
+    pub study: Option<PathBuf>,
+    /// Each task's quick sweep (as `wgsph study --quick`).
+    #[arg(long)]
+    pub quick: bool,
+    /// The study's output folder, on storage every node sees: runs/, the CSV, table and plots,
+    /// and slurm/ with the scripts and logs.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// The partition to run in [default: the cluster's].
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// GPUs each task asks for (0: no GPU request, e.g. for a CPU-only Vulkan driver).
+    #[arg(long, default_value_t = 1)]
+    pub gpus_per_task: u32,
+    /// Each task's time limit, in Slurm's format (e.g. 30:00 or 2:00:00).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// At most this many tasks at once (the array's `%N`).
+    #[arg(long)]
+    pub max_parallel: Option<u32>,
+    /// Submit the array and the collect job with sbatch, and print their job ids.
+    #[arg(long)]
+    pub submit: bool,
 }
 
 #[derive(Debug, Args)]
@@ -241,6 +272,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Inspect(args) => commands::inspect::execute(args),
         Command::Study(args) => commands::study::execute(args),
         Command::Bench(args) => commands::bench::execute(args),
+        Command::Slurm(args) => commands::slurm::execute(args),
     }
 }
 

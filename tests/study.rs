@@ -256,3 +256,67 @@ fn a_sharded_study_collects_to_the_single_process_rows() {
         );
     }
 }
+
+/// `wgsph slurm` without Slurm: the array's script runs one study run per task index, at most
+/// --max-parallel at once, with the options given; the collect script merges them.
+#[test]
+fn the_slurm_scripts_run_one_run_per_task_and_collect_after() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("study");
+    let definition = scene_path("tests/studies/tiny.toml");
+    let result = wgsph(&[
+        "slurm",
+        definition.to_str().unwrap(),
+        "--quick",
+        "--out",
+        out.to_str().unwrap(),
+        "--partition",
+        "gpu",
+        "--time",
+        "30:00",
+        "--max-parallel",
+        "2",
+    ]);
+    let said = String::from_utf8_lossy(&result.stdout);
+    assert!(result.status.success(), "{said}");
+    assert!(said.contains("sbatch --dependency=afterany:"), "{said}");
+    let array = std::fs::read_to_string(out.join("slurm").join("array.sbatch")).unwrap();
+    let collect = std::fs::read_to_string(out.join("slurm").join("collect.sbatch")).unwrap();
+    for line in [
+        "#SBATCH --array=0-7%2",
+        "#SBATCH --partition=gpu",
+        "#SBATCH --time=30:00",
+        "#SBATCH --gpus-per-task=1",
+        "--quick",
+        "--only \"$SLURM_ARRAY_TASK_ID\"",
+    ] {
+        assert!(array.contains(line), "{line:?} not in:\n{array}");
+    }
+    assert!(collect.contains("--collect"), "{collect}");
+    assert!(!collect.contains("--array"), "{collect}");
+    // The task's command, as Slurm would run it with SLURM_ARRAY_TASK_ID=3, runs run 3 alone.
+    let command = array
+        .lines()
+        .find(|l| l.starts_with("exec "))
+        .unwrap()
+        .replace("exec ", "");
+    let status = std::process::Command::new("bash")
+        .arg("-c")
+        .arg(&command)
+        .env("SLURM_ARRAY_TASK_ID", "3")
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let done: Vec<_> = std::fs::read_dir(out.join("runs"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .collect();
+    let study = wgsph::study::Study::load(&definition, true).unwrap();
+    assert_eq!(done, vec![study.runs()[3].key.clone()]);
+}

@@ -5,5 +5,6 @@ pub mod check;
 pub mod info;
 pub mod inspect;
 pub mod run;
+pub mod slurm;
 pub mod study;
 pub mod validate;
