@@ -1,10 +1,10 @@
-//! The simulation's whole carried-over state, read back for a restart file and written back to
+//! The simulation's whole carried-over state, captured for a restart file and written back to
 //! resume from it: what a step reads that an earlier step wrote (the particles, with DFSPH's
 //! warm-start kappas in them; the probes' state), the constants as the watchdog may have
 //! tightened them, the adaptive clock and the step count.
 
 use crate::error::{Error, Result};
-use crate::gpu::{read_buffer, GpuContext};
+use crate::gpu::GpuContext;
 use crate::sim::{params, Simulation};
 
 /// The state between two frames, as bytes and plain values.
@@ -22,15 +22,6 @@ pub struct SimSnapshot {
 }
 
 impl Simulation {
-    /// Reads the state back from the GPU.
-    pub fn snapshot(&self, ctx: &GpuContext) -> Result<SimSnapshot> {
-        let whole = |b: &wgpu::Buffer| read_buffer(&ctx.device, &ctx.queue, b, 0, b.size());
-        let mut snapshot = self.host_state();
-        snapshot.particles = whole(&self.data.particles)?;
-        snapshot.probe_state = self.probe_state_buffer().map(whole).transpose()?;
-        Ok(snapshot)
-    }
-
     /// The part of the state the host holds; the buffers' bytes (`particle_buffer`,
     /// `probe_state_buffer`) left empty for the caller to read back.
     pub fn host_state(&self) -> SimSnapshot {
