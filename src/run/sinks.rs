@@ -108,43 +108,69 @@ impl OutputSinks {
         })
     }
 
-    /// Writes one captured output frame.
+    /// Writes one captured output frame: the image outputs (PNG, the GIF's quantisation and
+    /// compression) on a thread of their own beside the particle outputs (mesh, VTK, PLY).
+    /// Each file gets the bytes it would get written alone, and the file list keeps its order.
     pub fn write_frame(&mut self, captured: &CapturedFrame) -> Result<()> {
+        let (frame, png_wanted) = (captured.frame, self.outputs.png);
+        let png_path = self.out.join("frames").join(frame_file(frame, "png"));
+        let (width, height) = (self.width, self.height);
+        let mut gif = self.gif.take();
+        let first_file = self.files.len();
+        let (images, particles) = std::thread::scope(|scope| {
+            let images = scope.spawn(|| -> Result<Option<PathBuf>> {
+                let Some(rgba) = &captured.rgba else {
+                    return Ok(None);
+                };
+                let png = png_wanted
+                    .then(|| png::write_png(&png_path, rgba, width, height))
+                    .transpose()?;
+                if let Some(gif) = gif.as_mut() {
+                    gif.add_frame(rgba)?;
+                }
+                Ok(png)
+            });
+            let particles = self.write_particle_outputs(captured);
+            let images = images
+                .join()
+                .unwrap_or_else(|_| Err(Error::Internal("the image writer panicked".into())));
+            (images, particles)
+        });
+        self.gif = gif;
+        if let Some(png) = images? {
+            self.files.insert(first_file, png);
+        }
+        particles
+    }
+
+    /// The frame's surface mesh, VTK file (and the .pvd series) and PLY file.
+    fn write_particle_outputs(&mut self, captured: &CapturedFrame) -> Result<()> {
         let outputs = self.outputs;
         let (frame, time) = (captured.frame, captured.time);
-        if let Some(rgba) = &captured.rgba {
-            if outputs.png {
-                let path = self.out.join("frames").join(frame_file(frame, "png"));
-                self.files
-                    .push(png::write_png(&path, rgba, self.width, self.height)?);
-            }
-            if let Some(gif) = self.gif.as_mut() {
-                gif.add_frame(rgba)?;
-            }
+        let Some(particles) = &captured.particles else {
+            return Ok(());
+        };
+        if outputs.surface {
+            self.write_surface(frame, time, particles)?;
         }
-        if let Some(particles) = &captured.particles {
-            if outputs.surface {
-                self.write_surface(frame, time, particles)?;
-            }
-            if outputs.vtk {
-                let name = frame_file(frame, "vtu");
-                let title = format!("{} t={time:.5}", self.name);
-                self.files.push(vtk::write_vtu(
-                    &self.out.join("vtk").join(&name),
-                    particles,
-                    &title,
-                )?);
-                self.pvd_entries.push(vtk::PvdEntry {
-                    time,
-                    file: format!("vtk/{name}"),
-                });
-                // Rewritten each frame so an interrupted run still opens in ParaView.
-                vtk::write_pvd(&self.pvd_path(), &self.pvd_entries)?;
-            }
-            if outputs.ply {
-                let path = self.out.join("ply").join(frame_file(frame, "ply"));
-                self.files.push(ply::write_ply(&path, particles)?);
-            }
+        if outputs.vtk {
+            let name = frame_file(frame, "vtu");
+            let title = format!("{} t={time:.5}", self.name);
+            self.files.push(vtk::write_vtu(
+                &self.out.join("vtk").join(&name),
+                particles,
+                &title,
+            )?);
+            self.pvd_entries.push(vtk::PvdEntry {
+                time,
+                file: format!("vtk/{name}"),
+            });
+            // Rewritten each frame so an interrupted run still opens in ParaView.
+            vtk::write_pvd(&self.pvd_path(), &self.pvd_entries)?;
+        }
+        if outputs.ply {
+            let path = self.out.join("ply").join(frame_file(frame, "ply"));
+            self.files.push(ply::write_ply(&path, particles)?);
         }
         Ok(())
     }
