@@ -58,11 +58,14 @@ fn start_until(scene: &str, out: &Path, extra: &[&str], file: &str) -> Child {
 }
 
 fn signal(child: &Child, name: &str) {
-    let status = Command::new("kill")
-        .args([&format!("-{name}"), &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    let number = match name {
+        "INT" => libc::SIGINT,
+        "TERM" => libc::SIGTERM,
+        other => panic!("no signal {other}"),
+    };
+    // SAFETY: a plain kill(2) of our own child process.
+    let sent = unsafe { libc::kill(child.id() as libc::pid_t, number) };
+    assert_eq!(sent, 0, "kill -{name} failed");
 }
 
 /// Every file under `dir` (hidden ones too) by its path relative to `dir`.
