@@ -52,15 +52,7 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
             p.case,
             p.setting.label(),
             p.wall_seconds,
-            match &p.unstable {
-                Some(_) => "unstable".to_string(),
-                None => p
-                    .errors
-                    .iter()
-                    .map(|(n, v)| format!("{n} {v:.4e}"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            }
+            p.summary()
         );
         // A hidden bar (no terminal) prints nothing, so say it plainly then.
         if progress.is_hidden() {
@@ -73,7 +65,7 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
     progress.finish_and_clear();
     // Each run's result in its folder too, as the sharded runs leave it.
     for (run, point) in study.runs().iter().zip(&points) {
-        crate::study::shard::write_point(&args.out, run, point)?;
+        crate::study::shard::write_point(&args.out, run, point, &adapter)?;
     }
     let files = crate::study::write_outputs(&args.out, &study, &adapter, &points)?;
     print!("{}", crate::study::markdown(&adapter, &points));
@@ -109,20 +101,13 @@ fn run_some(ctx: &GpuContext, study: &crate::study::Study, args: &StudyArgs) -> 
             continue;
         }
         let point = crate::study::run_one(ctx, run.case, run.setting)?;
-        std::fs::create_dir_all(path.parent().expect("a run's folder"))?;
-        crate::export::write_text(&path.with_file_name("adapter.txt"), &format!("{adapter}\n"))?;
-        shard::write_point(&args.out, run, &point)?;
+        shard::write_point(&args.out, run, &point, &adapter)?;
         eprintln!(
             "run {} {}: {:.2} s, {}",
             run.index,
             run.key,
             point.wall_seconds,
-            point
-                .errors
-                .iter()
-                .map(|(n, v)| format!("{n} {v:.4e}"))
-                .collect::<Vec<_>>()
-                .join(", ")
+            point.summary()
         );
         ran += 1;
     }
@@ -137,7 +122,7 @@ fn run_some(ctx: &GpuContext, study: &crate::study::Study, args: &StudyArgs) -> 
 fn adapters_of(dir: &std::path::Path, study: &crate::study::Study) -> anyhow::Result<String> {
     let mut adapters = std::collections::BTreeSet::new();
     for run in study.runs() {
-        let path = crate::study::shard::point_path(dir, &run.key).with_file_name("adapter.txt");
+        let path = crate::study::shard::adapter_path(dir, &run.key);
         if let Ok(text) = std::fs::read_to_string(&path) {
             adapters.insert(text.trim().to_string());
         }

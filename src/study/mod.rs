@@ -504,6 +504,21 @@ pub struct Point {
     pub notes: Vec<(String, f64)>,
 }
 
+impl Point {
+    /// Its errors in brief, or "unstable".
+    pub fn summary(&self) -> String {
+        match &self.unstable {
+            Some(_) => "unstable".to_string(),
+            None => self
+                .errors
+                .iter()
+                .map(|(n, v)| format!("{n} {v:.4e}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+        }
+    }
+}
+
 /// Runs every case and setting; `progress` is told after each run.
 pub fn run_study(
     ctx: &GpuContext,

@@ -171,14 +171,21 @@ pub fn read_point(run: &Run, path: &Path) -> Result<Point> {
     })
 }
 
-/// Writes a run's result into its folder, atomically.
-pub fn write_point(out: &Path, run: &Run, point: &Point) -> Result<PathBuf> {
+/// The adapter a run was measured on, beside its result.
+pub fn adapter_path(out: &Path, key: &str) -> PathBuf {
+    point_path(out, key).with_file_name("adapter.txt")
+}
+
+/// Writes a run's result and the adapter it ran on into its folder, atomically; the result
+/// last, since its file marks the run complete.
+pub fn write_point(out: &Path, run: &Run, point: &Point, adapter: &str) -> Result<PathBuf> {
     let path = point_path(out, &run.key);
     let dir = path.parent().expect("a run's folder");
     std::fs::create_dir_all(dir).map_err(|reason| Error::OutputDir {
         path: dir.to_path_buf(),
         reason,
     })?;
+    crate::export::write_text(&adapter_path(out, &run.key), &format!("{adapter}\n"))?;
     crate::export::write_text(&path, &point_json(run, point))
 }
 
