@@ -57,6 +57,20 @@ struct VertexOut {
     @location(2) colour: vec3<f32>,
 }
 
+// A sphere's impostor: a camera-facing square around its centre, drawn as a four-vertex
+// triangle strip per instance.
+struct Impostor {
+    clip: vec4<f32>,
+    uv: vec2<f32>,
+    centre_view: vec3<f32>,
+}
+
+fn impostor_corner(vertex: u32, position: vec3<f32>) -> Impostor {
+    let uv = vec2<f32>(f32(vertex & 1u) * 2.0 - 1.0, f32(vertex >> 1u) * 2.0 - 1.0);
+    let centre = (rp.view * vec4<f32>(position, 1.0)).xyz;
+    return Impostor(rp.proj * vec4<f32>(centre + vec3<f32>(uv * rp.radius, 0.0), 1.0), uv, centre);
+}
+
 @vertex
 fn vs_main(
     @builtin(vertex_index) vertex: u32,
@@ -65,16 +79,11 @@ fn vs_main(
     @location(2) pressure: f32,
     @location(3) density: f32,
 ) -> VertexOut {
-    var corners = array<vec2<f32>, 6>(
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
-    );
-    let uv = corners[vertex];
-    let centre = (rp.view * vec4<f32>(position, 1.0)).xyz;
+    let corner = impostor_corner(vertex, position);
     var out: VertexOut;
-    out.clip = rp.proj * vec4<f32>(centre + vec3<f32>(uv * rp.radius, 0.0), 1.0);
-    out.uv = uv;
-    out.centre_view = centre;
+    out.clip = corner.clip;
+    out.uv = corner.uv;
+    out.centre_view = corner.centre_view;
     let speed = length(velocity);
     if (rp.colour_by == 1u) {
         out.colour = field_colour(pressure);
@@ -86,6 +95,19 @@ fn vs_main(
         out.colour = particle_colour(pressure, speed);
     }
     return out;
+}
+
+// What the surface style's untinted splats need of a sphere: its shape, not its colour.
+struct ShapeOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) centre_view: vec3<f32>,
+}
+
+@vertex
+fn vs_shape(@builtin(vertex_index) vertex: u32, @location(0) position: vec3<f32>) -> ShapeOut {
+    let corner = impostor_corner(vertex, position);
+    return ShapeOut(corner.clip, corner.uv, corner.centre_view);
 }
 
 struct FragmentOut {

@@ -5,6 +5,7 @@
 // & Yuksel 2018, "A Narrow-Range Filter for Screen-Space Fluid Rendering"), normals come from
 // the filtered depth, and each fluid pixel is shaded with a Fresnel reflection of a sky
 // gradient, the scene behind refracted through it, and Beer-Lambert absorption by thickness.
+// The full-screen passes run where the depth splat marked the stencil: the fluid's pixels.
 
 // Depth targets hold the view distance of the nearest fluid; zero where there is none.
 @group(1) @binding(0) var depth_in: texture_2d<f32>;
@@ -25,13 +26,13 @@ struct DepthOut {
 }
 
 // The sphere's surface point in view space for a fragment of its impostor.
-fn sphere_surface(in: VertexOut) -> vec3<f32> {
+fn sphere_surface(in: ShapeOut) -> vec3<f32> {
     let d2 = dot(in.uv, in.uv);
     return in.centre_view + vec3<f32>(in.uv, sqrt(1.0 - d2)) * rp.radius;
 }
 
 @fragment
-fn fs_depth(in: VertexOut) -> DepthOut {
+fn fs_depth(in: ShapeOut) -> DepthOut {
     if (dot(in.uv, in.uv) > 1.0) {
         discard;
     }
@@ -45,7 +46,7 @@ fn fs_depth(in: VertexOut) -> DepthOut {
 
 // Thickness of the sphere along the view ray, summed over every sphere by additive blending.
 @fragment
-fn fs_thickness(in: VertexOut) -> @location(0) vec4<f32> {
+fn fs_thickness(in: ShapeOut) -> @location(0) vec4<f32> {
     let d2 = dot(in.uv, in.uv);
     if (d2 > 1.0) {
         discard;

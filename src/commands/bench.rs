@@ -96,38 +96,77 @@ fn best_of_three<T>(
     Ok((best, last.expect("three runs")))
 }
 
-/// One frame of each scene's initial state in each style, best of three renders (read-back
-/// included) after one untimed render.
+/// Renders in the timing of `bench --render`: at least this many of each style...
+const RENDER_ROUNDS_MIN: usize = 7;
+/// ...and more, up to this many, while a style has had under `RENDER_SECONDS` of renders.
+const RENDER_ROUNDS_MAX: usize = 41;
+const RENDER_SECONDS: f64 = 3.0;
+
+/// One frame of each scene's initial state in each style (read-back included) after one
+/// untimed render of each: the two styles take turns, round after round, so a change in the
+/// machine's load falls on both, and each style's median render is reported.
 fn bench_render(ctx: &GpuContext, scenes: &[Scene]) -> anyhow::Result<()> {
     use crate::scene::RenderStyle;
-    println!("rendered frames on {}, best of 3\n", ctx.adapter_summary());
-    println!("| scene | particles | image | particles style (ms) | surface style (ms) | surface / particles |");
-    println!("|---|---:|---|---:|---:|---:|");
+    println!(
+        "rendered frames on {}, median of {RENDER_ROUNDS_MIN} to {RENDER_ROUNDS_MAX} alternating renders of each style\n",
+        ctx.adapter_summary()
+    );
+    println!("| scene | particles | image | renders of each | particles style (ms) | surface style (ms) | surface / particles |");
+    println!("|---|---:|---|---:|---:|---:|---:|");
     for scene in scenes {
         let sim = Simulation::new(ctx, scene, SimOptions::default())?;
-        let mut times = Vec::new();
-        for style in [RenderStyle::Particles, RenderStyle::Surface] {
+        let renderers = [RenderStyle::Particles, RenderStyle::Surface].map(|style| {
             let mut styled = scene.clone();
             styled.render.style = style;
-            let renderer = crate::render::Renderer::new(ctx, &styled);
-            let render = || renderer.render(ctx, sim.particle_buffer(), sim.particle_count());
-            render()?;
-            let (best, _) = best_of_three(render)?;
-            eprintln!("bench: {} rendered as {style:?}", scene.name);
-            times.push(1e3 * best);
+            crate::render::Renderer::new(ctx, &styled)
+        });
+        let render = |renderer: &crate::render::Renderer| -> crate::error::Result<f64> {
+            let start = std::time::Instant::now();
+            renderer.render(ctx, sim.particle_buffer(), sim.particle_count())?;
+            Ok(start.elapsed().as_secs_f64())
+        };
+        let mut times = [Vec::new(), Vec::new()];
+        for renderer in &renderers {
+            render(renderer)?;
         }
+        while times[0].len() < RENDER_ROUNDS_MAX
+            && (times[0].len() < RENDER_ROUNDS_MIN
+                || times.iter().any(|t| t.iter().sum::<f64>() < RENDER_SECONDS))
+        {
+            for (renderer, times) in renderers.iter().zip(&mut times) {
+                times.push(render(renderer)?);
+            }
+        }
+        eprintln!(
+            "bench: {} rendered {} times in each style",
+            scene.name,
+            times[0].len()
+        );
+        let rounds = times[0].len();
+        let [particles, surface] = times.map(|t| 1e3 * median(t));
         println!(
-            "| {} | {} | {} x {} | {:.1} | {:.1} | {:.2} |",
+            "| {} | {} | {} x {} | {} | {:.1} | {:.1} | {:.2} |",
             scene.name,
             sim.particle_count(),
             scene.camera.width,
             scene.camera.height,
-            times[0],
-            times[1],
-            times[1] / times[0]
+            rounds,
+            particles,
+            surface,
+            surface / particles
         );
     }
     Ok(())
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => values[n / 2],
+        _ => 0.5 * (values[n / 2 - 1] + values[n / 2]),
+    }
 }
 
 /// Each output's cost per frame, and with --overlap whether a run's outputs overlap its steps.

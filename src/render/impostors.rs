@@ -8,6 +8,26 @@ use crate::sim::params::Particle;
 
 pub(crate) const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The surface style's depth: its stencil marks the fluid's pixels, so the full-screen passes
+/// after the splats shade those alone.
+pub(crate) const MASKED_DEPTH_FORMAT: wgpu::TextureFormat =
+    wgpu::TextureFormat::Depth24PlusStencil8;
+/// The stencil value of the pixels the fluid covers (zero elsewhere).
+pub(crate) const FLUID_STENCIL: u32 = 1;
+
+/// How a pipeline uses the frame's depth-stencil target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum DepthUse {
+    /// Not at all: the pass has no depth attachment.
+    None,
+    /// Depth-tested and written in a target of this format.
+    Tested(wgpu::TextureFormat),
+    /// Depth-tested and written, and the stencil set to FLUID_STENCIL wherever a fragment is
+    /// kept (the masked format).
+    TestedMarkingFluid,
+    /// Drawn only where the stencil is FLUID_STENCIL; depth neither tested nor written.
+    FluidOnly,
+}
 
 /// Draws the particle buffer, and the scene's obstacles as boxes, into an off-screen texture
 /// and reads it back as RGBA8 rows.
@@ -71,11 +91,17 @@ impl Renderer {
             &module,
             &[&layout],
             "impostor",
+            ImpostorVertex::Coloured,
             "fs_main",
             COLOR_FORMAT,
             None,
-            true,
+            DepthUse::Tested(DEPTH_FORMAT),
         );
+        let surface_style = scene.render.style == crate::scene::RenderStyle::Surface;
+        let depth_format = match surface_style {
+            true => MASKED_DEPTH_FORMAT,
+            false => DEPTH_FORMAT,
+        };
         let mut vertices = obstacle_faces(&scene.obstacles);
         if scene.render.tank {
             vertices.extend(tank_faces(scene));
@@ -87,13 +113,13 @@ impl Renderer {
                 usage: wgpu::BufferUsages::VERTEX,
             });
             (
-                obstacle_pipeline(device, &module, &layout),
+                obstacle_pipeline(device, &module, &layout, depth_format),
                 buffer,
                 vertices.len() as u32,
             )
         });
-        let (colour, depth) = frame_targets(device, width, height);
-        let surface = (scene.render.style == crate::scene::RenderStyle::Surface).then(|| {
+        let (colour, depth) = frame_targets(device, width, height, depth_format);
+        let surface = surface_style.then(|| {
             crate::render::surface::SurfacePasses::new(
                 device,
                 &layout,
@@ -214,7 +240,11 @@ impl Renderer {
                             wgpu::StoreOp::Discard
                         },
                     }),
-                    stencil_ops: None,
+                    // The surface style's stencil: no fluid anywhere yet.
+                    stencil_ops: self.surface.is_some().then_some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(0),
+                        store: wgpu::StoreOp::Store,
+                    }),
                 }),
                 timestamp_writes: None,
                 occlusion_query_set: None,
@@ -229,7 +259,7 @@ impl Renderer {
             if self.surface.is_none() {
                 pass.set_pipeline(&self.pipeline);
                 pass.set_vertex_buffer(0, particles.slice(..));
-                pass.draw(0..6, 0..count);
+                pass.draw(0..IMPOSTOR_VERTICES, 0..count);
             }
         }
         if let Some(surface) = &self.surface {
@@ -239,10 +269,21 @@ impl Renderer {
                 &self.depth_view,
                 particles,
                 count,
-                &view,
+                &self.colour,
             );
         }
     }
+}
+
+/// Vertices of one impostor: a triangle strip over its square.
+pub(crate) const IMPOSTOR_VERTICES: u32 = 4;
+
+/// Which vertex stage draws the impostors: `vs_main` reads what the colours need, `vs_shape`
+/// only the position.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ImpostorVertex {
+    Coloured,
+    Shape,
 }
 
 /// A pipeline drawing every particle's impostor (the simulation's particle buffer read directly
@@ -253,28 +294,34 @@ pub(crate) fn sphere_pipeline(
     module: &wgpu::ShaderModule,
     layouts: &[&wgpu::BindGroupLayout],
     label: &'static str,
+    vertex: ImpostorVertex,
     fragment: &'static str,
     format: wgpu::TextureFormat,
     blend: Option<wgpu::BlendState>,
-    depth_test: bool,
+    depth: DepthUse,
 ) -> wgpu::RenderPipeline {
     let attributes = impostor_attributes();
+    let (entry, attributes) = match vertex {
+        ImpostorVertex::Coloured => ("vs_main", &attributes[..]),
+        ImpostorVertex::Shape => ("vs_shape", &attributes[..1]),
+    };
     render_pipeline(
         device,
         module,
         layouts,
         PipelineSpec {
             label,
-            vertex: "vs_main",
+            vertex: entry,
             fragment,
             buffer: Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<Particle>() as u64,
                 step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &attributes,
+                attributes,
             }),
+            topology: wgpu::PrimitiveTopology::TriangleStrip,
             format,
             blend,
-            depth_test,
+            depth,
         },
     )
 }
@@ -312,9 +359,10 @@ pub(crate) struct PipelineSpec<'a> {
     pub vertex: &'static str,
     pub fragment: &'static str,
     pub buffer: Option<wgpu::VertexBufferLayout<'a>>,
+    pub topology: wgpu::PrimitiveTopology,
     pub format: wgpu::TextureFormat,
     pub blend: Option<wgpu::BlendState>,
-    pub depth_test: bool,
+    pub depth: DepthUse,
 }
 
 /// A render pipeline of `module` over bind groups `layouts`, as `spec` says.
@@ -340,14 +388,11 @@ pub(crate) fn render_pipeline(
             compilation_options: Default::default(),
             buffers: &buffers,
         },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: spec.depth_test.then(|| wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
+        primitive: wgpu::PrimitiveState {
+            topology: spec.topology,
+            ..Default::default()
+        },
+        depth_stencil: depth_stencil_state(spec.depth),
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
             module,
@@ -362,6 +407,54 @@ pub(crate) fn render_pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+fn depth_stencil_state(depth: DepthUse) -> Option<wgpu::DepthStencilState> {
+    let stencil_face = |compare, pass_op| wgpu::StencilFaceState {
+        compare,
+        fail_op: wgpu::StencilOperation::Keep,
+        depth_fail_op: wgpu::StencilOperation::Keep,
+        pass_op,
+    };
+    let stencil = |compare, pass_op, write_mask| wgpu::StencilState {
+        front: stencil_face(compare, pass_op),
+        back: stencil_face(compare, pass_op),
+        read_mask: 0xff,
+        write_mask,
+    };
+    let state = |format, tested: bool, stencil| wgpu::DepthStencilState {
+        format,
+        depth_write_enabled: Some(tested),
+        depth_compare: Some(if tested {
+            wgpu::CompareFunction::Less
+        } else {
+            wgpu::CompareFunction::Always
+        }),
+        stencil,
+        bias: Default::default(),
+    };
+    match depth {
+        DepthUse::None => None,
+        DepthUse::Tested(format) => Some(state(format, true, Default::default())),
+        DepthUse::TestedMarkingFluid => Some(state(
+            MASKED_DEPTH_FORMAT,
+            true,
+            stencil(
+                wgpu::CompareFunction::Always,
+                wgpu::StencilOperation::Replace,
+                0xff,
+            ),
+        )),
+        DepthUse::FluidOnly => Some(state(
+            MASKED_DEPTH_FORMAT,
+            false,
+            stencil(
+                wgpu::CompareFunction::Equal,
+                wgpu::StencilOperation::Keep,
+                0,
+            ),
+        )),
+    }
 }
 
 /// One vertex of a face: position, the face's normal, and its checker size (0: plain).
@@ -478,6 +571,7 @@ fn obstacle_pipeline(
     device: &wgpu::Device,
     module: &wgpu::ShaderModule,
     layout: &wgpu::BindGroupLayout,
+    depth_format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
     let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32];
     render_pipeline(
@@ -493,15 +587,21 @@ fn obstacle_pipeline(
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &attributes,
             }),
+            topology: wgpu::PrimitiveTopology::TriangleList,
             format: COLOR_FORMAT,
             blend: None,
-            depth_test: true,
+            depth: DepthUse::Tested(depth_format),
         },
     )
 }
 
 /// The colour target (copied out) and its depth buffer.
-fn frame_targets(device: &wgpu::Device, width: u32, height: u32) -> (wgpu::Texture, wgpu::Texture) {
+fn frame_targets(
+    device: &wgpu::Device,
+    width: u32,
+    height: u32,
+    depth_format: wgpu::TextureFormat,
+) -> (wgpu::Texture, wgpu::Texture) {
     let size = wgpu::Extent3d {
         width,
         height,
@@ -514,7 +614,10 @@ fn frame_targets(device: &wgpu::Device, width: u32, height: u32) -> (wgpu::Textu
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: COLOR_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        // The surface style copies the scene behind the fluid in before shading the fluid.
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
     let depth = device.create_texture(&wgpu::TextureDescriptor {
@@ -523,7 +626,7 @@ fn frame_targets(device: &wgpu::Device, width: u32, height: u32) -> (wgpu::Textu
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: DEPTH_FORMAT,
+        format: depth_format,
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
         view_formats: &[],
     });

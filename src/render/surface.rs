@@ -2,7 +2,10 @@
 //! fluid, the spheres' nearest depth and summed thickness, the filter's two passes and the shading,
 //! all off-screen at the frame's size.
 
-use crate::render::impostors::{render_pipeline, sphere_pipeline, PipelineSpec, COLOR_FORMAT};
+use crate::render::impostors::{
+    render_pipeline, sphere_pipeline, DepthUse, ImpostorVertex, PipelineSpec, COLOR_FORMAT,
+    FLUID_STENCIL, IMPOSTOR_VERTICES,
+};
 
 const DISTANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 const THICKNESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
@@ -47,6 +50,7 @@ fn target(
 pub struct SurfacePasses {
     /// What lies behind the fluid (background and obstacles), then the fluid's own targets.
     pub scene: wgpu::TextureView,
+    scene_texture: wgpu::Texture,
     distance: Target,
     thickness: Target,
     filtered: [Target; 2],
@@ -69,10 +73,17 @@ impl SurfacePasses {
         size: (u32, u32),
         tinted: bool,
     ) -> Self {
-        let (thickness_format, thickness_fragment, shade_fragment) = match tinted {
-            false => (THICKNESS_FORMAT, "fs_thickness", "fs_shade"),
+        let (thickness_format, thickness_vertex, thickness_fragment, shade_fragment) = match tinted
+        {
+            false => (
+                THICKNESS_FORMAT,
+                ImpostorVertex::Shape,
+                "fs_thickness",
+                "fs_shade",
+            ),
             true => (
                 TINTED_THICKNESS_FORMAT,
+                ImpostorVertex::Coloured,
                 "fs_thickness_tinted",
                 "fs_shade_tinted",
             ),
@@ -110,7 +121,7 @@ impl SurfacePasses {
                 },
             ],
         });
-        let scene = target(device, "surface scene", COLOR_FORMAT, size).view;
+        let scene = target(device, "surface scene", COLOR_FORMAT, size);
         let distance = target(device, "surface distance", DISTANCE_FORMAT, size);
         // Half the resolution: thickness varies slowly, and the second splat of every sphere
         // costs a quarter of the pixels.
@@ -155,17 +166,18 @@ impl SurfacePasses {
             })
         };
         let (along_x, along_y) = (direction([1, 0]), direction([0, 1]));
-        let filter_x = bind(&distance.view, &thickness.view, &scene, &along_x);
-        let filter_y = bind(&filtered[0].view, &thickness.view, &scene, &along_y);
-        let shade = bind(&filtered[1].view, &thickness.view, &scene, &along_x);
+        let filter_x = bind(&distance.view, &thickness.view, &scene.view, &along_x);
+        let filter_y = bind(&filtered[0].view, &thickness.view, &scene.view, &along_y);
+        let shade = bind(&filtered[1].view, &thickness.view, &scene.view, &along_x);
         let layouts = [params_layout, &textures_layout];
         // The splats read no texture: their layout stops at the renderer's parameters.
-        let splat = |label, fragment, format, blend, depth| {
+        let splat = |label, vertex, fragment, format, blend, depth| {
             sphere_pipeline(
                 device,
                 &module,
                 &layouts[..1],
                 label,
+                vertex,
                 fragment,
                 format,
                 blend,
@@ -187,13 +199,21 @@ impl SurfacePasses {
             },
         };
         Self {
-            depth_pipeline: splat("surface depth", "fs_depth", DISTANCE_FORMAT, None, true),
+            depth_pipeline: splat(
+                "surface depth",
+                ImpostorVertex::Shape,
+                "fs_depth",
+                DISTANCE_FORMAT,
+                None,
+                DepthUse::TestedMarkingFluid,
+            ),
             thickness_pipeline: splat(
                 "surface thickness",
+                thickness_vertex,
                 thickness_fragment,
                 thickness_format,
                 Some(additive),
-                false,
+                DepthUse::None,
             ),
             filter_pipeline: fullscreen_pipeline(
                 device,
@@ -209,7 +229,8 @@ impl SurfacePasses {
                 shade_fragment,
                 COLOR_FORMAT,
             ),
-            scene,
+            scene: scene.view,
+            scene_texture: scene.texture,
             distance,
             thickness,
             filtered,
@@ -228,7 +249,7 @@ impl SurfacePasses {
     }
 
     /// Records the fluid's passes after the scene behind it was drawn into `self.scene` with
-    /// `depth` holding its depth; the shading goes into `output`.
+    /// `depth` holding its depth (and a cleared stencil); the frame goes into `output`.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -236,87 +257,125 @@ impl SurfacePasses {
         depth: &wgpu::TextureView,
         particles: &wgpu::Buffer,
         count: u32,
-        output: &wgpu::TextureView,
+        output: &wgpu::Texture,
     ) {
         let clear = wgpu::Color::TRANSPARENT;
-        // The nearest sphere, depth-tested against the obstacles already in `depth`.
+        // The nearest sphere, depth-tested against the obstacles already in `depth`; the
+        // stencil marks the pixels it covers.
         {
             let mut pass = begin(
                 encoder,
                 "surface depth",
                 &self.distance.view,
-                clear,
-                Some(depth),
+                Some(clear),
+                Some((depth, AttachedDepth::Written)),
             );
             pass.set_pipeline(&self.depth_pipeline);
             pass.set_bind_group(0, params, &[]);
+            pass.set_stencil_reference(FLUID_STENCIL);
             pass.set_vertex_buffer(0, particles.slice(..));
-            pass.draw(0..6, 0..count);
+            pass.draw(0..IMPOSTOR_VERTICES, 0..count);
         }
         {
             let mut pass = begin(
                 encoder,
                 "surface thickness",
                 &self.thickness.view,
-                clear,
+                Some(clear),
                 None,
             );
             pass.set_pipeline(&self.thickness_pipeline);
             pass.set_bind_group(0, params, &[]);
             pass.set_vertex_buffer(0, particles.slice(..));
-            pass.draw(0..6, 0..count);
+            pass.draw(0..IMPOSTOR_VERTICES, 0..count);
         }
+        // The full-screen passes run on the fluid's pixels only; the rest keep their clear
+        // (no fluid) or, in the frame, the scene behind.
         for (group, into) in [
             (&self.filter_x, &self.filtered[0]),
             (&self.filter_y, &self.filtered[1]),
         ] {
-            let mut pass = begin(encoder, "surface filter", &into.view, clear, None);
+            let mut pass = begin(
+                encoder,
+                "surface filter",
+                &into.view,
+                Some(clear),
+                Some((depth, AttachedDepth::ReadOnly)),
+            );
             pass.set_pipeline(&self.filter_pipeline);
             pass.set_bind_group(0, params, &[]);
             pass.set_bind_group(1, group, &[]);
+            pass.set_stencil_reference(FLUID_STENCIL);
             pass.draw(0..3, 0..1);
         }
-        let mut pass = begin(encoder, "surface shade", output, clear, None);
+        encoder.copy_texture_to_texture(
+            self.scene_texture.as_image_copy(),
+            output.as_image_copy(),
+            output.size(),
+        );
+        let view = output.create_view(&Default::default());
+        let mut pass = begin(
+            encoder,
+            "surface shade",
+            &view,
+            None,
+            Some((depth, AttachedDepth::ReadOnly)),
+        );
         pass.set_pipeline(&self.shade_pipeline);
         pass.set_bind_group(0, params, &[]);
         pass.set_bind_group(1, &self.shade, &[]);
+        pass.set_stencil_reference(FLUID_STENCIL);
         pass.draw(0..3, 0..1);
     }
 }
 
-/// A render pass into `target` (cleared), with `depth` loaded and kept if given.
+/// How a pass of the surface style holds the frame's depth-stencil target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum AttachedDepth {
+    /// Depth and stencil loaded and stored.
+    Written,
+    /// Read only: the stencil masks the pass.
+    ReadOnly,
+}
+
+/// A render pass into `target` (cleared to `clear`, or loaded without one), with `depth`
+/// attached as it says.
 fn begin<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
     label: &'static str,
     target: &wgpu::TextureView,
-    clear: wgpu::Color,
-    depth: Option<&wgpu::TextureView>,
+    clear: Option<wgpu::Color>,
+    depth: Option<(&wgpu::TextureView, AttachedDepth)>,
 ) -> wgpu::RenderPass<'e> {
-    encoder
-        .begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(label),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(clear),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: depth.map(|view| wgpu::RenderPassDepthStencilAttachment {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: clear.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: depth.map(|(view, held)| {
+            let written = held == AttachedDepth::Written;
+            wgpu::RenderPassDepthStencilAttachment {
                 view,
-                depth_ops: Some(wgpu::Operations {
+                depth_ops: written.then_some(wgpu::Operations {
                     load: wgpu::LoadOp::Load,
                     store: wgpu::StoreOp::Store,
                 }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        })
-        .forget_lifetime()
+                stencil_ops: written.then_some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                }),
+            }
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }
 
 /// A full-screen pass of `fragment` into a target of `format`.
@@ -336,9 +395,10 @@ fn fullscreen_pipeline(
             vertex: "vs_fullscreen",
             fragment,
             buffer: None,
+            topology: wgpu::PrimitiveTopology::TriangleList,
             format,
             blend: None,
-            depth_test: false,
+            depth: DepthUse::FluidOnly,
         },
     )
 }
