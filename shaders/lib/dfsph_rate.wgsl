@@ -19,7 +19,7 @@ fn density_rate(i: u32) -> f32 {
         }
         rate += params.mass * dot(particles[j].velocity - vi, grad_density(r, r2));
     }
-    return rate - dot(vi, static_gradients(xi).density);
+    return rate - dot(vi, cached_static_gradients(i).density);
 }
 
 fn predicted_compression(i: u32) -> f32 {

@@ -32,7 +32,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         push += params.mass * (ki + kj) * corrected_pair(i, j, grad_force(r, sqrt(r2), id_i, particles[j].id));
     }
     if (ki != 0.0) {
-        push += ki * corrected_own(i, static_gradients(xi).force);
+        push += ki * corrected_own(i, cached_static_gradients(i).force);
     }
     let dt = solve_dt();
     particles[i].velocity = admissible_velocity(xi, particles[i].velocity + dt * push);

@@ -4,6 +4,7 @@
 
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_DFSPH_FACTOR) var<storage, read_write> factor: array<f32>;
+@group(0) @binding(SLOT_DFSPH_STATIC_GRADIENTS) var<storage, read_write> static_cache: array<vec4<f32>>;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -33,6 +34,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         pairs += dot(m * corrected_pair(j, i, g), gd);
     }
     let walls = static_gradients(pi.position);
+    // Kept for the step's solves, during which no particle moves.
+    static_cache[2u * i] = vec4<f32>(walls.force, 0.0);
+    static_cache[2u * i + 1u] = vec4<f32>(walls.density, 0.0);
     let denominator = dot(grad_f + corrected_own(i, walls.force), grad_d + walls.density) + pairs;
     // Relative to one neighbour's largest term, so the cut does not depend on units.
     let one = m * params.gradient_kernel_coef * params.h2 * 6.0 * params.density_kernel_coef * params.h2 * params.h2 * params.h;

@@ -63,6 +63,9 @@ pub struct DfsphBuffers {
     pub kappa: wgpu::Buffer,
     /// Workgroup counts of the solve's indirect dispatches (zero once converged).
     pub dispatch: wgpu::Buffer,
+    /// Each sorted particle's static boundary gradients (force, density as two vec4s): the
+    /// positions do not move during the solves, so dfsph_factor sums them once a step.
+    pub static_gradients: wgpu::Buffer,
 }
 
 /// Static boundary samples (xyz, psi) sorted by cell, with their own cell starts and counts.
@@ -286,6 +289,7 @@ impl SimData {
                     factor: storage(device, d.factor, U::empty()),
                     kappa: storage(device, d.kappa, U::empty()),
                     dispatch: storage(device, d.dispatch, U::INDIRECT),
+                    static_gradients: storage(device, d.static_gradients, U::empty()),
                 }
             }),
             boundary: layout

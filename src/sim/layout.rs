@@ -57,6 +57,7 @@ pub struct DfsphLayout {
     pub factor: BufferSize,
     pub kappa: BufferSize,
     pub dispatch: BufferSize,
+    pub static_gradients: BufferSize,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -151,6 +152,7 @@ impl BufferLayout {
                 factor: buffer("dfsph factor", n * 4),
                 kappa: buffer("dfsph kappa", n * 4),
                 dispatch: buffer("dfsph dispatch", 16),
+                static_gradients: buffer("dfsph static grads", n * 32),
             }),
             adaptive: scene.adaptive.is_some().then(|| AdaptiveLayout {
                 step_stats: buffer("step stats", 8),
@@ -212,7 +214,14 @@ impl BufferLayout {
         out.extend(self.gradient_correction);
         out.extend(self.surface_normals);
         if let Some(d) = &self.dfsph {
-            out.extend([d.settings, d.log, d.factor, d.kappa, d.dispatch]);
+            out.extend([
+                d.settings,
+                d.log,
+                d.factor,
+                d.kappa,
+                d.dispatch,
+                d.static_gradients,
+            ]);
         }
         if let Some(a) = &self.adaptive {
             out.extend([a.step_stats, a.clock]);

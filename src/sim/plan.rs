@@ -446,7 +446,10 @@ impl Plan {
             passes.push(pass(
                 PassKind::DfsphFactor,
                 "per particle",
-                vec!["alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) (poly6 density gradient, spiky force gradient)".into()],
+                vec![
+                    "alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) (poly6 density gradient, spiky force gradient)".into(),
+                    "the static boundary gradients kept for the solves' iterations".into(),
+                ],
             ));
             if d.divergence_solve {
                 passes.push(pass(

@@ -19,6 +19,11 @@ impl DfsphCorrect {
         let make = |solve| {
             let mut entries = neighbour_bindings(data, StorageReadWrite);
             entries.push((Slot::DfsphKappa, StorageRead, &dfsph.kappa));
+            entries.push((
+                Slot::DfsphStaticGradients,
+                StorageRead,
+                &dfsph.static_gradients,
+            ));
             entries.extend(correction_binding(data));
             if let Some(a) = &data.adaptive {
                 entries.push((Slot::Clock, StorageRead, &a.clock));

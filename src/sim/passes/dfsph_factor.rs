@@ -18,6 +18,11 @@ impl DfsphFactor {
         let dfsph = data.dfsph.as_ref()?;
         let mut entries = neighbour_bindings(data, StorageRead);
         entries.push((Slot::DfsphFactor, StorageReadWrite, &dfsph.factor));
+        entries.push((
+            Slot::DfsphStaticGradients,
+            StorageReadWrite,
+            &dfsph.static_gradients,
+        ));
         entries.extend(correction_binding(data));
         let pass = BoundKernel::new(
             device,

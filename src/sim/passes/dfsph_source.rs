@@ -20,6 +20,11 @@ impl DfsphSource {
             let mut entries = neighbour_bindings(data, StorageRead);
             entries.push((Slot::DfsphLog, StorageReadWrite, &dfsph.log));
             entries.push((Slot::DfsphFactor, StorageRead, &dfsph.factor));
+            entries.push((
+                Slot::DfsphStaticGradients,
+                StorageRead,
+                &dfsph.static_gradients,
+            ));
             entries.push((Slot::DfsphKappa, StorageReadWrite, &dfsph.kappa));
             entries.push((Slot::DfsphSettings, Uniform, &dfsph.settings));
             if let Some(a) = &data.adaptive {

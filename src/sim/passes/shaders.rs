@@ -118,7 +118,16 @@ fn dfsph(pass: &str, spec: Specialisation) -> String {
 
 /// A DFSPH pass that measures the velocities' compression.
 fn dfsph_with_rate(pass: &str, spec: Specialisation) -> String {
-    dfsph(&format!("{}\n{pass}", wgsl!("lib/dfsph_rate.wgsl")), spec)
+    dfsph_with_static_cache(&format!("{}\n{pass}", wgsl!("lib/dfsph_rate.wgsl")), spec)
+}
+
+/// A DFSPH pass of the solves' iterations, which read the static boundary gradients
+/// dfsph_factor kept.
+fn dfsph_with_static_cache(pass: &str, spec: Specialisation) -> String {
+    dfsph(
+        &format!("{}\n{pass}", wgsl!("lib/dfsph_static_cache.wgsl")),
+        spec,
+    )
 }
 
 pub fn grid_count() -> String {
@@ -239,7 +248,7 @@ pub fn dfsph_source(spec: Specialisation) -> String {
 }
 
 pub fn dfsph_correct(spec: Specialisation) -> String {
-    dfsph(wgsl!("passes/dfsph_correct.wgsl"), spec)
+    dfsph_with_static_cache(wgsl!("passes/dfsph_correct.wgsl"), spec)
 }
 
 pub fn dfsph_check(spec: Specialisation) -> String {

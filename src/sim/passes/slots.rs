@@ -41,6 +41,9 @@ pub enum Slot {
     DfsphFactor,
     DfsphKappa,
     DfsphDispatch,
+    /// DFSPH: each particle's static boundary gradients (force, density), computed with its
+    /// factor and read by every iteration of the step's solves.
+    DfsphStaticGradients,
     /// One level of the prefix sum: its uniform, the values it scans, their prefix, its block
     /// totals and the block offsets added back.
     ScanLevel,
@@ -59,7 +62,7 @@ pub enum Slot {
 
 impl Slot {
     /// Every slot, in binding order.
-    pub const ALL: [Slot; 34] = [
+    pub const ALL: [Slot; 35] = [
         Slot::Params,
         Slot::Sorted,
         Slot::Particles,
@@ -94,6 +97,7 @@ impl Slot {
         Slot::ProbeTable,
         Slot::ProbeState,
         Slot::ProbeRows,
+        Slot::DfsphStaticGradients,
     ];
 
     /// The binding number (its place in `ALL`, which a test holds).
@@ -133,6 +137,7 @@ impl Slot {
             Slot::ProbeTable => 31,
             Slot::ProbeState => 32,
             Slot::ProbeRows => 33,
+            Slot::DfsphStaticGradients => 34,
         }
     }
 
