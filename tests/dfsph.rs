@@ -661,3 +661,65 @@ fn the_dfsph_tank_stays_bounded() {
         "mean pressure slope {slope} x rho0 g"
     );
 }
+
+/// The solves read each particle's fluid neighbours from the list dfsph_factor makes; a
+/// particle with more than the list holds is walked through the grid instead. A tank squeezed
+/// to 0.8 of its spacing (about twice the neighbours) has both kinds, and the divergence solve
+/// still matches the reference, which walks every neighbour.
+#[test]
+fn particles_with_more_neighbours_than_the_list_holds_are_walked() {
+    let ctx = gpu();
+    let scene = dfsph_tank(false, 4);
+    let lattice = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
+    let origin = [scene.domain.min.x, scene.domain.min.y, scene.domain.min.z];
+    let mut particles = stirred(&lattice, &ctx, 7);
+    for p in &mut particles {
+        for axis in 0..3 {
+            p.position[axis] = origin[axis] + 0.8 * (p.position[axis] - origin[axis]);
+        }
+    }
+    let h2 = (scene.kernel_radius as f64).powi(2);
+    let neighbours: Vec<usize> = particles
+        .iter()
+        .map(|p| {
+            particles
+                .iter()
+                .filter(|q| {
+                    q.id != p.id
+                        && (0..3)
+                            .map(|a| (p.position[a] as f64 - q.position[a] as f64).powi(2))
+                            .sum::<f64>()
+                            < h2
+                })
+                .count()
+        })
+        .collect();
+    let capacity = wgsph::sim::dfsph::NEIGHBOUR_CAPACITY as usize;
+    let over = neighbours.iter().filter(|&&n| n > capacity).count();
+    println!(
+        "{over} of {} particles have more than {capacity} neighbours (most: {})",
+        particles.len(),
+        neighbours.iter().max().unwrap()
+    );
+    assert!(
+        over > 0 && over < particles.len(),
+        "the test needs both kinds"
+    );
+
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
+    let mut reference = reference_for(&scene, &sim, &particles);
+    sim.run_recorded(&ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+        assert!(sim.record_pass(e, PassKind::DfsphFactor));
+        assert!(sim.record_pass(e, PassKind::DivergenceSolve));
+    });
+    reference.sort();
+    reference.density();
+    reference.gradient_correction();
+    reference.dfsph_factor();
+    reference.divergence_solve();
+    let err = velocity_error(&sim.read_sorted(&ctx).unwrap(), &reference.sorted);
+    println!("squeezed tank: after the divergence solve, worst velocity error {err:.2e}");
+    assert!(err < 1e-4, "divergence solve off by {err:e}");
+}

@@ -9,8 +9,8 @@ fn density_rate(i: u32) -> f32 {
     let vi = particles[i].velocity;
     var rate = 0.0;
     let home = cell_coord(xi);
-    var walk = walk_cells(home);
-    while (next_neighbour(&walk)) {
+    var walk = step_neighbours(i, home);
+    while (next_step_neighbour(&walk)) {
         let j = walk.index;
         let r = separation(xi, particles[j].position);
         let r2 = dot(r, r);

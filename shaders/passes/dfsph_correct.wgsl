@@ -20,8 +20,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let ki = kappa[i] / rho_i;
     var push = vec3<f32>(0.0);
     let home = cell_coord(xi);
-    var walk = walk_cells(home);
-    while (next_neighbour(&walk)) {
+    var walk = step_neighbours(i, home);
+    while (next_step_neighbour(&walk)) {
         let j = walk.index;
         let r = separation(xi, particles[j].position);
         let r2 = dot(r, r);

@@ -66,6 +66,10 @@ pub struct DfsphBuffers {
     /// Each sorted particle's static boundary gradients (force, density as two vec4s): the
     /// positions do not move during the solves, so dfsph_factor sums them once a step.
     pub static_gradients: wgpu::Buffer,
+    /// Each sorted particle's fluid neighbours, listed by dfsph_factor for the solves (their
+    /// count, then up to NEIGHBOUR_CAPACITY indices per particle).
+    pub neighbour_count: wgpu::Buffer,
+    pub neighbours: wgpu::Buffer,
 }
 
 /// Static boundary samples (xyz, psi) sorted by cell, with their own cell starts and counts.
@@ -290,6 +294,8 @@ impl SimData {
                     kappa: storage(device, d.kappa, U::empty()),
                     dispatch: storage(device, d.dispatch, U::INDIRECT),
                     static_gradients: storage(device, d.static_gradients, U::empty()),
+                    neighbour_count: storage(device, d.neighbour_count, U::empty()),
+                    neighbours: storage(device, d.neighbours, U::empty()),
                 }
             }),
             boundary: layout

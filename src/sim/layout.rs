@@ -58,6 +58,8 @@ pub struct DfsphLayout {
     pub kappa: BufferSize,
     pub dispatch: BufferSize,
     pub static_gradients: BufferSize,
+    pub neighbour_count: BufferSize,
+    pub neighbours: BufferSize,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -153,6 +155,11 @@ impl BufferLayout {
                 kappa: buffer("dfsph kappa", n * 4),
                 dispatch: buffer("dfsph dispatch", 16),
                 static_gradients: buffer("dfsph static grads", n * 32),
+                neighbour_count: buffer("dfsph neighbour count", n * 4),
+                neighbours: buffer(
+                    "dfsph neighbours",
+                    n * crate::sim::dfsph::NEIGHBOUR_CAPACITY as u64 * 4,
+                ),
             }),
             adaptive: scene.adaptive.is_some().then(|| AdaptiveLayout {
                 step_stats: buffer("step stats", 8),
@@ -221,6 +228,8 @@ impl BufferLayout {
                 d.kappa,
                 d.dispatch,
                 d.static_gradients,
+                d.neighbour_count,
+                d.neighbours,
             ]);
         }
         if let Some(a) = &self.adaptive {

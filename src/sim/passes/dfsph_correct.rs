@@ -24,6 +24,12 @@ impl DfsphCorrect {
                 StorageRead,
                 &dfsph.static_gradients,
             ));
+            entries.push((
+                Slot::DfsphNeighbourCount,
+                StorageRead,
+                &dfsph.neighbour_count,
+            ));
+            entries.push((Slot::DfsphNeighbours, StorageRead, &dfsph.neighbours));
             entries.extend(correction_binding(data));
             if let Some(a) = &data.adaptive {
                 entries.push((Slot::Clock, StorageRead, &a.clock));

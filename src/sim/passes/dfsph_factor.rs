@@ -23,6 +23,12 @@ impl DfsphFactor {
             StorageReadWrite,
             &dfsph.static_gradients,
         ));
+        entries.push((
+            Slot::DfsphNeighbourCount,
+            StorageReadWrite,
+            &dfsph.neighbour_count,
+        ));
+        entries.push((Slot::DfsphNeighbours, StorageReadWrite, &dfsph.neighbours));
         entries.extend(correction_binding(data));
         let pass = BoundKernel::new(
             device,

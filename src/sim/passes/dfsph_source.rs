@@ -25,6 +25,12 @@ impl DfsphSource {
                 StorageRead,
                 &dfsph.static_gradients,
             ));
+            entries.push((
+                Slot::DfsphNeighbourCount,
+                StorageRead,
+                &dfsph.neighbour_count,
+            ));
+            entries.push((Slot::DfsphNeighbours, StorageRead, &dfsph.neighbours));
             entries.push((Slot::DfsphKappa, StorageReadWrite, &dfsph.kappa));
             entries.push((Slot::DfsphSettings, Uniform, &dfsph.settings));
             if let Some(a) = &data.adaptive {

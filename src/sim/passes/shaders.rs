@@ -108,7 +108,8 @@ fn clock_variant(spec: Specialisation) -> &'static str {
 /// boundary's terms, then the pass.
 fn dfsph(pass: &str, spec: Specialisation) -> String {
     format!(
-        "{}\n{}\n{}\n{}",
+        "const DFSPH_NEIGHBOUR_CAPACITY: u32 = {}u;\n{}\n{}\n{}\n{}",
+        crate::sim::dfsph::NEIGHBOUR_CAPACITY,
         clock_variant(spec),
         gradient_correction_variant(spec),
         wgsl!("lib/dfsph_common.wgsl"),

@@ -44,6 +44,10 @@ pub enum Slot {
     /// DFSPH: each particle's static boundary gradients (force, density), computed with its
     /// factor and read by every iteration of the step's solves.
     DfsphStaticGradients,
+    /// DFSPH: each particle's fluid neighbours within the kernel radius (their count, and up
+    /// to `NEIGHBOUR_CAPACITY` sorted indices), listed with its factor for the step's solves.
+    DfsphNeighbourCount,
+    DfsphNeighbours,
     /// One level of the prefix sum: its uniform, the values it scans, their prefix, its block
     /// totals and the block offsets added back.
     ScanLevel,
@@ -62,7 +66,7 @@ pub enum Slot {
 
 impl Slot {
     /// Every slot, in binding order.
-    pub const ALL: [Slot; 35] = [
+    pub const ALL: [Slot; 37] = [
         Slot::Params,
         Slot::Sorted,
         Slot::Particles,
@@ -98,6 +102,8 @@ impl Slot {
         Slot::ProbeState,
         Slot::ProbeRows,
         Slot::DfsphStaticGradients,
+        Slot::DfsphNeighbourCount,
+        Slot::DfsphNeighbours,
     ];
 
     /// The binding number (its place in `ALL`, which a test holds).
@@ -138,6 +144,8 @@ impl Slot {
             Slot::ProbeState => 32,
             Slot::ProbeRows => 33,
             Slot::DfsphStaticGradients => 34,
+            Slot::DfsphNeighbourCount => 35,
+            Slot::DfsphNeighbours => 36,
         }
     }
 
