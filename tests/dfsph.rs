@@ -674,8 +674,8 @@ fn particles_with_more_neighbours_than_the_list_holds_are_walked() {
     let origin = [scene.domain.min.x, scene.domain.min.y, scene.domain.min.z];
     let mut particles = stirred(&lattice, &ctx, 7);
     for p in &mut particles {
-        for axis in 0..3 {
-            p.position[axis] = origin[axis] + 0.8 * (p.position[axis] - origin[axis]);
+        for (x, o) in p.position.iter_mut().zip(origin) {
+            *x = o + 0.8 * (*x - o);
         }
     }
     let h2 = (scene.kernel_radius as f64).powi(2);
