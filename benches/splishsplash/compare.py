@@ -1,0 +1,481 @@
+"""wgsph against SPlisHSPlasH on one dam break: wall time and the Martin & Moyce front error.
+
+One description of the case (CASE below) is written as a wgsph scene for each wgsph setting and
+as a SPlisHSPlasH scene; both codes run back to back, several times, on the same machine; both
+outputs (SPlisHSPlasH's legacy VTK particle files, wgsph's VTU series) are read with VTK and the
+surge front of each frame is measured the same way as `wgsph validate` measures it: the
+third-farthest particle within two spacings of the floor plus half a spacing, Z = front / a,
+T = t sqrt(2 g / a), against the bundled Martin & Moyce (1952) fronts.
+
+Run it through run.sh, which makes the environment. Arguments: --out DIR (default
+out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --duration S.
+"""
+
+import argparse
+import csv
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[2]
+DATA = REPO / "validation" / "martin_moyce_1952_front_n2_2.csv"
+
+# The default scene's geometry (scenes/dam_break.toml): a column a = 0.15 m wide and 2a high in
+# the corner of a 0.6 x 0.4 x 0.15 m tank, spacing 0.0125 m (12 x 24 x 12 = 3,456 particles).
+CASE = {
+    "tank": [0.6, 0.4, 0.15],
+    "column": [0.15, 0.3, 0.15],
+    "spacing": 0.0125,
+    "rest_density": 1000.0,
+    "gravity": 9.81,
+    "duration": 0.2,
+    # Output frames per second: the front is measured on each.
+    "frame_rate": 100.0,
+    # SPlisHSPlasH's column stands this far from the back wall and the floor, as its own
+    # DamBreakModel scene's does: its walls hold a resting fluid about a spacing off, and a
+    # block placed half a spacing from the back wall and the floor (as wgsph's) is blown apart
+    # in its first step. Its front is measured from the column's back face.
+    "peer_gap": 0.0125,
+    # Its walls: `volume_maps` (Bender et al. 2019, as its DamBreakModel) or `akinci` samples.
+    "peer_walls": "volume_maps",
+}
+
+
+def wgsph_scenes(case):
+    """The wgsph settings compared: name -> the scene's TOML text."""
+    (lx, ly, lz), (ax, ay, az) = case["tank"], case["column"]
+    s = case["spacing"]
+    # About ten times the peak front speed sqrt(2 g 2a).
+    c = round(10.0 * (2.0 * case["gravity"] * 2.0 * ax) ** 0.5, 1)
+    common = f"""
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [{lx}, {ly}, {lz}]
+
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [{ax}, {ay}, {az}]
+
+[material]
+rest_density = {case["rest_density"]}
+
+[gravity]
+acceleration = [0.0, -{case["gravity"]}, 0.0]
+
+[camera]
+position = [0.3, 0.35, 0.95]
+target = [0.3, 0.12, 0.075]
+fov_degrees = 45.0
+width = 640
+height = 360
+
+[output]
+png = false
+gif = false
+vtk = true
+ply = false
+restart_interval = 0
+"""
+    time_fixed = f"""
+[time]
+dt = 0.001
+duration = {case["duration"]}
+frame_rate = {case["frame_rate"]}
+"""
+    return {
+        # The paper's model as the default scene has it.
+        "wgsph paper WCSPH (impulse walls, 1 ms)": f"""
+name = "peer_paper"
+[particles]
+spacing = {s}
+kernel_radius_factor = 2.0
+[pressure]
+method = "yan"
+stiffness = 33000.0
+[viscosity]
+method = "muller"
+mu = 0.5
+[boundary]
+method = "impulse"
+restitution = 0.3
+{time_fixed}{common}""",
+        # The validated model of scenes/martin_moyce.toml.
+        f"wgsph Tait c = {c} m/s (dummy walls, CFL 0.4)": f"""
+name = "peer_tait"
+[particles]
+spacing = {s}
+kernel = "wendland"
+[pressure]
+method = "tait"
+speed_of_sound = {c}
+[viscosity]
+method = "artificial"
+alpha = 0.05
+[boundary]
+method = "dummy_particles"
+[time]
+dt = 0.001
+duration = {case["duration"]}
+frame_rate = {case["frame_rate"]}
+[time.adaptive]
+cfl = 0.4
+{common}""",
+        "wgsph DFSPH 0.1% (lattice walls, CFL 0.5, <= 5 ms)": f"""
+name = "peer_dfsph"
+[particles]
+spacing = {s}
+[pressure]
+method = "dfsph"
+density_tolerance = 0.001
+divergence_tolerance = 0.001
+[viscosity]
+method = "artificial"
+alpha = 0.05
+speed_of_sound = {c}
+[boundary]
+method = "particles"
+sampling = "lattice"
+[time]
+dt = 0.005
+duration = {case["duration"]}
+frame_rate = {case["frame_rate"]}
+[time.adaptive]
+cfl = 0.5
+{common}""",
+    }
+
+
+def splishsplash_scene(case, models):
+    """SPlisHSPlasH's DFSPH set up as its own DamBreakModel scene is: volume-map walls
+    (Bender et al. 2019) on the inverted unit box, CFL steps up to 5 ms, its standard viscosity,
+    density error 0.05% and divergence error 0.1% (its unit is %)."""
+    (lx, ly, lz), (ax, ay, az) = case["tank"], case["column"]
+    s, gap = case["spacing"], case["peer_gap"]
+    return {
+        "Configuration": {
+            "particleRadius": 0.5 * s,
+            "numberOfStepsPerRenderUpdate": 1,
+            "simulationMethod": 4,
+            "gravitation": [0.0, -case["gravity"], 0.0],
+            "timeStepSize": 0.001,
+            "cflMethod": 1,
+            "cflFactor": 1,
+            "cflMaxTimeStepSize": 0.005,
+            "stopAt": case["duration"],
+            "enableVTKExport": True,
+            "enablePartioExport": False,
+            "enableRigidBodyVTKExport": False,
+            "dataExportFPS": case["frame_rate"],
+            "particleAttributes": "velocity;density",
+            "boundaryHandlingMethod": {"volume_maps": 2, "akinci": 0}[case["peer_walls"]],
+            "DFSPH": {
+                "minIterations": 2,
+                "maxIterations": 100,
+                "maxError": 0.05,
+                "maxIterationsV": 100,
+                "maxErrorV": 0.1,
+                "enableDivergenceSolver": True,
+            },
+        },
+        "Materials": [
+            {
+                "id": "Fluid",
+                "density0": case["rest_density"],
+                "viscosityMethod": 1,
+                "Standard viscosity": {"viscosity": 0.01},
+            }
+        ],
+        "RigidBodies": [
+            {
+                "geometryFile": str(models / "UnitBox.obj"),
+                "translation": [0.5 * lx, 0.5 * ly, 0.5 * lz],
+                "rotationAxis": [1, 0, 0],
+                "rotationAngle": 0,
+                "scale": [lx, ly, lz],
+                "isDynamic": False,
+                "isWall": True,
+                "mapInvert": True,
+                "mapThickness": 0.0,
+                "mapResolution": [40, 30, 15],
+            }
+        ],
+        # Its blocks put the first particle a spacing inside `start` and stop a spacing short
+        # of `end`: these bounds give wgsph's 12 x 24 x 12 lattice, `peer_gap` off the back
+        # wall and the floor, half a spacing from the side walls as wgsph's.
+        "FluidBlocks": [
+            {
+                "denseMode": 0,
+                "start": [gap - 0.5 * s, gap - 0.5 * s, -0.5 * s],
+                "end": [gap + ax + 0.5 * s, gap + ay + 0.5 * s, az + 0.5 * s],
+            }
+        ],
+    }
+
+
+def read_points(path):
+    import vtk
+
+    if path.suffix == ".vtu":
+        reader = vtk.vtkXMLUnstructuredGridReader()
+    else:
+        reader = vtk.vtkUnstructuredGridReader()
+        reader.ReadAllScalarsOn()
+        reader.ReadAllVectorsOn()
+    reader.SetFileName(str(path))
+    reader.Update()
+    points = reader.GetOutput().GetPoints()
+    if points is None:
+        raise SystemExit(f"{path}: no points")
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    return vtk_to_numpy(points.GetData()).astype(float)
+
+
+def front_of(points, case, back=0.0):
+    """The surge front over a and the residual column over a, as `wgsph validate` measures,
+    from `back`, where the column's back face stood."""
+    s, a = case["spacing"], case["column"][0]
+    x, y = points[:, 0] - back, points[:, 1]
+    floor = np.sort(x[y < 2.0 * s])[::-1]
+    front = (floor[2] if len(floor) > 2 else (floor[0] if len(floor) else 0.0)) + 0.5 * s
+    near_back = y[x < 2.0 * s]
+    column = (near_back.max() if len(near_back) else 0.0) + 0.5 * s
+    return front / a, column / a
+
+
+def measured_fronts():
+    rows = []
+    for line in DATA.read_text().splitlines():
+        line = line.strip()
+        if not line or line.startswith("#") or line.startswith("T"):
+            continue
+        t, z = (float(v) for v in line.split(","))
+        rows.append((t, z))
+    return np.array(rows)
+
+
+def rms_error(samples, case):
+    """RMS relative error of the simulated front against every measured point it reaches."""
+    a, g = case["column"][0], case["gravity"]
+    big_t = np.array([t for t, _ in samples]) * (2.0 * g / a) ** 0.5
+    z = np.array([f for _, f in samples])
+    data = measured_fronts()
+    data = data[data[:, 0] <= big_t[-1]]
+    simulated = np.interp(data[:, 0], big_t, z)
+    return float(np.sqrt(np.mean(((simulated - data[:, 1]) / data[:, 1]) ** 2))), len(data)
+
+
+def wgsph_frames(out):
+    """(time, file) of each frame of a wgsph run's VTU series."""
+    import xml.etree.ElementTree as ET
+
+    series = next(out.glob("*.pvd"))
+    frames = []
+    for item in ET.parse(series).getroot().iter("DataSet"):
+        frames.append((float(item.get("timestep")), out / item.get("file")))
+    return frames
+
+
+def splishsplash_frames(out, case):
+    """(time, file) of each frame SPlisHSPlasH exported: frame k (from 1) is at (k - 1) / fps."""
+    files = sorted(
+        (out / "vtk").glob("ParticleData_Fluid_*.vtk"),
+        key=lambda p: int(p.stem.rsplit("_", 1)[1]),
+    )
+    return [
+        ((int(p.stem.rsplit("_", 1)[1]) - 1) / case["frame_rate"], p) for p in files
+    ]
+
+
+def own_account(code, run_out, log):
+    """(steps, the code's own timing of its run in seconds) as each reports it: wgsph's run.json
+    (its whole run after start-up: steps and outputs), SPlisHSPlasH's summed SimStep timer."""
+    if code == "wgsph":
+        run = json.loads((run_out / "run.json").read_text())
+        return run["steps"], run["wall_time_s"]
+    average = total = None
+    for line in log.read_text().splitlines():
+        if line.startswith("Average time: SimStep:"):
+            average = float(line.split(":")[2].split()[0])
+        elif line.startswith("Time sum: SimStep:"):
+            total = float(line.split(":")[2].split()[0])
+    if average is None or total is None:
+        raise SystemExit(f"{log}: no SimStep timings")
+    return round(total / average), total / 1e3
+
+
+def timed(command, env=None, log=None):
+    start = time.perf_counter()
+    with open(log, "w") if log else open(os.devnull, "w") as sink:
+        result = subprocess.run(command, env=env, stdout=sink, stderr=subprocess.STDOUT)
+    elapsed = time.perf_counter() - start
+    if result.returncode != 0:
+        raise SystemExit(f"{' '.join(map(str, command))} failed ({result.returncode}); see {log}")
+    return elapsed
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=REPO / "out" / "peer_splishsplash")
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--wgsph", type=Path, default=REPO / "target" / "release" / "wgsph")
+    parser.add_argument("--splash", type=Path, required=True)
+    parser.add_argument("--models", type=Path, required=True)
+    parser.add_argument("--duration", type=float, default=CASE["duration"])
+    parser.add_argument("--peer-gap", type=float, default=CASE["peer_gap"])
+    parser.add_argument("--peer-walls", choices=["volume_maps", "akinci"], default=CASE["peer_walls"])
+    args = parser.parse_args()
+    case = dict(
+        CASE, duration=args.duration, peer_gap=args.peer_gap, peer_walls=args.peer_walls
+    )
+    args.models = args.models.resolve()
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+
+    runs = {}
+    for name, text in wgsph_scenes(case).items():
+        path = out / (text.split('"')[1] + ".toml")
+        path.write_text(text)
+        runs[name] = ("wgsph", path)
+    peer_scene = out / "splishsplash_dam_break.json"
+    peer_scene.write_text(json.dumps(splishsplash_scene(case, args.models), indent=2))
+    peer_name = (
+        f"SPlisHSPlasH DFSPH 0.05% ({case['peer_walls'].replace('_', ' ')}, CFL, <= 5 ms, "
+        f"column {case['peer_gap']} m off the back wall and floor)"
+    )
+    runs[peer_name] = ("splash", peer_scene)
+
+    env = dict(os.environ)
+    peer_env = dict(env, LD_PRELOAD="/lib/x86_64-linux-gnu/libGLdispatch.so.0")
+    peer_env.setdefault("OMP_NUM_THREADS", str(os.cpu_count() or 1))
+    times = {name: [] for name in runs}
+    own = {name: [] for name in runs}
+    # Back to back, round after round, so a change in the machine's load falls on every code.
+    for round_index in range(args.repeats):
+        for name, (code, scene) in runs.items():
+            run_out = out / "runs" / scene.stem
+            if code == "wgsph":
+                command = [args.wgsph, "run", scene, "--out", run_out, "--quiet"]
+                elapsed = timed(command, env, out / f"{scene.stem}.log")
+            else:
+                command = [
+                    args.splash,
+                    "--no-gui",
+                    "--no-cache",
+                    "--no-initial-pause",
+                    "--stopAt",
+                    str(case["duration"]),
+                    "--output-dir",
+                    run_out,
+                    scene,
+                ]
+                elapsed = timed(command, peer_env, out / f"{scene.stem}.log")
+            times[name].append(elapsed)
+            own[name].append(own_account(code, run_out, out / f"{scene.stem}.log"))
+            print(
+                f"round {round_index + 1}/{args.repeats}: {name}: {elapsed:.2f} s",
+                file=sys.stderr,
+            )
+
+    rows = []
+    fronts = {}
+    for name, (code, scene) in runs.items():
+        run_out = out / "runs" / scene.stem
+        frames = wgsph_frames(run_out) if code == "wgsph" else splishsplash_frames(run_out, case)
+        if not frames:
+            raise SystemExit(f"{name}: no frames in {run_out}")
+        particles = len(read_points(frames[0][1]))
+        back = 0.0 if code == "wgsph" else case["peer_gap"]
+        samples = [(t, front_of(read_points(f), case, back)) for t, f in frames]
+        fronts[name] = samples
+        error, points = rms_error([(t, z) for t, (z, _) in samples], case)
+        ts = times[name]
+        rows.append(
+            {
+                "run": name,
+                "particles": particles,
+                "wall time median (s)": statistics.median(ts),
+                "fastest (s)": min(ts),
+                "slowest (s)": max(ts),
+                "wall time per simulated second (s)": statistics.median(ts) / case["duration"],
+                "steps": own[name][-1][0],
+                "own timing median (s)": statistics.median(t for _, t in own[name]),
+                "front RMS error (%)": 100.0 * error,
+                "measured points": points,
+            }
+        )
+
+    with open(out / "peer.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    with open(out / "fronts.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["run", "t", "T", "Z_front", "H_column"])
+        a, g = case["column"][0], case["gravity"]
+        for name, samples in fronts.items():
+            for t, (z, h) in samples:
+                writer.writerow([name, f"{t:.5f}", f"{t * (2 * g / a) ** 0.5:.4f}", f"{z:.4f}", f"{h:.4f}"])
+
+    table = [
+        f"{case['duration']} s of the dam break, {args.repeats} runs of each, back to back; "
+        f"OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH",
+        "",
+        "| run | particles | steps | wall time, median (fastest - slowest) | its own timing | per simulated second | front RMS error |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        table.append(
+            f"| {r['run']} | {r['particles']:,} | {r['steps']:,} | {r['wall time median (s)']:.1f} s "
+            f"({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | {r['own timing median (s)']:.1f} s | "
+            f"{r['wall time per simulated second (s)']:.1f} s | {r['front RMS error (%)']:.2f}% |"
+        )
+    text = "\n".join(table) + "\n"
+    (out / "peer.md").write_text(text)
+    print(text)
+    plot(out, fronts, rows, case)
+
+
+def plot(out, fronts, rows, case):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    a, g = case["column"][0], case["gravity"]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.5))
+    data = measured_fronts()
+    t_end = case["duration"] * (2 * g / a) ** 0.5
+    data = data[data[:, 0] <= t_end]
+    left.plot(data[:, 0], data[:, 1], "ko", label="Martin & Moyce (1952)")
+    for name, samples in fronts.items():
+        big_t = [t * (2 * g / a) ** 0.5 for t, _ in samples]
+        left.plot(big_t, [z for _, (z, _) in samples], label=name)
+    left.set_title("Surge front of the dam break")
+    left.set_xlabel("T = t sqrt(2g/a) (dimensionless)")
+    left.set_ylabel("Z = front / a (dimensionless)")
+    left.legend(fontsize=7)
+    for r in rows:
+        right.plot(
+            r["wall time per simulated second (s)"],
+            r["front RMS error (%)"],
+            "o",
+            label=r["run"],
+        )
+    right.set_title("Front error against wall time")
+    right.set_xlabel("wall time per simulated second (s)")
+    right.set_ylabel("front RMS error against Martin & Moyce (%)")
+    right.set_xscale("log")
+    right.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "peer.png", dpi=110)
+
+
+if __name__ == "__main__":
+    main()
