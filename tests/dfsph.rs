@@ -662,7 +662,7 @@ fn the_dfsph_tank_stays_bounded() {
     );
 }
 
-/// The solves read each particle's fluid neighbours from the list dfsph_factor makes; a
+/// The solves read each particle's fluid neighbours from the list the density pass makes; a
 /// particle with more than the list holds is walked through the grid instead. A tank squeezed
 /// to 0.8 of its spacing (about twice the neighbours) has both kinds, and the divergence solve
 /// still matches the reference, which walks every neighbour.
@@ -694,7 +694,7 @@ fn particles_with_more_neighbours_than_the_list_holds_are_walked() {
                 .count()
         })
         .collect();
-    let capacity = wgsph::sim::dfsph::NEIGHBOUR_CAPACITY as usize;
+    let capacity = wgsph::sim::layout::STEP_NEIGHBOUR_CAPACITY as usize;
     let over = neighbours.iter().filter(|&&n| n > capacity).count();
     println!(
         "{over} of {} particles have more than {capacity} neighbours (most: {})",

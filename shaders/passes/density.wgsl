@@ -8,6 +8,8 @@ override ALL_PAIRS: bool = false;
 override WALL_DENSITY: bool = true;
 
 @group(0) @binding(SLOT_SORTED) var<storage, read_write> particles: array<Particle>;
+@group(0) @binding(SLOT_STEP_NEIGHBOUR_COUNT) var<storage, read_write> neighbour_count: array<u32>;
+@group(0) @binding(SLOT_STEP_NEIGHBOURS) var<storage, read_write> neighbour_ids: array<u32>;
 
 // One pseudo wall particle per wall within the kernel radius, weighted by wall_density_scale.
 fn wall_density(x: vec3<f32>) -> f32 {
@@ -40,13 +42,24 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             sum += kernel_w(dot(r, r));
         }
     } else {
+        // The neighbours in the walk's order, for the passes after this one (step_neighbours.wgsl).
+        var listed = 0u;
+        let first = i * STEP_NEIGHBOUR_CAPACITY;
         let home = cell_coord(xi);
         var walk = walk_cells(home);
         while (next_neighbour(&walk)) {
             let j = walk.index;
             let r = separation(xi, particles[j].position);
-            sum += kernel_w(dot(r, r));
+            let r2 = dot(r, r);
+            sum += kernel_w(r2);
+            if (j != i && r2 < params.h2) {
+                if (listed < STEP_NEIGHBOUR_CAPACITY) {
+                    neighbour_ids[first + listed] = j;
+                }
+                listed += 1u;
+            }
         }
+        neighbour_count[i] = listed;
     }
     var density = params.mass * sum + boundary_density(xi);
     if (WALL_DENSITY) {

@@ -5,8 +5,6 @@
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_DFSPH_FACTOR) var<storage, read_write> factor: array<f32>;
 @group(0) @binding(SLOT_DFSPH_STATIC_GRADIENTS) var<storage, read_write> static_cache: array<vec4<f32>>;
-@group(0) @binding(SLOT_DFSPH_NEIGHBOUR_COUNT) var<storage, read_write> neighbour_count: array<u32>;
-@group(0) @binding(SLOT_DFSPH_NEIGHBOURS) var<storage, read_write> neighbour_ids: array<u32>;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -19,22 +17,15 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var grad_f = vec3<f32>(0.0);
     var grad_d = vec3<f32>(0.0);
     var pairs = 0.0;
-    // The neighbours in the walk's order, so the solves' sums over the list keep their order.
-    var listed = 0u;
-    let first = i * DFSPH_NEIGHBOUR_CAPACITY;
     let home = cell_coord(pi.position);
-    var walk = walk_cells(home);
-    while (next_neighbour(&walk)) {
+    var walk = step_neighbours(i, home);
+    while (next_step_neighbour(&walk)) {
         let j = walk.index;
         let r = separation(pi.position, particles[j].position);
         let r2 = dot(r, r);
         if (j == i || r2 >= params.h2) {
             continue;
         }
-        if (listed < DFSPH_NEIGHBOUR_CAPACITY) {
-            neighbour_ids[first + listed] = j;
-        }
-        listed += 1u;
         let g = grad_force(r, sqrt(r2), pi.id, particles[j].id);
         let gd = m * grad_density(r, r2);
         grad_f += m * corrected_pair(i, j, g);
@@ -42,7 +33,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         // kappa_i moves j along the gradient j's sum gives the pair.
         pairs += dot(m * corrected_pair(j, i, g), gd);
     }
-    neighbour_count[i] = listed;
     let walls = static_gradients(pi.position);
     // Kept for the step's solves, during which no particle moves.
     static_cache[2u * i] = vec4<f32>(walls.force, 0.0);

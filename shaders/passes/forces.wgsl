@@ -96,8 +96,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         }
     } else {
         let home = cell_coord(pi.position);
-        var walk = walk_cells(home);
-        while (next_neighbour(&walk)) {
+        var walk = step_neighbours(i, home);
+        while (next_step_neighbour(&walk)) {
             let j = walk.index;
             if (j != i) {
                 add_pair(&sum, i, pi, j);

@@ -41,6 +41,10 @@ pub struct SimData {
     pub watchdog_report: wgpu::Buffer,
     /// How many times integrate's guard moved a particle since the last watchdog report.
     pub guard_events: wgpu::Buffer,
+    /// Each sorted particle's fluid neighbours, listed by density for the passes after it in
+    /// the step (their count, then up to STEP_NEIGHBOUR_CAPACITY indices per particle).
+    pub step_neighbour_count: wgpu::Buffer,
+    pub step_neighbours: wgpu::Buffer,
     /// The state at the start of the current frame: the last good state if the frame fails.
     pub checkpoint: wgpu::Buffer,
 }
@@ -66,10 +70,6 @@ pub struct DfsphBuffers {
     /// Each sorted particle's static boundary gradients (force, density as two vec4s): the
     /// positions do not move during the solves, so dfsph_factor sums them once a step.
     pub static_gradients: wgpu::Buffer,
-    /// Each sorted particle's fluid neighbours, listed by dfsph_factor for the solves (their
-    /// count, then up to NEIGHBOUR_CAPACITY indices per particle).
-    pub neighbour_count: wgpu::Buffer,
-    pub neighbours: wgpu::Buffer,
 }
 
 /// Static boundary samples (xyz, psi) sorted by cell, with their own cell starts and counts.
@@ -264,6 +264,8 @@ impl SimData {
             watchdog_report: storage(device, layout.watchdog_report, U::empty()),
             checkpoint: storage(device, layout.checkpoint, U::empty()),
             guard_events: storage(device, layout.guard_events, U::empty()),
+            step_neighbour_count: storage(device, layout.step_neighbour_count, U::empty()),
+            step_neighbours: storage(device, layout.step_neighbours, U::empty()),
             obstacles: layout.obstacles.map(|buffer| {
                 let boxes: Vec<[f32; 4]> = obstacles
                     .iter()
@@ -294,8 +296,6 @@ impl SimData {
                     kappa: storage(device, d.kappa, U::empty()),
                     dispatch: storage(device, d.dispatch, U::INDIRECT),
                     static_gradients: storage(device, d.static_gradients, U::empty()),
-                    neighbour_count: storage(device, d.neighbour_count, U::empty()),
-                    neighbours: storage(device, d.neighbours, U::empty()),
                 }
             }),
             boundary: layout

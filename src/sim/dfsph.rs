@@ -28,10 +28,6 @@ pub const LOG_CAPACITY: usize = 4096;
 /// The share of the last step's kappa a warm-started solve begins with.
 pub const WARM_START_FACTOR: f32 = 0.5;
 
-/// Fluid neighbours dfsph_factor lists per particle for the step's solves; a particle with
-/// more is walked through the grid in each iteration instead (same neighbours, same order).
-pub const NEIGHBOUR_CAPACITY: u32 = 48;
-
 /// The two solves of a step, in the order they run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Solve {

@@ -58,8 +58,6 @@ pub struct DfsphLayout {
     pub kappa: BufferSize,
     pub dispatch: BufferSize,
     pub static_gradients: BufferSize,
-    pub neighbour_count: BufferSize,
-    pub neighbours: BufferSize,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -94,6 +92,8 @@ pub struct BufferLayout {
     pub watchdog_report: BufferSize,
     pub checkpoint: BufferSize,
     pub guard_events: BufferSize,
+    pub step_neighbour_count: BufferSize,
+    pub step_neighbours: BufferSize,
     pub scan_levels: Vec<ScanLevelSize>,
     pub obstacles: Option<BufferSize>,
     pub gradient_correction: Option<BufferSize>,
@@ -103,6 +103,11 @@ pub struct BufferLayout {
     pub boundary: Option<BoundaryLayout>,
     pub probes: Option<ProbeLayout>,
 }
+
+/// Fluid neighbours the density pass lists per particle for the passes after it in the step
+/// (forces, DFSPH's factor and solves); a particle with more is walked through the grid by
+/// them instead (the same neighbours in the same order).
+pub const STEP_NEIGHBOUR_CAPACITY: u32 = 48;
 
 impl BufferLayout {
     /// The buffers a scene's step needs for `particles` particles in `grid`, with
@@ -128,6 +133,8 @@ impl BufferLayout {
             ),
             checkpoint: buffer("checkpoint", particle_bytes),
             guard_events: buffer("guard events", 4),
+            step_neighbour_count: buffer("neighbour count", n * 4),
+            step_neighbours: buffer("neighbours", n * STEP_NEIGHBOUR_CAPACITY as u64 * 4),
             scan_levels: scan_level_lengths(cells as u32)
                 .into_iter()
                 .map(|len| ScanLevelSize {
@@ -155,11 +162,6 @@ impl BufferLayout {
                 kappa: buffer("dfsph kappa", n * 4),
                 dispatch: buffer("dfsph dispatch", 16),
                 static_gradients: buffer("dfsph static grads", n * 32),
-                neighbour_count: buffer("dfsph neighbour count", n * 4),
-                neighbours: buffer(
-                    "dfsph neighbours",
-                    n * crate::sim::dfsph::NEIGHBOUR_CAPACITY as u64 * 4,
-                ),
             }),
             adaptive: scene.adaptive.is_some().then(|| AdaptiveLayout {
                 step_stats: buffer("step stats", 8),
@@ -212,6 +214,8 @@ impl BufferLayout {
             self.watchdog_report,
             self.checkpoint,
             self.guard_events,
+            self.step_neighbour_count,
+            self.step_neighbours,
             buffer(
                 "scan levels",
                 self.scan_levels.iter().map(ScanLevelSize::bytes).sum(),
@@ -228,8 +232,6 @@ impl BufferLayout {
                 d.kappa,
                 d.dispatch,
                 d.static_gradients,
-                d.neighbour_count,
-                d.neighbours,
             ]);
         }
         if let Some(a) = &self.adaptive {

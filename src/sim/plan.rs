@@ -187,10 +187,10 @@ fn stage_prose(scene: &Scene) -> StageProse {
     let dfsph = pressure.dfsph();
     let mut density = vec![match scene.kernel {
         crate::scene::SmoothingKernel::Muller => {
-            "density (W_poly6 over the neighbours)".to_string()
+            "density (W_poly6 over the neighbours, listed for the passes after it)".to_string()
         }
         crate::scene::SmoothingKernel::Wendland => {
-            "density (Wendland C2 over the neighbours)".to_string()
+            "density (Wendland C2 over the neighbours, listed for the passes after it)".to_string()
         }
     }];
     let axes: Vec<&str> = ["x", "y", "z"]

@@ -4,8 +4,8 @@
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::neighbour_bindings;
 use crate::sim::passes::shaders;
+use crate::sim::passes::{neighbour_bindings, step_neighbour_bindings};
 use crate::sim::NeighbourSearch;
 
 pub struct Density {
@@ -20,7 +20,8 @@ impl Density {
         search: NeighbourSearch,
     ) -> Self {
         use Binding::*;
-        let entries = neighbour_bindings(data, StorageReadWrite);
+        let mut entries = neighbour_bindings(data, StorageReadWrite);
+        entries.extend(step_neighbour_bindings(data, StorageReadWrite));
         let pass = BoundKernel::new(
             device,
             "density",

@@ -6,7 +6,9 @@ use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
 use crate::sim::passes::shaders;
 use crate::sim::passes::slots::Slot;
-use crate::sim::passes::{correction_binding, dfsph_constants, neighbour_bindings, PerSolve};
+use crate::sim::passes::{
+    correction_binding, dfsph_constants, neighbour_bindings, step_neighbour_bindings, PerSolve,
+};
 
 pub struct DfsphCorrect {
     passes: PerSolve,
@@ -19,17 +21,12 @@ impl DfsphCorrect {
         let make = |solve| {
             let mut entries = neighbour_bindings(data, StorageReadWrite);
             entries.push((Slot::DfsphKappa, StorageRead, &dfsph.kappa));
+            entries.extend(step_neighbour_bindings(data, StorageRead));
             entries.push((
                 Slot::DfsphStaticGradients,
                 StorageRead,
                 &dfsph.static_gradients,
             ));
-            entries.push((
-                Slot::DfsphNeighbourCount,
-                StorageRead,
-                &dfsph.neighbour_count,
-            ));
-            entries.push((Slot::DfsphNeighbours, StorageRead, &dfsph.neighbours));
             entries.extend(correction_binding(data));
             if let Some(a) = &data.adaptive {
                 entries.push((Slot::Clock, StorageRead, &a.clock));

@@ -6,7 +6,9 @@ use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
 use crate::sim::passes::shaders;
 use crate::sim::passes::slots::Slot;
-use crate::sim::passes::{correction_binding, dfsph_constants, neighbour_bindings};
+use crate::sim::passes::{
+    correction_binding, dfsph_constants, neighbour_bindings, step_neighbour_bindings,
+};
 
 pub struct DfsphFactor {
     pass: BoundKernel,
@@ -18,17 +20,12 @@ impl DfsphFactor {
         let dfsph = data.dfsph.as_ref()?;
         let mut entries = neighbour_bindings(data, StorageRead);
         entries.push((Slot::DfsphFactor, StorageReadWrite, &dfsph.factor));
+        entries.extend(step_neighbour_bindings(data, StorageRead));
         entries.push((
             Slot::DfsphStaticGradients,
             StorageReadWrite,
             &dfsph.static_gradients,
         ));
-        entries.push((
-            Slot::DfsphNeighbourCount,
-            StorageReadWrite,
-            &dfsph.neighbour_count,
-        ));
-        entries.push((Slot::DfsphNeighbours, StorageReadWrite, &dfsph.neighbours));
         entries.extend(correction_binding(data));
         let pass = BoundKernel::new(
             device,

@@ -6,7 +6,7 @@ use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
 use crate::sim::passes::shaders;
 use crate::sim::passes::slots::Slot;
-use crate::sim::passes::{dfsph_constants, neighbour_bindings, PerSolve};
+use crate::sim::passes::{dfsph_constants, neighbour_bindings, step_neighbour_bindings, PerSolve};
 
 pub struct DfsphSource {
     passes: PerSolve,
@@ -20,17 +20,12 @@ impl DfsphSource {
             let mut entries = neighbour_bindings(data, StorageRead);
             entries.push((Slot::DfsphLog, StorageReadWrite, &dfsph.log));
             entries.push((Slot::DfsphFactor, StorageRead, &dfsph.factor));
+            entries.extend(step_neighbour_bindings(data, StorageRead));
             entries.push((
                 Slot::DfsphStaticGradients,
                 StorageRead,
                 &dfsph.static_gradients,
             ));
-            entries.push((
-                Slot::DfsphNeighbourCount,
-                StorageRead,
-                &dfsph.neighbour_count,
-            ));
-            entries.push((Slot::DfsphNeighbours, StorageRead, &dfsph.neighbours));
             entries.push((Slot::DfsphKappa, StorageReadWrite, &dfsph.kappa));
             entries.push((Slot::DfsphSettings, Uniform, &dfsph.settings));
             if let Some(a) = &data.adaptive {

@@ -6,7 +6,7 @@ use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
 use crate::sim::passes::shaders;
 use crate::sim::passes::slots::Slot;
-use crate::sim::passes::{correction_binding, neighbour_bindings};
+use crate::sim::passes::{correction_binding, neighbour_bindings, step_neighbour_bindings};
 use crate::sim::NeighbourSearch;
 
 pub struct Forces {
@@ -23,6 +23,7 @@ impl Forces {
         use Binding::*;
         let mut entries = neighbour_bindings(data, StorageRead);
         entries.push((Slot::Acceleration, StorageReadWrite, &data.acceleration));
+        entries.extend(step_neighbour_bindings(data, StorageRead));
         if let Some(normals) = &data.normals {
             entries.push((Slot::Normals, StorageRead, normals));
         }

@@ -67,6 +67,17 @@ pub(crate) fn neighbour_bindings(
     entries
 }
 
+/// The step's neighbour list: written by density, read by the passes after it.
+pub(crate) fn step_neighbour_bindings(
+    data: &crate::sim::data::SimData,
+    access: crate::gpu::Binding,
+) -> [(Slot, crate::gpu::Binding, &wgpu::Buffer); 2] {
+    [
+        (Slot::StepNeighbourCount, access, &data.step_neighbour_count),
+        (Slot::StepNeighbours, access, &data.step_neighbours),
+    ]
+}
+
 /// The overridable constants of a DFSPH pass for one solve.
 pub(crate) fn dfsph_constants(
     spec: crate::sim::params::Specialisation,

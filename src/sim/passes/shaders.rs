@@ -108,8 +108,7 @@ fn clock_variant(spec: Specialisation) -> &'static str {
 /// boundary's terms, then the pass.
 fn dfsph(pass: &str, spec: Specialisation) -> String {
     format!(
-        "const DFSPH_NEIGHBOUR_CAPACITY: u32 = {}u;\n{}\n{}\n{}\n{}",
-        crate::sim::dfsph::NEIGHBOUR_CAPACITY,
+        "{}\n{}\n{}\n{}",
         clock_variant(spec),
         gradient_correction_variant(spec),
         wgsl!("lib/dfsph_common.wgsl"),
@@ -126,7 +125,7 @@ fn dfsph_with_rate(pass: &str, spec: Specialisation) -> String {
 /// dfsph_factor kept.
 fn dfsph_with_static_cache(pass: &str, spec: Specialisation) -> String {
     dfsph(
-        &format!("{}\n{pass}", wgsl!("lib/dfsph_static_cache.wgsl")),
+        &with_step_neighbours(&format!("{}\n{pass}", wgsl!("lib/dfsph_static_cache.wgsl"))),
         spec,
     )
 }
@@ -163,7 +162,8 @@ pub fn sort_cells() -> String {
 pub fn density(spec: Specialisation) -> String {
     with_boundary(
         &format!(
-            "{}\n{}",
+            "{}\n{}\n{}",
+            step_neighbour_capacity(),
             wgsl!("lib/eos.wgsl"),
             wgsl!("passes/density.wgsl")
         ),
@@ -203,7 +203,24 @@ pub fn forces(spec: Specialisation) -> String {
     format!(
         "{tension}\n{}\n{}",
         gradient_correction_variant(spec),
-        with_boundary(wgsl!("passes/forces.wgsl"), spec)
+        with_boundary(&with_step_neighbours(wgsl!("passes/forces.wgsl")), spec)
+    )
+}
+
+/// The list's capacity, shared by density (which writes the list) and its readers.
+fn step_neighbour_capacity() -> String {
+    format!(
+        "const STEP_NEIGHBOUR_CAPACITY: u32 = {}u;",
+        crate::sim::layout::STEP_NEIGHBOUR_CAPACITY
+    )
+}
+
+/// A pass after density that reads the step's neighbour list (composed after the grid walk).
+fn with_step_neighbours(pass: &str) -> String {
+    format!(
+        "{}\n{}\n{pass}",
+        step_neighbour_capacity(),
+        wgsl!("lib/step_neighbours.wgsl")
     )
 }
 
@@ -237,7 +254,10 @@ pub fn watchdog() -> String {
 }
 
 pub fn dfsph_factor(spec: Specialisation) -> String {
-    dfsph(wgsl!("passes/dfsph_factor.wgsl"), spec)
+    dfsph(
+        &with_step_neighbours(wgsl!("passes/dfsph_factor.wgsl")),
+        spec,
+    )
 }
 
 pub fn dfsph_warm_start(spec: Specialisation) -> String {

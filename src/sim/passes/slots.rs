@@ -44,10 +44,10 @@ pub enum Slot {
     /// DFSPH: each particle's static boundary gradients (force, density), computed with its
     /// factor and read by every iteration of the step's solves.
     DfsphStaticGradients,
-    /// DFSPH: each particle's fluid neighbours within the kernel radius (their count, and up
-    /// to `NEIGHBOUR_CAPACITY` sorted indices), listed with its factor for the step's solves.
-    DfsphNeighbourCount,
-    DfsphNeighbours,
+    /// Each particle's fluid neighbours within the kernel radius (their count, and up to
+    /// `STEP_NEIGHBOUR_CAPACITY` sorted indices), listed by density for the passes after it.
+    StepNeighbourCount,
+    StepNeighbours,
     /// One level of the prefix sum: its uniform, the values it scans, their prefix, its block
     /// totals and the block offsets added back.
     ScanLevel,
@@ -102,8 +102,8 @@ impl Slot {
         Slot::ProbeState,
         Slot::ProbeRows,
         Slot::DfsphStaticGradients,
-        Slot::DfsphNeighbourCount,
-        Slot::DfsphNeighbours,
+        Slot::StepNeighbourCount,
+        Slot::StepNeighbours,
     ];
 
     /// The binding number (its place in `ALL`, which a test holds).
@@ -144,8 +144,8 @@ impl Slot {
             Slot::ProbeState => 32,
             Slot::ProbeRows => 33,
             Slot::DfsphStaticGradients => 34,
-            Slot::DfsphNeighbourCount => 35,
-            Slot::DfsphNeighbours => 36,
+            Slot::StepNeighbourCount => 35,
+            Slot::StepNeighbours => 36,
         }
     }
 
