@@ -25,20 +25,20 @@ fn the_largest_buffer_over_the_limit_is_named_with_what_would_fit() {
     let grid = SimOptions::default().grid(&scene);
     let samples = boundary_samples(&scene, grid).unwrap().samples.len();
     let particles = lattice_particle_count(&scene);
-    let layout = BufferLayout::new(&scene, particles, grid, samples);
-    let size = |name: &str| {
-        layout
+    let size = |particles: u64, name: &str| {
+        BufferLayout::new(&scene, particles, grid, samples)
             .buffers()
             .iter()
             .find(|b| b.name == name)
             .unwrap()
             .bytes
     };
-    let (particle_bytes, wall_bytes) = (size("particles"), size("wall state"));
-    assert!(wall_bytes > particle_bytes);
-    check_layout(&limits(wall_bytes), &scene, particles, grid, samples).unwrap();
-
-    let error = check_layout(&limits(wall_bytes - 1), &scene, particles, grid, samples)
+    // With a few particles the wall state is the largest buffer.
+    let few = 16;
+    let wall_bytes = size(few, "wall state");
+    assert!(wall_bytes > size(few, "neighbours") && wall_bytes > size(few, "particles"));
+    check_layout(&limits(wall_bytes), &scene, few, grid, samples).unwrap();
+    let error = check_layout(&limits(wall_bytes - 1), &scene, few, grid, samples)
         .unwrap_err()
         .to_string();
     assert!(error.contains("the wall state buffer"), "{error}");
@@ -47,14 +47,18 @@ fn the_largest_buffer_over_the_limit_is_named_with_what_would_fit() {
         "{error}"
     );
 
-    // Below the particle buffer: it is named with the count that fits.
-    // Without wall samples, so only buffers that grow with the fluid can be over the limit.
+    // With the scene's fluid the step's neighbour list is the largest, and the largest over
+    // the limit is named with the count that fits. Without wall samples, so only buffers that
+    // grow with the fluid can be over the limit.
     let dry = &scene;
-    let limit = particle_bytes / 2;
+    let list_bytes = size(particles, "neighbours");
+    assert!(list_bytes > size(particles, "particles"));
+    check_layout(&limits(list_bytes), dry, particles, grid, 0).unwrap();
+    let limit = list_bytes / 2;
     let error = check_layout(&limits(limit), dry, particles, grid, 0)
         .unwrap_err()
         .to_string();
-    assert!(error.contains("the particles buffer"), "{error}");
+    assert!(error.contains("the neighbours buffer"), "{error}");
     let fits: u64 = error
         .split(" particles fit")
         .next()
