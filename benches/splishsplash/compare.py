@@ -37,10 +37,12 @@ CASE = {
     "duration": 0.2,
     # Output frames per second: the front is measured on each.
     "frame_rate": 100.0,
-    # SPlisHSPlasH's column stands this far from the back wall and the floor, as its own
-    # DamBreakModel scene's does: its walls hold a resting fluid about a spacing off, and a
-    # block placed half a spacing from the back wall and the floor (as wgsph's) is blown apart
-    # in its first step. Its front is measured from the column's back face.
+    # SPlisHSPlasH's column stands this far from every wall, as its own DamBreakModel scene's
+    # does (there two diameters): its walls hold a resting fluid about a spacing off, and a
+    # block placed half a spacing from them (as wgsph's) is blown apart in its first frames, or
+    # swells where it touches the side walls. Its tank is wider by the two side gaps, so the
+    # column keeps wgsph's 12 x 24 x 12 particles; its front is measured from the column's
+    # back face.
     "peer_gap": 0.0125,
     # Its walls: `volume_maps` (Bender et al. 2019, as its DamBreakModel) or `akinci` samples.
     "peer_walls": "volume_maps",
@@ -194,10 +196,10 @@ def splishsplash_scene(case, models):
         "RigidBodies": [
             {
                 "geometryFile": str(models / "UnitBox.obj"),
-                "translation": [0.5 * lx, 0.5 * ly, 0.5 * lz],
+                "translation": [0.5 * lx, 0.5 * ly, 0.5 * lz + gap],
                 "rotationAxis": [1, 0, 0],
                 "rotationAngle": 0,
-                "scale": [lx, ly, lz],
+                "scale": [lx, ly, lz + 2.0 * gap],
                 "isDynamic": False,
                 "isWall": True,
                 "mapInvert": True,
@@ -207,12 +209,12 @@ def splishsplash_scene(case, models):
         ],
         # Its blocks put the first particle a spacing inside `start` and stop a spacing short
         # of `end`: these bounds give wgsph's 12 x 24 x 12 lattice, `peer_gap` off the back
-        # wall and the floor, half a spacing from the side walls as wgsph's.
+        # wall, the floor and both side walls.
         "FluidBlocks": [
             {
                 "denseMode": 0,
-                "start": [gap - 0.5 * s, gap - 0.5 * s, -0.5 * s],
-                "end": [gap + ax + 0.5 * s, gap + ay + 0.5 * s, az + 0.5 * s],
+                "start": [gap - 0.5 * s, gap - 0.5 * s, gap - 0.5 * s],
+                "end": [gap + ax + 0.5 * s, gap + ay + 0.5 * s, gap + az + 0.5 * s],
             }
         ],
     }
@@ -310,6 +312,19 @@ def own_account(code, run_out, log):
     return round(total / average), total / 1e3
 
 
+def splash_command(splash, case, run_out, scene):
+    return [
+        splash,
+        "--no-gui",
+        "--no-initial-pause",
+        "--stopAt",
+        str(case["duration"]),
+        "--output-dir",
+        run_out,
+        scene,
+    ]
+
+
 def timed(command, env=None, log=None):
     start = time.perf_counter()
     with open(log, "w") if log else open(os.devnull, "w") as sink:
@@ -347,7 +362,7 @@ def main():
     peer_scene.write_text(json.dumps(splishsplash_scene(case, args.models), indent=2))
     peer_name = (
         f"SPlisHSPlasH DFSPH 0.05% ({case['peer_walls'].replace('_', ' ')}, CFL, <= 5 ms, "
-        f"column {case['peer_gap']} m off the back wall and floor)"
+        f"column {case['peer_gap']} m off the walls, tank {case['tank'][2] + 2 * case['peer_gap']} m wide)"
     )
     runs[peer_name] = ("splash", peer_scene)
 
@@ -356,6 +371,15 @@ def main():
     peer_env.setdefault("OMP_NUM_THREADS", str(os.cpu_count() or 1))
     times = {name: [] for name in runs}
     own = {name: [] for name in runs}
+    # SPlisHSPlasH keeps its walls' volume map in a cache beside the scene; an untimed first
+    # run builds it, as a user's first run would, and the timed runs find it.
+    cache_run = out / "runs" / "splishsplash_cache"
+    print("SPlisHSPlasH: building its boundary cache (untimed)", file=sys.stderr)
+    timed(
+        splash_command(args.splash, case, cache_run, peer_scene),
+        peer_env,
+        out / "splishsplash_cache.log",
+    )
     # Back to back, round after round, so a change in the machine's load falls on every code.
     for round_index in range(args.repeats):
         for name, (code, scene) in runs.items():
@@ -364,17 +388,7 @@ def main():
                 command = [args.wgsph, "run", scene, "--out", run_out, "--quiet"]
                 elapsed = timed(command, env, out / f"{scene.stem}.log")
             else:
-                command = [
-                    args.splash,
-                    "--no-gui",
-                    "--no-cache",
-                    "--no-initial-pause",
-                    "--stopAt",
-                    str(case["duration"]),
-                    "--output-dir",
-                    run_out,
-                    scene,
-                ]
+                command = splash_command(args.splash, case, run_out, scene)
                 elapsed = timed(command, peer_env, out / f"{scene.stem}.log")
             times[name].append(elapsed)
             own[name].append(own_account(code, run_out, out / f"{scene.stem}.log"))
