@@ -461,33 +461,37 @@ def plot(out, fronts, rows, case):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
 
     a, g = case["column"][0], case["gravity"]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 6.5))
     data = measured_fronts()
     t_end = case["duration"] * (2 * g / a) ** 0.5
     data = data[data[:, 0] <= t_end]
-    left.plot(data[:, 0], data[:, 1], "ko", label="Martin & Moyce (1952)")
-    for name, samples in fronts.items():
+    left.plot(data[:, 0], data[:, 1], "ko", label="Martin & Moyce (1952), measured")
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (name, samples) in enumerate(fronts.items()):
         big_t = [t * (2 * g / a) ** 0.5 for t, _ in samples]
-        left.plot(big_t, [z for _, (z, _) in samples], label=name)
+        left.plot(big_t, [z for _, (z, _) in samples], color=colours[k], label=name)
     left.set_title("Surge front of the dam break")
     left.set_xlabel("T = t sqrt(2g/a) (dimensionless)")
     left.set_ylabel("Z = front / a (dimensionless)")
-    left.legend(fontsize=7)
-    for r in rows:
+    for k, r in enumerate(rows):
         right.plot(
             r["wall time per simulated second (s)"],
             r["front RMS error (%)"],
             "o",
-            label=r["run"],
+            color=colours[k],
+            markersize=8,
         )
     right.set_title("Front error against wall time")
-    right.set_xlabel("wall time per simulated second (s)")
+    right.set_xlabel("wall time per simulated second (s, log scale)")
     right.set_ylabel("front RMS error against Martin & Moyce (%)")
     right.set_xscale("log")
-    right.legend(fontsize=7)
-    fig.tight_layout()
+    right.xaxis.set_major_formatter(ScalarFormatter())
+    right.xaxis.set_minor_formatter(NullFormatter())
+    fig.legend(loc="lower center", ncol=1, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.22, 1, 1))
     fig.savefig(out / "peer.png", dpi=110)
 
 
