@@ -94,10 +94,8 @@ fn radius_in_pixels(z: f32) -> f32 {
 @fragment
 fn fs_filter(in: FullscreenOut) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(in.clip.xy);
+    // The stencil runs this on the fluid's pixels only, so z0 > 0 (each pass keeps it so).
     let z0 = load_depth(pixel);
-    if (z0 <= 0.0) {
-        return vec4<f32>(0.0);
-    }
     let reach_pixels = clamp(3.0 * radius_in_pixels(z0), 1.0, 32.0);
     let reach = i32(reach_pixels);
     let sigma = max(0.5 * reach_pixels, 0.5);
@@ -204,11 +202,9 @@ fn shade(
     absorption: vec3<f32>,
 ) -> vec4<f32> {
     let pixel = vec2<i32>(in.clip.xy);
-    let behind = textureLoad(scene_in, pixel, 0).rgb;
+    // The stencil runs this on the fluid's pixels only (z > 0); the frame already holds the
+    // scene behind everywhere else.
     let z = load_depth(pixel);
-    if (z <= 0.0) {
-        return vec4<f32>(behind, 1.0);
-    }
     let centre = view_point(in.clip.xy, z);
     let n = surface_normal(pixel, centre, z);
     let to_eye = normalize(-centre);

@@ -122,7 +122,7 @@ fn dfsph_with_rate(pass: &str, spec: Specialisation) -> String {
 }
 
 /// A DFSPH pass of the solves' iterations, which read the static boundary gradients
-/// dfsph_factor kept.
+/// dfsph_factor kept and the step's neighbour list.
 fn dfsph_with_static_cache(pass: &str, spec: Specialisation) -> String {
     dfsph(
         &with_step_neighbours(&format!("{}\n{pass}", wgsl!("lib/dfsph_static_cache.wgsl"))),
