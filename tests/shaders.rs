@@ -325,7 +325,8 @@ fn every_rust_mirror_matches_its_wgsl_struct_field_by_field() {
             wall_density_scale, density_kernel_coef, gradient_kernel_coef, visc_laplacian_coef,
             wall_margin, clamp_negative_pressure, speed_of_sound, boundary_friction,
             eos_speed_of_sound, cfl, force_factor, viscous_dt_limit, min_dt, surface_tension,
-            damping_rate, cell_reach, correction_min_determinant, period, contact_radius),
+            damping_rate, cell_reach, correction_min_determinant, period, contact_radius,
+            face_contact_range, face_contact_stiffness),
     );
     assert_mirror(
         &common,
@@ -357,7 +358,8 @@ fn every_rust_mirror_matches_its_wgsl_struct_field_by_field() {
         &watchdog,
         "Report",
         rust_layout!(WatchdogReport;
-            non_finite, outside, first_bad, max_speed_bits, max_density_bits, guard_events),
+            non_finite, outside, first_bad, max_speed_bits, max_density_bits, guard_events,
+            guard_lowest_id, guard_lowest_position, guard_lowest_speed),
     );
     let render = parse_and_validate("impostor", "layouts", shaders::impostor());
     use wgsph::render::camera::RenderParams;

@@ -247,3 +247,141 @@ fn the_hydrostatic_tank_settles_without_a_guard_event() {
     }
     assert_eq!(stepper.guard_events, 0);
 }
+
+/// Lone drops (one particle each, at zero pressure: nothing but the contact holds them) thrown
+/// at the floor at a fifth of the speed of sound, above a wall particle, between two and
+/// midway between four (where the pair contact is weakest), and into a corner: the walls'
+/// face contact turns each back before the face, with no guard event and none faster than it
+/// came (within the explicit step's 5%).
+#[test]
+fn lone_drops_thrown_at_a_wall_bounce_off_before_its_face() {
+    let mut scene = load_scene("scenes/studies/closed_box.toml");
+    scene.effects.gravity = None;
+    scene.fluids.clear();
+    let s = scene.spacing;
+    let c = scene
+        .effects
+        .pressure
+        .speed_of_sound(scene.material.rest_density);
+    let speed = 0.2 * c;
+    // In-plane offsets from a wall particle (the floor's lattice continues the fluid's: sites
+    // at (i + 1/2) s), the drops over two kernel radii apart so they never meet, all of them
+    // far from the side walls.
+    let apart = 2.2 * scene.kernel_radius;
+    let middle = (0.5 * scene.domain.max.z / s).floor() * s;
+    let offsets = [[0.0, 0.0], [0.5, 0.0], [0.5, 0.5], [0.25, 0.4]];
+    let mut drops: Vec<Particle> = offsets
+        .iter()
+        .enumerate()
+        .map(|(k, [dx, dz])| {
+            let x = (k as f32 * apart / s).round() * s + (1.5 + dx) * s;
+            let z = middle + (0.5 + dz) * s;
+            Particle::new(k as u32, [x, 2.5 * s, z], [0.0, -speed, 0.0])
+        })
+        .collect();
+    // One into the corner of the floor, the back wall and the side wall, along the diagonal.
+    let diagonal = -speed / 3f32.sqrt();
+    drops.push(Particle::new(
+        drops.len() as u32,
+        [2.5 * s, 2.5 * s, 2.5 * s],
+        [diagonal; 3],
+    ));
+    let ctx = gpu();
+    let mut sim = Simulation::with_particles(&ctx, &scene, &drops, SimOptions::default()).unwrap();
+    sim.prime(&ctx);
+    let mut guard_events = 0;
+    let mut lowest = f32::MAX;
+    let mut fastest = 0.0f32;
+    for frame in 1..=4 {
+        let stats = sim.advance_to(&ctx, frame as f64 * 0.01).unwrap();
+        let health = sim.health(&ctx, stats.dt_max).unwrap();
+        assert_eq!(health.problem(), None, "frame {frame}: {health:?}");
+        guard_events += health.guard_events;
+        let state = sim.read_particles(&ctx).unwrap();
+        lowest = state
+            .iter()
+            .map(|p| p.position[1] - scene.domain.min.y)
+            .fold(lowest, f32::min);
+        for p in &state {
+            let v = glam::Vec3::from(p.velocity).length();
+            fastest = fastest.max(v);
+            // An explicit step through a stiff contact is not exactly elastic: a bounce may
+            // return a drop a little faster; 5% is the bound.
+            assert!(
+                v <= 1.05 * speed,
+                "frame {frame}: drop {} left at {v:.3} m/s, thrown at {speed:.3}",
+                p.id
+            );
+        }
+    }
+    let last = sim.read_particles(&ctx).unwrap();
+    println!(
+        "{} drops at {speed:.2} m/s: closest {:.3} spacings from the floor, fastest {:.2}% over the throw, {guard_events} guard events",
+        last.len(),
+        lowest / s,
+        100.0 * (fastest / speed - 1.0)
+    );
+    assert_eq!(guard_events, 0, "a drop reached a wall face");
+    assert!(lowest > 0.0);
+    for p in &last {
+        assert!(
+            p.velocity[1] > 0.0,
+            "drop {} did not bounce: v = {:?}",
+            p.id,
+            p.velocity
+        );
+    }
+}
+
+/// The watchdog names where the guard acted: two lone particles thrown at walls faster than
+/// any contact holds (0.8 c) are stopped by the guard; the frame's report counts both and gives
+/// the lower id, at its face.
+#[test]
+fn the_report_names_the_lowest_id_the_guard_moved_and_where_it_is() {
+    let mut scene = load_scene("scenes/studies/closed_box.toml");
+    scene.effects.gravity = None;
+    scene.fluids.clear();
+    let s = scene.spacing;
+    let (min, max) = (scene.domain.min, scene.domain.max);
+    let fast = 0.8
+        * scene
+            .effects
+            .pressure
+            .speed_of_sound(scene.material.rest_density);
+    let drops = vec![
+        Particle::new(0, [0.5 * max.x, 0.5 * max.y, 0.5 * max.z], [0.0; 3]),
+        Particle::new(
+            1,
+            [max.x - 1.5 * s, 0.5 * max.y, 0.5 * max.z],
+            [fast, 0.0, 0.0],
+        ),
+        Particle::new(
+            2,
+            [0.3 * max.x, min.y + 1.5 * s, 0.5 * max.z],
+            [0.0, -fast, 0.0],
+        ),
+    ];
+    let ctx = gpu();
+    let mut sim = Simulation::with_particles(&ctx, &scene, &drops, SimOptions::default()).unwrap();
+    sim.prime(&ctx);
+    // Long enough for both to reach their walls, short enough that they are still there.
+    let stats = sim.advance_to(&ctx, 0.002).unwrap();
+    let health = sim.health(&ctx, stats.dt_max).unwrap();
+    assert!(health.guard_events >= 2, "{health:?}");
+    let lowest = health
+        .lowest_guarded
+        .expect("the report names a guarded particle");
+    assert_eq!(lowest.id, 1);
+    assert!(
+        (lowest.position[0] - max.x).abs() < 0.5 * s,
+        "particle 1 is at {:?}, the face at x = {}",
+        lowest.position,
+        max.x
+    );
+    // The next frame's report starts afresh.
+    let stats = sim.advance_to(&ctx, 0.03).unwrap();
+    let health = sim.health(&ctx, stats.dt_max).unwrap();
+    if health.guard_events == 0 {
+        assert_eq!(health.lowest_guarded, None);
+    }
+}

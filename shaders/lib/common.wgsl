@@ -56,6 +56,10 @@ struct SimParams {
     period: vec3<f32>,
     // Dummy-particle walls: fluid and wall particles closer than this repel on contact.
     contact_radius: f32,
+    // Dummy-particle walls: the reach of the wall faces' contact (0 for other boundaries) and
+    // its stiffness (lib/face_contact.wgsl).
+    face_contact_range: f32,
+    face_contact_stiffness: f32,
 }
 
 // A dummy wall particle's state, extrapolated from the fluid each step (wall_pressure.wgsl;

@@ -1,8 +1,10 @@
-// Gravity (when the scene has it), the settling phase's damping, symplectic Euler integration,
+// Gravity (when the scene has it), dummy walls' face contact, the settling phase's damping,
+// symplectic Euler integration,
 // the periodic axes' wrap and the box clamp: for the impulse boundary the paper's collision (a
 // particle that leaves the box, shrunk by wall_margin, is put back on it and its outward
 // velocity reflected with damping); with particle walls the same clamp is a guard that should
-// never act, and every particle it moves is counted (guard_events, read by the watchdog).
+// never act, and every particle it moves is counted (guard_events, read by the watchdog), with
+// the lowest id among them, so a report can say where the walls failed.
 
 override GRAVITY: bool = true;
 // Adaptive runs take the step size from the GPU clock (binding 4).
@@ -15,7 +17,14 @@ override VELOCITY_ADVANCED: bool = false;
 @group(0) @binding(SLOT_SORTED) var<storage, read> sorted: array<Particle>;
 @group(0) @binding(SLOT_ACCELERATION) var<storage, read> acceleration: array<vec4<f32>>;
 @group(0) @binding(SLOT_PARTICLES) var<storage, read_write> integrated: array<Particle>;
-@group(0) @binding(SLOT_GUARD_EVENTS) var<storage, read_write> guard_events: atomic<u32>;
+struct GuardLog {
+    count: atomic<u32>,
+    // u32::MAX - the lowest id guarded since the last report (zero when none): the largest
+    // wins whatever order the invocations run in, so the record is reproducible.
+    lowest_id_inverted: atomic<u32>,
+}
+
+@group(0) @binding(SLOT_GUARD_EVENTS) var<storage, read_write> guard_events: GuardLog;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -34,6 +43,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         if (GRAVITY) {
             a += params.gravity;
         }
+        // Dummy-particle walls' face contact (zero range for other boundaries).
+        a += domain_face_contact(p.position) + obstacle_contact(p.position);
         v += dt * a;
         if (DAMPING) {
             v *= exp(-params.damping_rate * dt);
@@ -60,7 +71,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var guarded = any(outside);
     guarded = obstacle_guard(&x, &v) || guarded;
     if (guarded) {
-        atomicAdd(&guard_events, 1u);
+        atomicAdd(&guard_events.count, 1u);
+        atomicMax(&guard_events.lowest_id_inverted, 0xffffffffu - p.id);
     }
 
     p.position = x;

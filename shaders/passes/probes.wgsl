@@ -5,7 +5,8 @@
 // V_j W with V_j = m / rho_j, NaN where no fluid is within reach. A height gauge marches up its
 // vertical line through the fluid fraction sum_j V_j W and reports where it last falls through
 // 0.5. A force probe sums, over its obstacle's wall particles, minus the mass times each fluid
-// neighbour's acceleration from that wall particle (as forces.wgsl applies it).
+// neighbour's acceleration from that wall particle (as forces.wgsl applies it), and of each
+// fluid particle's acceleration from the obstacle's face contact (as integrate applies it).
 
 const PROBE_PRESSURE: u32 = 0u;
 const PROBE_DENSITY: u32 = 1u;
@@ -102,9 +103,15 @@ fn gauge_fraction(x: f32, z: f32, k: u32, dy: f32) -> f32 {
     return fluid_sums(vec3<f32>(x, y, z)).volume;
 }
 
-// The fluid's force on the obstacle [lo, hi] from the wall particles thread t visits.
+// The fluid's force on the obstacle [lo, hi] from the wall particles thread t visits, and the
+// face contact's reaction from the fluid particles it visits.
 fn obstacle_force(lo: vec3<f32>, hi: vec3<f32>, t: u32) -> vec3<f32> {
     var force = vec3<f32>(0.0);
+    if (params.face_contact_range > 0.0) {
+        for (var i = t; i < params.particle_count; i += PROBE_THREADS) {
+            force -= params.mass * box_contact(particles[i].position, lo, hi);
+        }
+    }
     let samples = boundary_sample_count();
     for (var b = t; b < samples; b += PROBE_THREADS) {
         let xb = boundary_sample_position(b);

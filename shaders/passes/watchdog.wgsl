@@ -1,7 +1,8 @@
-// Health check after each output frame, reduced on the GPU so only a 32-byte report comes back:
+// Health check after each output frame, reduced on the GPU so only a 64-byte report comes back:
 // how many particles hold a non-finite value, how many are more than a kernel radius outside
 // the domain, the smallest id among them, and the largest speed and density of the rest; and
-// the guard events integrate counted over the frame's steps.
+// the guard events integrate counted over the frame's steps, with the lowest id it moved and
+// where that particle is now.
 
 struct Report {
     non_finite: atomic<u32>,
@@ -10,13 +11,21 @@ struct Report {
     max_speed_bits: atomic<u32>,
     max_density_bits: atomic<u32>,
     guard_events: atomic<u32>,
-    _pad1: u32,
-    _pad2: u32,
+    guard_lowest_id: u32,
+    guard_lowest_position: array<f32, 3>,
+    guard_lowest_speed: f32,
+    _pad: array<u32, 5>,
+}
+
+// integrate's record, read after the frame's steps.
+struct GuardLog {
+    count: u32,
+    lowest_id_inverted: u32,
 }
 
 @group(0) @binding(SLOT_PARTICLES) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_WATCHDOG_REPORT) var<storage, read_write> report: Report;
-@group(0) @binding(SLOT_GUARD_EVENTS) var<storage, read> guard_events: u32;
+@group(0) @binding(SLOT_GUARD_EVENTS) var<storage, read> guard_events: GuardLog;
 
 // WGSL has no isnan/isinf, and x != x may be folded away: test the exponent bits.
 fn finite(x: f32) -> bool {
@@ -35,7 +44,8 @@ fn main(
 ) {
     let i = linear_index(gid, nwg);
     if (i == 0u) {
-        atomicStore(&report.guard_events, guard_events);
+        atomicStore(&report.guard_events, guard_events.count);
+        report.guard_lowest_id = 0xffffffffu - guard_events.lowest_id_inverted;
     }
     var speed = 0.0;
     var density = 0.0;
@@ -46,6 +56,11 @@ fn main(
         let reach = vec3<f32>(params.h);
         let outside = any(p.position < params.domain_min - reach)
             || any(p.position > params.domain_max + reach);
+        // One particle has the lowest guarded id: its invocation alone writes where it is.
+        if (guard_events.count > 0u && p.id == 0xffffffffu - guard_events.lowest_id_inverted) {
+            report.guard_lowest_position = array<f32, 3>(p.position.x, p.position.y, p.position.z);
+            report.guard_lowest_speed = length(p.velocity);
+        }
         if (!ok) {
             atomicAdd(&report.non_finite, 1u);
             atomicMin(&report.first_bad, p.id);

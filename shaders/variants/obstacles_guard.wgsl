@@ -5,6 +5,16 @@
 
 @group(0) @binding(SLOT_OBSTACLES) var<storage, read> obstacles: array<vec4<f32>>;
 
+// The obstacles' face contact (box_contact, lib/face_contact.wgsl).
+fn obstacle_contact(x: vec3<f32>) -> vec3<f32> {
+    var a = vec3<f32>(0.0);
+    let count = arrayLength(&obstacles) / 2u;
+    for (var k = 0u; k < count; k++) {
+        a += box_contact(x, obstacles[2u * k].xyz, obstacles[2u * k + 1u].xyz);
+    }
+    return a;
+}
+
 fn obstacle_guard(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
     var moved = false;
     let count = arrayLength(&obstacles) / 2u;

@@ -329,6 +329,29 @@ impl ReferenceSolver {
         c * c / r0 * (1.0 - dist / r0) * r / dist
     }
 
+    /// Twin of `domain_face_contact` in lib/face_contact.wgsl (the reference has no periodic
+    /// axes or obstacles).
+    fn domain_face_contact(&self, x: DVec3) -> DVec3 {
+        let p = &self.params;
+        let d0 = p.face_contact_range as f64;
+        if d0 <= 0.0 {
+            return DVec3::ZERO;
+        }
+        let k = p.face_contact_stiffness as f64 / d0;
+        let lo = glam::Vec3::from(p.domain_min).as_dvec3();
+        let hi = glam::Vec3::from(p.domain_max).as_dvec3();
+        let push = |d: f64| {
+            if d < d0 {
+                k * (1.0 - d.max(0.0) / d0)
+            } else {
+                0.0
+            }
+        };
+        DVec3::from_array(std::array::from_fn(|axis| {
+            push(x[axis] - lo[axis]) - push(hi[axis] - x[axis])
+        }))
+    }
+
     /// Twin of wall_pressure.wgsl: each dummy wall particle's state from the fluid around it,
     /// `conservative` (its fluid neighbours' density against the rest lattice's) or Adami's
     /// `extrapolated` pressure; nothing for other boundaries.
@@ -669,7 +692,8 @@ impl ReferenceSolver {
                 let mut v = if self.spec.dfsph {
                     q.velocity
                 } else {
-                    (q.velocity + dt * (*a + g)) * decay
+                    let contact = self.domain_face_contact(q.position);
+                    (q.velocity + dt * (*a + g + contact)) * decay
                 };
                 let mut x = q.position + dt * v;
                 for axis in 0..3 {

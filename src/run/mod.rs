@@ -17,7 +17,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::error::Result;
 use crate::gpu::GpuContext;
-use crate::scene::{Outputs, Scene};
+use crate::scene::{BoundaryMethod, Outputs, Scene};
 
 pub use probe_log::{ProbeColumnSummary, ProbeLog};
 pub use sinks::OutputSinks;
@@ -225,6 +225,21 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             }
             say(&progress, line);
         }
+        let walls_hold_by_themselves =
+            !matches!(scene.effects.boundary, BoundaryMethod::Impulse(_));
+        if let Some(first) = stepper
+            .frame_lowest_guarded
+            .filter(|_| walls_hold_by_themselves)
+        {
+            let [x, y, z] = first.position;
+            say(
+                &progress,
+                format!(
+                    "frame {frame}: the guard moved {} particles (the lowest id, {}, is now at ({x:.4}, {y:.4}, {z:.4}) m, {:.2} m/s)",
+                    stepper.frame_guard_events, first.id, first.speed
+                ),
+            );
+        }
         frame_log.push(serde_json::json!({
             "frame": frame,
             "time_s": sim.simulated_time(),
@@ -232,6 +247,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             "dt_min_s": stats.dt_min,
             "dt_max_s": stats.dt_max,
             "guard_events": stepper.frame_guard_events,
+            "lowest_guarded": stepper.frame_lowest_guarded,
             "dfsph": stats.dfsph,
             "dfsph_steps": sim.dfsph_frame_log().map(|log| log.steps),
         }));

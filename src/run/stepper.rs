@@ -28,6 +28,8 @@ pub struct FrameStepper {
     /// Guard events (particles integrate's clamp moved) of the last frame and of the run.
     pub frame_guard_events: u32,
     pub guard_events: u64,
+    /// The last frame's first guarded particle, when the guard acted.
+    pub frame_lowest_guarded: Option<crate::sim::watchdog::GuardedParticle>,
     /// The probes' samples of the accepted frames, when the scene has probes.
     pub probe_log: Option<crate::run::ProbeLog>,
     notes: Vec<String>,
@@ -44,6 +46,7 @@ impl FrameStepper {
             retries: 0,
             frame_guard_events: 0,
             guard_events: 0,
+            frame_lowest_guarded: None,
             probe_log: scene.probes.clone().map(crate::run::ProbeLog::new),
             notes: Vec::new(),
         })
@@ -68,6 +71,7 @@ impl FrameStepper {
             let health = self.sim.health(ctx, stats.dt_max)?;
             let Some(problem) = health.problem() else {
                 self.frame_guard_events = health.guard_events;
+                self.frame_lowest_guarded = health.lowest_guarded;
                 self.guard_events += health.guard_events as u64;
                 self.next_frame += 1;
                 let rows = self.sim.take_probe_rows();

@@ -132,7 +132,7 @@ impl BufferLayout {
                 size_of(std::mem::size_of::<crate::sim::watchdog::WatchdogReport>()),
             ),
             checkpoint: buffer("checkpoint", particle_bytes),
-            guard_events: buffer("guard events", 4),
+            guard_events: buffer("guard events", 8),
             step_neighbour_count: buffer("neighbour count", n * 4),
             step_neighbours: buffer("neighbours", n * STEP_NEIGHBOUR_CAPACITY as u64 * 4),
             scan_levels: scan_level_lengths(cells as u32)

@@ -144,6 +144,11 @@ pub struct SimParams {
     /// Dummy-particle walls: the distance below which a fluid particle and a wall particle
     /// repel each other on contact (0 for other boundaries).
     pub contact_radius: f32,
+    /// Dummy-particle walls: how far from a wall face its contact reaches, m (0 for other
+    /// boundaries), and the contact's stiffness k, m^2/s^2: the potential k/2 (1 - d/d0)^2.
+    pub face_contact_range: f32,
+    pub face_contact_stiffness: f32,
+    pub _pad_end: [f32; 2],
 }
 
 /// One dummy wall particle's state, extrapolated from the fluid each step (wall_pressure.wgsl),
@@ -363,6 +368,14 @@ impl SimParams {
                 BoundaryMethod::DummyParticles(_) => CONTACT_RADIUS * scene.spacing,
                 _ => 0.0,
             },
+            face_contact_range: match effects.boundary {
+                BoundaryMethod::DummyParticles(_) => FACE_CONTACT_RANGE * scene.spacing,
+                _ => 0.0,
+            },
+            face_contact_stiffness: (FACE_CONTACT_SPEED
+                * effects.pressure.speed_of_sound(scene.material.rest_density))
+            .powi(2),
+            _pad_end: [0.0; 2],
         }
     }
 }
@@ -371,6 +384,16 @@ impl SimParams {
 /// lattice ever comes (a spacing, a little less under the weight of a deep tank), so the
 /// contact force acts only on a particle driven into the wall.
 pub const CONTACT_RADIUS: f32 = 0.9;
+
+/// The reach of dummy walls' face contact, in particle spacings: short of the half spacing a
+/// resting lattice keeps from a face, so the lattice never feels it.
+pub const FACE_CONTACT_RANGE: f32 = 0.4;
+
+/// The face contact's stiffness as a speed, over the speed of sound: it stops a particle coming
+/// at the face up to this speed (scenes take c about ten times the fastest flow), and is soft
+/// enough that a step the CFL condition allows resolves it (its period over 2 pi, d0 / (this c),
+/// is 1.6 spacings over c; the step is at most 0.8 spacings over c at CFL 0.4).
+pub const FACE_CONTACT_SPEED: f32 = 0.25;
 
 /// Conservative dummy walls: a wall particle whose rest fluid density is below this fraction of
 /// the largest any wall particle has (the first layer of a flat wall), deep in the wall or in a

@@ -351,6 +351,11 @@ fn boundary_prose(scene: &Scene, boundary: &BoundaryInfo, prose: &mut StageProse
                     (crate::scene::Slip::Free, _) => ", free slip",
                 }
             ));
+            integrate.push(format!(
+                "face contact: within {} spacings of a wall face, pushed off by ({} c)^2/2 (1 - d/d0)^2",
+                crate::sim::params::FACE_CONTACT_RANGE,
+                crate::sim::params::FACE_CONTACT_SPEED
+            ));
             integrate.push(guard_description(scene, "at the wall faces"));
         }
     }
@@ -565,7 +570,7 @@ impl fmt::Display for Plan {
         }
         writeln!(
             f,
-            "  per frame: watchdog (non-finite values, particles a kernel radius outside the domain, Courant number above {}; a 32-byte report read back)",
+            "  per frame: watchdog (non-finite values, particles a kernel radius outside the domain, Courant number above {}; a 64-byte report read back)",
             crate::sim::watchdog::COURANT_LIMIT
         )?;
         let total = self.total_buffer_bytes();

@@ -178,7 +178,7 @@ impl Simulation {
     }
 
     /// The watchdog's verdict on the current state, with the guard events since the last
-    /// check; `dt_max` is the largest step taken since the last check. Reads back 32 bytes.
+    /// check; `dt_max` is the largest step taken since the last check. Reads back 64 bytes.
     pub fn health(&self, ctx: &GpuContext, dt_max: f32) -> Result<watchdog::Health> {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         self.watchdog
@@ -189,9 +189,9 @@ impl Simulation {
             &ctx.queue,
             &self.data.watchdog_report,
         )?[0];
-        // The next report counts the next frame's guard events.
+        // The next report counts the next frame's guard events (and their lowest id).
         ctx.queue
-            .write_buffer(&self.data.guard_events, 0, bytemuck::bytes_of(&0u32));
+            .write_buffer(&self.data.guard_events, 0, bytemuck::bytes_of(&[0u32; 2]));
         Ok(watchdog::Health::new(&report, &self.params, dt_max))
     }
 

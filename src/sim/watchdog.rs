@@ -1,5 +1,5 @@
 //! The run-time watchdog. After each output frame a GPU pass (passes/watchdog.rs) reduces the
-//! state to a 32-byte report; this module turns it into a verdict: non-finite values, particles
+//! state to a 64-byte report; this module turns it into a verdict: non-finite values, particles
 //! far outside the domain, or a time step that broke the CFL condition over the frame. The
 //! report also counts the particles integrate's clamp moved during the frame (guard events).
 
@@ -23,7 +23,12 @@ pub struct WatchdogReport {
     /// Particles integrate's box or obstacle clamp moved since the last report (with particle
     /// walls a guard that should never act; for the impulse boundary its collisions).
     pub guard_events: u32,
-    pub _pad: [u32; 2],
+    /// The lowest id the guard moved in the frame, and where that particle is at its end, and
+    /// its speed (one id, whatever order the GPU ran the particles in).
+    pub guard_lowest_id: u32,
+    pub guard_lowest_position: [f32; 3],
+    pub guard_lowest_speed: f32,
+    pub _pad: [u32; 5],
 }
 
 impl WatchdogReport {
@@ -34,7 +39,10 @@ impl WatchdogReport {
         max_speed_bits: 0,
         max_density_bits: 0,
         guard_events: 0,
-        _pad: [0; 2],
+        guard_lowest_id: 0,
+        guard_lowest_position: [0.0; 3],
+        guard_lowest_speed: 0.0,
+        _pad: [0; 5],
     };
 }
 
@@ -49,9 +57,20 @@ pub struct Health {
     pub max_density: f32,
     /// Particles the box or obstacle clamp moved over the frame's steps.
     pub guard_events: u32,
+    /// The particle with the lowest id the guard moved in the frame, when it moved any.
+    pub lowest_guarded: Option<GuardedParticle>,
     /// The largest step of the frame and its Courant number dt (c + v_max) / h.
     pub dt_max: f32,
     pub courant: f32,
+}
+
+/// A particle integrate's guard moved during a frame: where it is at the frame's end and how
+/// fast it is going then.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct GuardedParticle {
+    pub id: u32,
+    pub position: [f32; 3],
+    pub speed: f32,
 }
 
 /// What went wrong in a frame, worst first.
@@ -72,6 +91,11 @@ impl Health {
             max_speed,
             max_density: f32::from_bits(report.max_density_bits),
             guard_events: report.guard_events,
+            lowest_guarded: (report.guard_events > 0).then_some(GuardedParticle {
+                id: report.guard_lowest_id,
+                position: report.guard_lowest_position,
+                speed: report.guard_lowest_speed,
+            }),
             dt_max,
             courant: dt_max * (params.eos_speed_of_sound + max_speed) / params.h,
         }

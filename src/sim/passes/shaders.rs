@@ -232,8 +232,8 @@ pub fn time_step() -> String {
     with_common(wgsl!("passes/time_step.wgsl"))
 }
 
-/// Integrate: the clock (adaptive runs) and the obstacle guard (scenes with obstacles) bound
-/// only where used.
+/// Integrate: the clock (adaptive runs), the walls' face contact, and the obstacles' contact
+/// and guard (scenes with obstacles) bound only where used.
 pub fn integrate(spec: Specialisation) -> String {
     let obstacles = if spec.obstacles {
         wgsl!("variants/obstacles_guard.wgsl")
@@ -241,10 +241,11 @@ pub fn integrate(spec: Specialisation) -> String {
         wgsl!("variants/obstacles_none.wgsl")
     };
     format!(
-        "{}\n{}\n{}\n{obstacles}\n{}",
+        "{}\n{}\n{}\n{}\n{obstacles}\n{}",
         common(),
         periodic_constant(spec),
         clock_variant(spec),
+        wgsl!("lib/face_contact.wgsl"),
         wgsl!("passes/integrate.wgsl")
     )
 }
@@ -281,7 +282,7 @@ pub fn dfsph_predict(spec: Specialisation) -> String {
 }
 
 /// Probes: the clock (adaptive runs), the gradient correction and the boundary's pair terms,
-/// as forces sees them.
+/// as forces sees them, and the walls' face contact, as integrate applies it.
 pub fn probes(spec: Specialisation) -> String {
     // Without boundary particles no force probe exists, but the pass still compiles its arm.
     let no_walls = if spec.boundary_particles {
@@ -294,7 +295,14 @@ pub fn probes(spec: Specialisation) -> String {
         spec.adaptive,
         clock_variant(spec),
         gradient_correction_variant(spec),
-        with_boundary(wgsl!("passes/probes.wgsl"), spec)
+        with_boundary(
+            &format!(
+                "{}\n{}",
+                wgsl!("lib/face_contact.wgsl"),
+                wgsl!("passes/probes.wgsl")
+            ),
+            spec
+        )
     )
 }
 

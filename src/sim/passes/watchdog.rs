@@ -1,5 +1,5 @@
 //! The per-frame health check: non-finite values, particles far outside the domain, the largest
-//! speed and density, reduced into a 32-byte report.
+//! speed and density, reduced into a 64-byte report.
 
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;

@@ -1,0 +1,34 @@
+// Dummy-particle walls' face contact: a fluid particle closer than face_contact_range to a wall
+// face is pushed off along the face's normal by the potential k/2 (1 - d/d0)^2, k =
+// face_contact_stiffness. The contact between particles (wall_contact) is weakest midway
+// between wall particles, where a lone splash at zero pressure could reach the face; this one
+// is the same everywhere on the face. A resting lattice stands half a spacing off the faces,
+// beyond its range, so it acts only on a particle driven at the wall.
+
+// The acceleration from the box [lo, hi] on a particle outside it, by the distance to its
+// nearest point (so edges and corners push along their diagonal).
+fn box_contact(x: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>) -> vec3<f32> {
+    let d0 = params.face_contact_range;
+    let r = x - clamp(x, lo, hi);
+    let d = length(r);
+    if (d0 <= 0.0 || d >= d0 || d <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    return params.face_contact_stiffness / d0 * (1.0 - d / d0) * (r / d);
+}
+
+// The acceleration from the domain's faces (not along periodic axes) on a particle inside it.
+fn domain_face_contact(x: vec3<f32>) -> vec3<f32> {
+    let d0 = params.face_contact_range;
+    if (d0 <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    let k = params.face_contact_stiffness / d0;
+    let below = max(x - params.domain_min, vec3<f32>(0.0));
+    let above = max(params.domain_max - x, vec3<f32>(0.0));
+    let near_low = (below < vec3<f32>(d0)) & !PERIODIC;
+    let near_high = (above < vec3<f32>(d0)) & !PERIODIC;
+    let up = select(vec3<f32>(0.0), k * (1.0 - below / d0), near_low);
+    let down = select(vec3<f32>(0.0), k * (1.0 - above / d0), near_high);
+    return up - down;
+}
