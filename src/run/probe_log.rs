@@ -24,6 +24,10 @@ pub struct ProbeColumnSummary {
     pub samples: usize,
     pub min: Option<f32>,
     pub max: Option<f32>,
+    /// When the largest value was first sampled, s.
+    pub max_time: Option<f32>,
+    /// When the column first read other than zero (a probe's first contact with the fluid), s.
+    pub first_nonzero_time: Option<f32>,
     pub last: Option<f32>,
 }
 
@@ -105,6 +109,23 @@ impl ProbeLog {
                     samples: values.len(),
                     min: values.iter().copied().reduce(f32::min),
                     max: values.iter().copied().reduce(f32::max),
+                    max_time: self
+                        .rows
+                        .iter()
+                        .filter(|r| !r.values[index].is_nan())
+                        .reduce(|best, r| {
+                            if r.values[index] > best.values[index] {
+                                r
+                            } else {
+                                best
+                            }
+                        })
+                        .map(|r| r.time),
+                    first_nonzero_time: self
+                        .rows
+                        .iter()
+                        .find(|r| !r.values[index].is_nan() && r.values[index] != 0.0)
+                        .map(|r| r.time),
                     last: self
                         .rows
                         .last()

@@ -164,15 +164,18 @@ impl std::fmt::Display for RunSummary {
                 self.probes.len()
             )?;
             let show = |v: Option<f32>| v.map_or("NaN".to_string(), |v| format!("{v:.4e}"));
+            let at = |t: Option<f32>| t.map_or("-".to_string(), |t| format!("{t:.3} s"));
             for p in &self.probes {
                 writeln!(
                     f,
-                    "  {:<10} {:<8} {:>9} .. {:>9} {}, last {}",
+                    "  {:<10} {:<8} {:>9} .. {:>9} {} (largest at {}, first non-zero at {}), last {}",
                     p.column,
                     p.kind,
                     show(p.min),
                     show(p.max),
                     p.unit,
+                    at(p.max_time),
+                    at(p.first_nonzero_time),
                     show(p.last)
                 )?;
             }
