@@ -8,7 +8,10 @@ third-farthest particle within two spacings of the floor plus half a spacing, Z 
 T = t sqrt(2 g / a), against the bundled Martin & Moyce (1952) fronts.
 
 Run it through run.sh, which makes the environment. Arguments: --out DIR (default
-out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --duration S.
+out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --duration S;
+--sweep N1,N2,... runs every code at a/N1, a/N2, ... particles across the column instead and
+writes sweep.md, sweep.csv and sweep.png: front error against wall time, the cheapest run of
+each code within 5% and 3%, and wgsph's cost at each of SPlisHSPlasH's errors.
 """
 
 import argparse
@@ -204,7 +207,8 @@ def splishsplash_scene(case, models):
                 "isWall": True,
                 "mapInvert": True,
                 "mapThickness": 0.0,
-                "mapResolution": [40, 30, 15],
+                # Its volume map's cells keep their size in spacings at every resolution.
+                "mapResolution": [max(1, round(n * 0.0125 / s)) for n in (40, 30, 15)],
             }
         ],
         # Its blocks put the first particle a spacing inside `start` and stop a spacing short
@@ -325,17 +329,20 @@ def splash_command(splash, case, run_out, scene):
     ]
 
 
-def timed(command, env=None, log=None):
+def timed(command, env=None, log=None, allow_failure=False):
+    """The command's wall time; None when it fails and `allow_failure`."""
     start = time.perf_counter()
     with open(log, "w") if log else open(os.devnull, "w") as sink:
         result = subprocess.run(command, env=env, stdout=sink, stderr=subprocess.STDOUT)
     elapsed = time.perf_counter() - start
+    if result.returncode != 0 and allow_failure:
+        return None
     if result.returncode != 0:
         raise SystemExit(f"{' '.join(map(str, command))} failed ({result.returncode}); see {log}")
     return elapsed
 
 
-def main():
+def parse_args():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=REPO / "out" / "peer_splishsplash")
     parser.add_argument("--repeats", type=int, default=3)
@@ -345,61 +352,90 @@ def main():
     parser.add_argument("--duration", type=float, default=CASE["duration"])
     parser.add_argument("--peer-gap", type=float, default=CASE["peer_gap"])
     parser.add_argument("--peer-walls", choices=["volume_maps", "akinci"], default=CASE["peer_walls"])
-    args = parser.parse_args()
-    case = dict(
-        CASE, duration=args.duration, peer_gap=args.peer_gap, peer_walls=args.peer_walls
+    parser.add_argument(
+        "--sweep",
+        type=str,
+        default=None,
+        metavar="N1,N2,...",
+        help="the accuracy-for-time sweep: every code at a/N1, a/N2, ... particles across the "
+        "column (SPlisHSPlasH's gap off the walls a spacing at each)",
     )
-    args.models = args.models.resolve()
-    out = args.out
-    out.mkdir(parents=True, exist_ok=True)
+    return parser.parse_args()
 
+
+def case_runs(case, out, models):
+    """The runs of one case: name -> (code, scene file), the scenes written into out."""
     runs = {}
     for name, text in wgsph_scenes(case).items():
         path = out / (text.split('"')[1] + ".toml")
         path.write_text(text)
         runs[name] = ("wgsph", path)
     peer_scene = out / "splishsplash_dam_break.json"
-    peer_scene.write_text(json.dumps(splishsplash_scene(case, args.models), indent=2))
-    peer_name = (
-        f"SPlisHSPlasH DFSPH 0.05% ({case['peer_walls'].replace('_', ' ')}, CFL, <= 5 ms, "
-        f"column {case['peer_gap']} m off the walls, tank {case['tank'][2] + 2 * case['peer_gap']} m wide)"
-    )
-    runs[peer_name] = ("splash", peer_scene)
+    peer_scene.write_text(json.dumps(splishsplash_scene(case, models), indent=2))
+    runs[PEER] = ("splash", peer_scene)
+    return runs
 
-    env = dict(os.environ)
-    peer_env = dict(env, LD_PRELOAD="/lib/x86_64-linux-gnu/libGLdispatch.so.0")
-    peer_env.setdefault("OMP_NUM_THREADS", str(os.cpu_count() or 1))
+
+# The name SPlisHSPlasH's runs go by in tables and plots (its settings are in peer_label).
+PEER = "SPlisHSPlasH DFSPH"
+
+
+def peer_label(case):
+    return (
+        f"SPlisHSPlasH DFSPH 0.05% ({case['peer_walls'].replace('_', ' ')}, CFL, <= 5 ms, "
+        f"column {case['peer_gap']} m off the walls, tank {case['tank'][2] + 2 * case['peer_gap']:.4g} m wide)"
+    )
+
+
+def run_case(runs, case, out, args, env, peer_env):
+    """Runs every run of the case `args.repeats` times, back to back, round after round (an
+    untimed SPlisHSPlasH run first builds its boundary cache); returns (wall times, own
+    accounts, failures) per run name. A wgsph run its watchdog stops counts as a failure."""
     times = {name: [] for name in runs}
     own = {name: [] for name in runs}
+    failed = {}
     # SPlisHSPlasH keeps its walls' volume map in a cache beside the scene; an untimed first
     # run builds it, as a user's first run would, and the timed runs find it.
-    cache_run = out / "runs" / "splishsplash_cache"
-    print("SPlisHSPlasH: building its boundary cache (untimed)", file=sys.stderr)
+    peer_scene = next(scene for code, scene in runs.values() if code == "splash")
+    print(f"SPlisHSPlasH: building its boundary cache (untimed), spacing {case['spacing']}", file=sys.stderr)
     timed(
-        splash_command(args.splash, case, cache_run, peer_scene),
+        splash_command(args.splash, case, out / "runs" / "splishsplash_cache", peer_scene),
         peer_env,
         out / "splishsplash_cache.log",
     )
     # Back to back, round after round, so a change in the machine's load falls on every code.
     for round_index in range(args.repeats):
         for name, (code, scene) in runs.items():
+            if name in failed:
+                continue
             run_out = out / "runs" / scene.stem
+            log = out / f"{scene.stem}.log"
             if code == "wgsph":
                 command = [args.wgsph, "run", scene, "--out", run_out, "--quiet"]
-                elapsed = timed(command, env, out / f"{scene.stem}.log")
+                elapsed = timed(command, env, log, allow_failure=True)
             else:
                 command = splash_command(args.splash, case, run_out, scene)
-                elapsed = timed(command, peer_env, out / f"{scene.stem}.log")
+                elapsed = timed(command, peer_env, log)
+            if elapsed is None:
+                failed[name] = log.read_text().strip().splitlines()[-1:]
+                print(f"{name}: failed at spacing {case['spacing']}: {failed[name]}", file=sys.stderr)
+                continue
             times[name].append(elapsed)
-            own[name].append(own_account(code, run_out, out / f"{scene.stem}.log"))
+            own[name].append(own_account(code, run_out, log))
             print(
                 f"round {round_index + 1}/{args.repeats}: {name}: {elapsed:.2f} s",
                 file=sys.stderr,
             )
+    return times, own, failed
 
+
+def measure_case(runs, case, out, times, own, failed):
+    """One row per run that finished: its timings and its front error; and each run's fronts."""
     rows = []
     fronts = {}
     for name, (code, scene) in runs.items():
+        if name in failed:
+            continue
         run_out = out / "runs" / scene.stem
         frames = wgsph_frames(run_out) if code == "wgsph" else splishsplash_frames(run_out, case)
         if not frames:
@@ -413,6 +449,7 @@ def main():
         rows.append(
             {
                 "run": name,
+                "spacing (m)": case["spacing"],
                 "particles": particles,
                 "wall time median (s)": statistics.median(ts),
                 "fastest (s)": min(ts),
@@ -424,11 +461,41 @@ def main():
                 "measured points": points,
             }
         )
+    return rows, fronts
 
-    with open(out / "peer.csv", "w", newline="") as f:
+
+def write_csv(path, rows):
+    with open(path, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
+
+
+def main():
+    args = parse_args()
+    case = dict(
+        CASE, duration=args.duration, peer_gap=args.peer_gap, peer_walls=args.peer_walls
+    )
+    args.models = args.models.resolve()
+    out = args.out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    env = dict(os.environ)
+    peer_env = dict(env, LD_PRELOAD="/lib/x86_64-linux-gnu/libGLdispatch.so.0")
+    peer_env.setdefault("OMP_NUM_THREADS", str(os.cpu_count() or 1))
+    if args.sweep:
+        sweep(args, case, out, env, peer_env)
+        return
+
+    runs = case_runs(case, out, args.models)
+    times, own, failed = run_case(runs, case, out, args, env, peer_env)
+    if failed:
+        raise SystemExit(f"runs failed: {failed}")
+    rows, fronts = measure_case(runs, case, out, times, own, failed)
+    for r in rows:
+        if r["run"] == PEER:
+            r["run"] = peer_label(case)
+    fronts = {peer_label(case) if k == PEER else k: v for k, v in fronts.items()}
+    write_csv(out / "peer.csv", rows)
     with open(out / "fronts.csv", "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["run", "t", "T", "Z_front", "H_column"])
@@ -454,6 +521,125 @@ def main():
     (out / "peer.md").write_text(text)
     print(text)
     plot(out, fronts, rows, case)
+
+
+def sweep(args, case, out, env, peer_env):
+    """Every code at each resolution: front error against wall time per simulated second, the
+    cheapest run of each code within 5% and 3%, and wgsph's cost at each of SPlisHSPlasH's
+    errors (its cheapest run within a point of it)."""
+    a = case["column"][0]
+    counts = [int(n) for n in args.sweep.split(",")]
+    rows = []
+    failures = []
+    for n in counts:
+        s = a / n
+        case_n = dict(case, spacing=s, peer_gap=s)
+        out_n = out / f"a_over_{n}"
+        out_n.mkdir(parents=True, exist_ok=True)
+        runs = case_runs(case_n, out_n, args.models)
+        times, own, failed = run_case(runs, case_n, out_n, args, env, peer_env)
+        failures += [(n, name, why) for name, why in failed.items()]
+        case_rows, _ = measure_case(runs, case_n, out_n, times, own, failed)
+        for r in case_rows:
+            rows.append(dict({"a over spacing": n}, **r))
+    write_csv(out / "sweep.csv", rows)
+    text = sweep_table(rows, failures, case, args, peer_env)
+    (out / "sweep.md").write_text(text)
+    print(text)
+    plot_sweep(out, rows, case)
+
+
+def sweep_table(rows, failures, case, args, peer_env):
+    err, cost = "front RMS error (%)", "wall time per simulated second (s)"
+    lines = [
+        f"{case['duration']} s of the dam break at each resolution, {args.repeats} runs of each, "
+        f"back to back; OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH "
+        f"({peer_label(dict(case, peer_gap=0.0)).split('(')[1].split(', column')[0]}, its column a spacing off the walls)",
+        "",
+        "| run | a / spacing | particles | steps | wall time, median (fastest - slowest) | per simulated second | front RMS error |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['run']} | {r['a over spacing']} | {r['particles']:,} | {r['steps']:,} | "
+            f"{r['wall time median (s)']:.1f} s ({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | "
+            f"{r[cost]:.1f} s | {r[err]:.2f}% |"
+        )
+    for n, name, why in failures:
+        lines.append(f"| {name} | {n} | | | stopped: {' '.join(why)} | | |")
+    lines += ["", "The cheapest run of each code within each error:", ""]
+    lines += ["| run | within 5% | within 3% |", "|---|---|---|"]
+    for name in dict.fromkeys(r["run"] for r in rows):
+        cells = []
+        for target in (5.0, 3.0):
+            within = [r for r in rows if r["run"] == name and r[err] <= target]
+            if within:
+                best = min(within, key=lambda r: r[cost])
+                cells.append(f"a/{best['a over spacing']}: {best[cost]:.1f} s per simulated second ({best[err]:.2f}%)")
+            else:
+                cells.append("not reached")
+        lines.append(f"| {name} | {cells[0]} | {cells[1]} |")
+    lines += [
+        "",
+        "At each of SPlisHSPlasH's errors, wgsph's cheapest run no more than a point worse:",
+        "",
+        "| SPlisHSPlasH run | its error | its cost per simulated second | wgsph's cheapest within a point | its cost | wgsph / SPlisHSPlasH |",
+        "|---|---:|---:|---|---:|---:|",
+    ]
+    ours = [r for r in rows if r["run"] != PEER]
+    for peer in (r for r in rows if r["run"] == PEER):
+        within = [r for r in ours if r[err] <= peer[err] + 1.0]
+        if within:
+            best = min(within, key=lambda r: r[cost])
+            lines.append(
+                f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {peer[cost]:.1f} s | "
+                f"{best['run']}, a/{best['a over spacing']} ({best[err]:.2f}%) | {best[cost]:.1f} s | "
+                f"{best[cost] / peer[cost]:.2f} |"
+            )
+        else:
+            lines.append(f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {peer[cost]:.1f} s | none | | |")
+    return "\n".join(lines) + "\n"
+
+
+def plot_sweep(out, rows, case):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    err, cost = "front RMS error (%)", "wall time per simulated second (s)"
+    fig, ax = plt.subplots(figsize=(10, 6.5))
+    for name in dict.fromkeys(r["run"] for r in rows):
+        mine = sorted((r for r in rows if r["run"] == name), key=lambda r: r[cost])
+        ax.plot([r[cost] for r in mine], [r[err] for r in mine], "o-", label=name)
+        for r in mine:
+            ax.annotate(
+                f"a/{r['a over spacing']}",
+                (r[cost], r[err]),
+                textcoords="offset points",
+                xytext=(4, 4),
+                fontsize=8,
+            )
+    for target in (5.0, 3.0):
+        ax.axhline(
+            target,
+            color="grey",
+            linestyle=":",
+            linewidth=1,
+            label="the 5% and 3% targets" if target == 5.0 else None,
+        )
+    ax.set_title(
+        f"Dam break, {case['duration']} s: front error against Martin & Moyce against wall time"
+    )
+    ax.set_xlabel("wall time per simulated second (s, log scale)")
+    ax.set_ylabel("front RMS error (%)")
+    ax.set_xscale("log")
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "sweep.png", dpi=110)
 
 
 def plot(out, fronts, rows, case):
