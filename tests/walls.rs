@@ -385,3 +385,37 @@ fn the_report_names_the_lowest_id_the_guard_moved_and_where_it_is() {
         assert_eq!(health.lowest_guarded, None);
     }
 }
+
+/// SPHERIC Test 2 (scenes/spheric_test2.toml, a dam break against a box on the floor) at twice
+/// its spacing, its whole second: the box's walls and the tank's hold the surge and its splash
+/// by themselves, with no guard event.
+#[test]
+fn the_dam_break_against_a_box_runs_its_second_without_a_guard_event() {
+    let text = std::fs::read_to_string(scene_path("scenes/spheric_test2.toml")).unwrap();
+    assert!(text.contains("\nspacing = 0.025\n"));
+    let coarse = text.replace("\nspacing = 0.025\n", "\nspacing = 0.05\n");
+    let dir = std::env::temp_dir().join(format!("wgsph_spheric_coarse_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("spheric_test2_coarse.toml");
+    std::fs::write(&path, coarse).unwrap();
+    let scene = Scene::load(&path).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(scene.obstacles.len(), 1);
+    assert!(matches!(
+        scene.effects.boundary,
+        BoundaryMethod::DummyParticles(_)
+    ));
+    let (guard_events, last) = run_to_the_end(&scene);
+    assert_finite_and_inside(&scene, &last);
+    // The surge did reach the box and beyond it.
+    let past_the_box = last
+        .iter()
+        .filter(|p| p.position[0] > scene.obstacles[0].max.x)
+        .count();
+    println!(
+        "{} particles, {past_the_box} past the box at the end, {guard_events} guard events",
+        last.len()
+    );
+    assert!(past_the_box > 0, "the water never got past the box");
+    assert_eq!(guard_events, 0, "the walls let particles reach the guard");
+}
