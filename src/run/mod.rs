@@ -190,6 +190,9 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         );
     }
     let interval = options.outputs.restart_interval;
+    // With particle walls the clamp is a guard whose every move is news; for the impulse
+    // boundary it is the collision itself.
+    let walls_hold_by_themselves = !matches!(scene.effects.boundary, BoundaryMethod::Impulse(_));
     // The frame whose read-backs are in flight, with its restart file's log when one is due.
     let mut in_flight: Option<(PendingFrame, Option<RestartLog>)> = None;
     loop {
@@ -225,18 +228,19 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             }
             say(&progress, line);
         }
-        let walls_hold_by_themselves =
-            !matches!(scene.effects.boundary, BoundaryMethod::Impulse(_));
         if let Some(first) = stepper
             .frame_lowest_guarded
             .filter(|_| walls_hold_by_themselves)
         {
             let [x, y, z] = first.position;
+            let moved = stepper.frame_guard_events;
             say(
                 &progress,
                 format!(
-                    "frame {frame}: the guard moved {} particles (the lowest id, {}, is now at ({x:.4}, {y:.4}, {z:.4}) m, {:.2} m/s)",
-                    stepper.frame_guard_events, first.id, first.speed
+                    "frame {frame}: the guard moved {moved} particle{} (the lowest id, {}, is now at ({x:.4}, {y:.4}, {z:.4}) m, {:.2} m/s)",
+                    if moved == 1 { "" } else { "s" },
+                    first.id,
+                    first.speed
                 ),
             );
         }

@@ -96,36 +96,27 @@ impl ProbeLog {
         self.columns()
             .into_iter()
             .map(|(column, kind, index)| {
-                let values: Vec<f32> = self
+                // (time, value) of every sample with a value.
+                let samples: Vec<(f32, f32)> = self
                     .rows
                     .iter()
-                    .map(|r| r.values[index])
-                    .filter(|v| !v.is_nan())
+                    .map(|r| (r.time, r.values[index]))
+                    .filter(|(_, v)| !v.is_nan())
                     .collect();
+                // The first sample of the largest value.
+                let largest = samples
+                    .iter()
+                    .copied()
+                    .reduce(|best, s| if s.1 > best.1 { s } else { best });
                 ProbeColumnSummary {
                     column,
                     kind: kind.name(),
                     unit: kind.unit(),
-                    samples: values.len(),
-                    min: values.iter().copied().reduce(f32::min),
-                    max: values.iter().copied().reduce(f32::max),
-                    max_time: self
-                        .rows
-                        .iter()
-                        .filter(|r| !r.values[index].is_nan())
-                        .reduce(|best, r| {
-                            if r.values[index] > best.values[index] {
-                                r
-                            } else {
-                                best
-                            }
-                        })
-                        .map(|r| r.time),
-                    first_nonzero_time: self
-                        .rows
-                        .iter()
-                        .find(|r| !r.values[index].is_nan() && r.values[index] != 0.0)
-                        .map(|r| r.time),
+                    samples: samples.len(),
+                    min: samples.iter().map(|s| s.1).reduce(f32::min),
+                    max: largest.map(|s| s.1),
+                    max_time: largest.map(|s| s.0),
+                    first_nonzero_time: samples.iter().find(|s| s.1 != 0.0).map(|s| s.0),
                     last: self
                         .rows
                         .last()

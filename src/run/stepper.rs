@@ -28,7 +28,7 @@ pub struct FrameStepper {
     /// Guard events (particles integrate's clamp moved) of the last frame and of the run.
     pub frame_guard_events: u32,
     pub guard_events: u64,
-    /// The last frame's first guarded particle, when the guard acted.
+    /// The particle with the lowest id the guard moved in the last frame, when it moved any.
     pub frame_lowest_guarded: Option<crate::sim::watchdog::GuardedParticle>,
     /// The probes' samples of the accepted frames, when the scene has probes.
     pub probe_log: Option<crate::run::ProbeLog>,
