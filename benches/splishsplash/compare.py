@@ -11,7 +11,8 @@ Run it through run.sh, which makes the environment. Arguments: --out DIR (defaul
 out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --duration S;
 --sweep N1,N2,... runs every code at a/N1, a/N2, ... particles across the column instead and
 writes sweep.md, sweep.csv and sweep.png: front error against wall time, the cheapest run of
-each code within 5% and 3%, and wgsph's cost at each of SPlisHSPlasH's errors.
+each code within 5% and 3%, and wgsph's cost at each of SPlisHSPlasH's errors; --settings
+paper,tait,dfsph picks wgsph's settings (default all three).
 """
 
 import argparse
@@ -360,14 +361,24 @@ def parse_args():
         help="the accuracy-for-time sweep: every code at a/N1, a/N2, ... particles across the "
         "column (SPlisHSPlasH's gap off the walls a spacing at each)",
     )
+    parser.add_argument(
+        "--settings",
+        type=str,
+        default="paper,tait,dfsph",
+        help="the wgsph settings to run, a comma list of paper, tait, dfsph (default all)",
+    )
     return parser.parse_args()
 
 
-def case_runs(case, out, models):
-    """The runs of one case: name -> (code, scene file), the scenes written into out."""
+def case_runs(case, out, models, settings=("paper", "tait", "dfsph")):
+    """The runs of one case: name -> (code, scene file), the scenes written into out; of
+    wgsph's settings, those named (by the scene name's suffix: paper, tait, dfsph)."""
     runs = {}
     for name, text in wgsph_scenes(case).items():
-        path = out / (text.split('"')[1] + ".toml")
+        scene_name = text.split('"')[1]
+        if scene_name.removeprefix("peer_") not in settings:
+            continue
+        path = out / (scene_name + ".toml")
         path.write_text(text)
         runs[name] = ("wgsph", path)
     peer_scene = out / "splishsplash_dam_break.json"
@@ -482,11 +493,16 @@ def main():
     env = dict(os.environ)
     peer_env = dict(env, LD_PRELOAD="/lib/x86_64-linux-gnu/libGLdispatch.so.0")
     peer_env.setdefault("OMP_NUM_THREADS", str(os.cpu_count() or 1))
+    settings = [s.strip() for s in args.settings.split(",") if s.strip()]
+    unknown = set(settings) - {"paper", "tait", "dfsph"}
+    if unknown:
+        raise SystemExit(f"--settings: unknown {sorted(unknown)}; valid: paper, tait, dfsph")
+    args.settings = settings
     if args.sweep:
         sweep(args, case, out, env, peer_env)
         return
 
-    runs = case_runs(case, out, args.models)
+    runs = case_runs(case, out, args.models, args.settings)
     times, own, failed = run_case(runs, case, out, args, env, peer_env)
     if failed:
         raise SystemExit(f"runs failed: {failed}")
@@ -536,7 +552,7 @@ def sweep(args, case, out, env, peer_env):
         case_n = dict(case, spacing=s, peer_gap=s)
         out_n = out / f"a_over_{n}"
         out_n.mkdir(parents=True, exist_ok=True)
-        runs = case_runs(case_n, out_n, args.models)
+        runs = case_runs(case_n, out_n, args.models, args.settings)
         times, own, failed = run_case(runs, case_n, out_n, args, env, peer_env)
         failures += [(n, name, why) for name, why in failed.items()]
         case_rows, _ = measure_case(runs, case_n, out_n, times, own, failed)
