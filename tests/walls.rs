@@ -248,6 +248,19 @@ fn the_hydrostatic_tank_settles_without_a_guard_event() {
     assert_eq!(stepper.guard_events, 0);
 }
 
+/// The closed box without gravity or fluid, for particles placed by hand, and its speed of
+/// sound.
+fn empty_closed_box() -> (Scene, f32) {
+    let mut scene = load_scene("scenes/studies/closed_box.toml");
+    scene.effects.gravity = None;
+    scene.fluids.clear();
+    let c = scene
+        .effects
+        .pressure
+        .speed_of_sound(scene.material.rest_density);
+    (scene, c)
+}
+
 /// Lone drops (one particle each, at zero pressure: nothing but the contact holds them) thrown
 /// at the floor at a fifth of the speed of sound, above a wall particle, between two and
 /// midway between four (where the pair contact is weakest), and into a corner: the walls'
@@ -255,14 +268,8 @@ fn the_hydrostatic_tank_settles_without_a_guard_event() {
 /// came (within the explicit step's 5%).
 #[test]
 fn lone_drops_thrown_at_a_wall_bounce_off_before_its_face() {
-    let mut scene = load_scene("scenes/studies/closed_box.toml");
-    scene.effects.gravity = None;
-    scene.fluids.clear();
+    let (scene, c) = empty_closed_box();
     let s = scene.spacing;
-    let c = scene
-        .effects
-        .pressure
-        .speed_of_sound(scene.material.rest_density);
     let speed = 0.2 * c;
     // In-plane offsets from a wall particle (the floor's lattice continues the fluid's: sites
     // at (i + 1/2) s), the drops over two kernel radii apart so they never meet, all of them
@@ -338,16 +345,10 @@ fn lone_drops_thrown_at_a_wall_bounce_off_before_its_face() {
 /// the lower id, at its face.
 #[test]
 fn the_report_names_the_lowest_id_the_guard_moved_and_where_it_is() {
-    let mut scene = load_scene("scenes/studies/closed_box.toml");
-    scene.effects.gravity = None;
-    scene.fluids.clear();
+    let (scene, c) = empty_closed_box();
     let s = scene.spacing;
     let (min, max) = (scene.domain.min, scene.domain.max);
-    let fast = 0.8
-        * scene
-            .effects
-            .pressure
-            .speed_of_sound(scene.material.rest_density);
+    let fast = 0.8 * c;
     let drops = vec![
         Particle::new(0, [0.5 * max.x, 0.5 * max.y, 0.5 * max.z], [0.0; 3]),
         Particle::new(

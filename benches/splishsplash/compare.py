@@ -391,9 +391,14 @@ def case_runs(case, out, models, settings=("paper", "tait", "dfsph")):
 PEER = "SPlisHSPlasH DFSPH"
 
 
+def peer_settings(case):
+    """SPlisHSPlasH's walls and step, as the tables name them."""
+    return f"{case['peer_walls'].replace('_', ' ')}, CFL, <= 5 ms"
+
+
 def peer_label(case):
     return (
-        f"SPlisHSPlasH DFSPH 0.05% ({case['peer_walls'].replace('_', ' ')}, CFL, <= 5 ms, "
+        f"SPlisHSPlasH DFSPH 0.05% ({peer_settings(case)}, "
         f"column {case['peer_gap']} m off the walls, tank {case['tank'][2] + 2 * case['peer_gap']:.4g} m wide)"
     )
 
@@ -570,7 +575,7 @@ def sweep_table(rows, failures, case, args, peer_env):
     lines = [
         f"{case['duration']} s of the dam break at each resolution, {args.repeats} runs of each, "
         f"back to back; OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH "
-        f"({peer_label(dict(case, peer_gap=0.0)).split('(')[1].split(', column')[0]}, its column a spacing off the walls)",
+        f"({peer_settings(case)}, its column a spacing off the walls)",
         "",
         "| run | a / spacing | particles | steps | wall time, median (fastest - slowest) | per simulated second | front RMS error |",
         "|---|---:|---:|---:|---:|---:|---:|",
