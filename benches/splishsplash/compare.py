@@ -3,18 +3,20 @@
 One description of the case (CASE below) is written as a wgsph scene for each wgsph setting and
 as a SPlisHSPlasH scene; both codes run back to back, several times, on the same machine; both
 outputs (SPlisHSPlasH's legacy VTK particle files, wgsph's VTU series) are read with VTK and the
-surge front of each frame is measured as `wgsph validate` measures it, but in bands two spacings
-deep: the third-farthest particle within two spacings of the floor plus half a spacing, Z =
-front / a, T = t sqrt(2 g / a), against the bundled Martin & Moyce (1952) fronts. (`wgsph
-validate` takes bands 0.2 a deep, two spacings at its a/10; the sweeps here were measured with
-the spacing's band, kept so their results stay comparable.)
+surge front of each frame is measured as `wgsph validate` measures it: the third-farthest
+particle within 0.2 a (and at least two spacings) of the floor plus half a spacing, Z = front /
+a, T = t sqrt(2 g / a), against the bundled Martin & Moyce (1952) fronts; its RMS relative error both on the
+measurements' own clock and with their clock origin fitted (one offset in T, 0 to 0.5, the one
+with the least error, as `wgsph validate` reports it).
 
 Run it through run.sh, which makes the environment. Arguments: --out DIR (default
 out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --duration S;
 --sweep N1,N2,... runs every code at a/N1, a/N2, ... particles across the column instead and
-writes sweep.md, sweep.csv and sweep.png: front error against wall time, the cheapest run of
-each code within 5% and 3%, and wgsph's cost at each of SPlisHSPlasH's errors; --settings
-paper,tait,dfsph picks wgsph's settings (default all three).
+writes sweep.md, sweep.csv and sweep.png: front error (raw and clock-fitted) against wall time,
+the cheapest run of each code within 5% and 3% by each error, and wgsph's cost at each of
+SPlisHSPlasH's errors; --settings
+paper,tait,dfsph picks wgsph's settings (default all three); --remeasure measures the outputs
+an earlier run left in the same --out folder again, with its recorded timings, instead of running.
 """
 
 import argparse
@@ -31,6 +33,18 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[2]
 DATA = REPO / "validation" / "martin_moyce_1952_front_n2_2.csv"
+# The front and the residual column are measured in bands this deep, over a, and at least
+# two spacings (as src/validation/martin_moyce.rs measure_band): the same depth at a/10 and
+# finer, two layers of particles at coarser resolutions.
+MEASURE_BAND = 0.2
+MEASURE_BAND_MIN_SPACINGS = 2.0
+# The measurements' clock origin is fitted over offsets 0 to CLOCK_MAX_OFFSET in T, this far
+# apart (as src/validation/martin_moyce.rs ClockFit).
+CLOCK_MAX_OFFSET = 0.5
+CLOCK_OFFSET_STEP = 0.001
+# The row keys of the two errors, and how tables name them.
+RAW, FITTED = "front RMS error (%)", "front RMS error, clock fitted (%)"
+ERRORS = ((RAW, "front error"), (FITTED, "front error with the clock origin fitted"))
 
 # The default scene's geometry (scenes/dam_break.toml): a column a = 0.15 m wide and 2a high in
 # the corner of a 0.6 x 0.4 x 0.15 m tank, spacing 0.0125 m (12 x 24 x 12 = 3,456 particles).
@@ -247,13 +261,14 @@ def read_points(path):
 
 
 def front_of(points, case, back=0.0):
-    """The surge front over a and the residual column over a, as `wgsph validate` measures but
-    in bands two spacings deep, from `back`, where the column's back face stood."""
+    """The surge front over a and the residual column over a, as `wgsph validate` measures
+    them (bands 0.2 a and at least two spacings deep), from `back`, where the column's back face stood."""
     s, a = case["spacing"], case["column"][0]
+    band = max(MEASURE_BAND * a, MEASURE_BAND_MIN_SPACINGS * s)
     x, y = points[:, 0] - back, points[:, 1]
-    floor = np.sort(x[y < 2.0 * s])[::-1]
+    floor = np.sort(x[y < band])[::-1]
     front = (floor[2] if len(floor) > 2 else (floor[0] if len(floor) else 0.0)) + 0.5 * s
-    near_back = y[x < 2.0 * s]
+    near_back = y[x < band]
     column = (near_back.max() if len(near_back) else 0.0) + 0.5 * s
     return front / a, column / a
 
@@ -269,15 +284,28 @@ def measured_fronts():
     return np.array(rows)
 
 
-def rms_error(samples, case):
-    """RMS relative error of the simulated front against every measured point it reaches."""
+def rms_error(samples, case, offset=0.0):
+    """RMS relative error of the simulated front against every measured point it reaches, and
+    how many; with `offset`, each measurement at T is compared with the simulation at T - offset."""
     a, g = case["column"][0], case["gravity"]
     big_t = np.array([t for t, _ in samples]) * (2.0 * g / a) ** 0.5
     z = np.array([f for _, f in samples])
     data = measured_fronts()
-    data = data[data[:, 0] <= big_t[-1]]
-    simulated = np.interp(data[:, 0], big_t, z)
-    return float(np.sqrt(np.mean(((simulated - data[:, 1]) / data[:, 1]) ** 2))), len(data)
+    shifted = data[:, 0] - offset
+    keep = shifted <= big_t[-1]
+    if not keep.any():
+        return float("inf"), 0
+    simulated = np.interp(shifted[keep], big_t, z)
+    measured = data[keep, 1]
+    return float(np.sqrt(np.mean(((simulated - measured) / measured) ** 2))), int(keep.sum())
+
+
+def clock_fitted_error(samples, case):
+    """(error, offset): the least RMS relative error over the clock offsets tried, and its
+    offset in T; the experiment's release took a time the simulations, released at once, do not."""
+    steps = round(CLOCK_MAX_OFFSET / CLOCK_OFFSET_STEP)
+    fits = ((rms_error(samples, case, k * CLOCK_OFFSET_STEP)[0], k * CLOCK_OFFSET_STEP) for k in range(steps + 1))
+    return min(fits, key=lambda fit: fit[0])
 
 
 def wgsph_frames(out):
@@ -364,6 +392,12 @@ def parse_args():
         "column (SPlisHSPlasH's gap off the walls a spacing at each)",
     )
     parser.add_argument(
+        "--remeasure",
+        action="store_true",
+        help="measure an earlier run's outputs in --out again (its timings from its peer.csv or "
+        "sweep.csv) instead of running the codes",
+    )
+    parser.add_argument(
         "--settings",
         type=str,
         default="paper,tait,dfsph",
@@ -447,6 +481,28 @@ def run_case(runs, case, out, args, env, peer_env):
     return times, own, failed
 
 
+def recorded_timings(runs, rows):
+    """(wall times, own accounts, failures) of an earlier run of these runs, from its CSV rows:
+    each run's fastest, median and slowest wall time and its steps and own timing; a run with no
+    row counts as failed."""
+    times, own, failed = {}, {}, {}
+    for name in runs:
+        row = next((r for r in rows if r["run"] == name), None)
+        if row is None:
+            failed[name] = ["no row in the earlier run's CSV"]
+            continue
+        times[name] = [float(row[k]) for k in ("fastest (s)", "wall time median (s)", "slowest (s)")]
+        own[name] = [(int(row["steps"]), float(row["own timing median (s)"]))]
+    return times, own, failed
+
+
+def read_rows(path):
+    if not path.exists():
+        raise SystemExit(f"--remeasure: {path} is missing; run without --remeasure first")
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def measure_case(runs, case, out, times, own, failed):
     """One row per run that finished: its timings and its front error; and each run's fronts."""
     rows = []
@@ -462,7 +518,9 @@ def measure_case(runs, case, out, times, own, failed):
         back = 0.0 if code == "wgsph" else case["peer_gap"]
         samples = [(t, front_of(read_points(f), case, back)) for t, f in frames]
         fronts[name] = samples
-        error, points = rms_error([(t, z) for t, (z, _) in samples], case)
+        fronts_only = [(t, z) for t, (z, _) in samples]
+        error, points = rms_error(fronts_only, case)
+        fitted, offset = clock_fitted_error(fronts_only, case)
         ts = times[name]
         rows.append(
             {
@@ -475,8 +533,10 @@ def measure_case(runs, case, out, times, own, failed):
                 "wall time per simulated second (s)": statistics.median(ts) / case["duration"],
                 "steps": own[name][-1][0],
                 "own timing median (s)": statistics.median(t for _, t in own[name]),
-                "front RMS error (%)": 100.0 * error,
+                RAW: 100.0 * error,
                 "measured points": points,
+                FITTED: 100.0 * fitted,
+                "clock offset (T)": offset,
             }
         )
     return rows, fronts
@@ -510,7 +570,14 @@ def main():
         return
 
     runs = case_runs(case, out, args.models, args.settings)
-    times, own, failed = run_case(runs, case, out, args, env, peer_env)
+    if args.remeasure:
+        rows = read_rows(out / "peer.csv")
+        for r in rows:
+            if r["run"] == peer_label(case):
+                r["run"] = PEER
+        times, own, failed = recorded_timings(runs, rows)
+    else:
+        times, own, failed = run_case(runs, case, out, args, env, peer_env)
     if failed:
         raise SystemExit(f"runs failed: {failed}")
     rows, fronts = measure_case(runs, case, out, times, own, failed)
@@ -531,14 +598,15 @@ def main():
         f"{case['duration']} s of the dam break, {args.repeats} runs of each, back to back; "
         f"OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH",
         "",
-        "| run | particles | steps | wall time, median (fastest - slowest) | its own timing | per simulated second | front RMS error |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| run | particles | steps | wall time, median (fastest - slowest) | its own timing | per simulated second | front RMS error | clock fitted (offset T) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         table.append(
             f"| {r['run']} | {r['particles']:,} | {r['steps']:,} | {r['wall time median (s)']:.1f} s "
             f"({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | {r['own timing median (s)']:.1f} s | "
-            f"{r['wall time per simulated second (s)']:.1f} s | {r['front RMS error (%)']:.2f}% |"
+            f"{r['wall time per simulated second (s)']:.1f} s | {r[RAW]:.2f}% | "
+            f"{r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) |"
         )
     text = "\n".join(table) + "\n"
     (out / "peer.md").write_text(text)
@@ -552,6 +620,7 @@ def sweep(args, case, out, env, peer_env):
     errors (its cheapest run within a point of it)."""
     a = case["column"][0]
     counts = [int(n) for n in args.sweep.split(",")]
+    earlier = read_rows(out / "sweep.csv") if args.remeasure else None
     rows = []
     failures = []
     for n in counts:
@@ -560,7 +629,11 @@ def sweep(args, case, out, env, peer_env):
         out_n = out / f"a_over_{n}"
         out_n.mkdir(parents=True, exist_ok=True)
         runs = case_runs(case_n, out_n, args.models, args.settings)
-        times, own, failed = run_case(runs, case_n, out_n, args, env, peer_env)
+        if earlier is not None:
+            mine = [r for r in earlier if int(r["a over spacing"]) == n]
+            times, own, failed = recorded_timings(runs, mine)
+        else:
+            times, own, failed = run_case(runs, case_n, out_n, args, env, peer_env)
         failures += [(n, name, why) for name, why in failed.items()]
         case_rows, _ = measure_case(runs, case_n, out_n, times, own, failed)
         for r in case_rows:
@@ -573,54 +646,55 @@ def sweep(args, case, out, env, peer_env):
 
 
 def sweep_table(rows, failures, case, args, peer_env):
-    err, cost = "front RMS error (%)", "wall time per simulated second (s)"
+    cost = "wall time per simulated second (s)"
     lines = [
         f"{case['duration']} s of the dam break at each resolution, {args.repeats} runs of each, "
         f"back to back; OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH "
         f"({peer_settings(case)}, its column a spacing off the walls)",
         "",
-        "| run | a / spacing | particles | steps | wall time, median (fastest - slowest) | per simulated second | front RMS error |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| run | a / spacing | particles | steps | wall time, median (fastest - slowest) | per simulated second | front RMS error | clock fitted (offset T) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         lines.append(
             f"| {r['run']} | {r['a over spacing']} | {r['particles']:,} | {r['steps']:,} | "
             f"{r['wall time median (s)']:.1f} s ({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | "
-            f"{r[cost]:.1f} s | {r[err]:.2f}% |"
+            f"{r[cost]:.1f} s | {r[RAW]:.2f}% | {r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) |"
         )
     for n, name, why in failures:
-        lines.append(f"| {name} | {n} | | | stopped: {' '.join(why)} | | |")
-    lines += ["", "The cheapest run of each code within each error:", ""]
-    lines += ["| run | within 5% | within 3% |", "|---|---|---|"]
-    for name in dict.fromkeys(r["run"] for r in rows):
-        cells = []
-        for target in (5.0, 3.0):
-            within = [r for r in rows if r["run"] == name and r[err] <= target]
+        lines.append(f"| {name} | {n} | | | stopped: {' '.join(why)} | | | |")
+    for err, what in ERRORS:
+        lines += ["", f"The cheapest run of each code within each {what}:", ""]
+        lines += ["| run | within 5% | within 3% |", "|---|---|---|"]
+        for name in dict.fromkeys(r["run"] for r in rows):
+            cells = []
+            for target in (5.0, 3.0):
+                within = [r for r in rows if r["run"] == name and r[err] <= target]
+                if within:
+                    best = min(within, key=lambda r: r[cost])
+                    cells.append(f"a/{best['a over spacing']}: {best[cost]:.1f} s per simulated second ({best[err]:.2f}%)")
+                else:
+                    cells.append("not reached")
+            lines.append(f"| {name} | {cells[0]} | {cells[1]} |")
+        lines += [
+            "",
+            f"At each of SPlisHSPlasH's errors ({what}), wgsph's cheapest run no more than a point worse:",
+            "",
+            "| SPlisHSPlasH run | its error | its cost per simulated second | wgsph's cheapest within a point | its cost | wgsph / SPlisHSPlasH |",
+            "|---|---:|---:|---|---:|---:|",
+        ]
+        ours = [r for r in rows if r["run"] != PEER]
+        for peer in (r for r in rows if r["run"] == PEER):
+            within = [r for r in ours if r[err] <= peer[err] + 1.0]
             if within:
                 best = min(within, key=lambda r: r[cost])
-                cells.append(f"a/{best['a over spacing']}: {best[cost]:.1f} s per simulated second ({best[err]:.2f}%)")
+                lines.append(
+                    f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {peer[cost]:.1f} s | "
+                    f"{best['run']}, a/{best['a over spacing']} ({best[err]:.2f}%) | {best[cost]:.1f} s | "
+                    f"{best[cost] / peer[cost]:.2f} |"
+                )
             else:
-                cells.append("not reached")
-        lines.append(f"| {name} | {cells[0]} | {cells[1]} |")
-    lines += [
-        "",
-        "At each of SPlisHSPlasH's errors, wgsph's cheapest run no more than a point worse:",
-        "",
-        "| SPlisHSPlasH run | its error | its cost per simulated second | wgsph's cheapest within a point | its cost | wgsph / SPlisHSPlasH |",
-        "|---|---:|---:|---|---:|---:|",
-    ]
-    ours = [r for r in rows if r["run"] != PEER]
-    for peer in (r for r in rows if r["run"] == PEER):
-        within = [r for r in ours if r[err] <= peer[err] + 1.0]
-        if within:
-            best = min(within, key=lambda r: r[cost])
-            lines.append(
-                f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {peer[cost]:.1f} s | "
-                f"{best['run']}, a/{best['a over spacing']} ({best[err]:.2f}%) | {best[cost]:.1f} s | "
-                f"{best[cost] / peer[cost]:.2f} |"
-            )
-        else:
-            lines.append(f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {peer[cost]:.1f} s | none | | |")
+                lines.append(f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {peer[cost]:.1f} s | none | | |")
     return "\n".join(lines) + "\n"
 
 
@@ -631,36 +705,36 @@ def plot_sweep(out, rows, case):
     import matplotlib.pyplot as plt
     from matplotlib.ticker import NullFormatter, ScalarFormatter
 
-    err, cost = "front RMS error (%)", "wall time per simulated second (s)"
-    fig, ax = plt.subplots(figsize=(10, 6.5))
-    for name in dict.fromkeys(r["run"] for r in rows):
-        mine = sorted((r for r in rows if r["run"] == name), key=lambda r: r[cost])
-        ax.plot([r[cost] for r in mine], [r[err] for r in mine], "o-", label=name)
-        for r in mine:
-            ax.annotate(
-                f"a/{r['a over spacing']}",
-                (r[cost], r[err]),
-                textcoords="offset points",
-                xytext=(4, 4),
-                fontsize=8,
+    cost = "wall time per simulated second (s)"
+    fig, axes = plt.subplots(1, 2, figsize=(14, 6.5), sharey=True)
+    for ax, (err, what) in zip(axes, ERRORS):
+        for name in dict.fromkeys(r["run"] for r in rows):
+            mine = sorted((r for r in rows if r["run"] == name), key=lambda r: r[cost])
+            ax.plot([r[cost] for r in mine], [r[err] for r in mine], "o-", label=name)
+            for r in mine:
+                ax.annotate(
+                    f"a/{r['a over spacing']}",
+                    (r[cost], r[err]),
+                    textcoords="offset points",
+                    xytext=(4, 4),
+                    fontsize=8,
+                )
+        for target in (5.0, 3.0):
+            ax.axhline(
+                target,
+                color="grey",
+                linestyle=":",
+                linewidth=1,
+                label="the 5% and 3% targets" if target == 5.0 else None,
             )
-    for target in (5.0, 3.0):
-        ax.axhline(
-            target,
-            color="grey",
-            linestyle=":",
-            linewidth=1,
-            label="the 5% and 3% targets" if target == 5.0 else None,
-        )
-    ax.set_title(
-        f"Dam break, {case['duration']} s: front error against Martin & Moyce against wall time"
-    )
-    ax.set_xlabel("wall time per simulated second (s, log scale)")
-    ax.set_ylabel("front RMS error (%)")
-    ax.set_xscale("log")
-    ax.xaxis.set_major_formatter(ScalarFormatter())
-    ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.legend(fontsize=8)
+        ax.set_title(f"{what[0].upper()}{what[1:]}")
+        ax.set_xlabel("wall time per simulated second (s, log scale)")
+        ax.set_ylabel("front RMS error against Martin & Moyce (%)")
+        ax.set_xscale("log")
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"Dam break, {case['duration']} s: front error against wall time, each code at each resolution")
     fig.tight_layout()
     fig.savefig(out / "sweep.png", dpi=110)
 
@@ -688,12 +762,20 @@ def plot(out, fronts, rows, case):
     for k, r in enumerate(rows):
         right.plot(
             r["wall time per simulated second (s)"],
-            r["front RMS error (%)"],
+            r[RAW],
             "o",
             color=colours[k],
             markersize=8,
         )
-    right.set_title("Front error against wall time")
+        right.plot(
+            r["wall time per simulated second (s)"],
+            r[FITTED],
+            "o",
+            markerfacecolor="none",
+            color=colours[k],
+            markersize=8,
+        )
+    right.set_title("Front error against wall time\n(filled: on the measurements' clock; open: its origin fitted)")
     right.set_xlabel("wall time per simulated second (s, log scale)")
     right.set_ylabel("front RMS error against Martin & Moyce (%)")
     right.set_xscale("log")

@@ -13,8 +13,17 @@ use crate::scene::Scene;
 
 /// How close to the floor a particle counts towards the front, and to the back wall towards the
 /// residual column, over a: two spacings at the bundled a/10, and the same depth in metres at
-/// every resolution, so that a refinement measures the same thing.
+/// every finer resolution, so that a refinement measures the same thing.
 pub const MEASURE_BAND: f64 = 0.2;
+
+/// At least this many spacings, so a coarser run's band holds two layers of particles: one layer
+/// alone is not the tongue, and a fluid resting a little off the floor would leave it empty.
+pub const MEASURE_BAND_MIN_SPACINGS: f64 = 2.0;
+
+/// The depth of the front's and the column's bands in metres, for a column a wide at spacing s.
+pub fn measure_band(a: f64, spacing: f64) -> f64 {
+    (MEASURE_BAND * a).max(MEASURE_BAND_MIN_SPACINGS * spacing)
+}
 
 /// One simulated output frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -200,7 +209,7 @@ pub fn surge_front(
         let particles = stepper.sim.read_particles(ctx)?;
         // The front: the third-farthest particle on the floor (a lone splash droplet is not the
         // front), plus its radius.
-        let band = MEASURE_BAND * a;
+        let band = measure_band(a, s);
         let mut floor: Vec<f64> = particles
             .iter()
             .filter(|p| (p.position[1] as f64 - y0) < band)
