@@ -489,7 +489,7 @@ def recorded_timings(runs, rows):
     for name in runs:
         row = next((r for r in rows if r["run"] == name), None)
         if row is None:
-            failed[name] = ["no row in the earlier run's CSV"]
+            failed[name] = ["in the earlier run (it has no row in its CSV)"]
             continue
         times[name] = [float(row[k]) for k in ("fastest (s)", "wall time median (s)", "slowest (s)")]
         own[name] = [(int(row["steps"]), float(row["own timing median (s)"]))]
