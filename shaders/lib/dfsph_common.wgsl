@@ -79,7 +79,8 @@ fn solve_dt() -> f32 {
 fn admissible_velocity(x: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
     let lo = params.domain_min + vec3<f32>(params.wall_margin);
     let hi = params.domain_max - vec3<f32>(params.wall_margin);
-    let blocked = ((x <= lo) & (v < vec3<f32>(0.0))) | ((x >= hi) & (v > vec3<f32>(0.0)));
+    // Along a periodic axis there is no wall to stop at.
+    let blocked = !PERIODIC & (((x <= lo) & (v < vec3<f32>(0.0))) | ((x >= hi) & (v > vec3<f32>(0.0))));
     return select(v, vec3<f32>(0.0), blocked);
 }
 
