@@ -15,7 +15,7 @@ out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --du
 writes sweep.md, sweep.csv and sweep.png: front error (raw and clock-fitted) against wall time,
 the cheapest run of each code within 5% and 3% by each error, and wgsph's cost at each of
 SPlisHSPlasH's errors; --settings
-paper,tait,dfsph picks wgsph's settings (default all three); --remeasure measures the outputs
+paper,paper_cfl,tait,dfsph picks wgsph's settings (default all four); --remeasure measures the outputs
 an earlier run left in the same --out folder again, with its recorded timings, instead of running.
 """
 
@@ -127,6 +127,30 @@ mu = 0.5
 method = "impulse"
 restitution = 0.3
 {time_fixed}{common}""",
+        # The same model with steps as long as the CFL condition allows (at 0.8) instead of
+        # 1 ms: the paper's fixed step is far shorter than its sound speed needs at coarse
+        # spacings, and at fine ones too long.
+        "wgsph paper WCSPH (impulse walls, CFL 0.8)": f"""
+name = "peer_paper_cfl"
+[particles]
+spacing = {s}
+kernel_radius_factor = 2.0
+[pressure]
+method = "yan"
+stiffness = 33000.0
+[viscosity]
+method = "muller"
+mu = 0.5
+[boundary]
+method = "impulse"
+restitution = 0.3
+[time]
+dt = 0.01
+duration = {case["duration"]}
+frame_rate = {case["frame_rate"]}
+[time.adaptive]
+cfl = 0.8
+{common}""",
         # The validated model of scenes/martin_moyce.toml.
         f"wgsph Tait c = {c} m/s (dummy walls, CFL 0.4)": f"""
 name = "peer_tait"
@@ -400,15 +424,19 @@ def parse_args():
     parser.add_argument(
         "--settings",
         type=str,
-        default="paper,tait,dfsph",
-        help="the wgsph settings to run, a comma list of paper, tait, dfsph (default all)",
+        default=",".join(SETTINGS),
+        help=f"the wgsph settings to run, a comma list of {', '.join(SETTINGS)} (default all)",
     )
     return parser.parse_args()
 
 
-def case_runs(case, out, models, settings=("paper", "tait", "dfsph")):
+# wgsph's settings, by their scenes' name suffixes.
+SETTINGS = ("paper", "paper_cfl", "tait", "dfsph")
+
+
+def case_runs(case, out, models, settings=SETTINGS):
     """The runs of one case: name -> (code, scene file), the scenes written into out; of
-    wgsph's settings, those named (by the scene name's suffix: paper, tait, dfsph)."""
+    wgsph's settings, those named (by the scene name's suffix, SETTINGS)."""
     runs = {}
     for name, text in wgsph_scenes(case).items():
         scene_name = text.split('"')[1]
@@ -561,9 +589,9 @@ def main():
     peer_env = dict(env, LD_PRELOAD="/lib/x86_64-linux-gnu/libGLdispatch.so.0")
     peer_env.setdefault("OMP_NUM_THREADS", str(os.cpu_count() or 1))
     settings = [s.strip() for s in args.settings.split(",") if s.strip()]
-    unknown = set(settings) - {"paper", "tait", "dfsph"}
+    unknown = set(settings) - set(SETTINGS)
     if unknown:
-        raise SystemExit(f"--settings: unknown {sorted(unknown)}; valid: paper, tait, dfsph")
+        raise SystemExit(f"--settings: unknown {sorted(unknown)}; valid: {', '.join(SETTINGS)}")
     args.settings = settings
     if args.sweep:
         sweep(args, case, out, env, peer_env)

@@ -4,7 +4,7 @@
 #
 #   bash benches/splishsplash/run.sh [--repeats N] [--duration S] [--out DIR]
 #                                    [--peer-gap METRES] [--peer-walls volume_maps|akinci]
-#                                    [--sweep N1,N2,...] [--settings paper,tait,dfsph]
+#                                    [--sweep N1,N2,...] [--settings paper,paper_cfl,tait,dfsph]
 #
 # Makes benches/splishsplash/.venv (pysplishsplash 2.19.0, VTK, NumPy, Matplotlib), builds
 # wgsph (release), and writes DIR/peer.md, peer.csv, fronts.csv and peer.png (default

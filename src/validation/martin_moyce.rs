@@ -403,6 +403,18 @@ mod tests {
     }
 
     #[test]
+    fn the_bands_are_a_fifth_of_the_column_and_at_least_two_spacings() {
+        let a = 0.1;
+        // a/10 and finer: the same depth in metres.
+        for n in [10.0, 20.0, 40.0] {
+            assert!((measure_band(a, a / n) - 0.02).abs() < 1e-12, "a/{n}");
+        }
+        // Coarser: two spacings, so the band still holds two layers.
+        assert!((measure_band(a, a / 5.0) - 0.04).abs() < 1e-12);
+        assert!((measure_band(a, a / 6.0) - 2.0 * a / 6.0).abs() < 1e-12);
+    }
+
+    #[test]
     fn a_front_early_by_a_fixed_time_fits_that_offset_with_no_error_left() {
         // The measured course is Z = 1 + T / 1.2; the simulated one reaches every Z 0.2 earlier.
         let samples = samples_of(|t| (1.0 + (t + 0.2) / 1.2).min(6.0));
