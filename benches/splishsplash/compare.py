@@ -731,7 +731,7 @@ def plot_sweep(out, rows, case):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import NullFormatter, ScalarFormatter
+    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
 
     cost = "wall time per simulated second (s)"
     fig, axes = plt.subplots(1, 2, figsize=(14, 6.5), sharey=True)
@@ -759,6 +759,8 @@ def plot_sweep(out, rows, case):
         ax.set_xlabel("wall time per simulated second (s, log scale)")
         ax.set_ylabel("front RMS error against Martin & Moyce (%)")
         ax.set_xscale("log")
+        # Labels at 1, 2 and 5 of each decade: a range under a decade still reads.
+        ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
         ax.xaxis.set_major_formatter(ScalarFormatter())
         ax.xaxis.set_minor_formatter(NullFormatter())
     axes[0].legend(fontsize=8)
@@ -772,7 +774,7 @@ def plot(out, fronts, rows, case):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import NullFormatter, ScalarFormatter
+    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
 
     a, g = case["column"][0], case["gravity"]
     fig, (left, right) = plt.subplots(1, 2, figsize=(12, 6.5))
@@ -807,6 +809,8 @@ def plot(out, fronts, rows, case):
     right.set_xlabel("wall time per simulated second (s, log scale)")
     right.set_ylabel("front RMS error against Martin & Moyce (%)")
     right.set_xscale("log")
+    # Labels at 1, 2 and 5 of each decade: a range under a decade still reads.
+    right.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
     right.xaxis.set_major_formatter(ScalarFormatter())
     right.xaxis.set_minor_formatter(NullFormatter())
     fig.legend(loc="lower center", ncol=1, fontsize=8, frameon=False)
