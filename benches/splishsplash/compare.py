@@ -110,40 +110,33 @@ dt = 0.001
 duration = {case["duration"]}
 frame_rate = {case["frame_rate"]}
 """
+    # The paper's model: Müller's kernels, Yan's equation of state, Müller's viscosity, and
+    # its impulse boundary.
+    paper_model = f"""
+[particles]
+spacing = {s}
+kernel_radius_factor = 2.0
+[pressure]
+method = "yan"
+stiffness = 33000.0
+[viscosity]
+method = "muller"
+mu = 0.5
+[boundary]
+method = "impulse"
+restitution = 0.3
+"""
     return {
         # The paper's model as the default scene has it.
         "wgsph paper WCSPH (impulse walls, 1 ms)": f"""
 name = "peer_paper"
-[particles]
-spacing = {s}
-kernel_radius_factor = 2.0
-[pressure]
-method = "yan"
-stiffness = 33000.0
-[viscosity]
-method = "muller"
-mu = 0.5
-[boundary]
-method = "impulse"
-restitution = 0.3
-{time_fixed}{common}""",
+{paper_model}{time_fixed}{common}""",
         # The same model with steps as long as the CFL condition allows (at 0.8) instead of
-        # 1 ms: the paper's fixed step is far shorter than its sound speed needs at coarse
-        # spacings, and at fine ones too long.
+        # 1 ms: the fixed step is shorter than its sound speed needs at coarse spacings, and
+        # too long at fine ones (at a/34 it breaks the CFL condition).
         "wgsph paper WCSPH (impulse walls, CFL 0.8)": f"""
 name = "peer_paper_cfl"
-[particles]
-spacing = {s}
-kernel_radius_factor = 2.0
-[pressure]
-method = "yan"
-stiffness = 33000.0
-[viscosity]
-method = "muller"
-mu = 0.5
-[boundary]
-method = "impulse"
-restitution = 0.3
+{paper_model}
 [time]
 dt = 0.01
 duration = {case["duration"]}
