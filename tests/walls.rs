@@ -198,8 +198,34 @@ fn a_periodic_axis_has_no_seam() {
 /// away from the walls), and the block's centre moves at its speed, unwrapped.
 #[test]
 fn a_block_crossing_the_seam_comes_back_through_the_other_side() {
+    block_crosses_the_seam(load_scene("tests/scenes/periodic_box.toml"));
+}
+
+/// The same with DFSPH on lattice boundary particles: its solves hold velocities back only at
+/// walls, not along the periodic axes.
+#[test]
+fn a_dfsph_block_crossing_the_seam_comes_back_through_the_other_side() {
+    let path = scene_path("tests/scenes/periodic_box.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace(
+            "method = \"tait\"\nspeed_of_sound = 20.0",
+            "method = \"dfsph\"\ndensity_tolerance = 0.001\ndivergence_tolerance = 0.001",
+        )
+        .replace(
+            "method = \"dummy_particles\"",
+            "method = \"particles\"\nsampling = \"lattice\"",
+        );
+    let scene = Scene::from_toml(&text, &path).unwrap();
+    assert!(matches!(
+        scene.effects.pressure,
+        wgsph::scene::PressureModel::Dfsph(_)
+    ));
+    block_crosses_the_seam(scene);
+}
+
+fn block_crosses_the_seam(mut scene: Scene) {
     let ctx = gpu();
-    let mut scene = load_scene("tests/scenes/periodic_box.toml");
     scene.effects.gravity = None;
     scene.fluids[0].velocity = glam::Vec3::new(0.0, 0.0, 0.2);
     let mut sim = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
