@@ -5,22 +5,23 @@ as a SPlisHSPlasH scene; both codes run back to back, several times, on the same
 outputs (SPlisHSPlasH's legacy VTK particle files, wgsph's VTU series) are read with VTK and the
 surge front of each frame is measured as `wgsph validate` measures it: the third-farthest
 particle within 0.2 a (and at least two spacings) of the floor plus half a spacing, Z = front /
-a, T = t sqrt(2 g / a), against the bundled Martin & Moyce (1952) fronts; its RMS relative error both on the
-measurements' own clock and with their clock origin fitted (one offset in T, 0 to 0.5, the one
-with the least error, as `wgsph validate` reports it).
+a, T = t sqrt(2 g / a), against the bundled Martin & Moyce (1952) fronts; its RMS relative
+error both on the measurements' own clock and with their clock origin fitted (one offset in T,
+0 to 0.5, the one with the least error, as `wgsph validate` reports it).
 
 Run it through run.sh, which makes the environment. Arguments: --out DIR (default
 out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --duration S;
 --sweep N1,N2,... runs every code at a/N1, a/N2, ... particles across the column instead and
 writes sweep.md, sweep.csv and sweep.png: front error (raw and clock-fitted) against wall time,
 the cheapest run of each code within 5% and 3% by each error, and wgsph's cost at each of
-SPlisHSPlasH's errors; --settings
-paper,paper_cfl,tait,dfsph picks wgsph's settings (default all four); --remeasure measures the outputs
-an earlier run left in the same --out folder again, with its recorded timings, instead of running.
+SPlisHSPlasH's errors; --settings paper,paper_cfl,tait,dfsph picks wgsph's settings (default all
+four); --remeasure measures the outputs an earlier run left in the same --out folder again,
+with its recorded timings, instead of running.
 """
 
 import argparse
 import csv
+import functools
 import json
 import os
 import statistics
@@ -290,7 +291,10 @@ def front_of(points, case, back=0.0):
     return front / a, column / a
 
 
+@functools.cache
 def measured_fronts():
+    """The bundled measurements as (T, Z) rows, read once (the clock fit compares with them
+    hundreds of times a run); callers do not modify the array."""
     rows = []
     for line in DATA.read_text().splitlines():
         line = line.strip()
@@ -719,13 +723,23 @@ def sweep_table(rows, failures, case, args, peer_env):
     return "\n".join(lines) + "\n"
 
 
+def log_time_axis(ax):
+    """Wall time per simulated second along x on a log scale, labelled at 1, 2 and 5 of each
+    decade, so that a range under a decade still reads."""
+    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
+
+    ax.set_xlabel("wall time per simulated second (s, log scale)")
+    ax.set_xscale("log")
+    ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+
+
 def plot_sweep(out, rows, case):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
-
     cost = "wall time per simulated second (s)"
     fig, axes = plt.subplots(1, 2, figsize=(14, 6.5), sharey=True)
     for ax, (err, what) in zip(axes, ERRORS):
@@ -749,13 +763,8 @@ def plot_sweep(out, rows, case):
                 label="the 5% and 3% targets" if target == 5.0 else None,
             )
         ax.set_title(f"{what[0].upper()}{what[1:]}")
-        ax.set_xlabel("wall time per simulated second (s, log scale)")
         ax.set_ylabel("front RMS error against Martin & Moyce (%)")
-        ax.set_xscale("log")
-        # Labels at 1, 2 and 5 of each decade: a range under a decade still reads.
-        ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-        ax.xaxis.set_major_formatter(ScalarFormatter())
-        ax.xaxis.set_minor_formatter(NullFormatter())
+        log_time_axis(ax)
     axes[0].legend(fontsize=8)
     fig.suptitle(f"Dam break, {case['duration']} s: front error against wall time, each code at each resolution")
     fig.tight_layout()
@@ -767,7 +776,6 @@ def plot(out, fronts, rows, case):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
 
     a, g = case["column"][0], case["gravity"]
     fig, (left, right) = plt.subplots(1, 2, figsize=(12, 6.5))
@@ -799,13 +807,8 @@ def plot(out, fronts, rows, case):
             markersize=8,
         )
     right.set_title("Front error against wall time\n(filled: on the measurements' clock; open: its origin fitted)")
-    right.set_xlabel("wall time per simulated second (s, log scale)")
     right.set_ylabel("front RMS error against Martin & Moyce (%)")
-    right.set_xscale("log")
-    # Labels at 1, 2 and 5 of each decade: a range under a decade still reads.
-    right.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-    right.xaxis.set_major_formatter(ScalarFormatter())
-    right.xaxis.set_minor_formatter(NullFormatter())
+    log_time_axis(right)
     fig.legend(loc="lower center", ncol=1, fontsize=8, frameon=False)
     fig.tight_layout(rect=(0, 0.22, 1, 1))
     fig.savefig(out / "peer.png", dpi=110)
