@@ -236,7 +236,13 @@ pub fn effect_variants(scene: &Scene) -> Vec<(String, Scene)> {
             sampling,
         })
     };
-    let dummy = |slip, pressure| BoundaryMethod::DummyParticles(DummyBoundary { slip, pressure });
+    let dummy = |slip, pressure| {
+        BoundaryMethod::DummyParticles(DummyBoundary {
+            slip,
+            pressure,
+            ..Default::default()
+        })
+    };
     if scene.obstacles.is_empty() {
         variants.push(with(
             "impulse walls",

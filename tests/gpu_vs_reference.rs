@@ -437,6 +437,7 @@ fn dummy_wall_particles_match_the_reference() {
         scene.effects.boundary = BoundaryMethod::DummyParticles(DummyBoundary {
             slip: Slip::No,
             pressure,
+            ..Default::default()
         });
         scene.effects.viscosity = Some(Viscosity::Artificial(ArtificialViscosity {
             alpha: 0.1,

@@ -401,7 +401,7 @@ pub enum BoundaryMethod {
 }
 
 /// `[boundary] method = "dummy_particles"`.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DummyBoundary {
     /// The wall velocity the viscosity sees: `free` (no viscous term against the walls, the
@@ -413,6 +413,26 @@ pub struct DummyBoundary {
     /// (Adami et al. 2012).
     #[serde(default)]
     pub pressure: WallPressure,
+    /// The wall faces' contact stops a particle coming at a face up to this fraction of the
+    /// speed of sound (default `crate::sim::params::FACE_CONTACT_SPEED`). A soft equation of
+    /// state, whose c is only a few times the fastest flow, needs more; the contact's period
+    /// over 2 pi is `FACE_CONTACT_RANGE` spacings over (this c), which the step must resolve.
+    #[serde(default = "default_face_contact_speed")]
+    pub face_contact_speed: f32,
+}
+
+fn default_face_contact_speed() -> f32 {
+    crate::sim::params::FACE_CONTACT_SPEED
+}
+
+impl Default for DummyBoundary {
+    fn default() -> Self {
+        DummyBoundary {
+            slip: Slip::default(),
+            pressure: WallPressure::default(),
+            face_contact_speed: default_face_contact_speed(),
+        }
+    }
 }
 
 /// The pressure of a dummy wall particle.
@@ -675,7 +695,14 @@ impl BoundaryMethod {
                     v.positive("boundary.volume_scale", scale)?;
                 }
             }
-            BoundaryMethod::DummyParticles(_) => {
+            BoundaryMethod::DummyParticles(d) => {
+                let speed = d.face_contact_speed;
+                if !(speed > 0.0 && speed <= 1.0) {
+                    return Err(v.invalid(
+                        "boundary.face_contact_speed",
+                        format!("must be a fraction of the speed of sound above 0 and at most 1, got {speed}"),
+                    ));
+                }
                 if pressure.dfsph().is_some() {
                     return Err(v.invalid(
                         "boundary.method",

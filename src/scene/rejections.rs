@@ -107,6 +107,14 @@ const CASES: &[Case] = &[
         needles: &["probes.probe[0].position", "\"P1\"", "inside an obstacle"],
     },
     Case {
+        name: "a face contact speed past the speed of sound",
+        edit: Edit::Replace(
+            "method = \"impulse\"\nrestitution = 0.3\n",
+            "method = \"dummy_particles\"\nface_contact_speed = 1.5\n",
+        ),
+        needles: &["boundary.face_contact_speed", "at most 1", "1.5"],
+    },
+    Case {
         name: "a probe of an unknown kind, with the valid ones",
         edit: Edit::Append(
             "[[probes.probe]]\nname = \"P1\"\nkind = \"temperature\"\nposition = [0.1, 0.1, 0.05]\n",

@@ -372,9 +372,12 @@ impl SimParams {
                 BoundaryMethod::DummyParticles(_) => FACE_CONTACT_RANGE * scene.spacing,
                 _ => 0.0,
             },
-            face_contact_stiffness: (FACE_CONTACT_SPEED
-                * effects.pressure.speed_of_sound(scene.material.rest_density))
-            .powi(2),
+            face_contact_stiffness: match effects.boundary {
+                BoundaryMethod::DummyParticles(d) => (d.face_contact_speed
+                    * effects.pressure.speed_of_sound(scene.material.rest_density))
+                .powi(2),
+                _ => 0.0,
+            },
             _pad_end: [0.0; 2],
         }
     }
@@ -389,10 +392,11 @@ pub const CONTACT_RADIUS: f32 = 0.9;
 /// resting lattice keeps from a face, so the lattice never feels it.
 pub const FACE_CONTACT_RANGE: f32 = 0.4;
 
-/// The face contact's stiffness as a speed, over the speed of sound: it stops a particle coming
-/// at the face up to this speed (scenes take c about ten times the fastest flow), and is soft
-/// enough that a step the CFL condition allows resolves it (its period over 2 pi, d0 / (this c),
-/// is 1.6 spacings over c; the step is at most 0.8 spacings over c at CFL 0.4).
+/// The face contact's default stiffness as a speed, over the speed of sound (`[boundary]
+/// face_contact_speed`): it stops a particle coming at the face up to this speed (scenes take c
+/// about ten times the fastest flow), and is soft enough that a step the CFL condition allows
+/// resolves it (its period over 2 pi, d0 / (this c), is 1.6 spacings over c; the step is at
+/// most 0.8 spacings over c at CFL 0.4).
 pub const FACE_CONTACT_SPEED: f32 = 0.25;
 
 /// Conservative dummy walls: a wall particle whose rest fluid density is below this fraction of

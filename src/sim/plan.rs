@@ -354,7 +354,7 @@ fn boundary_prose(scene: &Scene, boundary: &BoundaryInfo, prose: &mut StageProse
             integrate.push(format!(
                 "face contact: within {} spacings of a wall face, pushed off by ({} c)^2/2 (1 - d/d0)^2",
                 crate::sim::params::FACE_CONTACT_RANGE,
-                crate::sim::params::FACE_CONTACT_SPEED
+                d.face_contact_speed
             ));
             integrate.push(guard_description(scene, "at the wall faces"));
         }

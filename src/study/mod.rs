@@ -215,15 +215,15 @@ impl Setting {
                     ))
                     }
                 };
-                let slip = match scene.effects.boundary {
-                    BoundaryMethod::DummyParticles(d) => d.slip,
+                let walls = match scene.effects.boundary {
+                    BoundaryMethod::DummyParticles(d) => d,
                     _ => Default::default(),
                 };
                 if scene.effects.pressure.dfsph().is_some() {
                     return Err("wall_pressure: DFSPH runs on lattice boundary particles".into());
                 }
                 scene.effects.boundary =
-                    BoundaryMethod::DummyParticles(DummyBoundary { slip, pressure });
+                    BoundaryMethod::DummyParticles(DummyBoundary { pressure, ..walls });
             }
             Setting::Dfsph { tolerance, dt } => apply_dfsph(&mut scene, *tolerance, *dt),
         }
