@@ -128,6 +128,7 @@ fn main() {
         friction: 0.0,
         volume_scale: None,
         sampling: Default::default(),
+        pressure: Default::default(),
     });
     let samples = wgsph::sim::boundary::boundary_samples(&walls, Grid::for_scene(&walls))
         .expect("the walls sampled");

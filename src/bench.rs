@@ -234,6 +234,7 @@ pub fn effect_variants(scene: &Scene) -> Vec<(String, Scene)> {
             friction: 0.0,
             volume_scale: None,
             sampling,
+            pressure: Default::default(),
         })
     };
     let dummy = |slip, pressure| {

@@ -81,8 +81,14 @@ fn velocity_error(gpu: &[wgsph::Particle], reference: &[RefParticle]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// `compliant`: the constant-density solve with this speed of sound (`speed_of_sound`).
-fn stages_match(impulse: bool, compliant: Option<f32>, correction: Option<&str>) {
+/// `compliant`: the constant-density solve with this speed of sound (`speed_of_sound`);
+/// `solved_walls`: the lattice samples hold their own pressure (`pressure = "solved"`).
+fn stages_match(
+    impulse: bool,
+    compliant: Option<f32>,
+    correction: Option<&str>,
+    solved_walls: bool,
+) {
     let ctx = gpu();
     let seed = Rng::seed_from_env();
     println!("seed {seed} (rerun with WGSPH_SEED={seed})");
@@ -97,16 +103,26 @@ fn stages_match(impulse: bool, compliant: Option<f32>, correction: Option<&str>)
         d.speed_of_sound = compliant;
     }
     scene.effects.gradient_correction = correction.map(gradient_correction);
+    if let BoundaryMethod::Particles(b) = &mut scene.effects.boundary {
+        b.pressure = if solved_walls {
+            wgsph::scene::SamplePressure::Solved
+        } else {
+            wgsph::scene::SamplePressure::Mirrored
+        };
+    }
     let lattice = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
     let particles = stirred(&lattice, &ctx, seed);
     let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
     let mut reference = reference_for(&scene, &sim, &particles);
-    let label = match (impulse, compliant, correction) {
+    let mut label = match (impulse, compliant, correction) {
         (true, _, _) => "impulse".to_string(),
         (false, None, _) => "particles".to_string(),
         (false, Some(_), None) => "particles, compliant".to_string(),
         (false, Some(_), Some(m)) => format!("particles, compliant, {m} gradient correction"),
     };
+    if solved_walls {
+        label.push_str(", walls with their own pressure");
+    }
 
     sim.run_recorded(&ctx, |e| {
         sim.record_sort(e);
@@ -163,6 +179,11 @@ fn stages_match(impulse: bool, compliant: Option<f32>, correction: Option<&str>)
     println!("{label}: pressure rho kappa worst error {p_err:.2e} of the largest");
     assert!(p_err < 1e-4, "{label}: pressure off by {p_err:e}");
     assert!(p_scale > 0.0 && reference.last_step.density_iterations == 4);
+    assert_eq!(
+        reference.dfsph_walls.iter().any(|w| w.kappa_density > 0.0),
+        solved_walls,
+        "{label}: the walls' own pressure acts exactly when asked for"
+    );
 
     sim.run_recorded(&ctx, |e| sim.record_integrate(e));
     reference.integrate();
@@ -212,29 +233,37 @@ fn stages_match(impulse: bool, compliant: Option<f32>, correction: Option<&str>)
 
 #[test]
 fn dfsph_stages_match_the_reference_with_boundary_particles() {
-    stages_match(false, None, None);
+    stages_match(false, None, None, false);
 }
 
 #[test]
 fn dfsph_stages_match_the_reference_with_the_impulse_boundary() {
-    stages_match(true, None, None);
+    stages_match(true, None, None, false);
 }
 
 #[test]
 fn dfsph_stages_match_the_reference_with_a_compliant_density_solve() {
-    stages_match(false, Some(24.0), None);
+    stages_match(false, Some(24.0), None, false);
 }
 
 /// `[gradient_correction]`: the factor and both solves with the corrected pressure gradient,
 /// each method.
 #[test]
 fn dfsph_stages_match_the_reference_with_particle_gradient_correction() {
-    stages_match(false, Some(24.0), Some("particle"));
+    stages_match(false, Some(24.0), Some("particle"), false);
 }
 
 #[test]
 fn dfsph_stages_match_the_reference_with_symmetric_gradient_correction() {
-    stages_match(false, Some(24.0), Some("symmetric"));
+    stages_match(false, Some(24.0), Some("symmetric"), false);
+}
+
+/// Walls whose lattice samples hold their own pressure (`pressure = "solved"`): their density,
+/// factor and stiffness in both solves, incompressible and compliant.
+#[test]
+fn dfsph_stages_match_the_reference_with_walls_of_their_own_pressure() {
+    stages_match(false, None, None, true);
+    stages_match(false, Some(24.0), Some("particle"), true);
 }
 
 #[test]
@@ -247,6 +276,11 @@ fn the_density_solve_removes_the_predicted_compression() {
     if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
         d.min_iterations = 2;
         d.max_iterations = 200;
+    }
+    // On the mirrored samples, whose guard half a spacing in holds the bottom row, gravity's
+    // first step squeezes the fluid above it.
+    if let BoundaryMethod::Particles(b) = &mut scene.effects.boundary {
+        b.pressure = wgsph::scene::SamplePressure::Mirrored;
     }
     let sim = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
     let particles = sim.read_particles(&ctx).unwrap();
@@ -366,7 +400,7 @@ fn both_convergence_checks_give_the_same_state_and_log() {
     let mut scene = dfsph_tank(false, 0);
     if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
         d.min_iterations = 1;
-        d.max_iterations = 200;
+        d.max_iterations = 400;
     }
     let steps = 6;
     let on_gpu_options = SimOptions {
@@ -427,7 +461,7 @@ fn trimmed_recording_redoes_a_frame_that_runs_out_and_matches_full_recording() {
     let mut scene = dfsph_tank(false, 0);
     if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
         d.min_iterations = 1;
-        d.max_iterations = 200;
+        d.max_iterations = 400;
     }
     scene.frame_rate = 1.0 / (3.0 * scene.dt);
     let (full, full_logs, _) = run_frames(
@@ -464,8 +498,8 @@ fn trimmed_recording_redoes_a_frame_that_runs_out_and_matches_full_recording() {
         .map(|r| r.density_iterations)
         .max()
         .unwrap();
-    assert_eq!(den, DfsphCheck::trimmed_cap(largest, 200));
-    assert!(div < 200 && den < 200, "recorded {div} and {den} of 200");
+    assert_eq!(den, DfsphCheck::trimmed_cap(largest, 400));
+    assert!(div < 400 && den < 400, "recorded {div} and {den} of 400");
 }
 
 #[test]
@@ -495,13 +529,13 @@ fn dfsph_scene_errors_name_the_field() {
             "pressure.density_tolerance",
         ),
         (
-            "density_tolerance = 0.0005",
-            "density_tolerance = 0.0005\nmax_iterations = 0",
+            "max_iterations = 200",
+            "max_iterations = 0",
             "pressure.max_iterations",
         ),
         (
-            "density_tolerance = 0.0005",
-            "density_tolerance = 0.0005\nmin_iterations = 5\nmax_iterations = 3",
+            "max_iterations = 200",
+            "min_iterations = 5\nmax_iterations = 3",
             "pressure.min_iterations",
         ),
         ("speed_of_sound = 24.0", "", "viscosity.speed_of_sound"),

@@ -259,6 +259,7 @@ fn obstacles_are_sampled_kept_free_of_fluid_and_not_entered() {
         friction: 0.0,
         volume_scale: None,
         sampling: Default::default(),
+        pressure: Default::default(),
     });
     // A block on the floor in the path of the collapsing column, and one cutting into it.
     scene.obstacles = vec![

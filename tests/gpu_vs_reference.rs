@@ -74,6 +74,7 @@ fn akinci_walls_with_friction() -> wgsph::scene::BoundaryMethod {
         friction: 0.3,
         volume_scale: None,
         sampling: Default::default(),
+        pressure: Default::default(),
     })
 }
 

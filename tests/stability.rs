@@ -60,6 +60,7 @@ fn particle_boundary() -> BoundaryMethod {
         friction: 0.0,
         volume_scale: None,
         sampling: Default::default(),
+        pressure: Default::default(),
     })
 }
 

@@ -11,6 +11,22 @@ use glam::DVec3;
 use super::{coincident_direction, ReferenceSolver};
 use crate::sim::dfsph::{Solve, StepRecord};
 
+/// A DFSPH wall particle with its own pressure (dfsph_walls.wgsl): its share sigma_w = rho0 /
+/// its rest fluid density (0: it never pushes), density, factor, this iteration's stiffness
+/// and each solve's summed stiffness.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RefWall {
+    pub sigma: f64,
+    pub density: f64,
+    pub alpha: f64,
+    pub kappa: f64,
+    pub kappa_density: f64,
+    pub kappa_divergence: f64,
+}
+
+/// Twin of `WALL_RELAXATION` in dfsph_walls.wgsl.
+const WALL_RELAXATION: f64 = 0.5;
+
 /// The static boundary's gradient sums at a point.
 struct StaticGradients {
     force: DVec3,
@@ -137,6 +153,141 @@ impl ReferenceSolver {
                 }
             })
             .collect();
+        // The GPU's dfsph_factor pass records the walls' stage after its own.
+        self.dfsph_walls_factor();
+    }
+
+    /// Twin of dfsph_walls.wgsl's first stage: each wall particle's density and factor.
+    fn dfsph_walls_factor(&mut self) {
+        if !self.spec.dfsph_walls {
+            self.dfsph_walls.clear();
+            return;
+        }
+        let m = self.params.mass as f64;
+        let rho0 = self.params.rest_density as f64;
+        let h = self.h();
+        let one = m
+            * self.params.gradient_kernel_coef as f64
+            * h
+            * h
+            * 6.0
+            * self.params.density_kernel_coef as f64
+            * h.powi(5);
+        self.dfsph_walls = (0..self.boundary.len())
+            .map(|b| {
+                let (xb, psi) = self.boundary[b];
+                let rest = self.wall_rest_fluid_density[b];
+                if rest <= 0.0 {
+                    return RefWall::default();
+                }
+                let sigma = rho0 / rest;
+                let (mut weight, mut pairs) = (0.0, 0.0);
+                for (_, r, r2) in self.wall_pairs(xb) {
+                    let dist = r2.sqrt();
+                    weight += self.kernel_w(r2);
+                    pairs += (self.kernel_gradient(dist) * r / dist).dot(self.grad_density(r, r2));
+                }
+                let density = sigma * m * weight;
+                let denominator = sigma * psi * m * pairs;
+                RefWall {
+                    sigma,
+                    density: density.max(1e-6 * rho0),
+                    alpha: if denominator > 1e-6 * one {
+                        density / denominator
+                    } else {
+                        0.0
+                    },
+                    ..Default::default()
+                }
+            })
+            .collect();
+    }
+
+    /// Fluid particles within h of wall particle x_b, with r = x_b - x_f and r^2.
+    fn wall_pairs(&self, xb: DVec3) -> Vec<(usize, DVec3, f64)> {
+        let h2 = self.h() * self.h();
+        self.candidates(xb)
+            .into_iter()
+            .filter_map(|j| {
+                let r = xb - self.sorted[j].position;
+                let r2 = r.length_squared();
+                (r2 < h2 && r2 >= 1e-12 * h2).then_some((j, r, r2))
+            })
+            .collect()
+    }
+
+    /// Twin of dfsph_walls.wgsl's second stage: each wall particle's stiffness for this
+    /// iteration; returns the walls' residuals summed as the fluid's are.
+    fn dfsph_walls_source(&mut self, solve: Solve) -> f64 {
+        let m = self.params.mass as f64;
+        let rho0 = self.params.rest_density as f64;
+        let dt = self.solve_dt();
+        let settings = self.dfsph.expect("dfsph settings");
+        let compliance = settings.compliance as f64;
+        let mut residual_sum = 0.0;
+        for b in 0..self.dfsph_walls.len() {
+            let wall = self.dfsph_walls[b];
+            if wall.sigma <= 0.0 {
+                continue;
+            }
+            let rate = wall.sigma
+                * m
+                * self
+                    .wall_pairs(self.boundary[b].0)
+                    .into_iter()
+                    .map(|(j, r, r2)| self.sorted[j].velocity.dot(self.grad_density(r, r2)))
+                    .sum::<f64>();
+            let w = &mut self.dfsph_walls[b];
+            let residual = match solve {
+                Solve::Divergence => {
+                    let c = rate.max(0.0);
+                    w.kappa = WALL_RELAXATION * c * w.alpha / dt;
+                    w.kappa_divergence += w.kappa;
+                    c * dt / rho0
+                }
+                Solve::Density if compliance > 0.0 => {
+                    let sum = w.kappa_density;
+                    let error = w.density + dt * rate - rho0 - compliance * w.density * sum;
+                    let step = WALL_RELAXATION * settings.relaxation as f64 * error * w.alpha
+                        / (dt * dt + compliance * w.density * w.alpha);
+                    w.kappa = step.max(-sum);
+                    w.kappa_density = sum + w.kappa;
+                    if w.kappa_density > 0.0 || error > 0.0 {
+                        error.abs() / rho0
+                    } else {
+                        0.0
+                    }
+                }
+                Solve::Density => {
+                    let c = (w.density + dt * rate - rho0).max(0.0);
+                    w.kappa = WALL_RELAXATION * c * w.alpha / (dt * dt);
+                    w.kappa_density += w.kappa;
+                    c / rho0
+                }
+            };
+            residual_sum += if residual.is_nan() {
+                1.0
+            } else {
+                residual.min(1.0)
+            };
+        }
+        residual_sum
+    }
+
+    /// Twin of `dfsph_walls_push` (dfsph_walls_push.wgsl): sum_w psi_w kappa_w / rho_w gF_iw.
+    fn dfsph_walls_push(&self, x: DVec3) -> DVec3 {
+        let h2 = self.h() * self.h();
+        let mut push = DVec3::ZERO;
+        for (wall, &(xb, psi)) in self.dfsph_walls.iter().zip(&self.boundary) {
+            let r = x - xb;
+            let r2 = r.length_squared();
+            if wall.kappa == 0.0 || r2 >= h2 || r2 < 1e-12 * h2 {
+                continue;
+            }
+            let dist = r2.sqrt();
+            push += psi * wall.kappa / wall.density * self.kernel_gradient(dist) * r / dist;
+        }
+        push
     }
 
     /// Both solves' step (`solve_dt` in dfsph_common.wgsl): the reference has no adaptive
@@ -200,6 +351,7 @@ impl ReferenceSolver {
             };
         }
         self.kappa = kappa;
+        residual_sum += self.dfsph_walls_source(solve);
         residual_sum / self.sorted.len().max(1) as f64
     }
 
@@ -264,7 +416,7 @@ impl ReferenceSolver {
                 if ki != 0.0 {
                     push += ki * self.corrected_own(i, self.static_gradients(pi.position).force);
                 }
-                push
+                push + self.corrected_own(i, self.dfsph_walls_push(pi.position))
             })
             .collect();
         for (i, push) in pushes.into_iter().enumerate() {

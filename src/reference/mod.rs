@@ -83,6 +83,8 @@ pub struct ReferenceSolver {
     pub factor: Vec<f64>,
     pub kappa: Vec<f64>,
     pub last_step: crate::sim::dfsph::StepRecord,
+    /// DFSPH walls with their own pressure: each boundary sample's state this step.
+    pub dfsph_walls: Vec<dfsph::RefWall>,
 }
 
 impl ReferenceSolver {
@@ -107,6 +109,7 @@ impl ReferenceSolver {
             factor: vec![],
             kappa: vec![],
             last_step: Default::default(),
+            dfsph_walls: vec![],
         }
     }
 

@@ -497,6 +497,30 @@ pub struct ParticleBoundary {
     /// density and the density gradient of the fluid it replaces.
     #[serde(default)]
     pub sampling: BoundarySampling,
+    /// The pressure DFSPH's solves give the samples (lattice samples only): `mirrored` (the
+    /// default), each fluid particle's own mirrored onto them; `solved`, each sample a wall
+    /// particle held to the rest density by a stiffness of its own, solved with the fluid's, so
+    /// the walls push back with their own pressure.
+    #[serde(default)]
+    pub pressure: SamplePressure,
+}
+
+/// The pressure of `[boundary] method = "particles"` samples under DFSPH.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SamplePressure {
+    #[default]
+    Mirrored,
+    Solved,
+}
+
+impl SamplePressure {
+    pub fn name(self) -> &'static str {
+        match self {
+            SamplePressure::Mirrored => "mirrored",
+            SamplePressure::Solved => "solved",
+        }
+    }
 }
 
 /// How `[boundary] method = "particles"` places its samples.
@@ -691,6 +715,14 @@ impl BoundaryMethod {
             }
             BoundaryMethod::Particles(b) => {
                 v.non_negative("boundary.friction", b.friction)?;
+                if b.pressure == SamplePressure::Solved
+                    && (pressure.dfsph().is_none() || b.sampling != BoundarySampling::Lattice)
+                {
+                    return Err(v.invalid(
+                        "boundary.pressure",
+                        "\"solved\" gives lattice samples a pressure of their own in DFSPH's solves: it needs [pressure] method = \"dfsph\" and sampling = \"lattice\"; \"mirrored\" (the default) works with any",
+                    ));
+                }
                 if let Some(scale) = b.volume_scale {
                     v.positive("boundary.volume_scale", scale)?;
                 }

@@ -22,8 +22,8 @@ pub use effects::{
     AkinciSurfaceTension, ArtificialViscosity, BoundaryMethod, BoundarySampling, Damping,
     DfsphParams, DummyBoundary, Effects, EquationOfStateParams, GradientCorrection,
     GradientCorrectionParams, GradientNormalisation, Gravity, ImpulseBoundary, MullerViscosity,
-    ParticleBoundary, PressureForce, PressureModel, Slip, SmoothingKernel, SurfaceTension,
-    TaitParams, Viscosity, WallPressure, XsphViscosity,
+    ParticleBoundary, PressureForce, PressureModel, SamplePressure, Slip, SmoothingKernel,
+    SurfaceTension, TaitParams, Viscosity, WallPressure, XsphViscosity,
 };
 pub use probes::{Probe, ProbeKind, Probes};
 use raw::RawScene;

@@ -221,6 +221,7 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
             friction: 0.0,
             volume_scale: None,
             sampling: BoundarySampling::Lattice,
+            pressure: Default::default(),
         },
     };
     let h = scene.kernel_radius as f64;
@@ -232,7 +233,9 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
             lattice_positions(scene).into_iter().unzip();
         let psi: Vec<f64> = volumes.iter().map(|v| scale * mass * v).collect();
         let mut samples = sorted_samples(scene, grid, &positions, &psi, scale as f32);
-        if matches!(scene.effects.boundary, BoundaryMethod::DummyParticles(_)) {
+        if matches!(scene.effects.boundary, BoundaryMethod::DummyParticles(_))
+            || crate::sim::params::Specialisation::for_effects(&scene.effects).dfsph_walls
+        {
             samples.rest_fluid_density = rest_fluid_density(scene, mass, &samples.samples);
         }
         return Some(samples);

@@ -80,6 +80,10 @@ pub struct BoundaryBuffers {
     pub cell_count: wgpu::Buffer,
     /// Dummy-particle walls: each sample's extrapolated `WallState`.
     pub wall_state: Option<wgpu::Buffer>,
+    /// DFSPH walls with their own pressure: each sample's (sigma_w, rho_w, alpha_w, 0) and
+    /// (kappa_w, the density solve's summed kappa_w, 0, 0), sigma_w = rho0 / its rest fluid
+    /// share (0: it never pushes), as dfsph_walls.wgsl reads them.
+    pub dfsph_walls: Option<wgpu::Buffer>,
 }
 
 /// One level of the multi-level scan: `values` scanned into `prefix`, block totals to `sums`.
@@ -337,6 +341,18 @@ fn boundary_buffers(
                 })
                 .collect();
             upload(ctx, buffer, bytemuck::cast_slice(&rest))
+        }),
+        dfsph_walls: l.dfsph_walls.map(|buffer| {
+            let rho0 = params.rest_density;
+            let start: Vec<[f32; 8]> = b
+                .rest_fluid_density
+                .iter()
+                .map(|&rest| {
+                    let sigma = if rest > 0.0 { rho0 / rest } else { 0.0 };
+                    [sigma, rho0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+                })
+                .collect();
+            upload(ctx, buffer, bytemuck::cast_slice(&start))
         }),
     }
 }

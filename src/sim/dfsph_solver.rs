@@ -24,6 +24,7 @@ pub struct DfsphSolver {
     warm_start: DfsphWarmStart,
     source: DfsphSource,
     correct: DfsphCorrect,
+    walls: Option<crate::sim::passes::dfsph_walls::DfsphWalls>,
     check: DfsphCheckPass,
     /// The indirect dispatch arguments the checks zero once a solve has converged.
     dispatch: wgpu::Buffer,
@@ -65,6 +66,7 @@ impl DfsphSolver {
             source: DfsphSource::new(device, data, spec).ok_or_else(|| missing("dfsph_source"))?,
             correct: DfsphCorrect::new(device, data, spec)
                 .ok_or_else(|| missing("dfsph_correct"))?,
+            walls: crate::sim::passes::dfsph_walls::DfsphWalls::new(device, data, spec),
             check: DfsphCheckPass::new(device, data, spec).ok_or_else(|| missing("dfsph_check"))?,
             dispatch: buffers.dispatch.clone(),
             log: buffers.log.clone(),
@@ -158,6 +160,7 @@ impl DfsphSolver {
             in_pass(encoder, label, |p| self.correct.record_in(p, solve, args));
         }
         in_pass(encoder, label, |p| self.source.record_in(p, solve, args));
+        self.record_walls(encoder, solve);
         in_pass(encoder, label, |p| {
             self.check.record_in(p, solve, CheckStage::First)
         });
@@ -180,9 +183,17 @@ impl DfsphSolver {
         for _ in 0..count {
             in_pass(encoder, label, |p| self.correct.record_in(p, solve, args));
             in_pass(encoder, label, |p| self.source.record_in(p, solve, args));
+            self.record_walls(encoder, solve);
             in_pass(encoder, label, |p| {
                 self.check.record_in(p, solve, CheckStage::Iteration)
             });
+        }
+    }
+
+    /// The walls' stiffness for this iteration, when they hold their own pressure.
+    fn record_walls(&self, encoder: &mut wgpu::CommandEncoder, solve: Solve) {
+        if let Some(walls) = &self.walls {
+            in_pass(encoder, solve.name(), |p| walls.record_source_in(p, solve));
         }
     }
 

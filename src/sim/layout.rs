@@ -67,6 +67,8 @@ pub struct BoundaryLayout {
     pub cell_count: BufferSize,
     /// Dummy-particle walls only.
     pub wall_state: Option<BufferSize>,
+    /// DFSPH walls with their own pressure only: two vec4s a sample.
+    pub dfsph_walls: Option<BufferSize>,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -179,6 +181,9 @@ impl BufferLayout {
                         )
                     },
                 ),
+                dfsph_walls: crate::sim::params::Specialisation::for_effects(effects)
+                    .dfsph_walls
+                    .then(|| buffer("dfsph walls", boundary_samples as u64 * 32)),
             }),
             probes: scene.probes.as_ref().map(|probes| {
                 let capacity = crate::sim::probes::row_capacity(

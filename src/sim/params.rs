@@ -206,6 +206,9 @@ pub struct Specialisation {
     pub dfsph: bool,
     /// DFSPH with its divergence-free solve.
     pub divergence_solve: bool,
+    /// DFSPH on lattice boundary particles that hold their own pressure (the dfsph_walls pass,
+    /// and dfsph_correct composed with dfsph_walls_push.wgsl).
+    pub dfsph_walls: bool,
     /// `[gradient_correction]`: 0 none; 1 `particle`, 2 `symmetric` (the gradient_correction
     /// pass after density, and forces and the DFSPH passes composed with
     /// gradient_correction_binding.wgsl).
@@ -259,6 +262,15 @@ impl Specialisation {
             damping: effects.damping.is_some(),
             dfsph: effects.pressure.dfsph().is_some(),
             divergence_solve: effects.pressure.dfsph().is_some_and(|d| d.divergence_solve),
+            dfsph_walls: effects.pressure.dfsph().is_some()
+                && matches!(
+                    effects.boundary,
+                    BoundaryMethod::Particles(crate::scene::ParticleBoundary {
+                        sampling: crate::scene::BoundarySampling::Lattice,
+                        pressure: crate::scene::SamplePressure::Solved,
+                        ..
+                    })
+                ),
             gradient_correction: match effects.gradient_correction {
                 None => 0,
                 Some(crate::scene::GradientCorrection::Particle(_)) => 1,
@@ -408,12 +420,13 @@ pub const MIN_REST_FLUID_SHARE: f64 = 0.3;
 
 /// Where integrate's box clamp holds particles: half a spacing inside each wall for the
 /// impulse boundary (a rendered sphere touches the wall, a lattice block filled from the wall
-/// starts at rest) and the Akinci samples; at the wall faces for dummy-particle walls, whose
-/// own pressure keeps the fluid about half a spacing off, so the clamp acts only on a particle
-/// that broke through.
+/// starts at rest) and the Akinci or mirrored lattice samples; at the wall faces for walls with
+/// their own pressure (dummy particles, DFSPH's solved samples), which keeps the fluid about half
+/// a spacing off, so the clamp acts only on a particle that broke through.
 pub fn wall_margin(scene: &Scene) -> f32 {
     match scene.effects.boundary {
         BoundaryMethod::DummyParticles(_) => 0.0,
+        _ if Specialisation::for_effects(&scene.effects).dfsph_walls => 0.0,
         _ => 0.5 * scene.spacing,
     }
 }

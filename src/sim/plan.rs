@@ -321,12 +321,13 @@ fn boundary_prose(scene: &Scene, boundary: &BoundaryInfo, prose: &mut StageProse
                     boundary.samples, boundary.volume_scale
                 ),
             });
+            let solved = b.pressure == crate::scene::SamplePressure::Solved;
             forces.push(format!(
                 "boundary particles: {}{}",
-                if dfsph.is_some() {
-                    "no pressure force here (the DFSPH solves push against the samples)"
-                } else {
-                    "pressure force"
+                match (dfsph.is_some(), solved) {
+                    (true, true) => "no pressure force here (the DFSPH solves give each sample a stiffness of its own: dfsph_walls after dfsph_factor and after each dfsph_source, rho_w = rho0 sum_f m W / (its rest lattice's sum) held to rho0, relaxed by half)",
+                    (true, false) => "no pressure force here (the DFSPH solves push against the samples with each particle's own pressure mirrored)",
+                    _ => "pressure force",
                 },
                 if b.friction > 0.0 {
                     format!(", friction {}", b.friction)
@@ -334,7 +335,14 @@ fn boundary_prose(scene: &Scene, boundary: &BoundaryInfo, prose: &mut StageProse
                     String::new()
                 }
             ));
-            integrate.push(guard_description(scene, "half a spacing inside the walls"));
+            integrate.push(guard_description(
+                scene,
+                if solved {
+                    "at the wall faces"
+                } else {
+                    "half a spacing inside the walls"
+                },
+            ));
         }
         BoundaryMethod::DummyParticles(d) => {
             density.push(format!(

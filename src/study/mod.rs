@@ -269,6 +269,7 @@ fn apply_boundary(scene: &mut Scene, method: &str) -> std::result::Result<(), St
             friction: 0.0,
             volume_scale: None,
             sampling: Default::default(),
+            pressure: Default::default(),
         }),
         "dummy_particles" => BoundaryMethod::DummyParticles(Default::default()),
         other => {
@@ -303,6 +304,7 @@ fn apply_dfsph(scene: &mut Scene, tolerance: f32, dt: f32) {
                 friction: 0.0,
                 volume_scale: None,
                 sampling: BoundarySampling::Lattice,
+                pressure: Default::default(),
             })
         }
         BoundaryMethod::Impulse(_) => {}

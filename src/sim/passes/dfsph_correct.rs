@@ -28,6 +28,9 @@ impl DfsphCorrect {
                 &dfsph.static_gradients,
             ));
             entries.extend(correction_binding(data));
+            if let Some(walls) = data.boundary.as_ref().and_then(|b| b.dfsph_walls.as_ref()) {
+                entries.push((Slot::DfsphWalls, StorageRead, walls));
+            }
             if let Some(a) = &data.adaptive {
                 entries.push((Slot::Clock, StorageRead, &a.clock));
             }

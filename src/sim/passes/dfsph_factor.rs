@@ -12,6 +12,7 @@ use crate::sim::passes::{
 
 pub struct DfsphFactor {
     pass: BoundKernel,
+    walls: Option<crate::sim::passes::dfsph_walls::DfsphWalls>,
 }
 
 impl DfsphFactor {
@@ -34,10 +35,14 @@ impl DfsphFactor {
             &entries,
             &dfsph_constants(spec, Solve::Density),
         );
-        Some(Self { pass })
+        let walls = crate::sim::passes::dfsph_walls::DfsphWalls::new(device, data, spec);
+        Some(Self { pass, walls })
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
         self.pass.dispatch(encoder, particles);
+        if let Some(walls) = &self.walls {
+            walls.record_factor(encoder);
+        }
     }
 }

@@ -7,6 +7,7 @@ pub mod dfsph_correct;
 pub mod dfsph_factor;
 pub mod dfsph_predict;
 pub mod dfsph_source;
+pub mod dfsph_walls;
 pub mod dfsph_warm_start;
 pub mod forces;
 pub mod gradient_correction;

@@ -270,7 +270,19 @@ pub fn dfsph_source(spec: Specialisation) -> String {
 }
 
 pub fn dfsph_correct(spec: Specialisation) -> String {
-    dfsph_with_static_cache(wgsl!("passes/dfsph_correct.wgsl"), spec)
+    let walls = if spec.dfsph_walls {
+        wgsl!("variants/dfsph_walls_push.wgsl")
+    } else {
+        wgsl!("variants/dfsph_walls_none.wgsl")
+    };
+    dfsph_with_static_cache(
+        &format!("{walls}\n{}", wgsl!("passes/dfsph_correct.wgsl")),
+        spec,
+    )
+}
+
+pub fn dfsph_walls(spec: Specialisation) -> String {
+    dfsph(wgsl!("passes/dfsph_walls.wgsl"), spec)
 }
 
 pub fn dfsph_check(spec: Specialisation) -> String {

@@ -44,6 +44,9 @@ pub enum Slot {
     /// DFSPH: each particle's static boundary gradients (force, density), computed with its
     /// factor and read by every iteration of the step's solves.
     DfsphStaticGradients,
+    /// DFSPH: each wall particle's share, density, factor and stiffness (walls with their own
+    /// pressure).
+    DfsphWalls,
     /// Each particle's fluid neighbours within the kernel radius (their count, and up to
     /// `STEP_NEIGHBOUR_CAPACITY` sorted indices), listed by density for the passes after it.
     StepNeighbourCount,
@@ -66,7 +69,7 @@ pub enum Slot {
 
 impl Slot {
     /// Every slot, in binding order.
-    pub const ALL: [Slot; 37] = [
+    pub const ALL: [Slot; 38] = [
         Slot::Params,
         Slot::Sorted,
         Slot::Particles,
@@ -104,6 +107,7 @@ impl Slot {
         Slot::DfsphStaticGradients,
         Slot::StepNeighbourCount,
         Slot::StepNeighbours,
+        Slot::DfsphWalls,
     ];
 
     /// The binding number (its place in `ALL`, which a test holds).
@@ -146,6 +150,7 @@ impl Slot {
             Slot::DfsphStaticGradients => 34,
             Slot::StepNeighbourCount => 35,
             Slot::StepNeighbours => 36,
+            Slot::DfsphWalls => 37,
         }
     }
 

@@ -1,0 +1,122 @@
+// DFSPH's walls with their own pressure: every lattice boundary sample w is a wall particle
+// whose density, measured from the fluid alone against its rest share,
+//   rho_w = sigma_w sum_f m W_wf, sigma_w = rho0 / (its rest lattice's sum),
+// is held to rho0 as a fluid particle's is. Its stiffness kappa_w pushes the fluid off,
+// dv_f = dt psi_w kappa_w / rho_w gF_fw (dfsph_walls_push in dfsph_correct), so a wall pair
+// counts both sides' pressure as a fluid pair does. Walls do not move, so their factor is
+//   alpha_w = rho_w / (sigma_w psi_w m sum_f gF_wf . gD_wf).
+// WALL_STAGE 0 (after dfsph_factor, once a step): rho_w, alpha_w, and the sums reset;
+// WALL_STAGE 1 (after dfsph_source, each iteration): kappa_w from the predicted compression,
+//   D rho_w / Dt = sigma_w sum_f m v_f . gD_wf, as dfsph_source does for the fluid, relaxed
+//   by WALL_RELAXATION, and the wall's compression added to the solve's residual.
+// Each wall's second vec4 holds (kappa_w this iteration, the density solve's sum, the
+// divergence solve's sum, 0); the sums start from zero each step (a warm start from the last
+// step's, as the fluid's, took more iterations).
+
+override WALL_STAGE: u32 = 0u;
+// Half: a fluid particle next to a wall removes its own compression with its own stiffness too,
+// so an unrelaxed wall would remove it twice (the Jacobi iterations then diverge).
+const WALL_RELAXATION: f32 = 0.5;
+
+@group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
+@group(0) @binding(SLOT_DFSPH_LOG) var<storage, read_write> log: DfsphLog;
+@group(0) @binding(SLOT_DFSPH_WALLS) var<storage, read_write> walls: array<vec4<f32>>;
+
+// Wall b's density and factor (WALL_STAGE 0), or its stiffness for this iteration, returning
+// its compression relative to rho0 as the fluid's residual counts it (WALL_STAGE 1).
+fn wall_stage(b: u32) -> f32 {
+    let sample = boundary_samples[b];
+    let sigma = walls[2u * b].x;
+    if (sigma <= 0.0) {
+        return 0.0;
+    }
+    let m = params.mass;
+    var weight = 0.0;
+    var pairs = 0.0;
+    var rate = 0.0;
+    var walk = walk_cells(cell_coord(sample.xyz));
+    while (next_neighbour(&walk)) {
+        let j = walk.index;
+        let r = separation(sample.xyz, particles[j].position);
+        let r2 = dot(r, r);
+        if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+            continue;
+        }
+        let gd = grad_density(r, r2);
+        if (WALL_STAGE == 0u) {
+            let dist = sqrt(r2);
+            weight += kernel_w(r2);
+            pairs += dot(kernel_gradient(dist) * (r / dist), gd);
+        } else {
+            rate += dot(particles[j].velocity, gd);
+        }
+    }
+    if (WALL_STAGE == 0u) {
+        let density = sigma * m * weight;
+        let denominator = sigma * sample.w * m * pairs;
+        let one = m * params.gradient_kernel_coef * params.h2 * 6.0 * params.density_kernel_coef * params.h2 * params.h2 * params.h;
+        let alpha = select(0.0, density / denominator, denominator > 1e-6 * one);
+        walls[2u * b] = vec4<f32>(sigma, max(density, 1e-6 * params.rest_density), alpha, 0.0);
+        walls[2u * b + 1u] = vec4<f32>(0.0);
+        return 0.0;
+    }
+    rate *= sigma * m;
+    let state = walls[2u * b];
+    let density = state.y;
+    let alpha = state.z;
+    let dt = solve_dt();
+    var solved = walls[2u * b + 1u];
+    var kappa = 0.0;
+    var residual = 0.0;
+    if (SOLVE == 0u) {
+        let c = max(rate, 0.0);
+        kappa = WALL_RELAXATION * c * alpha / dt;
+        solved.z += kappa;
+        residual = c * dt / params.rest_density;
+    } else if (dfsph.compliance > 0.0) {
+        let sum = solved.y;
+        let error = density + dt * rate - params.rest_density - dfsph.compliance * density * sum;
+        let step = WALL_RELAXATION * dfsph.relaxation * error * alpha / (dt * dt + dfsph.compliance * density * alpha);
+        kappa = max(step, -sum);
+        solved.y = sum + kappa;
+        residual = select(0.0, abs(error), solved.y > 0.0 || error > 0.0) / params.rest_density;
+    } else {
+        let c = max(density + dt * rate - params.rest_density, 0.0);
+        kappa = WALL_RELAXATION * c * alpha / (dt * dt);
+        solved.y += kappa;
+        residual = c / params.rest_density;
+    }
+    solved.x = kappa;
+    walls[2u * b + 1u] = solved;
+    return residual;
+}
+
+var<workgroup> partial: array<f32, WORKGROUP_SIZE>;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+    @builtin(local_invocation_index) lane: u32,
+) {
+    let b = linear_index(gid, nwg);
+    var residual = 0.0;
+    if (b < boundary_sample_count() && (WALL_STAGE == 0u || log.done == 0u)) {
+        residual = wall_stage(b);
+    }
+    if (WALL_STAGE == 0u) {
+        return;
+    }
+    // Summed into the fluid's residual, so a solve ends only once the walls are met too.
+    partial[lane] = select(1.0, min(residual, 1.0), residual == residual);
+    workgroupBarrier();
+    for (var stride = WORKGROUP_SIZE / 2u; stride > 0u; stride = stride / 2u) {
+        if (lane < stride) {
+            partial[lane] += partial[lane + stride];
+        }
+        workgroupBarrier();
+    }
+    if (lane == 0u && partial[0] > 0.0) {
+        atomicAdd(&log.residual_sum, u32(round(partial[0] * dfsph.residual_scale)));
+    }
+}
