@@ -115,6 +115,14 @@ const CASES: &[Case] = &[
         needles: &["boundary.face_contact_speed", "at most 1", "1.5"],
     },
     Case {
+        name: "samples with their own pressure outside DFSPH",
+        edit: Edit::Replace(
+            "method = \"impulse\"\nrestitution = 0.3\n",
+            "method = \"particles\"\nsampling = \"lattice\"\npressure = \"solved\"\n",
+        ),
+        needles: &["boundary.pressure", "dfsph", "\"mirrored\""],
+    },
+    Case {
         name: "a probe of an unknown kind, with the valid ones",
         edit: Edit::Append(
             "[[probes.probe]]\nname = \"P1\"\nkind = \"temperature\"\nposition = [0.1, 0.1, 0.05]\n",
