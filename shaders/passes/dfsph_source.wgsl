@@ -27,8 +27,6 @@ fn compliant_increment(i: u32, dt: f32, residual: ptr<function, f32>) -> f32 {
     return k;
 }
 
-var<workgroup> partial: array<f32, WORKGROUP_SIZE>;
-
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(
     @builtin(global_invocation_id) gid: vec3<u32>,
@@ -53,16 +51,5 @@ fn main(
             kappa[i] = k;
         }
     }
-    // A runaway particle counts as 100% so the fixed-point sum stays in range.
-    partial[lane] = select(1.0, min(residual, 1.0), residual == residual);
-    workgroupBarrier();
-    for (var stride = WORKGROUP_SIZE / 2u; stride > 0u; stride = stride / 2u) {
-        if (lane < stride) {
-            partial[lane] += partial[lane + stride];
-        }
-        workgroupBarrier();
-    }
-    if (lane == 0u) {
-        atomicAdd(&log.residual_sum, u32(round(partial[0] * dfsph.residual_scale)));
-    }
+    add_residual(lane, residual);
 }

@@ -91,8 +91,6 @@ fn wall_stage(b: u32) -> f32 {
     return residual;
 }
 
-var<workgroup> partial: array<f32, WORKGROUP_SIZE>;
-
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(
     @builtin(global_invocation_id) gid: vec3<u32>,
@@ -108,15 +106,5 @@ fn main(
         return;
     }
     // Summed into the fluid's residual, so a solve ends only once the walls are met too.
-    partial[lane] = select(1.0, min(residual, 1.0), residual == residual);
-    workgroupBarrier();
-    for (var stride = WORKGROUP_SIZE / 2u; stride > 0u; stride = stride / 2u) {
-        if (lane < stride) {
-            partial[lane] += partial[lane + stride];
-        }
-        workgroupBarrier();
-    }
-    if (lane == 0u && partial[0] > 0.0) {
-        atomicAdd(&log.residual_sum, u32(round(partial[0] * dfsph.residual_scale)));
-    }
+    add_residual(lane, residual);
 }

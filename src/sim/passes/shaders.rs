@@ -266,7 +266,14 @@ pub fn dfsph_warm_start(spec: Specialisation) -> String {
 }
 
 pub fn dfsph_source(spec: Specialisation) -> String {
-    dfsph_with_rate(wgsl!("passes/dfsph_source.wgsl"), spec)
+    dfsph_with_rate(
+        &format!(
+            "{}\n{}",
+            wgsl!("lib/dfsph_residual.wgsl"),
+            wgsl!("passes/dfsph_source.wgsl")
+        ),
+        spec,
+    )
 }
 
 pub fn dfsph_correct(spec: Specialisation) -> String {
@@ -282,7 +289,14 @@ pub fn dfsph_correct(spec: Specialisation) -> String {
 }
 
 pub fn dfsph_walls(spec: Specialisation) -> String {
-    dfsph(wgsl!("passes/dfsph_walls.wgsl"), spec)
+    dfsph(
+        &format!(
+            "{}\n{}",
+            wgsl!("lib/dfsph_residual.wgsl"),
+            wgsl!("passes/dfsph_walls.wgsl")
+        ),
+        spec,
+    )
 }
 
 pub fn dfsph_check(spec: Specialisation) -> String {
