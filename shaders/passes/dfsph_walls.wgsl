@@ -9,9 +9,9 @@
 // WALL_STAGE 1 (after dfsph_source, each iteration): kappa_w from the predicted compression,
 //   D rho_w / Dt = sigma_w sum_f m v_f . gD_wf, as dfsph_source does for the fluid, relaxed
 //   by WALL_RELAXATION, and the wall's compression added to the solve's residual.
-// Each wall's second vec4 holds (kappa_w this iteration, the density solve's sum, the
-// divergence solve's sum, 0); the sums start from zero each step (a warm start from the last
-// step's, as the fluid's, took more iterations).
+// Each wall's second vec4 holds (kappa_w this iteration, the density solve's sum (the
+// compliant constraint reads it), 0, 0); the sum starts from zero each step (a warm start from
+// the last step's, as the fluid's, took more iterations).
 
 override WALL_STAGE: u32 = 0u;
 // Half: a fluid particle next to a wall removes its own compression with its own stiffness too,
@@ -71,7 +71,6 @@ fn wall_stage(b: u32) -> f32 {
     if (SOLVE == 0u) {
         let c = max(rate, 0.0);
         kappa = WALL_RELAXATION * c * alpha / dt;
-        solved.z += kappa;
         residual = c * dt / params.rest_density;
     } else if (dfsph.compliance > 0.0) {
         let sum = solved.y;

@@ -13,7 +13,7 @@ use crate::sim::dfsph::{Solve, StepRecord};
 
 /// A DFSPH wall particle with its own pressure (dfsph_walls.wgsl): its share sigma_w = rho0 /
 /// its rest fluid density (0: it never pushes), density, factor, this iteration's stiffness
-/// and each solve's summed stiffness.
+/// and the density solve's summed stiffness.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RefWall {
     pub sigma: f64,
@@ -21,7 +21,6 @@ pub struct RefWall {
     pub alpha: f64,
     pub kappa: f64,
     pub kappa_density: f64,
-    pub kappa_divergence: f64,
 }
 
 /// Twin of `WALL_RELAXATION` in dfsph_walls.wgsl.
@@ -242,7 +241,6 @@ impl ReferenceSolver {
                 Solve::Divergence => {
                     let c = rate.max(0.0);
                     w.kappa = WALL_RELAXATION * c * w.alpha / dt;
-                    w.kappa_divergence += w.kappa;
                     c * dt / rho0
                 }
                 Solve::Density if compliance > 0.0 => {

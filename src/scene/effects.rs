@@ -582,6 +582,20 @@ pub struct Effects {
 }
 
 impl Effects {
+    /// DFSPH against lattice samples that hold a pressure of their own (`[boundary] pressure =
+    /// "solved"`).
+    pub fn dfsph_solved_walls(&self) -> bool {
+        self.pressure.dfsph().is_some()
+            && matches!(
+                self.boundary,
+                BoundaryMethod::Particles(ParticleBoundary {
+                    sampling: BoundarySampling::Lattice,
+                    pressure: SamplePressure::Solved,
+                    ..
+                })
+            )
+    }
+
     /// Gravity's acceleration, zero when the scene has none.
     pub fn gravity_vector(&self) -> glam::Vec3 {
         self.gravity

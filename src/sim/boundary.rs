@@ -234,7 +234,7 @@ pub fn boundary_samples(scene: &Scene, grid: Grid) -> Option<BoundarySamples> {
         let psi: Vec<f64> = volumes.iter().map(|v| scale * mass * v).collect();
         let mut samples = sorted_samples(scene, grid, &positions, &psi, scale as f32);
         if matches!(scene.effects.boundary, BoundaryMethod::DummyParticles(_))
-            || crate::sim::params::Specialisation::for_effects(&scene.effects).dfsph_walls
+            || scene.effects.dfsph_solved_walls()
         {
             samples.rest_fluid_density = rest_fluid_density(scene, mass, &samples.samples);
         }

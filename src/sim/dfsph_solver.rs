@@ -24,7 +24,7 @@ pub struct DfsphSolver {
     warm_start: DfsphWarmStart,
     source: DfsphSource,
     correct: DfsphCorrect,
-    walls: Option<crate::sim::passes::dfsph_walls::DfsphWalls>,
+    walls: Option<crate::sim::passes::dfsph_walls::DfsphWallSource>,
     check: DfsphCheckPass,
     /// The indirect dispatch arguments the checks zero once a solve has converged.
     dispatch: wgpu::Buffer,
@@ -66,7 +66,7 @@ impl DfsphSolver {
             source: DfsphSource::new(device, data, spec).ok_or_else(|| missing("dfsph_source"))?,
             correct: DfsphCorrect::new(device, data, spec)
                 .ok_or_else(|| missing("dfsph_correct"))?,
-            walls: crate::sim::passes::dfsph_walls::DfsphWalls::new(device, data, spec),
+            walls: crate::sim::passes::dfsph_walls::DfsphWallSource::new(device, data, spec),
             check: DfsphCheckPass::new(device, data, spec).ok_or_else(|| missing("dfsph_check"))?,
             dispatch: buffers.dispatch.clone(),
             log: buffers.log.clone(),
@@ -193,7 +193,7 @@ impl DfsphSolver {
     /// The walls' stiffness for this iteration, when they hold their own pressure.
     fn record_walls(&self, encoder: &mut wgpu::CommandEncoder, solve: Solve) {
         if let Some(walls) = &self.walls {
-            in_pass(encoder, solve.name(), |p| walls.record_source_in(p, solve));
+            in_pass(encoder, solve.name(), |p| walls.record_in(p, solve));
         }
     }
 

@@ -181,8 +181,8 @@ impl BufferLayout {
                         )
                     },
                 ),
-                dfsph_walls: crate::sim::params::Specialisation::for_effects(effects)
-                    .dfsph_walls
+                dfsph_walls: effects
+                    .dfsph_solved_walls()
                     .then(|| buffer("dfsph walls", boundary_samples as u64 * 32)),
             }),
             probes: scene.probes.as_ref().map(|probes| {

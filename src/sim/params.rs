@@ -262,15 +262,7 @@ impl Specialisation {
             damping: effects.damping.is_some(),
             dfsph: effects.pressure.dfsph().is_some(),
             divergence_solve: effects.pressure.dfsph().is_some_and(|d| d.divergence_solve),
-            dfsph_walls: effects.pressure.dfsph().is_some()
-                && matches!(
-                    effects.boundary,
-                    BoundaryMethod::Particles(crate::scene::ParticleBoundary {
-                        sampling: crate::scene::BoundarySampling::Lattice,
-                        pressure: crate::scene::SamplePressure::Solved,
-                        ..
-                    })
-                ),
+            dfsph_walls: effects.dfsph_solved_walls(),
             gradient_correction: match effects.gradient_correction {
                 None => 0,
                 Some(crate::scene::GradientCorrection::Particle(_)) => 1,
@@ -426,7 +418,7 @@ pub const MIN_REST_FLUID_SHARE: f64 = 0.3;
 pub fn wall_margin(scene: &Scene) -> f32 {
     match scene.effects.boundary {
         BoundaryMethod::DummyParticles(_) => 0.0,
-        _ if Specialisation::for_effects(&scene.effects).dfsph_walls => 0.0,
+        _ if scene.effects.dfsph_solved_walls() => 0.0,
         _ => 0.5 * scene.spacing,
     }
 }

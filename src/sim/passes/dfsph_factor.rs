@@ -12,7 +12,7 @@ use crate::sim::passes::{
 
 pub struct DfsphFactor {
     pass: BoundKernel,
-    walls: Option<crate::sim::passes::dfsph_walls::DfsphWalls>,
+    walls: Option<crate::sim::passes::dfsph_walls::DfsphWallFactor>,
 }
 
 impl DfsphFactor {
@@ -35,14 +35,14 @@ impl DfsphFactor {
             &entries,
             &dfsph_constants(spec, Solve::Density),
         );
-        let walls = crate::sim::passes::dfsph_walls::DfsphWalls::new(device, data, spec);
+        let walls = crate::sim::passes::dfsph_walls::DfsphWallFactor::new(device, data, spec);
         Some(Self { pass, walls })
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
         self.pass.dispatch(encoder, particles);
         if let Some(walls) = &self.walls {
-            walls.record_factor(encoder);
+            walls.record(encoder);
         }
     }
 }

@@ -1,6 +1,6 @@
 //! DFSPH's walls with their own pressure: each wall particle's density and factor once a step
-//! (after dfsph_factor), and its stiffness in every iteration of both solves (after
-//! dfsph_source), which dfsph_correct then applies to the fluid.
+//! (`DfsphWallFactor`, recorded with dfsph_factor), and its stiffness in every iteration of both
+//! solves (`DfsphWallSource`, after dfsph_source), which dfsph_correct then applies to the fluid.
 
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
@@ -10,52 +10,76 @@ use crate::sim::passes::shaders;
 use crate::sim::passes::slots::Slot;
 use crate::sim::passes::{dfsph_constants, neighbour_bindings};
 
-pub struct DfsphWalls {
-    factor: BoundKernel,
-    source: [BoundKernel; 2],
+/// dfsph_walls.wgsl at one `WALL_STAGE` for one solve, and how many wall particles it covers;
+/// None unless the scene's DFSPH walls hold their own pressure.
+fn wall_kernel(
+    device: &wgpu::Device,
+    data: &SimData,
+    spec: Specialisation,
+    solve: Solve,
+    stage: u32,
+) -> Option<(BoundKernel, u32)> {
+    use Binding::*;
+    let dfsph = data.dfsph.as_ref()?;
+    let boundary = data.boundary.as_ref()?;
+    let walls = boundary.dfsph_walls.as_ref()?;
+    let mut entries = neighbour_bindings(data, StorageRead);
+    entries.push((Slot::DfsphLog, StorageReadWrite, &dfsph.log));
+    entries.push((Slot::DfsphWalls, StorageReadWrite, walls));
+    entries.push((Slot::DfsphSettings, Uniform, &dfsph.settings));
+    if let Some(a) = &data.adaptive {
+        entries.push((Slot::Clock, StorageRead, &a.clock));
+    }
+    let mut constants = dfsph_constants(spec, solve);
+    constants.push(("WALL_STAGE", stage as f64));
+    let kernel = BoundKernel::new(
+        device,
+        "dfsph_walls",
+        &shaders::dfsph_walls(spec),
+        &entries,
+        &constants,
+    );
+    Some((kernel, boundary.sample_count))
+}
+
+/// Each wall particle's density and factor, once a step.
+pub struct DfsphWallFactor {
+    pass: BoundKernel,
     wall_particles: u32,
 }
 
-impl DfsphWalls {
-    /// None unless the scene's DFSPH walls hold their own pressure.
+impl DfsphWallFactor {
     pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
-        use Binding::*;
-        let dfsph = data.dfsph.as_ref()?;
-        let boundary = data.boundary.as_ref()?;
-        let walls = boundary.dfsph_walls.as_ref()?;
-        let make = |solve: Solve, stage: u32| {
-            let mut entries = neighbour_bindings(data, StorageRead);
-            entries.push((Slot::DfsphLog, StorageReadWrite, &dfsph.log));
-            entries.push((Slot::DfsphWalls, StorageReadWrite, walls));
-            entries.push((Slot::DfsphSettings, Uniform, &dfsph.settings));
-            if let Some(a) = &data.adaptive {
-                entries.push((Slot::Clock, StorageRead, &a.clock));
-            }
-            let mut constants = dfsph_constants(spec, solve);
-            constants.push(("WALL_STAGE", stage as f64));
-            BoundKernel::new(
-                device,
-                "dfsph_walls",
-                &shaders::dfsph_walls(spec),
-                &entries,
-                &constants,
-            )
-        };
+        let (pass, wall_particles) = wall_kernel(device, data, spec, Solve::Density, 0)?;
         Some(Self {
-            factor: make(Solve::Density, 0),
-            source: [make(Solve::Divergence, 1), make(Solve::Density, 1)],
-            wall_particles: boundary.sample_count,
+            pass,
+            wall_particles,
         })
     }
 
-    /// Each wall particle's density and factor, once a step after dfsph_factor.
-    pub fn record_factor(&self, encoder: &mut wgpu::CommandEncoder) {
-        self.factor.dispatch(encoder, self.wall_particles);
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.pass.dispatch(encoder, self.wall_particles);
+    }
+}
+
+/// Each wall particle's stiffness for an iteration of either solve.
+pub struct DfsphWallSource {
+    passes: [BoundKernel; 2],
+    wall_particles: u32,
+}
+
+impl DfsphWallSource {
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
+        let (divergence, wall_particles) = wall_kernel(device, data, spec, Solve::Divergence, 1)?;
+        let (density, _) = wall_kernel(device, data, spec, Solve::Density, 1)?;
+        Some(Self {
+            passes: [divergence, density],
+            wall_particles,
+        })
     }
 
-    /// Each wall particle's stiffness for this iteration of `solve`, after dfsph_source.
-    pub fn record_source_in(&self, pass: &mut wgpu::ComputePass<'_>, solve: Solve) {
-        self.source[solve as usize].dispatch_in(
+    pub fn record_in(&self, pass: &mut wgpu::ComputePass<'_>, solve: Solve) {
+        self.passes[solve as usize].dispatch_in(
             pass,
             crate::gpu::dispatch_size(self.wall_particles, crate::gpu::WORKGROUP_SIZE),
         );
