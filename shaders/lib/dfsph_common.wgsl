@@ -84,6 +84,13 @@ fn admissible_velocity(x: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
     return select(v, vec3<f32>(0.0), blocked);
 }
 
+// A factor's denominator below this is treated as no neighbours: relative to one neighbour's
+// largest term, so the cut does not depend on units (dfsph_factor, dfsph_walls).
+fn factor_cut() -> f32 {
+    let one = params.mass * params.gradient_kernel_coef * params.h2 * 6.0 * params.density_kernel_coef * params.h2 * params.h2 * params.h;
+    return 1e-6 * one;
+}
+
 // -grad_i W_poly6(x_i - x_j), r = x_i - x_j inside the support.
 fn grad_density(r: vec3<f32>, r2: f32) -> vec3<f32> {
     return density_kernel_slope(r2) * r;

@@ -38,7 +38,5 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     static_cache[2u * i] = vec4<f32>(walls.force, 0.0);
     static_cache[2u * i + 1u] = vec4<f32>(walls.density, 0.0);
     let denominator = dot(grad_f + corrected_own(i, walls.force), grad_d + walls.density) + pairs;
-    // Relative to one neighbour's largest term, so the cut does not depend on units.
-    let one = m * params.gradient_kernel_coef * params.h2 * 6.0 * params.density_kernel_coef * params.h2 * params.h2 * params.h;
-    factor[i] = select(0.0, pi.density / denominator, denominator > 1e-6 * one);
+    factor[i] = select(0.0, pi.density / denominator, denominator > factor_cut());
 }

@@ -54,8 +54,7 @@ fn wall_stage(b: u32) -> f32 {
     if (WALL_STAGE == 0u) {
         let density = sigma * m * weight;
         let denominator = sigma * sample.w * m * pairs;
-        let one = m * params.gradient_kernel_coef * params.h2 * 6.0 * params.density_kernel_coef * params.h2 * params.h2 * params.h;
-        let alpha = select(0.0, density / denominator, denominator > 1e-6 * one);
+        let alpha = select(0.0, density / denominator, denominator > factor_cut());
         walls[2u * b] = vec4<f32>(sigma, max(density, 1e-6 * params.rest_density), alpha, 0.0);
         walls[2u * b + 1u] = vec4<f32>(0.0);
         return 0.0;

@@ -23,6 +23,16 @@ pub struct RefWall {
     pub kappa_density: f64,
 }
 
+/// One thread's residual as the GPU's sum counts it (dfsph_residual.wgsl): a runaway one as
+/// 100%, none above it.
+fn counted_residual(residual: f64) -> f64 {
+    if residual.is_nan() {
+        1.0
+    } else {
+        residual.min(1.0)
+    }
+}
+
 /// Twin of `WALL_RELAXATION` in dfsph_walls.wgsl.
 const WALL_RELAXATION: f64 = 0.5;
 
@@ -118,17 +128,22 @@ impl ReferenceSolver {
             .collect()
     }
 
-    /// Twin of dfsph_factor.wgsl.
-    pub fn dfsph_factor(&mut self) {
-        let m = self.params.mass as f64;
+    /// Twin of `factor_cut` in dfsph_common.wgsl: a factor's denominator below this is treated
+    /// as no neighbours.
+    fn factor_cut(&self) -> f64 {
         let h = self.h();
-        let one = m
+        1e-6 * self.params.mass as f64
             * self.params.gradient_kernel_coef as f64
             * h
             * h
             * 6.0
             * self.params.density_kernel_coef as f64
-            * h.powi(5);
+            * h.powi(5)
+    }
+
+    /// Twin of dfsph_factor.wgsl.
+    pub fn dfsph_factor(&mut self) {
+        let m = self.params.mass as f64;
         self.factor = (0..self.sorted.len())
             .map(|i| {
                 let pi = &self.sorted[i];
@@ -145,7 +160,7 @@ impl ReferenceSolver {
                 let denominator = (gf_sum + self.corrected_own(i, walls.force))
                     .dot(gd_sum + walls.density)
                     + pairs;
-                if denominator > 1e-6 * one {
+                if denominator > self.factor_cut() {
                     pi.density / denominator
                 } else {
                     0.0
@@ -164,14 +179,6 @@ impl ReferenceSolver {
         }
         let m = self.params.mass as f64;
         let rho0 = self.params.rest_density as f64;
-        let h = self.h();
-        let one = m
-            * self.params.gradient_kernel_coef as f64
-            * h
-            * h
-            * 6.0
-            * self.params.density_kernel_coef as f64
-            * h.powi(5);
         self.dfsph_walls = (0..self.boundary.len())
             .map(|b| {
                 let (xb, psi) = self.boundary[b];
@@ -191,7 +198,7 @@ impl ReferenceSolver {
                 RefWall {
                     sigma,
                     density: density.max(1e-6 * rho0),
-                    alpha: if denominator > 1e-6 * one {
+                    alpha: if denominator > self.factor_cut() {
                         density / denominator
                     } else {
                         0.0
@@ -263,11 +270,7 @@ impl ReferenceSolver {
                     c / rho0
                 }
             };
-            residual_sum += if residual.is_nan() {
-                1.0
-            } else {
-                residual.min(1.0)
-            };
+            residual_sum += counted_residual(residual);
         }
         residual_sum
     }
@@ -342,11 +345,7 @@ impl ReferenceSolver {
                 }
             };
             kappa.push(k);
-            residual_sum += if residual.is_nan() {
-                1.0
-            } else {
-                residual.min(1.0)
-            };
+            residual_sum += counted_residual(residual);
         }
         self.kappa = kappa;
         residual_sum += self.dfsph_walls_source(solve);
