@@ -514,15 +514,6 @@ pub enum SamplePressure {
     Solved,
 }
 
-impl SamplePressure {
-    pub fn name(self) -> &'static str {
-        match self {
-            SamplePressure::Mirrored => "mirrored",
-            SamplePressure::Solved => "solved",
-        }
-    }
-}
-
 /// How `[boundary] method = "particles"` places its samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "snake_case")]
