@@ -88,6 +88,7 @@ fn stages_match(
     compliant: Option<f32>,
     correction: Option<&str>,
     solved_walls: bool,
+    papers_kernels: bool,
 ) {
     let ctx = gpu();
     let seed = Rng::seed_from_env();
@@ -103,6 +104,9 @@ fn stages_match(
         d.speed_of_sound = compliant;
     }
     scene.effects.gradient_correction = correction.map(gradient_correction);
+    if papers_kernels {
+        scene.kernel = wgsph::scene::SmoothingKernel::Muller;
+    }
     if let BoundaryMethod::Particles(b) = &mut scene.effects.boundary {
         b.pressure = if solved_walls {
             wgsph::scene::SamplePressure::Solved
@@ -122,6 +126,9 @@ fn stages_match(
     };
     if solved_walls {
         label.push_str(", walls with their own pressure");
+    }
+    if papers_kernels {
+        label.push_str(", the paper's kernels");
     }
 
     sim.run_recorded(&ctx, |e| {
@@ -233,37 +240,44 @@ fn stages_match(
 
 #[test]
 fn dfsph_stages_match_the_reference_with_boundary_particles() {
-    stages_match(false, None, None, false);
+    stages_match(false, None, None, false, false);
 }
 
 #[test]
 fn dfsph_stages_match_the_reference_with_the_impulse_boundary() {
-    stages_match(true, None, None, false);
+    stages_match(true, None, None, false, false);
 }
 
 #[test]
 fn dfsph_stages_match_the_reference_with_a_compliant_density_solve() {
-    stages_match(false, Some(24.0), None, false);
+    stages_match(false, Some(24.0), None, false, false);
 }
 
 /// `[gradient_correction]`: the factor and both solves with the corrected pressure gradient,
 /// each method.
 #[test]
 fn dfsph_stages_match_the_reference_with_particle_gradient_correction() {
-    stages_match(false, Some(24.0), Some("particle"), false);
+    stages_match(false, Some(24.0), Some("particle"), false, false);
 }
 
 #[test]
 fn dfsph_stages_match_the_reference_with_symmetric_gradient_correction() {
-    stages_match(false, Some(24.0), Some("symmetric"), false);
+    stages_match(false, Some(24.0), Some("symmetric"), false, false);
 }
 
 /// Walls whose lattice samples hold their own pressure (`pressure = "solved"`): their density,
 /// factor and stiffness in both solves, incompressible and compliant.
 #[test]
 fn dfsph_stages_match_the_reference_with_walls_of_their_own_pressure() {
-    stages_match(false, None, None, true);
-    stages_match(false, Some(24.0), Some("particle"), true);
+    stages_match(false, None, None, true, false);
+    stages_match(false, Some(24.0), Some("particle"), true, false);
+}
+
+/// The paper's kernels (poly6 density, spiky force gradient) instead of the scenes' Wendland.
+#[test]
+fn dfsph_stages_match_the_reference_with_the_papers_kernels() {
+    stages_match(false, None, None, false, true);
+    stages_match(false, Some(24.0), Some("particle"), true, true);
 }
 
 #[test]
@@ -276,6 +290,8 @@ fn the_density_solve_removes_the_predicted_compression() {
     if let PressureModel::Dfsph(d) = &mut scene.effects.pressure {
         d.min_iterations = 2;
         d.max_iterations = 200;
+        // Below the compression gravity's first step leaves.
+        d.density_tolerance = 1e-4;
     }
     // On the mirrored samples, whose guard half a spacing in holds the bottom row, gravity's
     // first step squeezes the fluid above it.
@@ -652,9 +668,11 @@ fn the_run_log_and_run_json_carry_each_steps_iterations() {
 
 /// The DFSPH tank (walls sampled on the fluid lattice) stays bounded through its settling phase
 /// and beyond: compression held, no gap or pile-up at the walls, no jets, the pressure carrying
-/// the weight. Weaker bounds than the Tait tank's (tests/hydrostatic.rs): under-dense particles
-/// and a noisy pressure slope remain (docs/validation.md, "DFSPH"); this shows it does not blow
-/// up, as it did with the surface-sampled walls (non-finite after 0.2 s, speeds up to 0.6 m/s).
+/// the weight; and once the settling damping ends it stands at rest with an even interior, as
+/// the Tait tank must (tests/hydrostatic.rs). Its slope bound is wider: the incompressible
+/// solve's pressure is noisy frame by frame (docs/validation.md, "DFSPH"). With the paper's
+/// kernels it kept moving (rms speed past the rest bound, interior density 2% off); with the
+/// surface-sampled walls it blew up (non-finite after 0.2 s, speeds up to 0.6 m/s).
 #[test]
 fn the_dfsph_tank_stays_bounded() {
     use wgsph::validation::HydrostaticState;
@@ -664,6 +682,8 @@ fn the_dfsph_tank_stays_bounded() {
         scene.effects.boundary,
         BoundaryMethod::Particles(p) if p.sampling == wgsph::scene::BoundarySampling::Lattice
     ));
+    let depth = scene.fluids[0].region.size().y as f64;
+    let wave_speed = (2.0 * scene.effects.gravity_vector().length() as f64 * depth).sqrt();
     let mut sim = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
     sim.prime(&ctx);
     let mut slopes = Vec::new();
@@ -687,6 +707,18 @@ fn the_dfsph_tank_stays_bounded() {
                 state.max_speed
             );
             slopes.push(state.slope_ratio);
+        }
+        let settled = scene.effects.damping.map_or(0.0, |d| d.until as f64);
+        if t > settled + 1e-9 {
+            assert!(
+                state.interior_density_deviation < 0.01,
+                "t = {t}: interior density off by more than 1%: {state}"
+            );
+            let rms_speed = (2.0 * state.kinetic_energy).sqrt();
+            assert!(
+                rms_speed < 0.01 * wave_speed,
+                "t = {t}: not at rest, rms speed {rms_speed:.4} m/s: {state}"
+            );
         }
     }
     let slope = slopes.iter().sum::<f64>() / slopes.len() as f64;

@@ -1,9 +1,11 @@
 // DFSPH (Bender & Koschier 2015), shared by its passes (dfsph_factor, dfsph_warm_start,
-// dfsph_source, dfsph_correct, dfsph_check, dfsph_predict). Density is measured with W_poly6 and
-// pressure pushes along the spiky gradient, as in the WCSPH passes, so two gradients appear side
-// by side, both pointing from j to i:
-//   gD_ij = -grad_i W_poly6: the exact rate of change of the density we measure;
-//   gF_ij = -grad_i W_spiky: the direction the pressure pushes (it does not cluster particles).
+// dfsph_source, dfsph_correct, dfsph_check, dfsph_predict). Two gradients appear side by side,
+// both pointing from j to i:
+//   gD_ij = -grad_i W of the density kernel: the exact rate of change of the density we measure;
+//   gF_ij = -grad_i W of the force kernel: the direction the pressure pushes.
+// With the paper's kernels (KERNEL 0) they differ (poly6 and spiky), so the pressure is not the
+// gradient of the compression it removes and feeds noise into a fluid at rest; with Wendland
+// (KERNEL 1) they are one gradient (up to `[particles] gradient = "lattice"`'s scale).
 // The Jacobi factor alpha_i = rho_i / (GF_i . GD_i + sum_j m^2 gF_ij . gD_ij) follows from them.
 // A velocity correction with kappa is dv_i = dt sum_j m (kappa_i / rho_i + kappa_j / rho_j) gF_ij
 // (+ dt kappa_i / rho_i sum_b psi_b gF_ib for the boundary), so p_i = rho_i kappa_i.
@@ -87,16 +89,22 @@ fn admissible_velocity(x: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
 // A factor's denominator below this is treated as no neighbours: relative to one neighbour's
 // largest term, so the cut does not depend on units (dfsph_factor, dfsph_walls).
 fn factor_cut() -> f32 {
+    if (KERNEL == 1u) {
+        // Wendland's force gradient and density slope times r both peak at r = h / 4, where
+        // r (1 - r / h)^3 = 27 h / 256.
+        let peak = 27.0 * params.h / 256.0;
+        return 1e-6 * params.mass * params.gradient_kernel_coef * peak * 20.0 * params.density_kernel_coef / params.h2 * peak;
+    }
     let one = params.mass * params.gradient_kernel_coef * params.h2 * 6.0 * params.density_kernel_coef * params.h2 * params.h2 * params.h;
     return 1e-6 * one;
 }
 
-// -grad_i W_poly6(x_i - x_j), r = x_i - x_j inside the support.
+// -grad_i W(x_i - x_j) of the density kernel, r = x_i - x_j inside the support.
 fn grad_density(r: vec3<f32>, r2: f32) -> vec3<f32> {
     return density_kernel_slope(r2) * r;
 }
 
-// -grad_i W_spiky; coincident particles get their pair's fixed direction (common.wgsl).
+// -grad_i W of the force kernel; coincident particles get their pair's fixed direction (common.wgsl).
 fn grad_force(r: vec3<f32>, dist: f32, id_i: u32, id_j: u32) -> vec3<f32> {
     var dir: vec3<f32>;
     if (dist > 1e-6 * params.h) {

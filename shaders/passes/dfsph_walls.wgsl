@@ -1,16 +1,22 @@
 // DFSPH's walls with their own pressure: every lattice boundary sample w is a wall particle
-// whose density, measured from the fluid alone against its rest share,
-//   rho_w = sigma_w sum_f m W_wf, sigma_w = rho0 / (its rest lattice's sum),
-// is held to rho0 as a fluid particle's is. Its stiffness kappa_w pushes the fluid off,
-// dv_f = dt psi_w kappa_w / rho_w gF_fw (dfsph_walls_push in dfsph_correct), so a wall pair
-// counts both sides' pressure as a fluid pair does. Walls do not move, so their factor is
-//   alpha_w = rho_w / (sigma_w psi_w m sum_f gF_wf . gD_wf).
-// WALL_STAGE 0 (after dfsph_factor, once a step): rho_w, alpha_w, and the sums reset;
+// whose density is measured as a fluid particle's would be in its place, its own and its wall
+// neighbours' share being the constant that makes up rho0 at rest:
+//   rho_w = rho0 + sum_f m W_wf - R_w, R_w = the fluid share a resting lattice filling the
+//   domain gives it (the buffer holds sigma_w = rho0 / R_w; 0: it never pushes),
+// held to rho0 as a fluid particle's is. Its compression is the fluid's, not scaled up by a
+// small share: a sample deep in the wall is no stiffer than one at the face. Its stiffness
+// kappa_w pushes the fluid off, dv_f = dt psi_w kappa_w / rho_w gF_fw (dfsph_walls_push in
+// dfsph_correct), so a wall pair counts both sides' pressure as a fluid pair does. Walls do
+// not move, so their factor is
+//   alpha_w = rho_w / (psi_w m sum_f gF_wf . gD_wf).
+// WALL_STAGE 0 (after dfsph_factor, once a step): rho_w and alpha_w;
+// WALL_STAGE 2 (at each solve's start, before its warm start is applied): kappa_w and the sum
+//   restart from zero, so the other solve's last kappa_w does not push again;
 // WALL_STAGE 1 (after dfsph_source, each iteration): kappa_w from the predicted compression,
-//   D rho_w / Dt = sigma_w sum_f m v_f . gD_wf, as dfsph_source does for the fluid, relaxed
-//   by WALL_RELAXATION, and the wall's compression added to the solve's residual.
+//   D rho_w / Dt = sum_f m v_f . gD_wf, as dfsph_source does for the fluid, relaxed by
+//   WALL_RELAXATION, and the wall's compression added to the solve's residual.
 // Each wall's second vec4 holds (kappa_w this iteration, the density solve's sum (the
-// compliant constraint reads it), 0, 0); the sum starts from zero each step (a warm start from
+// compliant constraint reads it), 0, 0); both start from zero in each solve (a warm start from
 // the last step's, as the fluid's, took more iterations).
 
 override WALL_STAGE: u32 = 0u;
@@ -52,14 +58,13 @@ fn wall_stage(b: u32) -> f32 {
         }
     }
     if (WALL_STAGE == 0u) {
-        let density = sigma * m * weight;
-        let denominator = sigma * sample.w * m * pairs;
+        let density = params.rest_density + (sigma * m * weight - params.rest_density) / sigma;
+        let denominator = sample.w * m * pairs;
         let alpha = select(0.0, density / denominator, denominator > factor_cut());
         walls[2u * b] = vec4<f32>(sigma, max(density, 1e-6 * params.rest_density), alpha, 0.0);
-        walls[2u * b + 1u] = vec4<f32>(0.0);
         return 0.0;
     }
-    rate *= sigma * m;
+    rate *= m;
     let state = walls[2u * b];
     let density = state.y;
     let alpha = state.z;
@@ -96,6 +101,12 @@ fn main(
     @builtin(local_invocation_index) lane: u32,
 ) {
     let b = linear_index(gid, nwg);
+    if (WALL_STAGE == 2u) {
+        if (b < boundary_sample_count()) {
+            walls[2u * b + 1u] = vec4<f32>(0.0);
+        }
+        return;
+    }
     var residual = 0.0;
     if (b < boundary_sample_count() && (WALL_STAGE == 0u || log.done == 0u)) {
         residual = wall_stage(b);

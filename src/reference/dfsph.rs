@@ -9,11 +9,12 @@
 use glam::DVec3;
 
 use super::{coincident_direction, ReferenceSolver};
+use crate::scene::SmoothingKernel;
 use crate::sim::dfsph::{Solve, StepRecord};
 
-/// A DFSPH wall particle with its own pressure (dfsph_walls.wgsl): its share sigma_w = rho0 /
-/// its rest fluid density (0: it never pushes), density, factor, this iteration's stiffness
-/// and the density solve's summed stiffness.
+/// A DFSPH wall particle with its own pressure (dfsph_walls.wgsl): sigma_w = rho0 / its rest
+/// fluid density (0: it never pushes), density, factor, this iteration's stiffness and the
+/// density solve's summed stiffness.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RefWall {
     pub sigma: f64,
@@ -132,6 +133,17 @@ impl ReferenceSolver {
     /// as no neighbours.
     fn factor_cut(&self) -> f64 {
         let h = self.h();
+        if self.spec.kernel == SmoothingKernel::Wendland {
+            let peak = 27.0 * h / 256.0;
+            return 1e-6
+                * self.params.mass as f64
+                * self.params.gradient_kernel_coef as f64
+                * peak
+                * 20.0
+                * self.params.density_kernel_coef as f64
+                / (h * h)
+                * peak;
+        }
         1e-6 * self.params.mass as f64
             * self.params.gradient_kernel_coef as f64
             * h
@@ -193,8 +205,8 @@ impl ReferenceSolver {
                     weight += self.kernel_w(r2);
                     pairs += (self.kernel_gradient(dist) * r / dist).dot(self.grad_density(r, r2));
                 }
-                let density = sigma * m * weight;
-                let denominator = sigma * psi * m * pairs;
+                let density = rho0 + (sigma * m * weight - rho0) / sigma;
+                let denominator = psi * m * pairs;
                 RefWall {
                     sigma,
                     density: density.max(1e-6 * rho0),
@@ -236,13 +248,11 @@ impl ReferenceSolver {
             if wall.sigma <= 0.0 {
                 continue;
             }
-            let rate = wall.sigma
-                * m
-                * self
-                    .wall_pairs(self.boundary[b].0)
-                    .into_iter()
-                    .map(|(j, r, r2)| self.sorted[j].velocity.dot(self.grad_density(r, r2)))
-                    .sum::<f64>();
+            let rate = m * self
+                .wall_pairs(self.boundary[b].0)
+                .into_iter()
+                .map(|(j, r, r2)| self.sorted[j].velocity.dot(self.grad_density(r, r2)))
+                .sum::<f64>();
             let w = &mut self.dfsph_walls[b];
             let residual = match solve {
                 Solve::Divergence => {
@@ -297,7 +307,7 @@ impl ReferenceSolver {
         self.params.dt as f64
     }
 
-    /// Twin of dfsph_warm_start.wgsl.
+    /// Twin of dfsph_warm_start.wgsl, with the walls' restart (dfsph_walls.wgsl, WALL_STAGE 2).
     pub fn dfsph_warm_start(&mut self, solve: Solve) {
         let warm = self.dfsph.expect("dfsph settings").warm_start as f64;
         self.kappa = self
@@ -311,6 +321,10 @@ impl ReferenceSolver {
                 warm * sum
             })
             .collect();
+        for wall in &mut self.dfsph_walls {
+            wall.kappa = 0.0;
+            wall.kappa_density = 0.0;
+        }
     }
 
     /// As dfsph_rate.wgsl: the divergence solve's D rho_i / Dt, the constant-density solve's

@@ -427,12 +427,6 @@ impl Validator<'_> {
                 ),
             ));
         }
-        if effects.pressure.dfsph().is_some() && raw.kernel != SmoothingKernel::Muller {
-            return Err(self.invalid(
-                "particles.kernel",
-                "must be \"muller\" with [pressure] method = \"dfsph\" (its solves are written for the poly6 density and spiky force gradients)",
-            ));
-        }
         Ok(())
     }
 

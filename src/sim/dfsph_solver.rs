@@ -156,6 +156,9 @@ impl DfsphSolver {
         in_pass(encoder, label, |p| {
             self.warm_start.record_in(p, solve, args)
         });
+        if let Some(walls) = &self.walls {
+            in_pass(encoder, label, |p| walls.record_restart_in(p));
+        }
         if self.settings.warm_start > 0.0 {
             in_pass(encoder, label, |p| self.correct.record_in(p, solve, args));
         }

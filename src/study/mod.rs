@@ -19,8 +19,8 @@ use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
 use crate::scene::{
     AdaptiveTimeStep, BoundaryMethod, BoundarySampling, DfsphParams, DummyBoundary,
-    EquationOfStateParams, ImpulseBoundary, ParticleBoundary, PressureForce, PressureModel, Scene,
-    Viscosity, WallPressure,
+    EquationOfStateParams, ImpulseBoundary, ParticleBoundary, PressureForce, PressureModel,
+    SamplePressure, Scene, Viscosity, WallPressure,
 };
 use measures::Measure;
 
@@ -296,20 +296,24 @@ fn apply_dfsph(scene: &mut Scene, tolerance: f32, dt: f32) {
         density_tolerance: tolerance,
         ..Default::default()
     });
+    // DFSPH solves against lattice samples holding a pressure of their own, as the shipped DFSPH
+    // scenes do, with the base scene's kernel and its own gradient (the lattice normalisation
+    // scales the force gradient away from the density's).
     match &mut scene.effects.boundary {
-        BoundaryMethod::Particles(p) => p.sampling = BoundarySampling::Lattice,
-        // DFSPH solves against lattice samples, with the paper's kernels.
+        BoundaryMethod::Particles(p) => {
+            p.sampling = BoundarySampling::Lattice;
+            p.pressure = SamplePressure::Solved;
+        }
         BoundaryMethod::DummyParticles(_) => {
             scene.effects.boundary = BoundaryMethod::Particles(ParticleBoundary {
                 friction: 0.0,
                 volume_scale: None,
                 sampling: BoundarySampling::Lattice,
-                pressure: Default::default(),
+                pressure: SamplePressure::Solved,
             })
         }
         BoundaryMethod::Impulse(_) => {}
     }
-    scene.kernel = crate::scene::SmoothingKernel::Muller;
     scene.gradient = crate::scene::GradientNormalisation::Kernel;
     scene.dt = dt;
 }

@@ -1,6 +1,7 @@
 //! DFSPH's walls with their own pressure: each wall particle's density and factor once a step
 //! (`DfsphWallFactor`, recorded with dfsph_factor), and its stiffness in every iteration of both
-//! solves (`DfsphWallSource`, after dfsph_source), which dfsph_correct then applies to the fluid.
+//! solves (`DfsphWallSource`, after dfsph_source, restarted at each solve's start), which
+//! dfsph_correct then applies to the fluid.
 
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
@@ -62,9 +63,10 @@ impl DfsphWallFactor {
     }
 }
 
-/// Each wall particle's stiffness for an iteration of either solve.
+/// Each wall particle's stiffness for an iteration of either solve, and its restart.
 pub struct DfsphWallSource {
     passes: [BoundKernel; 2],
+    restart: BoundKernel,
     wall_particles: u32,
 }
 
@@ -72,10 +74,21 @@ impl DfsphWallSource {
     pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
         let (divergence, wall_particles) = wall_kernel(device, data, spec, Solve::Divergence, 1)?;
         let (density, _) = wall_kernel(device, data, spec, Solve::Density, 1)?;
+        let (restart, _) = wall_kernel(device, data, spec, Solve::Density, 2)?;
         Some(Self {
             passes: [divergence, density],
+            restart,
             wall_particles,
         })
+    }
+
+    /// The walls' stiffness and sum back to zero before a solve's warm start is applied: both
+    /// solves share them, and the other solve's last stiffness must not push again.
+    pub fn record_restart_in(&self, pass: &mut wgpu::ComputePass<'_>) {
+        self.restart.dispatch_in(
+            pass,
+            crate::gpu::dispatch_size(self.wall_particles, crate::gpu::WORKGROUP_SIZE),
+        );
     }
 
     pub fn record_in(&self, pass: &mut wgpu::ComputePass<'_>, solve: Solve) {
