@@ -344,7 +344,8 @@ fn every_rust_mirror_matches_its_wgsl_struct_field_by_field() {
         "DfsphSettings",
         rust_layout!(DfsphSettings;
             density_tolerance, divergence_tolerance, min_iterations, max_iterations,
-            residual_scale, warm_start, dispatch_x, dispatch_y, compliance, relaxation),
+            residual_scale, warm_start, dispatch_x, dispatch_y, compliance, relaxation,
+            wall_dispatch_x, wall_dispatch_y),
     );
     assert_mirror(
         &common,

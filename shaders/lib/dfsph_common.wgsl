@@ -31,8 +31,9 @@ struct DfsphSettings {
     compliance: f32,
     // The compliant iteration's relaxation (src/sim/dfsph.rs `COMPLIANT_RELAXATION`).
     relaxation: f32,
-    _pad0: u32,
-    _pad1: u32,
+    // The workgroups of the walls' own pass (dfsph_walls), while a solve runs.
+    wall_dispatch_x: u32,
+    wall_dispatch_y: u32,
 }
 
 // src/sim/dfsph.rs `StepRecord`: what each solve of one step took.

@@ -11,7 +11,8 @@
 override STAGE: u32 = 0u;
 
 @group(0) @binding(SLOT_DFSPH_LOG) var<storage, read_write> log: DfsphLog;
-@group(0) @binding(SLOT_DFSPH_DISPATCH) var<storage, read_write> dispatch: array<u32, 3>;
+// The fluid passes' workgroups, then (at 16 bytes) the walls' own pass's.
+@group(0) @binding(SLOT_DFSPH_DISPATCH) var<storage, read_write> dispatch: array<u32, 7>;
 
 fn stand_still() -> bool {
     if (SOLVE == 0u) {
@@ -25,6 +26,9 @@ fn set_dispatch(on: bool) {
     dispatch[0] = select(0u, dfsph.dispatch_x, on);
     dispatch[1] = select(0u, dfsph.dispatch_y, on);
     dispatch[2] = select(0u, 1u, on);
+    dispatch[4] = select(0u, dfsph.wall_dispatch_x, on);
+    dispatch[5] = select(0u, dfsph.wall_dispatch_y, on);
+    dispatch[6] = select(0u, 1u, on);
 }
 
 @compute @workgroup_size(1)

@@ -15,9 +15,10 @@
 // WALL_STAGE 1 (after dfsph_source, each iteration): kappa_w from the predicted compression,
 //   D rho_w / Dt = sum_f m v_f . gD_wf, as dfsph_source does for the fluid, relaxed by
 //   WALL_RELAXATION, and the wall's compression added to the solve's residual.
-// Each wall's second vec4 holds (kappa_w this iteration, the density solve's sum (the
-// compliant constraint reads it), 0, 0); both start from zero in each solve (a warm start from
-// the last step's, as the fluid's, took more iterations).
+// Each wall's first vec4 holds (sigma_w, rho_w, alpha_w, its fluid neighbours at the step's
+// start); its second (kappa_w this iteration, the density solve's sum (the compliant
+// constraint reads it), 0, 0), both restarting from zero in each solve (a warm start from the
+// last step's, as the fluid's, took more iterations).
 
 override WALL_STAGE: u32 = 0u;
 // Half: a fluid particle next to a wall removes its own compression with its own stiffness too,
@@ -36,7 +37,13 @@ fn wall_stage(b: u32) -> f32 {
     if (sigma <= 0.0) {
         return 0.0;
     }
+    // A wall with no fluid within h at the step's start has none in any iteration (the solves
+    // move no particle): its stiffness stays zero and it adds nothing to the residual.
+    if (WALL_STAGE == 1u && walls[2u * b].w == 0.0) {
+        return 0.0;
+    }
     let m = params.mass;
+    var near = 0.0;
     var weight = 0.0;
     var pairs = 0.0;
     var rate = 0.0;
@@ -51,6 +58,7 @@ fn wall_stage(b: u32) -> f32 {
         let gd = grad_density(r, r2);
         if (WALL_STAGE == 0u) {
             let dist = sqrt(r2);
+            near += 1.0;
             weight += kernel_w(r2);
             pairs += dot(kernel_gradient(dist) * (r / dist), gd);
         } else {
@@ -61,7 +69,7 @@ fn wall_stage(b: u32) -> f32 {
         let density = params.rest_density + (sigma * m * weight - params.rest_density) / sigma;
         let denominator = sample.w * m * pairs;
         let alpha = select(0.0, density / denominator, denominator > factor_cut());
-        walls[2u * b] = vec4<f32>(sigma, max(density, 1e-6 * params.rest_density), alpha, 0.0);
+        walls[2u * b] = vec4<f32>(sigma, max(density, 1e-6 * params.rest_density), alpha, near);
         return 0.0;
     }
     rate *= m;

@@ -158,9 +158,19 @@ impl BoundKernel {
     /// One dispatch inside an open compute pass whose workgroup counts a GPU pass wrote into
     /// `args` (three u32 at offset 0).
     pub fn dispatch_indirect_in(&self, pass: &mut wgpu::ComputePass<'_>, args: &wgpu::Buffer) {
+        self.dispatch_indirect_at_in(pass, args, 0);
+    }
+
+    /// As `dispatch_indirect_in`, the three u32 at `offset` bytes into `args`.
+    pub fn dispatch_indirect_at_in(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        args: &wgpu::Buffer,
+        offset: u64,
+    ) {
         pass.set_pipeline(&self.kernel.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.dispatch_workgroups_indirect(args, 0);
+        pass.dispatch_workgroups_indirect(args, offset);
     }
 }
 

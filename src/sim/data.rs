@@ -80,9 +80,9 @@ pub struct BoundaryBuffers {
     pub cell_count: wgpu::Buffer,
     /// Dummy-particle walls: each sample's extrapolated `WallState`.
     pub wall_state: Option<wgpu::Buffer>,
-    /// DFSPH walls with their own pressure: each sample's (sigma_w, rho_w, alpha_w, 0) and
-    /// (kappa_w, the density solve's summed kappa_w, 0, 0), sigma_w = rho0 / its rest fluid
-    /// share (0: it never pushes), as dfsph_walls.wgsl reads them.
+    /// DFSPH walls with their own pressure: each sample's (sigma_w, rho_w, alpha_w, its fluid
+    /// neighbours) and (kappa_w, the density solve's summed kappa_w, 0, 0), sigma_w = rho0 / its
+    /// rest fluid share (0: it never pushes), as dfsph_walls.wgsl reads them.
     pub dfsph_walls: Option<wgpu::Buffer>,
 }
 

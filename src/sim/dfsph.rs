@@ -93,7 +93,9 @@ pub struct DfsphSettings {
     pub compliance: f32,
     /// `COMPLIANT_RELAXATION` when compliant.
     pub relaxation: f32,
-    pub _pad: [u32; 2],
+    /// The workgroups of the walls' own pass (`dfsph_walls`), while a solve runs.
+    pub wall_dispatch_x: u32,
+    pub wall_dispatch_y: u32,
 }
 
 /// The relaxation of the compliant (two-sided) constant-density iteration, as IISPH's
@@ -102,8 +104,10 @@ pub struct DfsphSettings {
 pub const COMPLIANT_RELAXATION: f32 = 0.5;
 
 impl DfsphSettings {
-    pub fn new(p: &DfsphParams, particles: u32) -> Self {
+    /// For `particles` fluid particles and `wall_particles` walls holding their own pressure.
+    pub fn new(p: &DfsphParams, particles: u32, wall_particles: u32) -> Self {
         let (dispatch_x, dispatch_y) = dispatch_size(particles, WORKGROUP_SIZE);
+        let (wall_dispatch_x, wall_dispatch_y) = dispatch_size(wall_particles, WORKGROUP_SIZE);
         Self {
             density_tolerance: p.density_tolerance,
             divergence_tolerance: p.divergence_tolerance,
@@ -119,7 +123,8 @@ impl DfsphSettings {
             dispatch_y,
             compliance: p.speed_of_sound.map_or(0.0, |c| 1.0 / (c * c)),
             relaxation: COMPLIANT_RELAXATION,
-            _pad: [0; 2],
+            wall_dispatch_x,
+            wall_dispatch_y,
         }
     }
 }

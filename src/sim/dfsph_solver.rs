@@ -196,7 +196,9 @@ impl DfsphSolver {
     /// The walls' stiffness for this iteration, when they hold their own pressure.
     fn record_walls(&self, encoder: &mut wgpu::CommandEncoder, solve: Solve) {
         if let Some(walls) = &self.walls {
-            in_pass(encoder, solve.name(), |p| walls.record_in(p, solve));
+            in_pass(encoder, solve.name(), |p| {
+                walls.record_in(p, solve, &self.dispatch)
+            });
         }
     }
 

@@ -130,10 +130,15 @@ impl Simulation {
                 problem: "the DFSPH solver finds neighbours in the grid only; the all-pairs search is an ablation of the WCSPH passes".into(),
             });
         }
-        let dfsph_settings = dfsph_params.map(|d| DfsphSettings::new(&d, particles.len() as u32));
         let mass = calibration::lattice_calibrated_mass(scene);
         let params = SimParams::new(scene, grid, particles.len() as u32, mass);
         let samples = boundary::boundary_samples(scene, grid);
+        let own_pressure_walls = match &samples {
+            Some(s) if scene.effects.dfsph_solved_walls() => s.samples.len() as u32,
+            _ => 0,
+        };
+        let dfsph_settings = dfsph_params
+            .map(|d| DfsphSettings::new(&d, particles.len() as u32, own_pressure_walls));
         data::check_layout(
             &ctx.limits,
             scene,

@@ -63,6 +63,9 @@ impl DfsphWallFactor {
     }
 }
 
+/// Where the walls' indirect arguments lie in the solver's dispatch buffer (dfsph_check.wgsl).
+pub const WALL_DISPATCH_OFFSET: u64 = 16;
+
 /// Each wall particle's stiffness for an iteration of either solve, and its restart.
 pub struct DfsphWallSource {
     passes: [BoundKernel; 2],
@@ -91,10 +94,9 @@ impl DfsphWallSource {
         );
     }
 
-    pub fn record_in(&self, pass: &mut wgpu::ComputePass<'_>, solve: Solve) {
-        self.passes[solve as usize].dispatch_in(
-            pass,
-            crate::gpu::dispatch_size(self.wall_particles, crate::gpu::WORKGROUP_SIZE),
-        );
+    /// An iteration's dispatch, indirect: the convergence check zeroes its workgroups at
+    /// `WALL_DISPATCH_OFFSET` in `args` once the solve is done.
+    pub fn record_in(&self, pass: &mut wgpu::ComputePass<'_>, solve: Solve, args: &wgpu::Buffer) {
+        self.passes[solve as usize].dispatch_indirect_at_in(pass, args, WALL_DISPATCH_OFFSET);
     }
 }
