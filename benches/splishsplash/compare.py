@@ -166,10 +166,12 @@ frame_rate = {case["frame_rate"]}
 [time.adaptive]
 cfl = 0.4
 {common}""",
-        "wgsph DFSPH 0.1% (lattice walls, CFL 0.5, <= 5 ms)": f"""
+        # The DFSPH scenes' set-up: Wendland, lattice walls holding their own pressure.
+        "wgsph DFSPH 0.1% (Wendland, walls of their own pressure, CFL 0.5, <= 5 ms)": f"""
 name = "peer_dfsph"
 [particles]
 spacing = {s}
+kernel = "wendland"
 [pressure]
 method = "dfsph"
 density_tolerance = 0.001
@@ -181,6 +183,7 @@ speed_of_sound = {c}
 [boundary]
 method = "particles"
 sampling = "lattice"
+pressure = "solved"
 [time]
 dt = 0.005
 duration = {case["duration"]}
