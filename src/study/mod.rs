@@ -297,8 +297,9 @@ fn apply_dfsph(scene: &mut Scene, tolerance: f32, dt: f32) {
         ..Default::default()
     });
     // DFSPH solves against lattice samples holding a pressure of their own, as the shipped DFSPH
-    // scenes do, with the base scene's kernel and its own gradient (the lattice normalisation
-    // scales the force gradient away from the density's).
+    // scenes do, with the base scene's kernel and gradient normalisation (a uniform scale on the
+    // force gradient leaves the solves' velocity correction as it is and scales the pressure
+    // that makes it).
     match &mut scene.effects.boundary {
         BoundaryMethod::Particles(p) => {
             p.sampling = BoundarySampling::Lattice;
@@ -314,7 +315,6 @@ fn apply_dfsph(scene: &mut Scene, tolerance: f32, dt: f32) {
         }
         BoundaryMethod::Impulse(_) => {}
     }
-    scene.gradient = crate::scene::GradientNormalisation::Kernel;
     scene.dt = dt;
 }
 
