@@ -325,7 +325,7 @@ fn boundary_prose(scene: &Scene, boundary: &BoundaryInfo, prose: &mut StageProse
             forces.push(format!(
                 "boundary particles: {}{}",
                 match (dfsph.is_some(), solved) {
-                    (true, true) => "no pressure force here (the DFSPH solves give each sample a stiffness of its own: dfsph_walls after dfsph_factor and after each dfsph_source, rho_w = rho0 sum_f m W / (its rest lattice's sum) held to rho0, relaxed by half)",
+                    (true, true) => "no pressure force here (the DFSPH solves give each sample a stiffness of its own: dfsph_walls after dfsph_factor and after each dfsph_source, rho_w = rho0 + sum_f m W - (its rest fluid share) held to rho0, relaxed by half)",
                     (true, false) => "no pressure force here (the DFSPH solves push against the samples with each particle's own pressure mirrored)",
                     _ => "pressure force",
                 },
