@@ -115,8 +115,10 @@ fn main(
         }
         return;
     }
+    // The iterations' dispatch is indirect: the convergence check gives it no workgroups once
+    // the solve is done.
     var residual = 0.0;
-    if (b < boundary_sample_count() && (WALL_STAGE == 0u || log.done == 0u)) {
+    if (b < boundary_sample_count()) {
         residual = wall_stage(b);
     }
     if (WALL_STAGE == 0u) {
