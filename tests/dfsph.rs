@@ -789,3 +789,98 @@ fn particles_with_more_neighbours_than_the_list_holds_are_walked() {
     println!("squeezed tank: after the divergence solve, worst velocity error {err:.2e}");
     assert!(err < 1e-4, "divergence solve off by {err:e}");
 }
+
+/// With walls of their own pressure, dfsph_factor's passes also list each wall particle's fluid
+/// neighbours and each fluid particle's wall neighbours once a step, and the solves' iterations
+/// read those lists; one with more than a list holds is walked instead. A kernel three spacings
+/// wide (three layers of wall samples) and the fluid squeezed to 0.8 of its spacing towards a
+/// corner give some of each kind on both lists, and both solves still match the reference,
+/// which walks every neighbour.
+#[test]
+fn walls_with_more_neighbours_than_their_lists_hold_are_walked() {
+    let ctx = gpu();
+    let mut scene = dfsph_tank(false, 4);
+    scene.kernel_radius = 3.0 * scene.spacing;
+    if let BoundaryMethod::Particles(b) = &mut scene.effects.boundary {
+        b.pressure = wgsph::scene::SamplePressure::Solved;
+    }
+    let lattice = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
+    let origin = [scene.domain.min.x, scene.domain.min.y, scene.domain.min.z];
+    let mut particles = stirred(&lattice, &ctx, 11);
+    for p in &mut particles {
+        for (x, o) in p.position.iter_mut().zip(origin) {
+            *x = o + 0.8 * (*x - o);
+        }
+    }
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
+    let mut reference = reference_for(&scene, &sim, &particles);
+
+    let h2 = (scene.kernel_radius as f64).powi(2);
+    let within = |a: [f64; 3], b: [f64; 3]| {
+        let r2: f64 = (0..3).map(|k| (a[k] - b[k]).powi(2)).sum();
+        r2 < h2 && r2 >= 1e-12 * h2
+    };
+    let fluid: Vec<[f64; 3]> = particles
+        .iter()
+        .map(|p| p.position.map(|x| x as f64))
+        .collect();
+    let walls: Vec<[f64; 3]> = reference
+        .boundary
+        .iter()
+        .map(|(x, _)| [x.x, x.y, x.z])
+        .collect();
+    let capacity = wgsph::sim::layout::STEP_NEIGHBOUR_CAPACITY as usize;
+    let kinds = |counts: Vec<usize>| {
+        let over = counts.iter().filter(|&&n| n > capacity).count();
+        let listed = counts.iter().filter(|&&n| n > 0 && n <= capacity).count();
+        (over, listed)
+    };
+    let (walls_over, walls_listed) = kinds(
+        walls
+            .iter()
+            .map(|&w| fluid.iter().filter(|&&f| within(w, f)).count())
+            .collect(),
+    );
+    let (fluid_over, fluid_listed) = kinds(
+        fluid
+            .iter()
+            .map(|&f| walls.iter().filter(|&&w| within(f, w)).count())
+            .collect(),
+    );
+    println!(
+        "walls with more than {capacity} fluid neighbours: {walls_over} (listed: {walls_listed}); \
+         fluid particles with more than {capacity} wall neighbours: {fluid_over} (listed: {fluid_listed})"
+    );
+    assert!(
+        walls_over > 0 && walls_listed > 0 && fluid_over > 0 && fluid_listed > 0,
+        "the test needs both kinds on both lists"
+    );
+
+    sim.run_recorded(&ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+        assert!(sim.record_pass(e, PassKind::DfsphFactor));
+        assert!(sim.record_pass(e, PassKind::DivergenceSolve));
+    });
+    reference.sort();
+    reference.density();
+    reference.gradient_correction();
+    reference.dfsph_factor();
+    reference.divergence_solve();
+    let err = velocity_error(&sim.read_sorted(&ctx).unwrap(), &reference.sorted);
+    println!("three-spacing kernel: after the divergence solve, worst velocity error {err:.2e}");
+    assert!(err < 1e-4, "divergence solve off by {err:e}");
+
+    sim.run_recorded(&ctx, |e| {
+        sim.record_forces(e);
+        assert!(sim.record_pass(e, PassKind::DfsphPredict));
+        assert!(sim.record_pass(e, PassKind::DensitySolve));
+    });
+    reference.forces();
+    reference.dfsph_predict();
+    reference.density_solve();
+    let err = velocity_error(&sim.read_sorted(&ctx).unwrap(), &reference.sorted);
+    println!("three-spacing kernel: after the density solve, worst velocity error {err:.2e}");
+    assert!(err < 1e-4, "density solve off by {err:e}");
+    assert!(reference.dfsph_walls.iter().any(|w| w.kappa_density > 0.0));
+}

@@ -72,6 +72,16 @@ fn axes() -> Vec<Axis> {
             ],
         ),
         axis(
+            "dfsph walls",
+            vec![
+                Box::new(|_| {}),
+                Box::new(|s| {
+                    s.boundary_particles = true;
+                    s.dfsph_walls = true;
+                }),
+            ],
+        ),
+        axis(
             "kernel",
             vec![
                 Box::new(|s| s.kernel = SmoothingKernel::Muller),

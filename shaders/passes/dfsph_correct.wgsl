@@ -34,7 +34,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if (ki != 0.0) {
         push += ki * corrected_own(i, cached_static_gradients(i).force);
     }
-    push += corrected_own(i, dfsph_walls_push(xi));
+    push += corrected_own(i, dfsph_walls_push(i, xi));
     let dt = solve_dt();
     particles[i].velocity = admissible_velocity(xi, particles[i].velocity + dt * push);
     if (SOLVE == 0u) {

@@ -34,6 +34,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         pairs += dot(m * corrected_pair(j, i, g), gd);
     }
     let walls = static_gradients(pi.position);
+    list_dfsph_walls(i, pi.position);
     // Kept for the step's solves, during which no particle moves.
     static_cache[2u * i] = vec4<f32>(walls.force, 0.0);
     static_cache[2u * i + 1u] = vec4<f32>(walls.density, 0.0);

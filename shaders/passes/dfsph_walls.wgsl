@@ -16,7 +16,8 @@
 //   D rho_w / Dt = sum_f m v_f . gD_wf, as dfsph_source does for the fluid, relaxed by
 //   WALL_RELAXATION, and the wall's compression added to the solve's residual.
 // Each wall's first vec4 holds (sigma_w, rho_w, alpha_w, its fluid neighbours at the step's
-// start); its second (kappa_w this iteration, the density solve's sum (the compliant
+// start), and stage 0 lists those neighbours in the walk's order for stage 1, which reads the
+// list (the same sums in the same order) unless the wall has more than it holds; its second (kappa_w this iteration, the density solve's sum (the compliant
 // constraint reads it), 0, 0), both restarting from zero in each solve (a warm start from the
 // last step's, as the fluid's, took more iterations).
 
@@ -28,6 +29,7 @@ const WALL_RELAXATION: f32 = 0.5;
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_DFSPH_LOG) var<storage, read_write> log: DfsphLog;
 @group(0) @binding(SLOT_DFSPH_WALLS) var<storage, read_write> walls: array<vec4<f32>>;
+@group(0) @binding(SLOT_DFSPH_WALL_FLUID) var<storage, read_write> wall_fluid: array<u32>;
 
 // Wall b's density and factor (WALL_STAGE 0), or its stiffness for this iteration, returning
 // its compression relative to rho0 as the fluid's residual counts it (WALL_STAGE 1).
@@ -47,22 +49,36 @@ fn wall_stage(b: u32) -> f32 {
     var weight = 0.0;
     var pairs = 0.0;
     var rate = 0.0;
-    var walk = walk_cells(cell_coord(sample.xyz));
-    while (next_neighbour(&walk)) {
-        let j = walk.index;
-        let r = separation(sample.xyz, particles[j].position);
-        let r2 = dot(r, r);
-        if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-            continue;
+    let first = b * STEP_NEIGHBOUR_CAPACITY;
+    let listed = walls[2u * b].w;
+    if (WALL_STAGE == 1u && listed <= f32(STEP_NEIGHBOUR_CAPACITY)) {
+        let end = first + u32(listed);
+        for (var k = first; k < end; k += 1u) {
+            let j = wall_fluid[k];
+            let r = separation(sample.xyz, particles[j].position);
+            rate += dot(particles[j].velocity, grad_density(r, dot(r, r)));
         }
-        let gd = grad_density(r, r2);
-        if (WALL_STAGE == 0u) {
-            let dist = sqrt(r2);
-            near += 1.0;
-            weight += kernel_w(r2);
-            pairs += dot(kernel_gradient(dist) * (r / dist), gd);
-        } else {
-            rate += dot(particles[j].velocity, gd);
+    } else {
+        var walk = walk_cells(cell_coord(sample.xyz));
+        while (next_neighbour(&walk)) {
+            let j = walk.index;
+            let r = separation(sample.xyz, particles[j].position);
+            let r2 = dot(r, r);
+            if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+                continue;
+            }
+            let gd = grad_density(r, r2);
+            if (WALL_STAGE == 0u) {
+                let dist = sqrt(r2);
+                if (near < f32(STEP_NEIGHBOUR_CAPACITY)) {
+                    wall_fluid[first + u32(near)] = j;
+                }
+                near += 1.0;
+                weight += kernel_w(r2);
+                pairs += dot(kernel_gradient(dist) * (r / dist), gd);
+            } else {
+                rate += dot(particles[j].velocity, gd);
+            }
         }
     }
     if (WALL_STAGE == 0u) {

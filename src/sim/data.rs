@@ -84,6 +84,10 @@ pub struct BoundaryBuffers {
     /// neighbours) and (kappa_w, the density solve's summed kappa_w, 0, 0), sigma_w = rho0 / its
     /// rest fluid share (0: it never pushes), as dfsph_walls.wgsl reads them.
     pub dfsph_walls: Option<wgpu::Buffer>,
+    /// DFSPH walls with their own pressure: each sample's fluid neighbours, and each sorted
+    /// fluid particle's wall neighbours (a count, then the indices), listed by dfsph_factor's
+    /// passes once a step for the solves' iterations (dfsph_walls.wgsl, dfsph_walls_push.wgsl).
+    pub dfsph_wall_lists: Option<[wgpu::Buffer; 2]>,
 }
 
 /// One level of the multi-level scan: `values` scanned into `prefix`, block totals to `sums`.
@@ -354,6 +358,9 @@ fn boundary_buffers(
                 .collect();
             upload(ctx, buffer, bytemuck::cast_slice(&start))
         }),
+        dfsph_wall_lists: l
+            .dfsph_wall_lists
+            .map(|lists| lists.map(|list| storage(&ctx.device, list, U::empty()))),
     }
 }
 

@@ -69,6 +69,9 @@ pub struct BoundaryLayout {
     pub wall_state: Option<BufferSize>,
     /// DFSPH walls with their own pressure only: two vec4s a sample.
     pub dfsph_walls: Option<BufferSize>,
+    /// DFSPH walls with their own pressure only: each sample's fluid neighbours, and each
+    /// fluid particle's wall neighbours (a count, then the indices), listed once a step.
+    pub dfsph_wall_lists: Option<[BufferSize; 2]>,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -185,6 +188,13 @@ impl BufferLayout {
                 dfsph_walls: effects
                     .dfsph_solved_walls()
                     .then(|| buffer("dfsph walls", boundary_samples as u64 * 32)),
+                dfsph_wall_lists: effects.dfsph_solved_walls().then(|| {
+                    let capacity = STEP_NEIGHBOUR_CAPACITY as u64;
+                    [
+                        buffer("dfsph wall fluid", boundary_samples as u64 * capacity * 4),
+                        buffer("dfsph fluid walls", n * (capacity + 1) * 4),
+                    ]
+                }),
             }),
             probes: scene.probes.as_ref().map(|probes| {
                 let capacity = crate::sim::probes::row_capacity(
@@ -246,6 +256,8 @@ impl BufferLayout {
         if let Some(b) = &self.boundary {
             out.extend([b.samples, b.cell_start, b.cell_count]);
             out.extend(b.wall_state);
+            out.extend(b.dfsph_walls);
+            out.extend(b.dfsph_wall_lists.into_iter().flatten());
         }
         if let Some(p) = &self.probes {
             out.extend([p.table, p.state, p.saved_state, p.rows]);

@@ -325,7 +325,7 @@ fn boundary_prose(scene: &Scene, boundary: &BoundaryInfo, prose: &mut StageProse
             forces.push(format!(
                 "boundary particles: {}{}",
                 match (dfsph.is_some(), solved) {
-                    (true, true) => "no pressure force here (the DFSPH solves give each sample a stiffness of its own: dfsph_walls after dfsph_factor and after each dfsph_source, rho_w = rho0 + sum_f m W - (its rest fluid share) held to rho0, relaxed by half)",
+                    (true, true) => "no pressure force here (the DFSPH solves give each sample a stiffness of its own: dfsph_walls after dfsph_factor and after each dfsph_source, reading the fluid within h from the step's lists, rho_w = rho0 + sum_f m W - (its rest fluid share) held to rho0, relaxed by half)",
                     (true, false) => "no pressure force here (the DFSPH solves push against the samples with each particle's own pressure mirrored)",
                     _ => "pressure force",
                 },
@@ -460,8 +460,17 @@ impl Plan {
                 PassKind::DfsphFactor,
                 "per particle",
                 vec![
-                    "alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) (poly6 density gradient, spiky force gradient)".into(),
-                    "the static boundary gradients kept for the solves' iterations".into(),
+                    match scene.kernel {
+                        crate::scene::SmoothingKernel::Muller => "alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) (poly6 density gradient, spiky force gradient)",
+                        crate::scene::SmoothingKernel::Wendland => "alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) (Wendland C2 gradients)",
+                    }
+                    .into(),
+                    if scene.effects.dfsph_solved_walls() {
+                        "the static boundary gradients, each wall particle's fluid neighbours and each particle's wall neighbours listed for the solves' iterations"
+                    } else {
+                        "the static boundary gradients kept for the solves' iterations"
+                    }
+                    .into(),
                 ],
             ));
             if d.divergence_solve {

@@ -31,6 +31,13 @@ impl DfsphCorrect {
             if let Some(walls) = data.boundary.as_ref().and_then(|b| b.dfsph_walls.as_ref()) {
                 entries.push((Slot::DfsphWalls, StorageRead, walls));
             }
+            if let Some([_, fluid_walls]) = data
+                .boundary
+                .as_ref()
+                .and_then(|b| b.dfsph_wall_lists.as_ref())
+            {
+                entries.push((Slot::DfsphFluidWalls, StorageRead, fluid_walls));
+            }
             if let Some(a) = &data.adaptive {
                 entries.push((Slot::Clock, StorageRead, &a.clock));
             }

@@ -28,6 +28,13 @@ impl DfsphFactor {
             &dfsph.static_gradients,
         ));
         entries.extend(correction_binding(data));
+        if let Some([_, fluid_walls]) = data
+            .boundary
+            .as_ref()
+            .and_then(|b| b.dfsph_wall_lists.as_ref())
+        {
+            entries.push((Slot::DfsphFluidWalls, StorageReadWrite, fluid_walls));
+        }
         let pass = BoundKernel::new(
             device,
             "dfsph_factor",

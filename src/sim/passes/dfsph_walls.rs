@@ -27,6 +27,8 @@ fn wall_kernel(
     let mut entries = neighbour_bindings(data, StorageRead);
     entries.push((Slot::DfsphLog, StorageReadWrite, &dfsph.log));
     entries.push((Slot::DfsphWalls, StorageReadWrite, walls));
+    let [wall_fluid, _] = boundary.dfsph_wall_lists.as_ref()?;
+    entries.push((Slot::DfsphWallFluid, StorageReadWrite, wall_fluid));
     entries.push((Slot::DfsphSettings, Uniform, &dfsph.settings));
     if let Some(a) = &data.adaptive {
         entries.push((Slot::Clock, StorageRead, &a.clock));

@@ -255,8 +255,13 @@ pub fn watchdog() -> String {
 }
 
 pub fn dfsph_factor(spec: Specialisation) -> String {
+    let walls = if spec.dfsph_walls {
+        wgsl!("variants/dfsph_walls_list.wgsl")
+    } else {
+        wgsl!("variants/dfsph_walls_list_none.wgsl")
+    };
     dfsph(
-        &with_step_neighbours(wgsl!("passes/dfsph_factor.wgsl")),
+        &with_step_neighbours(&format!("{walls}\n{}", wgsl!("passes/dfsph_factor.wgsl"))),
         spec,
     )
 }
@@ -288,10 +293,17 @@ pub fn dfsph_correct(spec: Specialisation) -> String {
     )
 }
 
+/// The walls' own pass, which only boundary samples have (so it composes with them whatever
+/// `spec` says).
 pub fn dfsph_walls(spec: Specialisation) -> String {
+    let spec = Specialisation {
+        boundary_particles: true,
+        ..spec
+    };
     dfsph(
         &format!(
-            "{}\n{}",
+            "{}\n{}\n{}",
+            step_neighbour_capacity(),
             wgsl!("lib/dfsph_residual.wgsl"),
             wgsl!("passes/dfsph_walls.wgsl")
         ),
@@ -373,6 +385,7 @@ pub fn every_compute_shader(spec: Specialisation) -> Vec<(&'static str, String)>
         ("dfsph_warm_start", dfsph_warm_start(spec)),
         ("dfsph_source", dfsph_source(spec)),
         ("dfsph_correct", dfsph_correct(spec)),
+        ("dfsph_walls", dfsph_walls(spec)),
         ("dfsph_check", dfsph_check(spec)),
         ("dfsph_predict", dfsph_predict(spec)),
         ("probes", probes(spec)),

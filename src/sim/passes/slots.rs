@@ -47,6 +47,12 @@ pub enum Slot {
     /// DFSPH: each wall particle's share, density, factor and stiffness (walls with their own
     /// pressure).
     DfsphWalls,
+    /// DFSPH walls with their own pressure: each wall particle's fluid neighbours within the
+    /// kernel radius (up to `STEP_NEIGHBOUR_CAPACITY` sorted indices; their count is in
+    /// `DfsphWalls`), and each fluid particle's wall neighbours (their count, then up to as many
+    /// sample indices), listed once a step for the solves' iterations.
+    DfsphWallFluid,
+    DfsphFluidWalls,
     /// Each particle's fluid neighbours within the kernel radius (their count, and up to
     /// `STEP_NEIGHBOUR_CAPACITY` sorted indices), listed by density for the passes after it.
     StepNeighbourCount,
@@ -69,7 +75,7 @@ pub enum Slot {
 
 impl Slot {
     /// Every slot, in binding order.
-    pub const ALL: [Slot; 38] = [
+    pub const ALL: [Slot; 40] = [
         Slot::Params,
         Slot::Sorted,
         Slot::Particles,
@@ -108,6 +114,8 @@ impl Slot {
         Slot::StepNeighbourCount,
         Slot::StepNeighbours,
         Slot::DfsphWalls,
+        Slot::DfsphWallFluid,
+        Slot::DfsphFluidWalls,
     ];
 
     /// The binding number (its place in `ALL`, which a test holds).
@@ -151,6 +159,8 @@ impl Slot {
             Slot::StepNeighbourCount => 35,
             Slot::StepNeighbours => 36,
             Slot::DfsphWalls => 37,
+            Slot::DfsphWallFluid => 38,
+            Slot::DfsphFluidWalls => 39,
         }
     }
 

@@ -1,0 +1,24 @@
+// DFSPH walls with their own pressure: dfsph_factor lists each fluid particle's wall samples
+// within the kernel radius once a step, in the boundary walk's order (a count, then up to
+// STEP_NEIGHBOUR_CAPACITY indices), for every iteration's push (dfsph_walls_push.wgsl): no
+// particle moves during the solves.
+
+@group(0) @binding(SLOT_DFSPH_FLUID_WALLS) var<storage, read_write> fluid_walls: array<u32>;
+
+fn list_dfsph_walls(i: u32, x: vec3<f32>) {
+    let first = i * (STEP_NEIGHBOUR_CAPACITY + 1u);
+    var count = 0u;
+    var walk = walk_cells(cell_coord(x));
+    while (next_boundary_sample(&walk)) {
+        let r = separation(x, boundary_samples[walk.index].xyz);
+        let r2 = dot(r, r);
+        if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+            continue;
+        }
+        if (count < STEP_NEIGHBOUR_CAPACITY) {
+            fluid_walls[first + 1u + count] = walk.index;
+        }
+        count += 1u;
+    }
+    fluid_walls[first] = count;
+}
