@@ -728,6 +728,49 @@ fn the_dfsph_tank_stays_bounded() {
     );
 }
 
+/// `particles` squeezed to `share` of their spacing towards the domain's lowest corner.
+fn squeezed(
+    scene: &Scene,
+    mut particles: Vec<wgsph::Particle>,
+    share: f32,
+) -> Vec<wgsph::Particle> {
+    let origin = [scene.domain.min.x, scene.domain.min.y, scene.domain.min.z];
+    for p in &mut particles {
+        for (x, o) in p.position.iter_mut().zip(origin) {
+            *x = o + share * (*x - o);
+        }
+    }
+    particles
+}
+
+/// One step's sort, density, factor and divergence solve from `particles` on the GPU and in the
+/// reference, which walks every neighbour; asserts they agree and returns both for the stages
+/// after.
+fn divergence_solve_matches(
+    ctx: &wgsph::GpuContext,
+    scene: &Scene,
+    particles: &[wgsph::Particle],
+    label: &str,
+) -> (Simulation, ReferenceSolver) {
+    let sim = Simulation::with_particles(ctx, scene, particles, SimOptions::default()).unwrap();
+    let mut reference = reference_for(scene, &sim, particles);
+    sim.run_recorded(ctx, |e| {
+        sim.record_sort(e);
+        sim.record_density(e);
+        assert!(sim.record_pass(e, PassKind::DfsphFactor));
+        assert!(sim.record_pass(e, PassKind::DivergenceSolve));
+    });
+    reference.sort();
+    reference.density();
+    reference.gradient_correction();
+    reference.dfsph_factor();
+    reference.divergence_solve();
+    let err = velocity_error(&sim.read_sorted(ctx).unwrap(), &reference.sorted);
+    println!("{label}: after the divergence solve, worst velocity error {err:.2e}");
+    assert!(err < 1e-4, "{label}: divergence solve off by {err:e}");
+    (sim, reference)
+}
+
 /// The solves read each particle's fluid neighbours from the list the density pass makes; a
 /// particle with more than the list holds is walked through the grid instead. A tank squeezed
 /// to 0.8 of its spacing (about twice the neighbours) has both kinds, and the divergence solve
@@ -737,13 +780,7 @@ fn particles_with_more_neighbours_than_the_list_holds_are_walked() {
     let ctx = gpu();
     let scene = dfsph_tank(false, 4);
     let lattice = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
-    let origin = [scene.domain.min.x, scene.domain.min.y, scene.domain.min.z];
-    let mut particles = stirred(&lattice, &ctx, 7);
-    for p in &mut particles {
-        for (x, o) in p.position.iter_mut().zip(origin) {
-            *x = o + 0.8 * (*x - o);
-        }
-    }
+    let particles = squeezed(&scene, stirred(&lattice, &ctx, 7), 0.8);
     let h2 = (scene.kernel_radius as f64).powi(2);
     let neighbours: Vec<usize> = particles
         .iter()
@@ -772,22 +809,7 @@ fn particles_with_more_neighbours_than_the_list_holds_are_walked() {
         "the test needs both kinds"
     );
 
-    let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
-    let mut reference = reference_for(&scene, &sim, &particles);
-    sim.run_recorded(&ctx, |e| {
-        sim.record_sort(e);
-        sim.record_density(e);
-        assert!(sim.record_pass(e, PassKind::DfsphFactor));
-        assert!(sim.record_pass(e, PassKind::DivergenceSolve));
-    });
-    reference.sort();
-    reference.density();
-    reference.gradient_correction();
-    reference.dfsph_factor();
-    reference.divergence_solve();
-    let err = velocity_error(&sim.read_sorted(&ctx).unwrap(), &reference.sorted);
-    println!("squeezed tank: after the divergence solve, worst velocity error {err:.2e}");
-    assert!(err < 1e-4, "divergence solve off by {err:e}");
+    divergence_solve_matches(&ctx, &scene, &particles, "squeezed tank");
 }
 
 /// With walls of their own pressure, dfsph_factor's passes also list each wall particle's fluid
@@ -805,15 +827,8 @@ fn walls_with_more_neighbours_than_their_lists_hold_are_walked() {
         b.pressure = wgsph::scene::SamplePressure::Solved;
     }
     let lattice = Simulation::new(&ctx, &scene, SimOptions::default()).unwrap();
-    let origin = [scene.domain.min.x, scene.domain.min.y, scene.domain.min.z];
-    let mut particles = stirred(&lattice, &ctx, 11);
-    for p in &mut particles {
-        for (x, o) in p.position.iter_mut().zip(origin) {
-            *x = o + 0.8 * (*x - o);
-        }
-    }
-    let sim = Simulation::with_particles(&ctx, &scene, &particles, SimOptions::default()).unwrap();
-    let mut reference = reference_for(&scene, &sim, &particles);
+    let particles = squeezed(&scene, stirred(&lattice, &ctx, 11), 0.8);
+    let boundary = reference_for(&scene, &lattice, &particles).boundary;
 
     let h2 = (scene.kernel_radius as f64).powi(2);
     let within = |a: [f64; 3], b: [f64; 3]| {
@@ -824,11 +839,7 @@ fn walls_with_more_neighbours_than_their_lists_hold_are_walked() {
         .iter()
         .map(|p| p.position.map(|x| x as f64))
         .collect();
-    let walls: Vec<[f64; 3]> = reference
-        .boundary
-        .iter()
-        .map(|(x, _)| [x.x, x.y, x.z])
-        .collect();
+    let walls: Vec<[f64; 3]> = boundary.iter().map(|(x, _)| [x.x, x.y, x.z]).collect();
     let capacity = wgsph::sim::layout::STEP_NEIGHBOUR_CAPACITY as usize;
     let kinds = |counts: Vec<usize>| {
         let over = counts.iter().filter(|&&n| n > capacity).count();
@@ -856,21 +867,8 @@ fn walls_with_more_neighbours_than_their_lists_hold_are_walked() {
         "the test needs both kinds on both lists"
     );
 
-    sim.run_recorded(&ctx, |e| {
-        sim.record_sort(e);
-        sim.record_density(e);
-        assert!(sim.record_pass(e, PassKind::DfsphFactor));
-        assert!(sim.record_pass(e, PassKind::DivergenceSolve));
-    });
-    reference.sort();
-    reference.density();
-    reference.gradient_correction();
-    reference.dfsph_factor();
-    reference.divergence_solve();
-    let err = velocity_error(&sim.read_sorted(&ctx).unwrap(), &reference.sorted);
-    println!("three-spacing kernel: after the divergence solve, worst velocity error {err:.2e}");
-    assert!(err < 1e-4, "divergence solve off by {err:e}");
-
+    let label = "three-spacing kernel";
+    let (sim, mut reference) = divergence_solve_matches(&ctx, &scene, &particles, label);
     sim.run_recorded(&ctx, |e| {
         sim.record_forces(e);
         assert!(sim.record_pass(e, PassKind::DfsphPredict));
@@ -880,7 +878,7 @@ fn walls_with_more_neighbours_than_their_lists_hold_are_walked() {
     reference.dfsph_predict();
     reference.density_solve();
     let err = velocity_error(&sim.read_sorted(&ctx).unwrap(), &reference.sorted);
-    println!("three-spacing kernel: after the density solve, worst velocity error {err:.2e}");
-    assert!(err < 1e-4, "density solve off by {err:e}");
+    println!("{label}: after the density solve, worst velocity error {err:.2e}");
+    assert!(err < 1e-4, "{label}: density solve off by {err:e}");
     assert!(reference.dfsph_walls.iter().any(|w| w.kappa_density > 0.0));
 }
