@@ -768,9 +768,11 @@ def plot_sweep(out, rows, case):
         ax.set_title(f"{what[0].upper()}{what[1:]}")
         ax.set_ylabel("front RMS error against Martin & Moyce (%)")
         log_time_axis(ax)
-    axes[0].legend(fontsize=8)
+    # Below both panels, where it hides no point.
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8)
     fig.suptitle(f"Dam break, {case['duration']} s: front error against wall time, each code at each resolution")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.09, 1, 1))
     fig.savefig(out / "sweep.png", dpi=110)
 
 
