@@ -16,10 +16,11 @@
 //   D rho_w / Dt = sum_f m v_f . gD_wf, as dfsph_source does for the fluid, relaxed by
 //   WALL_RELAXATION, and the wall's compression added to the solve's residual.
 // Each wall's first vec4 holds (sigma_w, rho_w, alpha_w, its fluid neighbours at the step's
-// start), and stage 0 lists those neighbours in the walk's order for stage 1, which reads the
-// list (the same sums in the same order) unless the wall has more than it holds; its second (kappa_w this iteration, the density solve's sum (the compliant
+// start); its second (kappa_w this iteration, the density solve's sum (the compliant
 // constraint reads it), 0, 0), both restarting from zero in each solve (a warm start from the
-// last step's, as the fluid's, took more iterations).
+// last step's, as the fluid's, took more iterations). Stage 0 also lists the fluid neighbours
+// in the walk's order, and stage 1 reads the list (the same sums in the same order) unless the
+// wall has more than it holds.
 
 override WALL_STAGE: u32 = 0u;
 // Half: a fluid particle next to a wall removes its own compression with its own stiffness too,
