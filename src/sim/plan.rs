@@ -460,11 +460,15 @@ impl Plan {
                 PassKind::DfsphFactor,
                 "per particle",
                 vec![
-                    match scene.kernel {
-                        crate::scene::SmoothingKernel::Muller => "alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) (poly6 density gradient, spiky force gradient)",
-                        crate::scene::SmoothingKernel::Wendland => "alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) (Wendland C2 gradients)",
-                    }
-                    .into(),
+                    format!(
+                        "alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) ({})",
+                        match scene.kernel {
+                            crate::scene::SmoothingKernel::Muller => {
+                                "poly6 density gradient, spiky force gradient"
+                            }
+                            crate::scene::SmoothingKernel::Wendland => "Wendland C2 gradients",
+                        }
+                    ),
                     if scene.effects.dfsph_solved_walls() {
                         "the static boundary gradients, each wall particle's fluid neighbours and each particle's wall neighbours listed for the solves' iterations"
                     } else {
