@@ -312,6 +312,88 @@ pub fn pass_cost_table(adapter: &str, columns: &[(String, PassCosts)]) -> String
     out
 }
 
+/// What a profiled run did (`wgsph bench --profile`), beside its pass times.
+#[derive(Debug, Clone, Default)]
+pub struct ProfiledRun {
+    pub particles: u64,
+    pub steps: u64,
+    pub simulated_seconds: f64,
+    /// From the first step to the last frame's end, the profile's read-back after each frame
+    /// included.
+    pub wall_seconds: f64,
+    /// Frames the watchdog had retried with a smaller step.
+    pub retries: u32,
+    /// DFSPH: frames redone with every iteration recorded; iterations summed over the steps.
+    pub redone_frames: u32,
+    pub divergence_iterations: f64,
+    pub density_iterations: f64,
+    pub dfsph: bool,
+}
+
+impl ProfiledRun {
+    pub fn add_frame(&mut self, stats: &crate::sim::FrameStats) {
+        self.steps += stats.steps;
+        if let Some(d) = &stats.dfsph {
+            self.dfsph = true;
+            self.divergence_iterations += d.divergence_iterations_mean * d.steps as f64;
+            self.density_iterations += d.density_iterations_mean * d.steps as f64;
+        }
+    }
+}
+
+/// The profile as a markdown table: each label's compute passes per step, GPU time per step and
+/// share, in the order the run first recorded them.
+pub fn profile_table(
+    adapter: &str,
+    scene: &Scene,
+    run: &ProfiledRun,
+    profile: &crate::gpu::profile::PassProfile,
+) -> String {
+    let steps = run.steps.max(1) as f64;
+    let total_ns = profile.total_nanoseconds();
+    let mut out = format!(
+        "### {} ({} particles): {:.3} s simulated in {} steps\n\n",
+        scene.name, run.particles, run.simulated_seconds, run.steps
+    );
+    out.push_str(&format!(
+        "Adapter: {adapter}. GPU time from a timestamp at the start and at the end of every \
+         compute pass, stepped frame by frame under the watchdog as `wgsph run` steps it (no \
+         outputs). Wall time {:.2} s ({:.1} s per simulated second), of which the passes' GPU \
+         time {:.2} s; {} frames retried with a smaller step",
+        run.wall_seconds,
+        run.wall_seconds / run.simulated_seconds.max(1e-12),
+        total_ns / 1e9,
+        run.retries
+    ));
+    if run.dfsph {
+        out.push_str(&format!(
+            "; DFSPH iterations per step, mean: divergence {:.2}, density {:.2}; {} frames redone \
+             with every iteration recorded",
+            run.divergence_iterations / steps,
+            run.density_iterations / steps,
+            run.redone_frames
+        ));
+    }
+    out.push_str(
+        ".\n\n| pass | passes per step | ms per step | share of GPU time |\n|---|---:|---:|---:|\n",
+    );
+    for (label, time) in &profile.labels {
+        out.push_str(&format!(
+            "| {label} | {:.2} | {:.3} | {:.1}% |\n",
+            time.passes as f64 / steps,
+            time.nanoseconds / 1e6 / steps,
+            100.0 * time.nanoseconds / total_ns.max(1e-12)
+        ));
+    }
+    let passes: u64 = profile.labels.iter().map(|(_, t)| t.passes).sum();
+    out.push_str(&format!(
+        "| **all** | **{:.2}** | **{:.3}** | **100%** |\n",
+        passes as f64 / steps,
+        total_ns / 1e6 / steps
+    ));
+    out
+}
+
 /// The scene at about `particles` particles in the same physical tank: the spacing scaled by
 /// (N0 / N)^(1/3), the kernel radius keeping its ratio to it, and the step scaled with it so the
 /// Courant number stays the same.

@@ -217,6 +217,14 @@ pub struct BenchArgs {
     /// effects (viscosity methods, no viscosity, no gravity): the cost of each effect.
     #[arg(long)]
     pub per_pass: bool,
+    /// Instead, step each scene frame by frame as `wgsph run` does (no outputs) and time every
+    /// compute pass with GPU timestamps: where a real run's time goes, DFSPH's iterations
+    /// included.
+    #[arg(long)]
+    pub profile: bool,
+    /// With --profile: only the first N output frames (frame 0 is the initial state).
+    #[arg(long, value_name = "N", requires = "profile")]
+    pub frames: Option<u32>,
     /// Instead, the dam break (or the one scene given) scaled to each particle count in the same
     /// tank, e.g. 10000,40000: whole-step and per-pass throughput, bytes per particle, a plot.
     #[arg(long, value_delimiter = ',', value_name = "N,N,...")]

@@ -54,3 +54,99 @@ fn bench_sizes_writes_csv_table_and_plot() {
     let plot = image::open(out.join("sizes.png")).unwrap();
     assert_eq!((plot.width(), plot.height()), (960, 640));
 }
+
+/// Steps `frames` output frames of `scene` as `wgsph run` does and reads the state back.
+fn stepped(ctx: &wgsph::GpuContext, scene: &wgsph::Scene, frames: u32) -> Vec<wgsph::Particle> {
+    let mut stepper = wgsph::run::FrameStepper::new(ctx, scene).unwrap();
+    for _ in 0..frames {
+        stepper.advance(ctx, scene).unwrap().expect("a frame");
+    }
+    stepper.sim.read_particles(ctx).unwrap()
+}
+
+#[test]
+fn a_profile_times_every_pass_of_a_dfsph_run_and_leaves_its_state_unchanged() {
+    use wgsph::gpu::profile;
+    let ctx = common::gpu();
+    let scene = common::load_scene("scenes/martin_moyce_dfsph.toml");
+    let frames = 3;
+    let plain = stepped(&ctx, &scene, frames);
+    profile::start(&ctx).unwrap();
+    let profiled = stepped(&ctx, &scene, frames);
+    let profile = profile::finish(&ctx).unwrap().expect("the profile");
+    assert!(!profile::active());
+    // Timestamps are written around the passes, never into them.
+    assert_eq!(
+        bytemuck::cast_slice::<_, u8>(&plain),
+        bytemuck::cast_slice::<_, u8>(&profiled),
+        "the profiled run's state differs"
+    );
+    let passes = |label: &str| {
+        profile
+            .get(label)
+            .unwrap_or_else(|| panic!("no {label:?} in {:?}", profile.labels))
+            .passes
+    };
+    for label in [
+        "grid_count",
+        "density",
+        "dfsph_factor",
+        "divergence_solve: correct",
+        "divergence_solve: walls",
+        "density_solve: source",
+        "density_solve: check",
+        "forces",
+        "integrate",
+    ] {
+        assert!(passes(label) > 0, "{label}");
+    }
+    // Each step's solve begins, checks its first residual and every recorded iteration, and
+    // ends; each iteration corrects, then predicts (the warm start adds one correct).
+    let steps = passes("integrate");
+    assert_eq!(
+        passes("density_solve: check"),
+        passes("density_solve: source") + 2 * steps,
+        "{:?}",
+        profile.labels
+    );
+    assert_eq!(
+        passes("density_solve: correct"),
+        passes("density_solve: source")
+    );
+    for (label, time) in &profile.labels {
+        assert!(
+            time.nanoseconds.is_finite() && time.nanoseconds >= 0.0,
+            "{label}"
+        );
+    }
+    let density = profile.get("density").unwrap().nanoseconds;
+    assert!(density > 0.0 && profile.total_nanoseconds() > density);
+}
+
+#[test]
+fn bench_profile_prints_a_table_of_every_pass() {
+    let result = common::wgsph(&[
+        "bench",
+        "--profile",
+        "--frames",
+        "2",
+        common::scene_path("tests/scenes/tiny.toml")
+            .to_str()
+            .unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(
+        result.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    for needle in [
+        "### tiny (",
+        "| pass | passes per step | ms per step | share of GPU time |",
+        "| density | 1.00 |",
+        "| forces | 1.00 |",
+        "| **all** |",
+    ] {
+        assert!(stdout.contains(needle), "{needle:?} missing:\n{stdout}");
+    }
+}

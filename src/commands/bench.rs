@@ -28,6 +28,9 @@ pub fn execute(args: BenchArgs) -> anyhow::Result<()> {
     if args.outputs {
         return bench_outputs(&ctx, &args, &scenes);
     }
+    if args.profile {
+        return bench_profile(&ctx, &args, &scenes);
+    }
     if let Some(sizes) = &args.sizes {
         return bench_sizes_command(&ctx, &args, &scenes, sizes);
     }
@@ -322,4 +325,54 @@ fn bench_sizes_command(
         println!("wrote {}", f.display());
     }
     Ok(())
+}
+
+/// `--profile`: each scene stepped frame by frame under the watchdog, as `wgsph run` steps it,
+/// every compute pass timed; a table per scene of where the GPU's time went.
+fn bench_profile(ctx: &GpuContext, args: &BenchArgs, scenes: &[Scene]) -> anyhow::Result<()> {
+    for scene in scenes {
+        let mut scene = scene.clone();
+        if let Some(frames) = args.frames {
+            scene.set_frame_count(frames)?;
+        }
+        let profiled = profile_run(ctx, &scene);
+        // The profile ends with the run, whether or not the run got to its end.
+        let profile = crate::gpu::profile::finish(ctx)?;
+        let run = profiled?;
+        let profile = profile.context("the profile ended before its run")?;
+        print!(
+            "{}",
+            crate::bench::profile_table(&ctx.adapter_summary(), &scene, &run, &profile)
+        );
+        println!();
+    }
+    Ok(())
+}
+
+fn profile_run(ctx: &GpuContext, scene: &Scene) -> anyhow::Result<crate::bench::ProfiledRun> {
+    use crate::run::FrameStepper;
+    let mut stepper = FrameStepper::new(ctx, scene)?;
+    ctx.wait_idle();
+    crate::gpu::profile::start(ctx)?;
+    let frames = scene.frame_count();
+    let started = std::time::Instant::now();
+    let mut run = crate::bench::ProfiledRun {
+        particles: stepper.sim.particle_count() as u64,
+        ..Default::default()
+    };
+    while let Some((frame, stats)) = stepper.advance(ctx, scene)? {
+        run.add_frame(&stats);
+        crate::gpu::profile::flush(ctx)?;
+        eprintln!(
+            "bench: {} profile, frame {frame}/{}, {} steps",
+            scene.name,
+            frames - 1,
+            run.steps
+        );
+    }
+    run.wall_seconds = started.elapsed().as_secs_f64();
+    run.simulated_seconds = stepper.sim.simulated_time();
+    run.retries = stepper.retries;
+    run.redone_frames = stepper.sim.dfsph_redone_frames();
+    Ok(run)
 }

@@ -108,10 +108,7 @@ impl Kernel {
         workgroup_size: u32,
     ) {
         let (x, y) = dispatch_size(invocations, workgroup_size);
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some(self.label),
-            timestamp_writes: None,
-        });
+        let mut pass = crate::gpu::profile::compute_pass(encoder, self.label);
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, bind_group, &[]);
         pass.dispatch_workgroups(x, y, 1);

@@ -3,6 +3,7 @@
 
 mod context;
 mod kernel;
+pub mod profile;
 mod readback;
 
 pub use context::GpuContext;

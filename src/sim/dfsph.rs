@@ -44,6 +44,42 @@ impl Solve {
             Solve::Density => "density_solve",
         }
     }
+
+    /// The label of this solve's compute passes of one stage, as GPU errors and profiles
+    /// (`wgsph bench --profile`) name them.
+    pub fn stage_label(self, stage: SolveStage) -> &'static str {
+        use SolveStage::*;
+        match (self, stage) {
+            (Solve::Divergence, Check) => "divergence_solve: check",
+            (Solve::Divergence, WarmStart) => "divergence_solve: warm start",
+            (Solve::Divergence, WallsRestart) => "divergence_solve: walls' restart",
+            (Solve::Divergence, Correct) => "divergence_solve: correct",
+            (Solve::Divergence, Source) => "divergence_solve: source",
+            (Solve::Divergence, Walls) => "divergence_solve: walls",
+            (Solve::Density, Check) => "density_solve: check",
+            (Solve::Density, WarmStart) => "density_solve: warm start",
+            (Solve::Density, WallsRestart) => "density_solve: walls' restart",
+            (Solve::Density, Correct) => "density_solve: correct",
+            (Solve::Density, Source) => "density_solve: source",
+            (Solve::Density, Walls) => "density_solve: walls",
+        }
+    }
+}
+
+/// The kinds of compute pass a solve records (each iteration: correct, source, walls, check).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolveStage {
+    /// The convergence checks: begin, first, every iteration's and the end's.
+    Check,
+    WarmStart,
+    /// The walls' stiffness reset at a solve's start (walls of their own pressure).
+    WallsRestart,
+    /// The velocity correction from the last kappa.
+    Correct,
+    /// The predicted compression or divergence and the new kappa.
+    Source,
+    /// The walls' own stiffness (walls of their own pressure).
+    Walls,
 }
 
 /// How the host learns that a solve has converged.

@@ -9,7 +9,8 @@ use crate::error::Result;
 use crate::gpu::{read_buffer_as, GpuContext};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::{
-    DfsphCheck, DfsphFrameLog, DfsphLogHeader, DfsphSettings, DfsphSummary, Solve, StepRecord,
+    DfsphCheck, DfsphFrameLog, DfsphLogHeader, DfsphSettings, DfsphSummary, Solve, SolveStage,
+    StepRecord,
 };
 use crate::sim::params::Specialisation;
 use crate::sim::passes::dfsph_check::{CheckStage, DfsphCheck as DfsphCheckPass};
@@ -148,23 +149,29 @@ impl DfsphSolver {
         solve: Solve,
         iterations: Option<u32>,
     ) {
-        let label = solve.name();
+        let label = |stage| solve.stage_label(stage);
         let args = &self.dispatch;
-        in_pass(encoder, label, |p| {
+        in_pass(encoder, label(SolveStage::Check), |p| {
             self.check.record_in(p, solve, CheckStage::Begin)
         });
-        in_pass(encoder, label, |p| {
+        in_pass(encoder, label(SolveStage::WarmStart), |p| {
             self.warm_start.record_in(p, solve, args)
         });
         if let Some(walls) = &self.walls {
-            in_pass(encoder, label, |p| walls.record_restart_in(p));
+            in_pass(encoder, label(SolveStage::WallsRestart), |p| {
+                walls.record_restart_in(p)
+            });
         }
         if self.settings.warm_start > 0.0 {
-            in_pass(encoder, label, |p| self.correct.record_in(p, solve, args));
+            in_pass(encoder, label(SolveStage::Correct), |p| {
+                self.correct.record_in(p, solve, args)
+            });
         }
-        in_pass(encoder, label, |p| self.source.record_in(p, solve, args));
+        in_pass(encoder, label(SolveStage::Source), |p| {
+            self.source.record_in(p, solve, args)
+        });
         self.record_walls(encoder, solve);
-        in_pass(encoder, label, |p| {
+        in_pass(encoder, label(SolveStage::Check), |p| {
             self.check.record_in(p, solve, CheckStage::First)
         });
         match iterations {
@@ -172,7 +179,7 @@ impl DfsphSolver {
             None => {
                 let count = self.recorded_iterations.get()[solve as usize];
                 self.record_iterations(encoder, solve, count);
-                in_pass(encoder, label, |p| {
+                in_pass(encoder, label(SolveStage::Check), |p| {
                     self.check.record_in(p, solve, CheckStage::End)
                 });
             }
@@ -181,13 +188,17 @@ impl DfsphSolver {
 
     /// Records `count` more iterations of the running solve.
     pub fn record_iterations(&self, encoder: &mut wgpu::CommandEncoder, solve: Solve, count: u32) {
-        let label = solve.name();
+        let label = |stage| solve.stage_label(stage);
         let args = &self.dispatch;
         for _ in 0..count {
-            in_pass(encoder, label, |p| self.correct.record_in(p, solve, args));
-            in_pass(encoder, label, |p| self.source.record_in(p, solve, args));
+            in_pass(encoder, label(SolveStage::Correct), |p| {
+                self.correct.record_in(p, solve, args)
+            });
+            in_pass(encoder, label(SolveStage::Source), |p| {
+                self.source.record_in(p, solve, args)
+            });
             self.record_walls(encoder, solve);
-            in_pass(encoder, label, |p| {
+            in_pass(encoder, label(SolveStage::Check), |p| {
                 self.check.record_in(p, solve, CheckStage::Iteration)
             });
         }
@@ -196,7 +207,7 @@ impl DfsphSolver {
     /// The walls' stiffness for this iteration, when they hold their own pressure.
     fn record_walls(&self, encoder: &mut wgpu::CommandEncoder, solve: Solve) {
         if let Some(walls) = &self.walls {
-            in_pass(encoder, solve.name(), |p| {
+            in_pass(encoder, solve.stage_label(SolveStage::Walls), |p| {
                 walls.record_in(p, solve, &self.dispatch)
             });
         }

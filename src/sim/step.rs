@@ -204,9 +204,6 @@ pub(crate) fn in_pass(
     label: &'static str,
     record: impl FnOnce(&mut wgpu::ComputePass<'_>),
 ) {
-    let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-        label: Some(label),
-        timestamp_writes: None,
-    });
+    let mut pass = crate::gpu::profile::compute_pass(encoder, label);
     record(&mut pass);
 }
