@@ -10,7 +10,7 @@
 //! - `DfsphCheck::Trimmed` (the default): as `OnGpu`, but each frame records only twice the
 //!   iterations the last frame's solves needed (plus four); an end check counts a solve that
 //!   ran out, and `Simulation::advance_to` then redoes the frame from its checkpoint with all
-//!   recorded. Same result as `OnGpu`, bit for bit; the dam break runs in 0.78x the time
+//!   recorded. Same result as `OnGpu`, bit for bit, and faster where solves converge early
 //!   (docs/benchmarks.md).
 //!
 //! Each finished solve writes its iterations and residual into a per-step log on the GPU, read
