@@ -9,7 +9,7 @@
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_DFSPH_LOG) var<storage, read_write> log: DfsphLog;
 @group(0) @binding(SLOT_DFSPH_FACTOR) var<storage, read> factor: array<f32>;
-@group(0) @binding(SLOT_DFSPH_KAPPA) var<storage, read_write> kappa: array<f32>;
+@group(0) @binding(SLOT_DFSPH_KAPPA) var<storage, read_write> kappa: array<vec2<f32>>;
 
 // The compliant constant-density constraint rho* - rho0 = p / c^2 with p = rho_i K_i (K_i the
 // kappa summed so far this step): a relaxed Jacobi step on either sign of its error e_i, the
@@ -27,6 +27,11 @@ fn compliant_increment(i: u32, dt: f32, residual: ptr<function, f32>) -> f32 {
     return k;
 }
 
+// kappa_i beside kappa_i / rho_i, which the neighbours' corrections read.
+fn kappa_entry(i: u32, k: f32) -> vec2<f32> {
+    return vec2<f32>(k, k / particles[i].density);
+}
+
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(
     @builtin(global_invocation_id) gid: vec3<u32>,
@@ -38,7 +43,7 @@ fn main(
     if (i < params.particle_count) {
         let dt = solve_dt();
         if (SOLVE == 1u && dfsph.compliance > 0.0) {
-            kappa[i] = compliant_increment(i, dt, &residual);
+            kappa[i] = kappa_entry(i, compliant_increment(i, dt, &residual));
         } else {
             // Only compression is corrected: pressure never pulls.
             let c = max(predicted_compression(i), 0.0);
@@ -48,7 +53,7 @@ fn main(
                 k = c * factor[i] / dt;
                 residual = c * dt / params.rest_density;
             }
-            kappa[i] = k;
+            kappa[i] = kappa_entry(i, k);
         }
     }
     add_residual(lane, residual);

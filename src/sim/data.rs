@@ -63,7 +63,8 @@ pub struct DfsphBuffers {
     pub log: wgpu::Buffer,
     /// alpha_i of each sorted particle.
     pub factor: wgpu::Buffer,
-    /// kappa_i of the current iteration.
+    /// (kappa_i, kappa_i / rho_i) of the current iteration: the second is what a neighbour's
+    /// correction reads, one load instead of two.
     pub kappa: wgpu::Buffer,
     /// Workgroup counts of the solve's indirect dispatches (zero once converged).
     pub dispatch: wgpu::Buffer,

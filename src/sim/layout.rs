@@ -164,7 +164,7 @@ impl BufferLayout {
                 ),
                 log: buffer("dfsph log", crate::sim::dfsph::LOG_BYTES),
                 factor: buffer("dfsph factor", n * 4),
-                kappa: buffer("dfsph kappa", n * 4),
+                kappa: buffer("dfsph kappa", n * 8),
                 // The fluid passes' indirect arguments, then the walls' own pass's at 16 bytes.
                 dispatch: buffer("dfsph dispatch", 32),
                 static_gradients: buffer("dfsph static grads", n * 32),
