@@ -49,6 +49,12 @@ fn boundary_density(x: vec3<f32>) -> f32 {
 // wall particle's extrapolated pressure and density, and without slip the scene's viscosity
 // against the wall velocity (wall_viscosity).
 fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32) -> BoundaryForce {
+    // Boundary particles without the pressure of dummy walls push only with the particle's own
+    // pressure and rub only with a friction: with neither (DFSPH's walls push in its solves)
+    // every sample would add a zero, so none is walked.
+    if (!WALL_PRESSURE && pressure == 0.0 && params.boundary_friction == 0.0) {
+        return BoundaryForce(vec3<f32>(0.0), vec3<f32>(0.0));
+    }
     let home = cell_coord(x);
     var a = vec3<f32>(0.0);
     var friction = vec3<f32>(0.0);

@@ -329,10 +329,11 @@ fn boundary_prose(scene: &Scene, boundary: &BoundaryInfo, prose: &mut StageProse
                     (true, false) => "no pressure force here (the DFSPH solves push against the samples with each particle's own pressure mirrored)",
                     _ => "pressure force",
                 },
-                if b.friction > 0.0 {
-                    format!(", friction {}", b.friction)
-                } else {
-                    String::new()
+                match (b.friction > 0.0, dfsph.is_some()) {
+                    (true, _) => format!(", friction {}", b.friction),
+                    // The shader skips the walk that would only sum zeros.
+                    (false, true) => "; without friction no sample is walked here".to_string(),
+                    (false, false) => String::new(),
                 }
             ));
             integrate.push(guard_description(
