@@ -13,8 +13,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if (i >= params.particle_count) {
         return;
     }
-    // Other threads read only positions, ids and densities here; velocities and kappa sums are
-    // each thread's own.
+    // Other threads read only positions here (and ids, for a coincident pair); velocities and
+    // kappa sums are each thread's own.
     let xi = particles[i].position;
     let id_i = particles[i].id;
     let rho_i = particles[i].density;
