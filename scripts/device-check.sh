@@ -91,6 +91,13 @@ note '```'
 head -12 "$work/info.log" | tee -a "$summary" >/dev/null
 note '```'
 note ""
+# A GPU run that fell back to a software adapter (a missing Vulkan loader or driver) would
+# measure the wrong machine.
+if [[ $quick -eq 0 && $only_validate -eq 0 ]] && grep -qE '^type +Cpu' "$work/info.log"; then
+    note "**The adapter is a CPU one: install or carry the Vulkan loader and driver first.**"
+    note ""
+    failed+=("info: a CPU adapter")
+fi
 
 # 2. Validation, beside the reference.
 mkdir -p "$work/validate"
