@@ -124,8 +124,9 @@ struct StaticGradients {
     density: vec3<f32>,
 }
 
-fn static_gradients(x: vec3<f32>) -> StaticGradients {
-    let b = boundary_gradients(x);
+// The boundary particles' gradients b (boundary_gradients, or dfsph_factor's listing walk)
+// with the impulse boundary's pseudo wall particles added.
+fn with_wall_gradients(b: BoundaryGradients, x: vec3<f32>) -> StaticGradients {
     var g = StaticGradients(b.force, b.density);
     if (WALL_DENSITY) {
         let psi = params.wall_density_scale * params.mass;

@@ -33,8 +33,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         // kappa_i moves j along the gradient j's sum gives the pair.
         pairs += dot(m * corrected_pair(j, i, g), gd);
     }
-    let walls = static_gradients(pi.position);
-    list_dfsph_walls(i, pi.position);
+    // With DFSPH walls of their own pressure the same walk lists them for the solves.
+    let walls = with_wall_gradients(listed_boundary_gradients(i, pi.position), pi.position);
     // Kept for the step's solves, during which no particle moves.
     static_cache[2u * i] = vec4<f32>(walls.force, 0.0);
     static_cache[2u * i + 1u] = vec4<f32>(walls.density, 0.0);

@@ -164,20 +164,24 @@ fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
 
 // DFSPH: sum_b psi_b (-grad W_force) and sum_b psi_b (-grad W_density) at x (dfsph_common.wgsl).
 fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {
-    let home = cell_coord(x);
     var g = BoundaryGradients(vec3<f32>(0.0), vec3<f32>(0.0));
-    var walk = walk_cells(home);
+    var walk = walk_cells(cell_coord(x));
     while (next_boundary_sample(&walk)) {
-        let b = walk.index;
-        let s = boundary_samples[b];
-        let r = separation(x, s.xyz);
-        let r2 = dot(r, r);
-        if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
-            continue;
-        }
-        let dist = sqrt(r2);
-        g.force += s.w * kernel_gradient(dist) * (r / dist);
-        g.density += scaled_density_kernel_slope(s.w, r2) * r;
+        _ = add_boundary_gradients(&g, x, walk.index);
     }
     return g;
+}
+
+// Sample b's share of boundary_gradients at x; false (nothing added) outside the kernel.
+fn add_boundary_gradients(g: ptr<function, BoundaryGradients>, x: vec3<f32>, b: u32) -> bool {
+    let s = boundary_samples[b];
+    let r = separation(x, s.xyz);
+    let r2 = dot(r, r);
+    if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+        return false;
+    }
+    let dist = sqrt(r2);
+    (*g).force += s.w * kernel_gradient(dist) * (r / dist);
+    (*g).density += scaled_density_kernel_slope(s.w, r2) * r;
+    return true;
 }

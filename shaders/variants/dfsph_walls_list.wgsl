@@ -5,14 +5,15 @@
 
 @group(0) @binding(SLOT_DFSPH_FLUID_WALLS) var<storage, read_write> fluid_walls: array<u32>;
 
-fn list_dfsph_walls(i: u32, x: vec3<f32>) {
+// The boundary gradients at x (boundary_gradients), listing the samples that give them on the
+// same walk.
+fn listed_boundary_gradients(i: u32, x: vec3<f32>) -> BoundaryGradients {
     let first = i * (STEP_NEIGHBOUR_CAPACITY + 1u);
     var count = 0u;
+    var g = BoundaryGradients(vec3<f32>(0.0), vec3<f32>(0.0));
     var walk = walk_cells(cell_coord(x));
     while (next_boundary_sample(&walk)) {
-        let r = separation(x, boundary_samples[walk.index].xyz);
-        let r2 = dot(r, r);
-        if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
+        if (!add_boundary_gradients(&g, x, walk.index)) {
             continue;
         }
         if (count < STEP_NEIGHBOUR_CAPACITY) {
@@ -21,4 +22,5 @@ fn list_dfsph_walls(i: u32, x: vec3<f32>) {
         count += 1u;
     }
     fluid_walls[first] = count;
+    return g;
 }
