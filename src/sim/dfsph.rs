@@ -38,13 +38,6 @@ pub enum Solve {
 }
 
 impl Solve {
-    pub fn name(self) -> &'static str {
-        match self {
-            Solve::Divergence => "divergence_solve",
-            Solve::Density => "density_solve",
-        }
-    }
-
     /// The label of this solve's compute passes of one stage, as GPU errors and profiles
     /// (`wgsph bench --profile`) name them.
     pub fn stage_label(self, stage: SolveStage) -> &'static str {
