@@ -218,6 +218,20 @@ fn type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
     match &ty.inner {
         naga::TypeInner::Array { base, .. } => format!("array<{}>", type_name(module, *base)),
         naga::TypeInner::Atomic(scalar) => format!("{:?}", naga::TypeInner::Scalar(*scalar)),
+        // A texture one pass writes (storage) and the next reads (sampled) is one texture.
+        naga::TypeInner::Image {
+            dim: naga::ImageDimension::D2,
+            arrayed: false,
+            class:
+                naga::ImageClass::Storage {
+                    format: naga::StorageFormat::Rgba32Float,
+                    ..
+                }
+                | naga::ImageClass::Sampled {
+                    kind: naga::ScalarKind::Float,
+                    multi: false,
+                },
+        } => "2D texture of float texels".to_string(),
         inner => format!("{inner:?}"),
     }
 }

@@ -10,6 +10,12 @@ override WALL_DENSITY: bool = true;
 @group(0) @binding(SLOT_SORTED) var<storage, read_write> particles: array<Particle>;
 @group(0) @binding(SLOT_STEP_NEIGHBOUR_COUNT) var<storage, read_write> neighbour_count: array<u32>;
 @group(0) @binding(SLOT_STEP_NEIGHBOURS) var<storage, read_write> neighbour_ids: array<u32>;
+@group(0) @binding(SLOT_NEIGHBOUR_POSITIONS) var neighbour_positions: texture_2d<f32>;
+@group(0) @binding(SLOT_NEIGHBOUR_PRESSURES) var neighbour_pressures: texture_storage_2d<rgba32float, write>;
+
+fn neighbour_position(j: u32) -> vec3<f32> {
+    return textureLoad(neighbour_positions, neighbour_texel(j), 0).xyz;
+}
 
 // One pseudo wall particle per wall within the kernel radius, weighted by wall_density_scale.
 fn wall_density(x: vec3<f32>) -> f32 {
@@ -38,7 +44,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var sum = 0.0;
     if (ALL_PAIRS) {
         for (var j = 0u; j < params.particle_count; j++) {
-            let r = separation(xi, particles[j].position);
+            let r = separation(xi, neighbour_position(j));
             sum += kernel_w(dot(r, r));
         }
     } else {
@@ -49,7 +55,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         var walk = walk_cells(home);
         while (next_neighbour(&walk)) {
             let j = walk.index;
-            let r = separation(xi, particles[j].position);
+            let r = separation(xi, neighbour_position(j));
             let r2 = dot(r, r);
             sum += kernel_w(r2);
             if (j != i && r2 < params.h2) {
@@ -66,7 +72,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         density += wall_density(xi);
     }
     particles[i].density = density;
+    var pressure: f32;
     if (EOS != 3u) {
-        particles[i].pressure = pressure_of(density);
+        pressure = pressure_of(density);
+        particles[i].pressure = pressure;
+    } else {
+        pressure = particles[i].pressure;
     }
+    textureStore(neighbour_pressures, neighbour_texel(i), vec4<f32>(density, pressure, 0.0, 0.0));
 }

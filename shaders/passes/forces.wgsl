@@ -12,6 +12,23 @@ override PRESSURE_FORM: u32 = 0u;
 
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_ACCELERATION) var<storage, read_write> acceleration: array<vec4<f32>>;
+@group(0) @binding(SLOT_NEIGHBOUR_POSITIONS) var neighbour_positions: texture_2d<f32>;
+@group(0) @binding(SLOT_NEIGHBOUR_VELOCITIES) var neighbour_velocities: texture_2d<f32>;
+@group(0) @binding(SLOT_NEIGHBOUR_PRESSURES) var neighbour_pressures: texture_2d<f32>;
+
+// Neighbour j's velocity, density and pressure from the neighbour textures. DFSPH's
+// divergence solve changes the velocities after the sort, so there they come from the sorted
+// buffer. The id is not there: the one use of it (coincident particles) reads it itself.
+fn neighbour_state(j: u32, texel: vec2<u32>, position: vec3<f32>) -> Particle {
+    var velocity: vec3<f32>;
+    if (PRESSURE_FORM == 2u) {
+        velocity = particles[j].velocity;
+    } else {
+        velocity = textureLoad(neighbour_velocities, texel, 0).xyz;
+    }
+    let state = textureLoad(neighbour_pressures, texel, 0);
+    return Particle(position, 0u, velocity, state.x, state.y, 0.0, 0.0, 0u);
+}
 
 struct ForceSum {
     pressure: vec3<f32>,
@@ -22,18 +39,20 @@ struct ForceSum {
 
 fn add_pair(sum: ptr<function, ForceSum>, i: u32, pi: Particle, j: u32) {
     // Position first: most candidates are out of range and need nothing else.
-    let r = separation(pi.position, particles[j].position);
+    let texel = neighbour_texel(j);
+    let xj = textureLoad(neighbour_positions, texel, 0).xyz;
+    let r = separation(pi.position, xj);
     let r2 = dot(r, r);
     if (r2 >= params.h2) {
         return;
     }
-    let pj = particles[j];
+    let pj = neighbour_state(j, texel, xj);
     let dist = sqrt(r2);
     var dir: vec3<f32>;
     if (dist > 1e-6 * params.h) {
         dir = r / dist;
     } else {
-        dir = coincident_direction(pi.id, pj.id);
+        dir = coincident_direction(pi.id, particles[j].id);
     }
     let m_over_rho = params.mass / pj.density;
     (*sum).direct += surface_tension_pair(i, j, pi, pj, r, max(dist, 1e-6 * params.h));

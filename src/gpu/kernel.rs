@@ -4,6 +4,10 @@ pub enum Binding {
     Uniform,
     StorageRead,
     StorageReadWrite,
+    /// A 2D rgba32float texture read with textureLoad.
+    Texture,
+    /// A 2D rgba32float storage texture written with textureStore.
+    StorageTextureWrite,
 }
 
 /// A compute pipeline and its bind-group layout: code only, no buffers.
@@ -15,6 +19,29 @@ pub struct Kernel {
 
 /// Workgroup size of every per-particle pass; must match `WORKGROUP_SIZE` in common.wgsl.
 pub const WORKGROUP_SIZE: u32 = 64;
+
+fn binding_type(b: Binding) -> wgpu::BindingType {
+    let buffer = |ty| wgpu::BindingType::Buffer {
+        ty,
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    };
+    match b {
+        Binding::Uniform => buffer(wgpu::BufferBindingType::Uniform),
+        Binding::StorageRead => buffer(wgpu::BufferBindingType::Storage { read_only: true }),
+        Binding::StorageReadWrite => buffer(wgpu::BufferBindingType::Storage { read_only: false }),
+        Binding::Texture => wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        Binding::StorageTextureWrite => wgpu::BindingType::StorageTexture {
+            access: wgpu::StorageTextureAccess::WriteOnly,
+            format: wgpu::TextureFormat::Rgba32Float,
+            view_dimension: wgpu::TextureViewDimension::D2,
+        },
+    }
+}
 
 impl Kernel {
     /// Compiles `source` with entry point `main`, specialised by pipeline-overridable
@@ -36,19 +63,7 @@ impl Kernel {
             .map(|&(slot, b)| wgpu::BindGroupLayoutEntry {
                 binding: slot.into(),
                 visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Buffer {
-                    ty: match b {
-                        Binding::Uniform => wgpu::BufferBindingType::Uniform,
-                        Binding::StorageRead => {
-                            wgpu::BufferBindingType::Storage { read_only: true }
-                        }
-                        Binding::StorageReadWrite => {
-                            wgpu::BufferBindingType::Storage { read_only: false }
-                        }
-                    },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
+                ty: binding_type(b),
                 count: None,
             })
             .collect();
@@ -99,6 +114,31 @@ impl Kernel {
         })
     }
 
+    /// A bind group with each buffer and texture view at its slot.
+    pub fn bind_with_views<S: Copy + Into<u32>>(
+        &self,
+        device: &wgpu::Device,
+        buffers: &[(S, &wgpu::Buffer)],
+        views: &[(S, &wgpu::TextureView)],
+    ) -> wgpu::BindGroup {
+        let mut entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .map(|&(slot, b)| wgpu::BindGroupEntry {
+                binding: slot.into(),
+                resource: b.as_entire_binding(),
+            })
+            .collect();
+        entries.extend(views.iter().map(|&(slot, v)| wgpu::BindGroupEntry {
+            binding: slot.into(),
+            resource: wgpu::BindingResource::TextureView(v),
+        }));
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(self.label),
+            layout: &self.layout,
+            entries: &entries,
+        })
+    }
+
     /// Records one dispatch of this kernel over `invocations` threads of `workgroup_size`.
     pub fn dispatch(
         &self,
@@ -135,6 +175,24 @@ impl BoundKernel {
         let kernel = Kernel::with_bindings(device, label, source, &layout, constants);
         let buffers: Vec<(S, &wgpu::Buffer)> = entries.iter().map(|&(s, _, b)| (s, b)).collect();
         let bind_group = kernel.bind(device, &buffers);
+        Self { kernel, bind_group }
+    }
+
+    /// As `new`, with texture views too.
+    pub fn with_views<S: Copy + Into<u32>>(
+        device: &wgpu::Device,
+        label: &'static str,
+        source: &str,
+        entries: &[(S, Binding, &wgpu::Buffer)],
+        views: &[(S, Binding, &wgpu::TextureView)],
+        constants: &[(&str, f64)],
+    ) -> Self {
+        let mut layout: Vec<(S, Binding)> = entries.iter().map(|&(s, b, _)| (s, b)).collect();
+        layout.extend(views.iter().map(|&(s, b, _)| (s, b)));
+        let kernel = Kernel::with_bindings(device, label, source, &layout, constants);
+        let buffers: Vec<(S, &wgpu::Buffer)> = entries.iter().map(|&(s, _, b)| (s, b)).collect();
+        let views: Vec<(S, &wgpu::TextureView)> = views.iter().map(|&(s, _, v)| (s, v)).collect();
+        let bind_group = kernel.bind_with_views(device, &buffers, &views);
         Self { kernel, bind_group }
     }
 

@@ -47,6 +47,48 @@ pub struct SimData {
     pub step_neighbours: wgpu::Buffer,
     /// The state at the start of the current frame: the last good state if the frame fails.
     pub checkpoint: wgpu::Buffer,
+    /// The sorted particles as the neighbour loops gather them (`NeighbourTextures`).
+    pub neighbour_textures: NeighbourTextures,
+}
+
+/// The sorted particles' positions and velocities (written after the sort) and their density
+/// and pressure (written by density), one rgba32float texel per particle. The neighbour loops
+/// of density and forces read a neighbour here rather than from the sorted buffer: a texel
+/// fetch is one vector gather where some drivers (llvmpipe among them) load a storage buffer
+/// lane by lane, and a neighbour is 16 bytes rather than the whole particle.
+pub struct NeighbourTextures {
+    pub positions: wgpu::TextureView,
+    pub velocities: wgpu::TextureView,
+    pub pressures: wgpu::TextureView,
+}
+
+impl NeighbourTextures {
+    fn new(device: &wgpu::Device, size: crate::sim::layout::NeighbourTextureSize) -> Self {
+        let view = |label| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH,
+                        height: size.rows,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba32Float,
+                    usage: wgpu::TextureUsages::STORAGE_BINDING
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        Self {
+            positions: view("neighbour positions"),
+            velocities: view("neighbour velocities"),
+            pressures: view("neighbour pressures"),
+        }
+    }
 }
 
 pub struct AdaptiveBuffers {
@@ -135,6 +177,21 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
             allowed: format!(
                 "{max} bytes per storage buffer; at most {} particles fit",
                 max / std::mem::size_of::<Particle>() as u64
+            ),
+        });
+    }
+    let rows = crate::sim::layout::NeighbourTextureSize::for_particles(particle_count).rows;
+    let max_rows = ctx.limits.max_texture_dimension_2d;
+    if rows > max_rows {
+        return Err(Error::TooLarge {
+            what: format!("{particle_count} particles"),
+            needed: format!(
+                "neighbour textures {} texels wide and {rows} rows high",
+                crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH
+            ),
+            allowed: format!(
+                "{max_rows} rows (the adapter's largest 2D texture); at most {} particles fit",
+                max_rows as u64 * crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH as u64
             ),
         });
     }
@@ -261,6 +318,7 @@ impl SimData {
             .collect();
         let upload = |buffer: BufferSize, bytes: &[u8]| upload(ctx, buffer, bytes);
         Self {
+            neighbour_textures: NeighbourTextures::new(device, layout.neighbour_textures),
             params: params_buffer,
             particles: particle_buffer,
             sorted: storage(device, layout.sorted, U::VERTEX),

@@ -99,6 +99,8 @@ pub struct BufferLayout {
     pub guard_events: BufferSize,
     pub step_neighbour_count: BufferSize,
     pub step_neighbours: BufferSize,
+    /// The neighbour textures' shape (`NeighbourTextureSize`) and each one's bytes.
+    pub neighbour_textures: NeighbourTextureSize,
     pub scan_levels: Vec<ScanLevelSize>,
     pub obstacles: Option<BufferSize>,
     pub gradient_correction: Option<BufferSize>,
@@ -107,6 +109,39 @@ pub struct BufferLayout {
     pub adaptive: Option<AdaptiveLayout>,
     pub boundary: Option<BoundaryLayout>,
     pub probes: Option<ProbeLayout>,
+}
+
+/// Texels per row of the neighbour textures: a power of two, so a particle's texel is its
+/// index's low bits and high bits.
+pub const NEIGHBOUR_TEXTURE_WIDTH: u32 = 4096;
+
+/// The neighbour textures (positions, velocities, density and pressure of the sorted particles,
+/// one rgba32float texel each): `NEIGHBOUR_TEXTURE_WIDTH` texels a row, `rows` rows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NeighbourTextureSize {
+    pub rows: u32,
+}
+
+impl NeighbourTextureSize {
+    pub fn for_particles(particles: u64) -> Self {
+        Self {
+            rows: particles.div_ceil(NEIGHBOUR_TEXTURE_WIDTH as u64).max(1) as u32,
+        }
+    }
+
+    /// One texture's bytes.
+    pub fn bytes(self) -> u64 {
+        NEIGHBOUR_TEXTURE_WIDTH as u64 * self.rows as u64 * 16
+    }
+
+    /// The three textures as entries of the buffer list.
+    pub fn as_buffers(self) -> [BufferSize; 3] {
+        [
+            buffer("neighbour positions (texture)", self.bytes()),
+            buffer("neighbour velocities (texture)", self.bytes()),
+            buffer("neighbour pressures (texture)", self.bytes()),
+        ]
+    }
 }
 
 /// Fluid neighbours the density pass lists per particle for the passes after it in the step
@@ -140,6 +175,7 @@ impl BufferLayout {
             guard_events: buffer("guard events", 8),
             step_neighbour_count: buffer("neighbour count", n * 4),
             step_neighbours: buffer("neighbours", n * STEP_NEIGHBOUR_CAPACITY as u64 * 4),
+            neighbour_textures: NeighbourTextureSize::for_particles(n),
             scan_levels: scan_level_lengths(cells as u32)
                 .into_iter()
                 .map(|len| ScanLevelSize {
@@ -232,11 +268,12 @@ impl BufferLayout {
             self.guard_events,
             self.step_neighbour_count,
             self.step_neighbours,
-            buffer(
-                "scan levels",
-                self.scan_levels.iter().map(ScanLevelSize::bytes).sum(),
-            ),
         ];
+        out.extend(self.neighbour_textures.as_buffers());
+        out.push(buffer(
+            "scan levels",
+            self.scan_levels.iter().map(ScanLevelSize::bytes).sum(),
+        ));
         out.extend(self.obstacles);
         out.extend(self.gradient_correction);
         out.extend(self.surface_normals);

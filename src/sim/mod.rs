@@ -278,6 +278,7 @@ impl Simulation {
                     | PassKind::Reorder
                     | PassKind::SortCells
                     | PassKind::CopyUnsorted
+                    | PassKind::NeighbourTextures
             )
         });
     }

@@ -25,6 +25,8 @@ pub enum PassKind {
     SortCells,
     /// The all-pairs ablation has no sort: the state is copied as it is.
     CopyUnsorted,
+    /// The sorted positions and velocities into the textures the neighbour loops read.
+    NeighbourTextures,
     Density,
     /// `[gradient_correction]`: the correction matrices after density.
     GradientCorrection,
@@ -57,6 +59,7 @@ impl PassKind {
             PassKind::Reorder => "reorder",
             PassKind::SortCells => "sort_cells",
             PassKind::CopyUnsorted => "copy",
+            PassKind::NeighbourTextures => "neighbour_textures",
             PassKind::Density => "density",
             PassKind::GradientCorrection => "gradient_correction",
             PassKind::WallPressure => "wall_pressure",
@@ -167,6 +170,11 @@ fn sort_passes(grid: Grid, search: NeighbourSearch, cell_order: CellOrder) -> Ve
             vec!["no sort: every particle against every other".into()],
         )),
     }
+    passes.push(pass(
+        PassKind::NeighbourTextures,
+        "per particle",
+        vec!["positions and velocities into the textures the neighbour loops gather from".into()],
+    ));
 
     passes
 }

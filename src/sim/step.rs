@@ -13,8 +13,9 @@ use crate::sim::params::SimParams;
 use crate::sim::passes::{
     density::Density, dfsph_factor::DfsphFactor, dfsph_predict::DfsphPredict, forces::Forces,
     gradient_correction::GradientCorrection, grid_count::GridCount, integrate::Integrate,
-    probes::Probes, reorder::Reorder, scan::Scan, sort_cells::SortCells, step_stats::StepStats,
-    surface_normals::SurfaceNormals, time_step::TimeStep, wall_pressure::WallPressure,
+    neighbour_textures::NeighbourTextures, probes::Probes, reorder::Reorder, scan::Scan,
+    sort_cells::SortCells, step_stats::StepStats, surface_normals::SurfaceNormals,
+    time_step::TimeStep, wall_pressure::WallPressure,
 };
 use crate::sim::plan::{PassKind, Plan};
 
@@ -25,6 +26,7 @@ enum BuiltPass {
     Reorder(Reorder),
     SortCells(SortCells),
     CopyUnsorted,
+    NeighbourTextures(NeighbourTextures),
     Density(Density),
     GradientCorrection(GradientCorrection),
     WallPressure(WallPressure),
@@ -78,6 +80,9 @@ impl Step {
                     PassKind::Reorder => BuiltPass::Reorder(Reorder::new(device, data)),
                     PassKind::SortCells => BuiltPass::SortCells(SortCells::new(device, data)),
                     PassKind::CopyUnsorted => BuiltPass::CopyUnsorted,
+                    PassKind::NeighbourTextures => {
+                        BuiltPass::NeighbourTextures(NeighbourTextures::new(device, data))
+                    }
                     PassKind::Density => {
                         BuiltPass::Density(Density::new(device, data, spec, search))
                     }
@@ -175,6 +180,7 @@ fn record_pass(
         BuiltPass::GridCount(p) => p.record(encoder, data, n),
         BuiltPass::Scan(p) => p.record(encoder),
         BuiltPass::Reorder(p) => p.record(encoder, n),
+        BuiltPass::NeighbourTextures(p) => p.record(encoder, n),
         BuiltPass::SortCells(p) => p.record(encoder, params.cell_count),
         BuiltPass::CopyUnsorted => encoder.copy_buffer_to_buffer(
             &data.particles,

@@ -5,6 +5,7 @@ use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
 use crate::sim::passes::shaders;
+use crate::sim::passes::slots::Slot;
 use crate::sim::passes::{neighbour_bindings, step_neighbour_bindings};
 use crate::sim::NeighbourSearch;
 
@@ -22,11 +23,20 @@ impl Density {
         use Binding::*;
         let mut entries = neighbour_bindings(data, StorageReadWrite);
         entries.extend(step_neighbour_bindings(data, StorageReadWrite));
-        let pass = BoundKernel::new(
+        let textures = &data.neighbour_textures;
+        let pass = BoundKernel::with_views(
             device,
             "density",
             &shaders::density(spec),
             &entries,
+            &[
+                (Slot::NeighbourPositions, Texture, &textures.positions),
+                (
+                    Slot::NeighbourPressures,
+                    StorageTextureWrite,
+                    &textures.pressures,
+                ),
+            ],
             &[
                 ("EOS", spec.eos as f64),
                 ("ALL_PAIRS", search.all_pairs_constant()),

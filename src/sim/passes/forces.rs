@@ -31,11 +31,17 @@ impl Forces {
         if let Some(wall_state) = data.boundary.as_ref().and_then(|b| b.wall_state.as_ref()) {
             entries.push((Slot::WallState, StorageRead, wall_state));
         }
-        let pass = BoundKernel::new(
+        let textures = &data.neighbour_textures;
+        let pass = BoundKernel::with_views(
             device,
             "forces",
             &shaders::forces(spec),
             &entries,
+            &[
+                (Slot::NeighbourPositions, Texture, &textures.positions),
+                (Slot::NeighbourVelocities, Texture, &textures.velocities),
+                (Slot::NeighbourPressures, Texture, &textures.pressures),
+            ],
             &[
                 ("ALL_PAIRS", search.all_pairs_constant()),
                 ("VISCOSITY", spec.viscosity as f64),

@@ -13,6 +13,7 @@ pub mod forces;
 pub mod gradient_correction;
 pub mod grid_count;
 pub mod integrate;
+pub mod neighbour_textures;
 pub mod probes;
 pub mod reorder;
 pub mod scan;

@@ -159,11 +159,30 @@ pub fn sort_cells() -> String {
     with_common(wgsl!("passes/sort_cells.wgsl"))
 }
 
+/// The neighbour textures' texel lookup, with their width as a constant.
+fn neighbour_textures() -> String {
+    format!(
+        "const NEIGHBOUR_TEXTURE_WIDTH: u32 = {}u;\n{}",
+        crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH,
+        wgsl!("lib/neighbour_textures.wgsl")
+    )
+}
+
+pub fn neighbour_textures_pass() -> String {
+    format!(
+        "{}\n{}\n{}",
+        common(),
+        neighbour_textures(),
+        wgsl!("passes/neighbour_textures.wgsl")
+    )
+}
+
 pub fn density(spec: Specialisation) -> String {
     with_boundary(
         &format!(
-            "{}\n{}\n{}",
+            "{}\n{}\n{}\n{}",
             step_neighbour_capacity(),
+            neighbour_textures(),
             wgsl!("lib/eos.wgsl"),
             wgsl!("passes/density.wgsl")
         ),
@@ -200,10 +219,11 @@ pub fn forces(spec: Specialisation) -> String {
     } else {
         wgsl!("variants/surface_tension_none.wgsl")
     };
+    let pass = format!("{}\n{}", neighbour_textures(), wgsl!("passes/forces.wgsl"));
     format!(
         "{tension}\n{}\n{}",
         gradient_correction_variant(spec),
-        with_boundary(&with_step_neighbours(wgsl!("passes/forces.wgsl")), spec)
+        with_boundary(&with_step_neighbours(&pass), spec)
     )
 }
 

@@ -71,11 +71,16 @@ pub enum Slot {
     ProbeTable,
     ProbeState,
     ProbeRows,
+    /// The sorted particles' positions, velocities and (density, pressure) as textures: what
+    /// the neighbour loops gather from each neighbour (`neighbour_textures.wgsl`).
+    NeighbourPositions,
+    NeighbourVelocities,
+    NeighbourPressures,
 }
 
 impl Slot {
     /// Every slot, in binding order.
-    pub const ALL: [Slot; 40] = [
+    pub const ALL: [Slot; 43] = [
         Slot::Params,
         Slot::Sorted,
         Slot::Particles,
@@ -116,6 +121,9 @@ impl Slot {
         Slot::DfsphWalls,
         Slot::DfsphWallFluid,
         Slot::DfsphFluidWalls,
+        Slot::NeighbourPositions,
+        Slot::NeighbourVelocities,
+        Slot::NeighbourPressures,
     ];
 
     /// The binding number (its place in `ALL`, which a test holds).
@@ -161,6 +169,9 @@ impl Slot {
             Slot::DfsphWalls => 37,
             Slot::DfsphWallFluid => 38,
             Slot::DfsphFluidWalls => 39,
+            Slot::NeighbourPositions => 40,
+            Slot::NeighbourVelocities => 41,
+            Slot::NeighbourPressures => 42,
         }
     }
 
