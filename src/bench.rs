@@ -6,15 +6,13 @@ use std::time::Instant;
 use crate::error::Result;
 use crate::gpu::GpuContext;
 use crate::scene::Scene;
-use crate::sim::{CellOrder, CellSize, NeighbourSearch, SimOptions, Simulation};
+use crate::sim::{CellOrder, CellSize, DensityWalk, NeighbourSearch, SimOptions, Simulation};
 
 #[derive(Debug, Clone)]
 pub struct BenchResult {
     pub scene: String,
     pub particles: u32,
-    pub search: NeighbourSearch,
-    pub cell_order: CellOrder,
-    pub cell_size: CellSize,
+    pub options: SimOptions,
     pub steps: u32,
     pub seconds: f64,
 }
@@ -42,16 +40,15 @@ pub fn bench_scene(
     Ok(BenchResult {
         scene: scene.name.clone(),
         particles: sim.particle_count(),
-        search: options.search,
-        cell_order: options.cell_order,
-        cell_size: options.cell_size,
+        options,
         steps,
         seconds: start.elapsed().as_secs_f64(),
     })
 }
 
-fn label(r: &BenchResult) -> &'static str {
-    match (r.search, r.cell_order, r.cell_size) {
+fn label(r: &BenchResult) -> String {
+    let o = r.options;
+    let mut label = match (o.search, o.cell_order, o.cell_size) {
         (NeighbourSearch::AllPairs, _, _) => "all-pairs",
         (NeighbourSearch::Grid, CellOrder::ById, CellSize::KernelRadius) => "grid, cells by id",
         (NeighbourSearch::Grid, CellOrder::ById, CellSize::HalfKernelRadius) => {
@@ -59,6 +56,13 @@ fn label(r: &BenchResult) -> &'static str {
         }
         (NeighbourSearch::Grid, CellOrder::Arbitrary, _) => "grid, arbitrary in-cell order",
     }
+    .to_string();
+    match o.density_walk {
+        DensityWalk::ForAdapter => {}
+        DensityWalk::PerParticle => label.push_str(", per-particle walk"),
+        DensityWalk::Shared => label.push_str(", shared walk"),
+    }
+    label
 }
 
 /// A markdown table of results, with the speed-up of the deterministic grid search over the
@@ -72,12 +76,7 @@ pub fn markdown_table(adapter: &str, results: &[BenchResult]) -> String {
     for r in results {
         let relative = results
             .iter()
-            .find(|o| {
-                o.scene == r.scene
-                    && o.search == NeighbourSearch::Grid
-                    && o.cell_order == CellOrder::ById
-                    && o.cell_size == CellSize::default()
-            })
+            .find(|o| o.scene == r.scene && o.options == SimOptions::default())
             .map(|o| {
                 format!(
                     "{:.3}x",
@@ -674,8 +673,14 @@ pub fn write_sizes_plot(
 }
 
 /// The neighbour-search variants `wgsph bench` times: the default grid, and on request the grid
-/// of half-kernel-radius cells and the grid without the in-cell sort by id.
-pub fn search_variants(half_cells: bool, arbitrary_order: bool) -> Vec<(&'static str, SimOptions)> {
+/// of half-kernel-radius cells, the grid without the in-cell sort by id, and density's walk that
+/// the adapter does not take by default (`DensityWalk`; `cpu_adapter` says which that is).
+pub fn search_variants(
+    half_cells: bool,
+    arbitrary_order: bool,
+    other_walk: bool,
+    cpu_adapter: bool,
+) -> Vec<(&'static str, SimOptions)> {
     let mut variants = vec![("grid", SimOptions::default())];
     if half_cells {
         variants.push((
@@ -691,6 +696,20 @@ pub fn search_variants(half_cells: bool, arbitrary_order: bool) -> Vec<(&'static
             "grid, arbitrary in-cell order",
             SimOptions {
                 cell_order: crate::sim::CellOrder::Arbitrary,
+                ..Default::default()
+            },
+        ));
+    }
+    if other_walk {
+        let (label, density_walk) = if cpu_adapter {
+            ("grid, per-particle walk", DensityWalk::PerParticle)
+        } else {
+            ("grid, shared walk", DensityWalk::Shared)
+        };
+        variants.push((
+            label,
+            SimOptions {
+                density_walk,
                 ..Default::default()
             },
         ));

@@ -213,6 +213,10 @@ pub struct BenchArgs {
     /// Also measure a grid of half-kernel-radius cells (125 searched, ~42% less volume).
     #[arg(long)]
     pub half_cells: bool,
+    /// Also measure density's other walk over the cells: the per-particle walk on a CPU
+    /// adapter, the shared walk on a GPU (the same results, another time).
+    #[arg(long)]
+    pub other_walk: bool,
     /// Instead of throughput, time each pass of the plan for the scene and for variants of its
     /// effects (viscosity methods, no viscosity, no gravity): the cost of each effect.
     #[arg(long)]

@@ -24,4 +24,6 @@ pub mod validation;
 pub use error::{Error, Result};
 pub use gpu::GpuContext;
 pub use scene::Scene;
-pub use sim::{params::Particle, CellOrder, CellSize, NeighbourSearch, SimOptions, Simulation};
+pub use sim::{
+    params::Particle, CellOrder, CellSize, DensityWalk, NeighbourSearch, SimOptions, Simulation,
+};

@@ -67,3 +67,98 @@ fn two_runs_write_byte_identical_files() {
     let last = std::fs::read(a.join("ply/frame_00005.ply")).unwrap();
     assert_ne!(first, last);
 }
+
+/// `steps` steps of `scene` (its lattice, or `particles`) with density's lanes walking the
+/// cells `walk`'s way; the unsorted state after.
+fn state_after(
+    scene: &wgsph::scene::Scene,
+    particles: Option<&[wgsph::Particle]>,
+    options: wgsph::SimOptions,
+    steps: u32,
+) -> Vec<wgsph::Particle> {
+    let ctx = common::gpu();
+    let mut sim = match particles {
+        Some(p) => wgsph::Simulation::with_particles(&ctx, scene, p, options),
+        None => wgsph::Simulation::new(&ctx, scene, options),
+    }
+    .unwrap();
+    sim.step(&ctx, steps);
+    sim.read_particles(&ctx).unwrap()
+}
+
+#[test]
+fn density_walks_per_particle_and_shared_give_bit_identical_states() {
+    use wgsph::{CellSize, DensityWalk, SimOptions};
+    // The impulse boundary, dummy walls periodic along z (and along x and z), DFSPH with its own
+    // iterations, half-radius cells, and a disordered cloud (groups that span rows of cells).
+    let mut cloud_rng = common::Rng::new(7);
+    let tiny = common::load_scene("tests/scenes/tiny.toml");
+    let cloud = common::random_particles(&mut cloud_rng, 2000, [0.0; 3], [0.3, 0.2, 0.1]);
+    let cases: Vec<(
+        &str,
+        wgsph::scene::Scene,
+        Option<Vec<wgsph::Particle>>,
+        CellSize,
+    )> = vec![
+        (
+            "dam break",
+            common::load_scene("scenes/dam_break.toml"),
+            None,
+            CellSize::KernelRadius,
+        ),
+        (
+            "martin moyce",
+            common::load_scene("scenes/martin_moyce.toml"),
+            None,
+            CellSize::KernelRadius,
+        ),
+        (
+            "periodic box",
+            common::load_scene("tests/scenes/periodic_box.toml"),
+            None,
+            CellSize::KernelRadius,
+        ),
+        (
+            "dfsph tank",
+            common::load_scene("scenes/hydrostatic_tank_dfsph.toml"),
+            None,
+            CellSize::KernelRadius,
+        ),
+        (
+            "half cells",
+            common::load_scene("scenes/dam_break.toml"),
+            None,
+            CellSize::HalfKernelRadius,
+        ),
+        ("cloud", tiny, Some(cloud), CellSize::KernelRadius),
+    ];
+    for (name, scene, particles, cell_size) in &cases {
+        let with = |density_walk| SimOptions {
+            density_walk,
+            cell_size: *cell_size,
+            ..Default::default()
+        };
+        let per_particle = state_after(
+            scene,
+            particles.as_deref(),
+            with(DensityWalk::PerParticle),
+            12,
+        );
+        let shared = state_after(scene, particles.as_deref(), with(DensityWalk::Shared), 12);
+        assert_eq!(per_particle.len(), shared.len(), "{name}");
+        let first_difference = per_particle
+            .iter()
+            .zip(&shared)
+            .position(|(a, b)| bytemuck::bytes_of(a) != bytemuck::bytes_of(b));
+        assert_eq!(first_difference, None, "{name}: the walks' states differ");
+        let initial = match particles {
+            Some(p) => p.clone(),
+            None => state_after(scene, None, with(DensityWalk::PerParticle), 0),
+        };
+        assert_ne!(
+            bytemuck::cast_slice::<_, u8>(&initial),
+            bytemuck::cast_slice::<_, u8>(&shared),
+            "{name}: the particles moved"
+        );
+    }
+}

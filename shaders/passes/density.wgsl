@@ -34,39 +34,110 @@ fn wall_density(x: vec3<f32>) -> f32 {
     return params.wall_density_scale * params.mass * w;
 }
 
-@compute @workgroup_size(WORKGROUP_SIZE)
-fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
-    let i = linear_index(gid, nwg);
-    if (i >= params.particle_count) {
+// The candidates a lane has visited: their kernel sum, and the neighbours listed so far.
+struct Visited {
+    sum: f32,
+    listed: u32,
+}
+
+// Candidate j of particle i at xi: its kernel term, and a list entry when within the radius
+// (`lists` is false for a lane past the last particle, which walks but writes nothing).
+fn visit(v: ptr<function, Visited>, i: u32, xi: vec3<f32>, j: u32, lists: bool) {
+    let r = separation(xi, neighbour_position(j));
+    let r2 = dot(r, r);
+    (*v).sum += kernel_w(r2);
+    if (j != i && r2 < params.h2) {
+        if ((*v).listed < STEP_NEIGHBOUR_CAPACITY && lists) {
+            neighbour_ids[i * STEP_NEIGHBOUR_CAPACITY + (*v).listed] = j;
+        }
+        (*v).listed += 1u;
+    }
+}
+
+// The shared walk (SHARED_WALK): the rows of cells around the group's cells, from the first
+// group member's cell less the reach to the last one's plus the reach. Every lane takes the
+// same candidate at once. The extra candidates are beyond every lane's kernel radius and add
+// exactly zero, and the rows and their entries come in the per-particle walk's order, so sums
+// and lists are bit for bit the per-particle walk's.
+fn visit_group_cells(v: ptr<function, Visited>, i: u32, xi: vec3<f32>, first: vec3<i32>, last: vec3<i32>, lists: bool) {
+    let dims = vec3<i32>(params.grid_dims);
+    let reach = cell_reach();
+    for (var dz = -reach; dz <= reach; dz++) {
+        for (var dy = -reach; dy <= reach; dy++) {
+            var y = first.y + dy;
+            var z = first.z + dz;
+            if (PERIODIC.y) {
+                y = (y + dims.y) % dims.y;
+            }
+            if (PERIODIC.z) {
+                z = (z + dims.z) % dims.z;
+            }
+            if (y < 0 || y >= dims.y || z < 0 || z >= dims.z) {
+                continue;
+            }
+            let lo = cell_index(vec3<i32>(max(first.x - reach, 0), y, z));
+            let hi = cell_index(vec3<i32>(min(last.x + reach, dims.x - 1), y, z));
+            let end = cell_start[hi] + cell_count[hi];
+            for (var j = cell_start[lo]; j < end; j++) {
+                visit(v, i, xi, j, lists);
+            }
+        }
+    }
+}
+
+// Whether sorted particles a to b lie in one row of cells (one y and z).
+fn in_one_row(a: u32, b: u32) -> bool {
+    let first = cell_coord(neighbour_position(a));
+    let last = cell_coord(neighbour_position(b));
+    return first.y == last.y && first.z == last.z;
+}
+
+// One workgroup is DENSITY_GROUP consecutive sorted particles. With SHARED_WALK (CPU
+// adapters, where a workgroup as wide as the SIMD lanes runs as one loop) a group whose
+// particles lie in one row of cells walks their cells together, so the lanes never diverge;
+// otherwise each lane walks its own particle's cells.
+@compute @workgroup_size(DENSITY_GROUP)
+fn main(
+    @builtin(workgroup_id) group: vec3<u32>,
+    @builtin(local_invocation_index) lane: u32,
+    @builtin(num_workgroups) groups: vec3<u32>,
+) {
+    let n = params.particle_count;
+    let group_first = (group.x + group.y * groups.x) * DENSITY_GROUP;
+    let i = group_first + lane;
+    // In the shared walk every lane of a group takes part, past the last particle too.
+    if (group_first >= n || (!SHARED_WALK && i >= n)) {
         return;
     }
-    let xi = particles[i].position;
-    var sum = 0.0;
+    let in_range = i < n;
+    let group_last = min(group_first + DENSITY_GROUP - 1u, n - 1u);
+    let xi = particles[min(i, group_last)].position;
+    var v = Visited(0.0, 0u);
     if (ALL_PAIRS) {
-        for (var j = 0u; j < params.particle_count; j++) {
+        for (var j = 0u; j < n; j++) {
             let r = separation(xi, neighbour_position(j));
-            sum += kernel_w(dot(r, r));
+            v.sum += kernel_w(dot(r, r));
         }
     } else {
         // The neighbours in the walk's order, for the passes after this one (step_neighbours.wgsl).
-        var listed = 0u;
-        let first = i * STEP_NEIGHBOUR_CAPACITY;
-        let home = cell_coord(xi);
-        var walk = walk_cells(home);
-        while (next_neighbour(&walk)) {
-            let j = walk.index;
-            let r = separation(xi, neighbour_position(j));
-            let r2 = dot(r, r);
-            sum += kernel_w(r2);
-            if (j != i && r2 < params.h2) {
-                if (listed < STEP_NEIGHBOUR_CAPACITY) {
-                    neighbour_ids[first + listed] = j;
-                }
-                listed += 1u;
+        if (SHARED_WALK && !PERIODIC.x && in_one_row(group_first, group_last)) {
+            let first_cell = cell_coord(neighbour_position(group_first));
+            let last_cell = cell_coord(neighbour_position(group_last));
+            visit_group_cells(&v, i, xi, first_cell, last_cell, in_range);
+        } else {
+            var walk = walk_cells(cell_coord(xi));
+            while (next_neighbour(&walk)) {
+                visit(&v, i, xi, walk.index, in_range);
             }
         }
-        neighbour_count[i] = listed;
+        if (in_range) {
+            neighbour_count[i] = v.listed;
+        }
     }
+    if (!in_range) {
+        return;
+    }
+    let sum = v.sum;
     var density = params.mass * sum + boundary_density(xi);
     if (WALL_DENSITY) {
         density += wall_density(xi);

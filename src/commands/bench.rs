@@ -60,8 +60,13 @@ pub fn execute(args: BenchArgs) -> anyhow::Result<()> {
     }
     let mut results = Vec::new();
     for scene in &scenes {
-        for (label, options) in crate::bench::search_variants(args.half_cells, args.arbitrary_order)
-        {
+        let cpu_adapter = ctx.adapter_info.device_type == wgpu::DeviceType::Cpu;
+        for (label, options) in crate::bench::search_variants(
+            args.half_cells,
+            args.arbitrary_order,
+            args.other_walk,
+            cpu_adapter,
+        ) {
             eprintln!("bench: {} ({label})", scene.name);
             results.push(bench_scene(&ctx, scene, options, args.warmup, args.steps)?);
         }

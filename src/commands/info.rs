@@ -10,6 +10,17 @@ pub fn execute() -> anyhow::Result<()> {
     println!("type      {:?}", a.device_type);
     println!("driver    {} {}", a.driver, a.driver_info);
     println!("features  {:?}", ctx.device.features());
+    println!(
+        "subgroups {}-{} lanes",
+        a.subgroup_min_size, a.subgroup_max_size
+    );
+    println!(
+        "density   {}",
+        match crate::sim::DensityWalk::default().shared_lanes(a) {
+            Some(lanes) => format!("shared walk over the cells, workgroups of {lanes} lanes"),
+            None => "per-particle walk over the cells".to_string(),
+        }
+    );
     let l = &ctx.limits;
     println!("limits");
     println!(

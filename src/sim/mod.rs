@@ -33,7 +33,7 @@ use passes::watchdog::Watchdog;
 use plan::{BoundaryInfo, PassKind, Plan};
 use step::Step;
 
-pub use options::{CellOrder, CellSize, NeighbourSearch, SimOptions};
+pub use options::{CellOrder, CellSize, DensityWalk, NeighbourSearch, SimOptions};
 
 /// Steps recorded into one command buffer; bounds the work in flight per submission.
 const STEPS_PER_SUBMIT: u32 = 25;
@@ -177,7 +177,8 @@ impl Simulation {
                 .map(Rc::new)
             })
             .transpose()?;
-        let step = Step::build(device, &plan, &data, dfsph.as_ref())?;
+        let shared_walk = options.density_walk.shared_lanes(&ctx.adapter_info);
+        let step = Step::build(device, &plan, &data, dfsph.as_ref(), shared_walk)?;
         Ok(Self {
             step,
             watchdog: Watchdog::new(device, &data),

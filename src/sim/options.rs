@@ -44,6 +44,42 @@ pub struct SimOptions {
     pub dfsph_check: DfsphCheck,
     /// The grid's cell width.
     pub cell_size: CellSize,
+    /// How density's lanes walk the cells around their particles.
+    pub density_walk: DensityWalk,
+}
+
+/// How density's lanes walk the grid cells around their particles. Either walk visits every
+/// neighbour in the same order, so the results are bit for bit the same; only the time differs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DensityWalk {
+    /// `Shared` on a CPU adapter, `PerParticle` on any other.
+    #[default]
+    ForAdapter,
+    /// Each invocation walks its own particle's cells (workgroups of `WORKGROUP_SIZE`).
+    PerParticle,
+    /// Workgroups as wide as the adapter's subgroups (its SIMD lanes on a CPU): a group of
+    /// consecutive sorted particles in one row of cells walks the cells around all of them
+    /// together, every lane taking the same candidate at once. A CPU driver then runs one loop
+    /// without diverging lanes, for a few more candidates per particle; a GPU would lose more
+    /// to the small workgroups than it gains.
+    Shared,
+}
+
+impl DensityWalk {
+    /// The workgroup width of the shared walk on this adapter, or None for the per-particle walk.
+    pub fn shared_lanes(self, adapter: &wgpu::AdapterInfo) -> Option<u32> {
+        let shared = match self {
+            DensityWalk::ForAdapter => adapter.device_type == wgpu::DeviceType::Cpu,
+            DensityWalk::PerParticle => false,
+            DensityWalk::Shared => true,
+        };
+        // llvmpipe's subgroups are its SIMD width in 32-bit lanes (8 at 256 bits).
+        let lanes = match adapter.subgroup_max_size {
+            lanes @ 4..=64 => lanes,
+            _ => 8,
+        };
+        shared.then_some(lanes)
+    }
 }
 
 /// The width of the sort's grid cells.

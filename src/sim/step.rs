@@ -54,12 +54,15 @@ pub(crate) fn missing_buffer(pass: &str, buffer: &str) -> Error {
 }
 
 impl Step {
-    /// Builds every pass of `plan` on `data`; `dfsph` is the solver the plan's solves record.
+    /// Builds every pass of `plan` on `data`; `dfsph` is the solver the plan's solves record,
+    /// `shared_walk` density's workgroup width when its lanes walk the cells together
+    /// (`DensityWalk`).
     pub fn build(
         device: &wgpu::Device,
         plan: &Plan,
         data: &SimData,
         dfsph: Option<&Rc<DfsphSolver>>,
+        shared_walk: Option<u32>,
     ) -> Result<Self> {
         let spec = plan.specialisation;
         let search = plan.search;
@@ -84,7 +87,7 @@ impl Step {
                         BuiltPass::NeighbourTextures(NeighbourTextures::new(device, data))
                     }
                     PassKind::Density => {
-                        BuiltPass::Density(Density::new(device, data, spec, search))
+                        BuiltPass::Density(Density::new(device, data, spec, search, shared_walk))
                     }
                     PassKind::GradientCorrection => BuiltPass::GradientCorrection(
                         GradientCorrection::new(device, data, spec)

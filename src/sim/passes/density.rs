@@ -11,6 +11,8 @@ use crate::sim::NeighbourSearch;
 
 pub struct Density {
     pass: BoundKernel,
+    /// The workgroup width: `WORKGROUP_SIZE`, or the shared walk's lanes.
+    group: u32,
 }
 
 impl Density {
@@ -19,6 +21,7 @@ impl Density {
         data: &SimData,
         spec: Specialisation,
         search: NeighbourSearch,
+        shared_walk: Option<u32>,
     ) -> Self {
         use Binding::*;
         let mut entries = neighbour_bindings(data, StorageReadWrite);
@@ -27,7 +30,7 @@ impl Density {
         let pass = BoundKernel::with_views(
             device,
             "density",
-            &shaders::density(spec),
+            &shaders::density(spec, shared_walk),
             &entries,
             &[
                 (Slot::NeighbourPositions, Texture, &textures.positions),
@@ -43,10 +46,15 @@ impl Density {
                 ("WALL_DENSITY", spec.wall_density as u32 as f64),
             ],
         );
-        Self { pass }
+        Self {
+            pass,
+            group: shared_walk.unwrap_or(crate::gpu::WORKGROUP_SIZE),
+        }
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
-        self.pass.dispatch(encoder, particles);
+        let Self { pass, group } = self;
+        pass.kernel
+            .dispatch(encoder, &pass.bind_group, particles, *group);
     }
 }

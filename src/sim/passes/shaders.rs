@@ -177,10 +177,14 @@ pub fn neighbour_textures_pass() -> String {
     )
 }
 
-pub fn density(spec: Specialisation) -> String {
+/// Density, its lanes walking the grid per particle or, with `shared_walk` lanes a workgroup,
+/// together (`DensityWalk`).
+pub fn density(spec: Specialisation, shared_walk: Option<u32>) -> String {
     with_boundary(
         &format!(
-            "{}\n{}\n{}\n{}",
+            "const SHARED_WALK: bool = {};\nconst DENSITY_GROUP: u32 = {}u;\n{}\n{}\n{}\n{}",
+            shared_walk.is_some(),
+            shared_walk.unwrap_or(crate::gpu::WORKGROUP_SIZE),
             step_neighbour_capacity(),
             neighbour_textures(),
             wgsl!("lib/eos.wgsl"),
@@ -392,7 +396,9 @@ pub fn every_compute_shader(spec: Specialisation) -> Vec<(&'static str, String)>
         ("scan_add", scan_add()),
         ("reorder", reorder()),
         ("sort_cells", sort_cells()),
-        ("density", density(spec)),
+        ("neighbour_textures", neighbour_textures_pass()),
+        ("density", density(spec, None)),
+        ("density_shared_walk", density(spec, Some(8))),
         ("gradient_correction", gradient_correction(spec)),
         ("wall_pressure", wall_pressure(spec)),
         ("surface_normals", surface_normals(spec)),
