@@ -444,8 +444,10 @@ pub fn pass_floor_bytes(pass: &str, cells_per_particle: f64) -> f64 {
         // read each cell's particles' ids and write them back in order
         "sort_cells" => 2.0 * 48.0,
         "copy" => 2.0 * 48.0,
-        // read the particle, write density and pressure into it
-        "density" => 48.0 + 48.0,
+        // read the sorted particle, write its position and velocity texels
+        "neighbour_textures" => 48.0 + 32.0,
+        // read the particle, write density and pressure into it and into its texel
+        "density" => 48.0 + 48.0 + 16.0,
         "surface_normals" => 48.0 + 16.0,
         // read the particle, write its acceleration
         "forces" => 48.0 + 16.0,

@@ -29,7 +29,14 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         let e = &scene.effects;
         let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
         use PassKind::*;
-        let mut expected = vec![GridCount, Scan, Reorder, SortCells, Density];
+        let mut expected = vec![
+            GridCount,
+            Scan,
+            Reorder,
+            SortCells,
+            NeighbourTextures,
+            Density,
+        ];
         if e.gradient_correction.is_some() {
             expected.push(GradientCorrection);
         }

@@ -226,7 +226,7 @@ pub fn check_layout(
     // The first of the largest, in the plan's order.
     let too_large = |n: u64| -> Option<BufferSize> {
         layout(n)
-            .buffers()
+            .storage_buffers()
             .into_iter()
             .filter(|b| b.bytes > max)
             .fold(None, |largest: Option<BufferSize>, b| match largest {

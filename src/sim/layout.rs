@@ -252,8 +252,17 @@ impl BufferLayout {
         }
     }
 
-    /// Every buffer in the order the plan lists them, the scan's levels as one entry.
+    /// Every buffer and texture in the order the plan lists them, the scan's levels as one
+    /// entry.
     pub fn buffers(&self) -> Vec<BufferSize> {
+        let mut out = self.storage_buffers();
+        out.extend(self.neighbour_textures.as_buffers());
+        out
+    }
+
+    /// The storage and uniform buffers alone (the textures have their own limit:
+    /// `data::check_limits`).
+    pub fn storage_buffers(&self) -> Vec<BufferSize> {
         let mut out = vec![
             self.params,
             self.particles,
@@ -269,7 +278,6 @@ impl BufferLayout {
             self.step_neighbour_count,
             self.step_neighbours,
         ];
-        out.extend(self.neighbour_textures.as_buffers());
         out.push(buffer(
             "scan levels",
             self.scan_levels.iter().map(ScanLevelSize::bytes).sum(),

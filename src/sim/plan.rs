@@ -588,10 +588,17 @@ impl fmt::Display for Plan {
             d[2],
             self.grid.cell_count()
         )?;
+        let name_width = self
+            .passes
+            .iter()
+            .map(|p| p.kind.name().len())
+            .max()
+            .unwrap_or(0)
+            .max(16);
         for (i, p) in self.passes.iter().enumerate() {
             writeln!(
                 f,
-                "  {:>2}. {:<16} {:<13} {}",
+                "  {:>2}. {:<name_width$} {:<13} {}",
                 i + 1,
                 p.kind.name(),
                 p.over,
@@ -609,8 +616,10 @@ impl fmt::Display for Plan {
             "  buffers: {total} bytes in all, {:.1} per particle:",
             total as f64 / self.particles.max(1) as f64
         )?;
-        for b in self.buffers.buffers() {
-            write!(f, "\n    {:<17} {:>12} B", b.name, b.bytes)?;
+        let buffers = self.buffers.buffers();
+        let buffer_width = buffers.iter().map(|b| b.name.len()).max().unwrap_or(0);
+        for b in buffers {
+            write!(f, "\n    {:<buffer_width$} {:>12} B", b.name, b.bytes)?;
         }
         Ok(())
     }
