@@ -15,7 +15,9 @@
 #   4. the stability runs: the paper's 80k dam break and its 400k version, their whole 3 s,
 #      no outputs (the summary's watchdog, retries and wall time);
 #   5. where a run's GPU time goes (`wgsph bench --profile`): the DFSPH dam break and the 80k
-#      dam break's first second.
+#      dam break's first second;
+#   6. density's two walks over the cells at 80k (`wgsph bench --other-walk`): a GPU takes the
+#      per-particle walk, and this says what the shared one would do there.
 # OUT ends with summary.md, sizes.csv, sizes.png and work.tar.gz (everything else), which fits
 # what the device tool brings back. --quick runs every step at a size lavapipe finishes in a
 # few minutes, to check this script itself. A step that fails is reported and the rest run;
@@ -174,6 +176,12 @@ if [[ $only_validate -eq 0 ]]; then
     for name in profile profile_80k; do
         grep -v '^bench: ' "$work/$name.log" >>"$summary" || true
     done
+
+    # 6. Density's walks on this adapter.
+    step walks "$wgsph" bench scenes/dam_break_80k.toml --steps "$size_steps" --warmup 5 --other-walk
+    note "## Density's walks over the cells (\`wgsph bench --other-walk\`)"
+    note ""
+    grep -v '^bench: ' "$work/walks.log" >>"$summary" || true
 fi
 
 note ""
