@@ -32,7 +32,15 @@ const ROW_PARTS: u32 = select(1u, 2u, PERIODIC.x);
 // Part `part` of the row (dy, dz) around `home`, clipped to the grid, or wrapped around along
 // periodic axes (PERIODIC, composed in front by the pass's source); `valid` is false when the
 // part is empty.
-fn row_cells(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> RowCells {
+// The row (dy, dz) away from `home`'s, wrapped along periodic y and z: its y and z, and
+// whether it lies in the grid.
+struct Row {
+    valid: bool,
+    y: i32,
+    z: i32,
+}
+
+fn row_of(home: vec3<i32>, dy: i32, dz: i32) -> Row {
     let dims = vec3<i32>(params.grid_dims);
     var y = home.y + dy;
     var z = home.z + dz;
@@ -42,9 +50,17 @@ fn row_cells(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> RowCells {
     if (PERIODIC.z) {
         z = (z + dims.z) % dims.z;
     }
-    if (y < 0 || y >= dims.y || z < 0 || z >= dims.z) {
+    return Row(y >= 0 && y < dims.y && z >= 0 && z < dims.z, y, z);
+}
+
+fn row_cells(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> RowCells {
+    let dims = vec3<i32>(params.grid_dims);
+    let row = row_of(home, dy, dz);
+    if (!row.valid) {
         return RowCells(false, 0u, 0u);
     }
+    let y = row.y;
+    let z = row.z;
     let lo = home.x - cell_reach();
     let hi = home.x + cell_reach();
     if (part == 0u) {

@@ -64,19 +64,12 @@ fn visit_group_cells(v: ptr<function, Visited>, i: u32, xi: vec3<f32>, first: ve
     let reach = cell_reach();
     for (var dz = -reach; dz <= reach; dz++) {
         for (var dy = -reach; dy <= reach; dy++) {
-            var y = first.y + dy;
-            var z = first.z + dz;
-            if (PERIODIC.y) {
-                y = (y + dims.y) % dims.y;
-            }
-            if (PERIODIC.z) {
-                z = (z + dims.z) % dims.z;
-            }
-            if (y < 0 || y >= dims.y || z < 0 || z >= dims.z) {
+            let row = row_of(first, dy, dz);
+            if (!row.valid) {
                 continue;
             }
-            let lo = cell_index(vec3<i32>(max(first.x - reach, 0), y, z));
-            let hi = cell_index(vec3<i32>(min(last.x + reach, dims.x - 1), y, z));
+            let lo = cell_index(vec3<i32>(max(first.x - reach, 0), row.y, row.z));
+            let hi = cell_index(vec3<i32>(min(last.x + reach, dims.x - 1), row.y, row.z));
             let end = cell_start[hi] + cell_count[hi];
             for (var j = cell_start[lo]; j < end; j++) {
                 visit(v, i, xi, j, lists);
