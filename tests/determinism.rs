@@ -94,40 +94,34 @@ fn density_walks_per_particle_and_shared_give_bit_identical_states() {
     let mut cloud_rng = common::Rng::new(7);
     let tiny = common::load_scene("tests/scenes/tiny.toml");
     let cloud = common::random_particles(&mut cloud_rng, 2000, [0.0; 3], [0.3, 0.2, 0.1]);
-    let cases: Vec<(
-        &str,
+    type Case = (
+        &'static str,
         wgsph::scene::Scene,
         Option<Vec<wgsph::Particle>>,
         CellSize,
-    )> = vec![
-        (
-            "dam break",
-            common::load_scene("scenes/dam_break.toml"),
-            None,
-            CellSize::KernelRadius,
-        ),
-        (
+    );
+    let lattice =
+        |name, path: &str, cell_size| -> Case { (name, common::load_scene(path), None, cell_size) };
+    let cases = [
+        lattice("dam break", "scenes/dam_break.toml", CellSize::KernelRadius),
+        lattice(
             "martin moyce",
-            common::load_scene("scenes/martin_moyce.toml"),
-            None,
+            "scenes/martin_moyce.toml",
             CellSize::KernelRadius,
         ),
-        (
+        lattice(
             "periodic box",
-            common::load_scene("tests/scenes/periodic_box.toml"),
-            None,
+            "tests/scenes/periodic_box.toml",
             CellSize::KernelRadius,
         ),
-        (
+        lattice(
             "dfsph tank",
-            common::load_scene("scenes/hydrostatic_tank_dfsph.toml"),
-            None,
+            "scenes/hydrostatic_tank_dfsph.toml",
             CellSize::KernelRadius,
         ),
-        (
+        lattice(
             "half cells",
-            common::load_scene("scenes/dam_break.toml"),
-            None,
+            "scenes/dam_break.toml",
             CellSize::HalfKernelRadius,
         ),
         ("cloud", tiny, Some(cloud), CellSize::KernelRadius),
