@@ -7,6 +7,13 @@
 @group(0) @binding(SLOT_BOUNDARY_CELL_START) var<storage, read> boundary_start: array<u32>;
 @group(0) @binding(SLOT_BOUNDARY_CELL_COUNT) var<storage, read> boundary_count: array<u32>;
 @group(0) @binding(SLOT_BOUNDARY_SAMPLES) var<storage, read> boundary_samples: array<vec4<f32>>;
+// The same samples as a texture: the walks below gather from it (a texel fetch is one vector
+// gather where a CPU driver loads a storage buffer lane by lane; lib/neighbour_textures.wgsl).
+@group(0) @binding(SLOT_BOUNDARY_SAMPLE_TEXELS) var boundary_sample_texels: texture_2d<f32>;
+
+fn boundary_sample(b: u32) -> vec4<f32> {
+    return textureLoad(boundary_sample_texels, neighbour_texel(b), 0);
+}
 
 fn boundary_row(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> CellRange {
     let row = row_cells(home, dy, dz, part);
@@ -35,7 +42,7 @@ fn boundary_density(x: vec3<f32>) -> f32 {
     var walk = walk_cells(home);
     while (next_boundary_sample(&walk)) {
         let b = walk.index;
-        let s = boundary_samples[b];
+        let s = boundary_sample(b);
         let r = separation(x, s.xyz);
         sum += s.w * kernel_w(dot(r, r));
     }
@@ -75,7 +82,7 @@ fn boundary_acceleration(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32
 // factor boundary_friction / rho_i); zero outside the kernel's reach.
 fn boundary_pair(x: vec3<f32>, v: vec3<f32>, density: f32, pressure: f32, b: u32) -> BoundaryPair {
     let zero = vec3<f32>(0.0);
-    let s = boundary_samples[b];
+    let s = boundary_sample(b);
     let r = separation(x, s.xyz);
     let r2 = dot(r, r);
     if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
@@ -105,7 +112,7 @@ fn boundary_sample_count() -> u32 {
 
 // A boundary sample's position.
 fn boundary_sample_position(b: u32) -> vec3<f32> {
-    return boundary_samples[b].xyz;
+    return boundary_sample(b).xyz;
 }
 
 // Dummy-particle walls: a fluid particle closer to a wall particle than the contact radius r0 is
@@ -151,7 +158,7 @@ fn boundary_correction_matrix(x: vec3<f32>) -> mat3x3<f32> {
     var walk = walk_cells(home);
     while (next_boundary_sample(&walk)) {
         let b = walk.index;
-        let s = boundary_samples[b];
+        let s = boundary_sample(b);
         let r = separation(x, s.xyz);
         let r2 = dot(r, r);
         if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
@@ -174,7 +181,7 @@ fn boundary_gradients(x: vec3<f32>) -> BoundaryGradients {
 
 // Sample b's share of boundary_gradients at x; false (nothing added) outside the kernel.
 fn add_boundary_gradients(g: ptr<function, BoundaryGradients>, x: vec3<f32>, b: u32) -> bool {
-    let s = boundary_samples[b];
+    let s = boundary_sample(b);
     let r = separation(x, s.xyz);
     let r2 = dot(r, r);
     if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {

@@ -118,6 +118,9 @@ pub struct DfsphBuffers {
 /// Static boundary samples (xyz, psi) sorted by cell, with their own cell starts and counts.
 pub struct BoundaryBuffers {
     pub samples: wgpu::Buffer,
+    /// The same samples as a texture, one rgba32float texel each (`NEIGHBOUR_TEXTURE_WIDTH` a
+    /// row), which the walks over the samples gather from (as the neighbour textures).
+    pub sample_texels: wgpu::TextureView,
     pub sample_count: u32,
     pub cell_start: wgpu::Buffer,
     pub cell_count: wgpu::Buffer,
@@ -379,6 +382,40 @@ impl SimData {
     }
 }
 
+/// The static boundary samples as a texture, padded to whole rows.
+fn sample_texels(ctx: &GpuContext, samples: &[[f32; 4]]) -> wgpu::TextureView {
+    let width = crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH;
+    let size = crate::sim::layout::NeighbourTextureSize::for_particles(samples.len() as u64);
+    let mut texels = samples.to_vec();
+    texels.resize((width * size.rows) as usize, [0.0; 4]);
+    let extent = wgpu::Extent3d {
+        width,
+        height: size.rows,
+        depth_or_array_layers: 1,
+    };
+    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("boundary sample texels"),
+        size: extent,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    ctx.queue.write_texture(
+        texture.as_image_copy(),
+        bytemuck::cast_slice(&texels),
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(width * 16),
+            rows_per_image: Some(size.rows),
+        },
+        extent,
+    );
+    texture.create_view(&Default::default())
+}
+
 /// The boundary samples, their grid and (dummy walls) each wall particle's state at rest.
 fn boundary_buffers(
     ctx: &GpuContext,
@@ -388,6 +425,7 @@ fn boundary_buffers(
 ) -> BoundaryBuffers {
     BoundaryBuffers {
         samples: upload(ctx, l.samples, bytemuck::cast_slice(&b.samples)),
+        sample_texels: sample_texels(ctx, &b.samples),
         sample_count: b.samples.len() as u32,
         cell_start: upload(ctx, l.cell_start, bytemuck::cast_slice(&b.cell_start)),
         cell_count: upload(ctx, l.cell_count, bytemuck::cast_slice(&b.cell_count)),

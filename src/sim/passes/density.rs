@@ -27,19 +27,21 @@ impl Density {
         let mut entries = neighbour_bindings(data, StorageReadWrite);
         entries.extend(step_neighbour_bindings(data, StorageReadWrite));
         let textures = &data.neighbour_textures;
+        let mut views = vec![
+            (Slot::NeighbourPositions, Texture, &textures.positions),
+            (
+                Slot::NeighbourPressures,
+                StorageTextureWrite,
+                &textures.pressures,
+            ),
+        ];
+        views.extend(crate::sim::passes::boundary_views(data));
         let pass = BoundKernel::with_views(
             device,
             "density",
             &shaders::density(spec, shared_walk),
             &entries,
-            &[
-                (Slot::NeighbourPositions, Texture, &textures.positions),
-                (
-                    Slot::NeighbourPressures,
-                    StorageTextureWrite,
-                    &textures.pressures,
-                ),
-            ],
+            &views,
             &[
                 ("EOS", spec.eos as f64),
                 ("ALL_PAIRS", search.all_pairs_constant()),

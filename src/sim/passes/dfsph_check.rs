@@ -42,11 +42,12 @@ impl DfsphCheck {
             }
             let mut constants = dfsph_constants(spec, solve);
             constants.push(("STAGE", stage as u32 as f64));
-            BoundKernel::new(
+            BoundKernel::with_views(
                 device,
                 "dfsph_check",
                 &shaders::dfsph_check(spec),
                 &entries,
+                &crate::sim::passes::boundary_views(data),
                 &constants,
             )
         };

@@ -41,11 +41,12 @@ impl DfsphCorrect {
             if let Some(a) = &data.adaptive {
                 entries.push((Slot::Clock, StorageRead, &a.clock));
             }
-            BoundKernel::new(
+            BoundKernel::with_views(
                 device,
                 "dfsph_correct",
                 &shaders::dfsph_correct(spec),
                 &entries,
+                &crate::sim::passes::boundary_views(data),
                 &dfsph_constants(spec, solve),
             )
         };

@@ -35,11 +35,12 @@ impl DfsphFactor {
         {
             entries.push((Slot::DfsphFluidWalls, StorageReadWrite, fluid_walls));
         }
-        let pass = BoundKernel::new(
+        let pass = BoundKernel::with_views(
             device,
             "dfsph_factor",
             &shaders::dfsph_factor(spec),
             &entries,
+            &crate::sim::passes::boundary_views(data),
             &dfsph_constants(spec, Solve::Density),
         );
         let walls = crate::sim::passes::dfsph_walls::DfsphWallFactor::new(device, data, spec);

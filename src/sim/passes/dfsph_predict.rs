@@ -26,11 +26,12 @@ impl DfsphPredict {
         }
         entries.extend(boundary_bindings(data));
         let source = shaders::dfsph_predict(spec);
-        let pass = BoundKernel::new(
+        let pass = BoundKernel::with_views(
             device,
             "dfsph_predict",
             &source,
             &entries,
+            &crate::sim::passes::boundary_views(data),
             &[
                 ("GRAVITY", spec.gravity as u32 as f64),
                 ("DAMPING", spec.damping as u32 as f64),

@@ -31,11 +31,12 @@ impl DfsphSource {
             if let Some(a) = &data.adaptive {
                 entries.push((Slot::Clock, StorageRead, &a.clock));
             }
-            BoundKernel::new(
+            BoundKernel::with_views(
                 device,
                 "dfsph_source",
                 &shaders::dfsph_source(spec),
                 &entries,
+                &crate::sim::passes::boundary_views(data),
                 &dfsph_constants(spec, solve),
             )
         };

@@ -35,11 +35,12 @@ fn wall_kernel(
     }
     let mut constants = dfsph_constants(spec, solve);
     constants.push(("WALL_STAGE", stage as f64));
-    let kernel = BoundKernel::new(
+    let kernel = BoundKernel::with_views(
         device,
         "dfsph_walls",
         &shaders::dfsph_walls(spec),
         &entries,
+        &crate::sim::passes::boundary_views(data),
         &constants,
     );
     Some((kernel, boundary.sample_count))

@@ -17,7 +17,7 @@ impl DfsphWarmStart {
         use Binding::*;
         let dfsph = data.dfsph.as_ref()?;
         let make = |solve| {
-            BoundKernel::new(
+            BoundKernel::with_views(
                 device,
                 "dfsph_warm_start",
                 &shaders::dfsph_warm_start(spec),
@@ -27,6 +27,7 @@ impl DfsphWarmStart {
                     (Slot::DfsphKappa, StorageReadWrite, &dfsph.kappa),
                     (Slot::DfsphSettings, Uniform, &dfsph.settings),
                 ],
+                &crate::sim::passes::boundary_views(data),
                 &dfsph_constants(spec, solve),
             )
         };

@@ -32,16 +32,18 @@ impl Forces {
             entries.push((Slot::WallState, StorageRead, wall_state));
         }
         let textures = &data.neighbour_textures;
+        let mut views = vec![
+            (Slot::NeighbourPositions, Texture, &textures.positions),
+            (Slot::NeighbourVelocities, Texture, &textures.velocities),
+            (Slot::NeighbourPressures, Texture, &textures.pressures),
+        ];
+        views.extend(crate::sim::passes::boundary_views(data));
         let pass = BoundKernel::with_views(
             device,
             "forces",
             &shaders::forces(spec),
             &entries,
-            &[
-                (Slot::NeighbourPositions, Texture, &textures.positions),
-                (Slot::NeighbourVelocities, Texture, &textures.velocities),
-                (Slot::NeighbourPressures, Texture, &textures.pressures),
-            ],
+            &views,
             &[
                 ("ALL_PAIRS", search.all_pairs_constant()),
                 ("VISCOSITY", spec.viscosity as f64),

@@ -18,11 +18,12 @@ impl GradientCorrection {
         let correction = data.correction.as_ref()?;
         let mut entries = neighbour_bindings(data, StorageRead);
         entries.push((Slot::Correction, StorageReadWrite, correction));
-        let pass = BoundKernel::new(
+        let pass = BoundKernel::with_views(
             device,
             "gradient_correction",
             &shaders::gradient_correction(spec),
             &entries,
+            &crate::sim::passes::boundary_views(data),
             &[],
         );
         Some(Self { pass })

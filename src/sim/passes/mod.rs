@@ -52,6 +52,23 @@ pub(crate) fn boundary_bindings(
     }
 }
 
+/// The boundary samples' texture, when the walls are made of samples: every pass composed with
+/// the boundary's walks binds it (`BoundKernel::with_views`).
+pub(crate) fn boundary_views(
+    data: &crate::sim::data::SimData,
+) -> Vec<(Slot, crate::gpu::Binding, &wgpu::TextureView)> {
+    data.boundary
+        .iter()
+        .map(|b| {
+            (
+                Slot::BoundarySampleTexels,
+                crate::gpu::Binding::Texture,
+                &b.sample_texels,
+            )
+        })
+        .collect()
+}
+
 /// What every neighbour-loop pass binds: the parameters, the sorted particles (with
 /// `particles` access), the grid's cell starts and counts and the boundary samples.
 pub(crate) fn neighbour_bindings(

@@ -29,11 +29,12 @@ impl Probes {
             (Slot::ProbeState, StorageReadWrite, &probes.state),
             (Slot::ProbeRows, StorageReadWrite, &probes.rows),
         ]);
-        let pass = BoundKernel::new(
+        let pass = BoundKernel::with_views(
             device,
             "probes",
             &shaders::probes(spec),
             &entries,
+            &crate::sim::passes::boundary_views(data),
             &[("PRESSURE_FORM", spec.pressure_form as f64)],
         );
         Some(Self { pass })

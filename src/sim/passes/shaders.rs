@@ -49,12 +49,13 @@ fn periodic_constant(spec: Specialisation) -> String {
 /// axes as constants, the kernels, the grid's neighbour search, then the pass.
 pub fn with_neighbours(pass: &str, spec: Specialisation) -> String {
     format!(
-        "{}\nconst KERNEL: u32 = {}u;\n{}\n{}\n{}\n{pass}",
+        "{}\nconst KERNEL: u32 = {}u;\n{}\n{}\n{}\n{}\n{pass}",
         common(),
         spec.kernel.shader_id(),
         periodic_constant(spec),
         wgsl!("lib/kernels.wgsl"),
         wgsl!("lib/neighbours.wgsl"),
+        neighbour_textures(),
     )
 }
 
@@ -182,11 +183,10 @@ pub fn neighbour_textures_pass() -> String {
 pub fn density(spec: Specialisation, shared_walk: Option<u32>) -> String {
     with_boundary(
         &format!(
-            "const SHARED_WALK: bool = {};\nconst DENSITY_GROUP: u32 = {}u;\n{}\n{}\n{}\n{}",
+            "const SHARED_WALK: bool = {};\nconst DENSITY_GROUP: u32 = {}u;\n{}\n{}\n{}",
             shared_walk.is_some(),
             shared_walk.unwrap_or(crate::gpu::WORKGROUP_SIZE),
             step_neighbour_capacity(),
-            neighbour_textures(),
             wgsl!("lib/eos.wgsl"),
             wgsl!("passes/density.wgsl")
         ),
@@ -223,11 +223,10 @@ pub fn forces(spec: Specialisation) -> String {
     } else {
         wgsl!("variants/surface_tension_none.wgsl")
     };
-    let pass = format!("{}\n{}", neighbour_textures(), wgsl!("passes/forces.wgsl"));
     format!(
         "{tension}\n{}\n{}",
         gradient_correction_variant(spec),
-        with_boundary(&with_step_neighbours(&pass), spec)
+        with_boundary(&with_step_neighbours(wgsl!("passes/forces.wgsl")), spec)
     )
 }
 

@@ -76,11 +76,13 @@ pub enum Slot {
     NeighbourPositions,
     NeighbourVelocities,
     NeighbourPressures,
+    /// The static boundary samples as a texture (`BoundaryBuffers::sample_texels`).
+    BoundarySampleTexels,
 }
 
 impl Slot {
     /// Every slot, in binding order.
-    pub const ALL: [Slot; 43] = [
+    pub const ALL: [Slot; 44] = [
         Slot::Params,
         Slot::Sorted,
         Slot::Particles,
@@ -124,6 +126,7 @@ impl Slot {
         Slot::NeighbourPositions,
         Slot::NeighbourVelocities,
         Slot::NeighbourPressures,
+        Slot::BoundarySampleTexels,
     ];
 
     /// The binding number (its place in `ALL`, which a test holds).
@@ -172,6 +175,7 @@ impl Slot {
             Slot::NeighbourPositions => 40,
             Slot::NeighbourVelocities => 41,
             Slot::NeighbourPressures => 42,
+            Slot::BoundarySampleTexels => 43,
         }
     }
 
