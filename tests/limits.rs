@@ -67,4 +67,17 @@ fn the_largest_buffer_over_the_limit_is_named_with_what_would_fit() {
         .unwrap_or_else(|| panic!("no count in: {error}"));
     check_layout(&limits(limit), dry, fits, grid, 0).unwrap();
     assert!(check_layout(&limits(limit), dry, fits + 1, grid, 0).is_err());
+
+    // The boundary samples are also a texture: more rows than the adapter's largest 2D texture
+    // is an error that names them.
+    let rows = samples.div_ceil(wgsph::sim::layout::NEIGHBOUR_TEXTURE_WIDTH as usize) as u32;
+    let texture_limits = |rows| wgpu::Limits {
+        max_texture_dimension_2d: rows,
+        ..limits(u64::MAX / 4)
+    };
+    check_layout(&texture_limits(rows), &scene, few, grid, samples).unwrap();
+    let error = check_layout(&texture_limits(rows - 1), &scene, few, grid, samples)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("boundary samples"), "{error}");
 }

@@ -222,6 +222,18 @@ pub fn check_layout(
     grid: Grid,
     boundary_samples: usize,
 ) -> Result<()> {
+    let sample_rows =
+        crate::sim::layout::NeighbourTextureSize::for_particles(boundary_samples as u64).rows;
+    if sample_rows > limits.max_texture_dimension_2d {
+        return Err(Error::TooLarge {
+            what: format!("{boundary_samples} boundary samples"),
+            needed: format!("a texture of {sample_rows} rows"),
+            allowed: format!(
+                "{} rows (the adapter's largest 2D texture); use a coarser wall (fewer samples)",
+                limits.max_texture_dimension_2d
+            ),
+        });
+    }
     let max = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size);
