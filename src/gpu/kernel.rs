@@ -100,18 +100,7 @@ impl Kernel {
         device: &wgpu::Device,
         buffers: &[(S, &wgpu::Buffer)],
     ) -> wgpu::BindGroup {
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
-            .iter()
-            .map(|&(slot, b)| wgpu::BindGroupEntry {
-                binding: slot.into(),
-                resource: b.as_entire_binding(),
-            })
-            .collect();
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(self.label),
-            layout: &self.layout,
-            entries: &entries,
-        })
+        self.bind_with_views(device, buffers, &[])
     }
 
     /// A bind group with each buffer and texture view at its slot.
@@ -171,11 +160,7 @@ impl BoundKernel {
         entries: &[(S, Binding, &wgpu::Buffer)],
         constants: &[(&str, f64)],
     ) -> Self {
-        let layout: Vec<(S, Binding)> = entries.iter().map(|&(s, b, _)| (s, b)).collect();
-        let kernel = Kernel::with_bindings(device, label, source, &layout, constants);
-        let buffers: Vec<(S, &wgpu::Buffer)> = entries.iter().map(|&(s, _, b)| (s, b)).collect();
-        let bind_group = kernel.bind(device, &buffers);
-        Self { kernel, bind_group }
+        Self::with_views(device, label, source, entries, &[], constants)
     }
 
     /// As `new`, with texture views too.
