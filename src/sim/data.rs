@@ -64,31 +64,35 @@ pub struct NeighbourTextures {
 
 impl NeighbourTextures {
     fn new(device: &wgpu::Device, size: crate::sim::layout::NeighbourTextureSize) -> Self {
-        let view = |label| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width: crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH,
-                        height: size.rows,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba32Float,
-                    usage: wgpu::TextureUsages::STORAGE_BINDING
-                        | wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
-        };
+        let usage = wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING;
+        let view =
+            |label| texel_texture(device, label, size, usage).create_view(&Default::default());
         Self {
             positions: view("neighbour positions"),
             velocities: view("neighbour velocities"),
             pressures: view("neighbour pressures"),
         }
     }
+}
+
+/// A texture of one rgba32float texel per particle (or boundary sample), `size.rows` rows of
+/// `NEIGHBOUR_TEXTURE_WIDTH`: the neighbour textures' and the boundary samples' shape.
+fn texel_texture(
+    device: &wgpu::Device,
+    label: &str,
+    size: crate::sim::layout::NeighbourTextureSize,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: size.extent(),
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage,
+        view_formats: &[],
+    })
 }
 
 pub struct AdaptiveBuffers {
@@ -183,21 +187,14 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
             ),
         });
     }
-    let rows = crate::sim::layout::NeighbourTextureSize::for_particles(particle_count).rows;
     let max_rows = ctx.limits.max_texture_dimension_2d;
-    if rows > max_rows {
-        return Err(Error::TooLarge {
-            what: format!("{particle_count} particles"),
-            needed: format!(
-                "neighbour textures {} texels wide and {rows} rows high",
-                crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH
-            ),
-            allowed: format!(
-                "{max_rows} rows (the adapter's largest 2D texture); at most {} particles fit",
-                max_rows as u64 * crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH as u64
-            ),
-        });
-    }
+    let width = crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH as u64;
+    texels_fit(max_rows, particle_count, || {
+        (
+            format!("{particle_count} particles"),
+            format!("at most {} particles fit", max_rows as u64 * width),
+        )
+    })?;
     let cell_bytes = grid.cell_count() * 4;
     if cell_bytes > max || grid.cell_count() > u32::MAX as u64 {
         return Err(Error::TooLarge {
@@ -211,6 +208,29 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
     Ok(())
 }
 
+/// An error when `count` texels (particles or boundary samples, `NEIGHBOUR_TEXTURE_WIDTH` a row)
+/// need more rows than the adapter's largest 2D texture; `describe` gives what they are and
+/// what to do.
+fn texels_fit(
+    max_rows: u32,
+    count: u64,
+    describe: impl FnOnce() -> (String, String),
+) -> Result<()> {
+    let rows = crate::sim::layout::NeighbourTextureSize::for_particles(count).rows;
+    if rows <= max_rows {
+        return Ok(());
+    }
+    let (what, advice) = describe();
+    Err(Error::TooLarge {
+        what,
+        needed: format!(
+            "a texture {} texels wide and {rows} rows high",
+            crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH
+        ),
+        allowed: format!("{max_rows} rows (the adapter's largest 2D texture); {advice}"),
+    })
+}
+
 /// Checks every buffer the plan's step allocates (particles, grid, boundary samples and wall
 /// state, DFSPH, probes, ...) against the adapter's buffer and binding limits before any is
 /// allocated. The error names the largest buffer over the limit and how many particles would
@@ -222,18 +242,16 @@ pub fn check_layout(
     grid: Grid,
     boundary_samples: usize,
 ) -> Result<()> {
-    let sample_rows =
-        crate::sim::layout::NeighbourTextureSize::for_particles(boundary_samples as u64).rows;
-    if sample_rows > limits.max_texture_dimension_2d {
-        return Err(Error::TooLarge {
-            what: format!("{boundary_samples} boundary samples"),
-            needed: format!("a texture of {sample_rows} rows"),
-            allowed: format!(
-                "{} rows (the adapter's largest 2D texture); use a coarser wall (fewer samples)",
-                limits.max_texture_dimension_2d
-            ),
-        });
-    }
+    texels_fit(
+        limits.max_texture_dimension_2d,
+        boundary_samples as u64,
+        || {
+            (
+                format!("{boundary_samples} boundary samples"),
+                "use a coarser wall (fewer samples)".to_string(),
+            )
+        },
+    )?;
     let max = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size);
@@ -396,25 +414,12 @@ impl SimData {
 
 /// The static boundary samples as a texture, padded to whole rows.
 fn sample_texels(ctx: &GpuContext, samples: &[[f32; 4]]) -> wgpu::TextureView {
-    let width = crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH;
     let size = crate::sim::layout::NeighbourTextureSize::for_particles(samples.len() as u64);
+    let width = crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH;
     let mut texels = samples.to_vec();
     texels.resize((width * size.rows) as usize, [0.0; 4]);
-    let extent = wgpu::Extent3d {
-        width,
-        height: size.rows,
-        depth_or_array_layers: 1,
-    };
-    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("boundary sample texels"),
-        size: extent,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba32Float,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
+    let usage = wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST;
+    let texture = texel_texture(&ctx.device, "boundary sample texels", size, usage);
     ctx.queue.write_texture(
         texture.as_image_copy(),
         bytemuck::cast_slice(&texels),
@@ -423,7 +428,7 @@ fn sample_texels(ctx: &GpuContext, samples: &[[f32; 4]]) -> wgpu::TextureView {
             bytes_per_row: Some(width * 16),
             rows_per_image: Some(size.rows),
         },
-        extent,
+        size.extent(),
     );
     texture.create_view(&Default::default())
 }

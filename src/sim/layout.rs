@@ -129,6 +129,14 @@ impl NeighbourTextureSize {
         }
     }
 
+    pub fn extent(self) -> wgpu::Extent3d {
+        wgpu::Extent3d {
+            width: NEIGHBOUR_TEXTURE_WIDTH,
+            height: self.rows,
+            depth_or_array_layers: 1,
+        }
+    }
+
     /// One texture's bytes.
     pub fn bytes(self) -> u64 {
         NEIGHBOUR_TEXTURE_WIDTH as u64 * self.rows as u64 * 16
@@ -277,11 +285,11 @@ impl BufferLayout {
             self.guard_events,
             self.step_neighbour_count,
             self.step_neighbours,
+            buffer(
+                "scan levels",
+                self.scan_levels.iter().map(ScanLevelSize::bytes).sum(),
+            ),
         ];
-        out.push(buffer(
-            "scan levels",
-            self.scan_levels.iter().map(ScanLevelSize::bytes).sum(),
-        ));
         out.extend(self.obstacles);
         out.extend(self.gradient_correction);
         out.extend(self.surface_normals);
