@@ -29,9 +29,6 @@ struct RowCells {
 // neighbour loop walks ROW_PARTS parts per row (one without periodic x, compiled out).
 const ROW_PARTS: u32 = select(1u, 2u, PERIODIC.x);
 
-// Part `part` of the row (dy, dz) around `home`, clipped to the grid, or wrapped around along
-// periodic axes (PERIODIC, composed in front by the pass's source); `valid` is false when the
-// part is empty.
 // The row (dy, dz) away from `home`'s, wrapped along periodic y and z: its y and z, and
 // whether it lies in the grid.
 struct Row {
@@ -53,6 +50,9 @@ fn row_of(home: vec3<i32>, dy: i32, dz: i32) -> Row {
     return Row(y >= 0 && y < dims.y && z >= 0 && z < dims.z, y, z);
 }
 
+// Part `part` of the row (dy, dz) around `home`, clipped to the grid, or wrapped around along
+// periodic axes (PERIODIC, composed in front by the pass's source); `valid` is false when the
+// part is empty.
 fn row_cells(home: vec3<i32>, dy: i32, dz: i32, part: u32) -> RowCells {
     let dims = vec3<i32>(params.grid_dims);
     let row = row_of(home, dy, dz);

@@ -78,11 +78,18 @@ fn visit_group_cells(v: ptr<function, Visited>, i: u32, xi: vec3<f32>, first: ve
     }
 }
 
-// Whether sorted particles a to b lie in one row of cells (one y and z).
-fn in_one_row(a: u32, b: u32) -> bool {
+// The cells of sorted particles a and b, and whether they lie in one row of cells (one y and
+// z), so that every particle between them does too.
+struct GroupCells {
+    one_row: bool,
+    first: vec3<i32>,
+    last: vec3<i32>,
+}
+
+fn group_cells(a: u32, b: u32) -> GroupCells {
     let first = cell_coord(neighbour_position(a));
     let last = cell_coord(neighbour_position(b));
-    return first.y == last.y && first.z == last.z;
+    return GroupCells(first.y == last.y && first.z == last.z, first, last);
 }
 
 // One workgroup is DENSITY_GROUP consecutive sorted particles. With SHARED_WALK (CPU
@@ -113,10 +120,12 @@ fn main(
         }
     } else {
         // The neighbours in the walk's order, for the passes after this one (step_neighbours.wgsl).
-        if (SHARED_WALK && !PERIODIC.x && in_one_row(group_first, group_last)) {
-            let first_cell = cell_coord(neighbour_position(group_first));
-            let last_cell = cell_coord(neighbour_position(group_last));
-            visit_group_cells(&v, i, xi, first_cell, last_cell, in_range);
+        var cells = GroupCells(false, vec3<i32>(0), vec3<i32>(0));
+        if (SHARED_WALK && !PERIODIC.x) {
+            cells = group_cells(group_first, group_last);
+        }
+        if (cells.one_row) {
+            visit_group_cells(&v, i, xi, cells.first, cells.last, in_range);
         } else {
             var walk = walk_cells(cell_coord(xi));
             while (next_neighbour(&walk)) {
