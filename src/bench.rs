@@ -676,12 +676,12 @@ pub fn write_sizes_plot(
 
 /// The neighbour-search variants `wgsph bench` times: the default grid, and on request the grid
 /// of half-kernel-radius cells, the grid without the in-cell sort by id, and density's walk that
-/// the adapter does not take by default (`DensityWalk`; `cpu_adapter` says which that is).
+/// the adapter does not take by default (`DensityWalk`; `shared_by_default` says which that is).
 pub fn search_variants(
     half_cells: bool,
     arbitrary_order: bool,
     other_walk: bool,
-    cpu_adapter: bool,
+    shared_by_default: bool,
 ) -> Vec<(&'static str, SimOptions)> {
     let mut variants = vec![("grid", SimOptions::default())];
     if half_cells {
@@ -703,7 +703,7 @@ pub fn search_variants(
         ));
     }
     if other_walk {
-        let (label, density_walk) = if cpu_adapter {
+        let (label, density_walk) = if shared_by_default {
             ("grid, per-particle walk", DensityWalk::PerParticle)
         } else {
             ("grid, shared walk", DensityWalk::Shared)

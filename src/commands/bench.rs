@@ -60,12 +60,14 @@ pub fn execute(args: BenchArgs) -> anyhow::Result<()> {
     }
     let mut results = Vec::new();
     for scene in &scenes {
-        let cpu_adapter = ctx.adapter_info.device_type == wgpu::DeviceType::Cpu;
+        let shared_by_default = crate::sim::DensityWalk::default()
+            .shared_lanes(&ctx.adapter_info)
+            .is_some();
         for (label, options) in crate::bench::search_variants(
             args.half_cells,
             args.arbitrary_order,
             args.other_walk,
-            cpu_adapter,
+            shared_by_default,
         ) {
             eprintln!("bench: {} ({label})", scene.name);
             results.push(bench_scene(&ctx, scene, options, args.warmup, args.steps)?);
