@@ -14,9 +14,10 @@ out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --du
 --sweep N1,N2,... runs every code at a/N1, a/N2, ... particles across the column instead and
 writes sweep.md, sweep.csv and sweep.png: front error (raw and clock-fitted) against wall time,
 the cheapest run of each code within 5% and 3% by each error, and wgsph's cost at each of
-SPlisHSPlasH's errors; --settings paper,paper_cfl,tait,dfsph picks wgsph's settings (default all
-four); --peer-viscosity NU sets SPlisHSPlasH's viscosity (default its DamBreakModel's
-0.01 m^2/s) and --peer-viscous-step SHARE its longest step (SHARE spacing^2 / NU, default
+SPlisHSPlasH's errors; --settings paper,paper_cfl,paper_viscous,tait,dfsph picks wgsph's settings
+(default all five; paper_viscous is the paper model with SPlisHSPlasH's viscosity, so both codes
+simulate one fluid); --peer-viscosity NU sets SPlisHSPlasH's viscosity, and that setting's
+(default its DamBreakModel's 0.01 m^2/s) and --peer-viscous-step SHARE its longest step (SHARE spacing^2 / NU, default
 0.1; 0: none); --remeasure measures the outputs an earlier run left in the same --out folder
 again, with its recorded timings, instead of running.
 """
@@ -160,6 +161,20 @@ name = "peer_paper"
         "wgsph paper WCSPH (impulse walls, CFL 0.8)": f"""
 name = "peer_paper_cfl"
 {paper_model}
+[time]
+dt = 0.01
+duration = {case["duration"]}
+frame_rate = {case["frame_rate"]}
+[time.adaptive]
+cfl = 0.8
+{common}""",
+        # The same model and steps with the peer's fluid: Müller's viscosity at SPlisHSPlasH's
+        # kinematic viscosity (CASE's `peer_viscosity`, its DamBreakModel's 0.01 m^2/s unless
+        # --peer-viscosity says otherwise), so that both codes simulate one fluid. The adaptive
+        # step keeps to the viscous limit as well (wgsph's [time.adaptive]).
+        f"wgsph paper WCSPH, the peer's viscosity (nu = {case['peer_viscosity']} m^2/s, impulse walls, CFL 0.8)": f"""
+name = "peer_paper_viscous"
+{paper_model.replace("mu = 0.5", f"mu = {case['peer_viscosity'] * case['rest_density']}")}
 [time]
 dt = 0.01
 duration = {case["duration"]}
@@ -469,7 +484,7 @@ def parse_args():
 
 
 # wgsph's settings, by their scenes' name suffixes.
-SETTINGS = ("paper", "paper_cfl", "tait", "dfsph")
+SETTINGS = ("paper", "paper_cfl", "paper_viscous", "tait", "dfsph")
 
 
 def case_runs(case, out, models, settings=SETTINGS):
