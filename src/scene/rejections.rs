@@ -88,6 +88,14 @@ const CASES: &[Case] = &[
         needles: &["obstacle[0].lift_speed", "[time.adaptive]"],
     },
     Case {
+        name: "a lifted obstacle with DFSPH, which does not lift",
+        edit: Edit::Replace(
+            "[pressure]\nmethod = \"yan\"\nstiffness = 20000.0\n",
+            "[pressure]\nmethod = \"dfsph\"\n\n[time.adaptive]\ncfl = 0.4\n\n[[obstacle]]\nmin = [0.15, 0.0, 0.0]\nmax = [0.2, 0.05, 0.1]\nlift_speed = 1.0\n",
+        ),
+        needles: &["obstacle[0].lift_speed", "dfsph", "static obstacle"],
+    },
+    Case {
         name: "a periodic axis that is not an axis",
         edit: Edit::Replace(
             "max = [0.3, 0.2, 0.1]\n",
