@@ -134,9 +134,20 @@ dt = 0.001
 duration = {case["duration"]}
 frame_rate = {case["frame_rate"]}
 """
-    # The paper's model: Müller's kernels, Yan's equation of state, Müller's viscosity, and
-    # its impulse boundary.
-    paper_model = f"""
+    # Steps as long as the CFL condition allows (at 0.8), up to 10 ms.
+    time_cfl = f"""
+[time]
+dt = 0.01
+duration = {case["duration"]}
+frame_rate = {case["frame_rate"]}
+[time.adaptive]
+cfl = 0.8
+"""
+
+    # The paper's model: Müller's kernels, Yan's equation of state, Müller's viscosity (its
+    # dynamic viscosity mu, Pa s), and its impulse boundary.
+    def paper_model(mu):
+        return f"""
 [particles]
 spacing = {s}
 kernel_radius_factor = 2.0
@@ -145,43 +156,31 @@ method = "yan"
 stiffness = 33000.0
 [viscosity]
 method = "muller"
-mu = 0.5
+mu = {mu}
 [boundary]
 method = "impulse"
 restitution = 0.3
 """
+
+    paper_mu = 0.5
     return {
         # The paper's model as the default scene has it.
         "wgsph paper WCSPH (impulse walls, 1 ms)": f"""
 name = "peer_paper"
-{paper_model}{time_fixed}{common}""",
+{paper_model(paper_mu)}{time_fixed}{common}""",
         # The same model with steps as long as the CFL condition allows (at 0.8) instead of
         # 1 ms: the fixed step is shorter than its sound speed needs at coarse spacings, and
         # too long at fine ones (at a/34 it breaks the CFL condition).
         "wgsph paper WCSPH (impulse walls, CFL 0.8)": f"""
 name = "peer_paper_cfl"
-{paper_model}
-[time]
-dt = 0.01
-duration = {case["duration"]}
-frame_rate = {case["frame_rate"]}
-[time.adaptive]
-cfl = 0.8
-{common}""",
+{paper_model(paper_mu)}{time_cfl}{common}""",
         # The same model and steps with the peer's fluid: Müller's viscosity at SPlisHSPlasH's
         # kinematic viscosity (CASE's `peer_viscosity`, its DamBreakModel's 0.01 m^2/s unless
         # --peer-viscosity says otherwise), so that both codes simulate one fluid. The adaptive
         # step keeps to the viscous limit as well (wgsph's [time.adaptive]).
         f"wgsph paper WCSPH, the peer's viscosity (nu = {case['peer_viscosity']} m^2/s, impulse walls, CFL 0.8)": f"""
 name = "peer_paper_viscous"
-{paper_model.replace("mu = 0.5", f"mu = {case['peer_viscosity'] * case['rest_density']}")}
-[time]
-dt = 0.01
-duration = {case["duration"]}
-frame_rate = {case["frame_rate"]}
-[time.adaptive]
-cfl = 0.8
-{common}""",
+{paper_model(case["peer_viscosity"] * case["rest_density"])}{time_cfl}{common}""",
         # The validated model of scenes/martin_moyce.toml.
         f"wgsph Tait c = {c} m/s (dummy walls, CFL 0.4)": f"""
 name = "peer_tait"
