@@ -12,7 +12,7 @@ fn density_rate(i: u32) -> f32 {
     var walk = step_neighbours(i, home);
     while (next_step_neighbour(&walk)) {
         let j = walk.index;
-        let r = separation(xi, particles[j].position);
+        let r = separation(xi, neighbour_position(j));
         let r2 = dot(r, r);
         if (j == i || r2 >= params.h2) {
             continue;

@@ -10,12 +10,7 @@ override WALL_DENSITY: bool = true;
 @group(0) @binding(SLOT_SORTED) var<storage, read_write> particles: array<Particle>;
 @group(0) @binding(SLOT_STEP_NEIGHBOUR_COUNT) var<storage, read_write> neighbour_count: array<u32>;
 @group(0) @binding(SLOT_STEP_NEIGHBOURS) var<storage, read_write> neighbour_ids: array<u32>;
-@group(0) @binding(SLOT_NEIGHBOUR_POSITIONS) var neighbour_positions: texture_2d<f32>;
 @group(0) @binding(SLOT_NEIGHBOUR_PRESSURES) var neighbour_pressures: texture_storage_2d<rgba32float, write>;
-
-fn neighbour_position(j: u32) -> vec3<f32> {
-    return textureLoad(neighbour_positions, neighbour_texel(j), 0).xyz;
-}
 
 // One pseudo wall particle per wall within the kernel radius, weighted by wall_density_scale.
 fn wall_density(x: vec3<f32>) -> f32 {

@@ -24,7 +24,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var walk = step_neighbours(i, home);
     while (next_step_neighbour(&walk)) {
         let j = walk.index;
-        let r = separation(xi, particles[j].position);
+        let r = separation(xi, neighbour_position(j));
         let r2 = dot(r, r);
         if (j == i || r2 >= params.h2) {
             continue;

@@ -56,14 +56,14 @@ fn wall_stage(b: u32) -> f32 {
         let end = first + u32(listed);
         for (var k = first; k < end; k += 1u) {
             let j = wall_fluid[k];
-            let r = separation(sample.xyz, particles[j].position);
+            let r = separation(sample.xyz, neighbour_position(j));
             rate += dot(particles[j].velocity, grad_density(r, dot(r, r)));
         }
     } else {
         var walk = walk_cells(cell_coord(sample.xyz));
         while (next_neighbour(&walk)) {
             let j = walk.index;
-            let r = separation(sample.xyz, particles[j].position);
+            let r = separation(sample.xyz, neighbour_position(j));
             let r2 = dot(r, r);
             if (r2 >= params.h2 || r2 < 1e-12 * params.h2) {
                 continue;

@@ -46,7 +46,7 @@ impl DfsphCorrect {
                 "dfsph_correct",
                 &shaders::dfsph_correct(spec),
                 &entries,
-                &crate::sim::passes::boundary_views(data),
+                &crate::sim::passes::positions_and_boundary_views(data),
                 &dfsph_constants(spec, solve),
             )
         };

@@ -40,7 +40,7 @@ impl DfsphFactor {
             "dfsph_factor",
             &shaders::dfsph_factor(spec),
             &entries,
-            &crate::sim::passes::boundary_views(data),
+            &crate::sim::passes::positions_and_boundary_views(data),
             &dfsph_constants(spec, Solve::Density),
         );
         let walls = crate::sim::passes::dfsph_walls::DfsphWallFactor::new(device, data, spec);

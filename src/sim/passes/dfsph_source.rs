@@ -36,7 +36,7 @@ impl DfsphSource {
                 "dfsph_source",
                 &shaders::dfsph_source(spec),
                 &entries,
-                &crate::sim::passes::boundary_views(data),
+                &crate::sim::passes::positions_and_boundary_views(data),
                 &dfsph_constants(spec, solve),
             )
         };

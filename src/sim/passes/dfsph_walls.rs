@@ -40,7 +40,7 @@ fn wall_kernel(
         "dfsph_walls",
         &shaders::dfsph_walls(spec),
         &entries,
-        &crate::sim::passes::boundary_views(data),
+        &crate::sim::passes::positions_and_boundary_views(data),
         &constants,
     );
     Some((kernel, boundary.sample_count))

@@ -77,6 +77,20 @@ pub(crate) fn boundary_views(
         .collect()
 }
 
+/// The sorted positions' texture and the boundary samples' one: what the passes composed with
+/// `lib/neighbour_positions.wgsl` and the boundary bind (DFSPH's factor and solves).
+pub(crate) fn positions_and_boundary_views(
+    data: &crate::sim::data::SimData,
+) -> Vec<(Slot, crate::gpu::Binding, &wgpu::TextureView)> {
+    let mut views = vec![(
+        Slot::NeighbourPositions,
+        crate::gpu::Binding::Texture,
+        &data.neighbour_textures.positions,
+    )];
+    views.extend(boundary_views(data));
+    views
+}
+
 /// What every neighbour-loop pass binds: the parameters, the sorted particles (with
 /// `particles` access), the grid's cell starts and counts and the boundary samples.
 pub(crate) fn neighbour_bindings(

@@ -131,7 +131,10 @@ fn dfsph_with_rate(pass: &str, spec: Specialisation) -> String {
 /// dfsph_factor kept and the step's neighbour list.
 fn dfsph_with_static_cache(pass: &str, spec: Specialisation) -> String {
     dfsph(
-        &with_step_neighbours(&format!("{}\n{pass}", wgsl!("lib/dfsph_static_cache.wgsl"))),
+        &with_step_neighbours(&with_neighbour_positions(&format!(
+            "{}\n{pass}",
+            wgsl!("lib/dfsph_static_cache.wgsl")
+        ))),
         spec,
     )
 }
@@ -193,7 +196,7 @@ pub fn density(spec: Specialisation, shared_walk: Option<u32>) -> String {
             shared_walk.unwrap_or(crate::gpu::WORKGROUP_SIZE),
             step_neighbour_capacity(),
             wgsl!("lib/eos.wgsl"),
-            wgsl!("passes/density.wgsl")
+            with_neighbour_positions(wgsl!("passes/density.wgsl"))
         ),
         spec,
     )
@@ -231,7 +234,10 @@ pub fn forces(spec: Specialisation) -> String {
     format!(
         "{tension}\n{}\n{}",
         gradient_correction_variant(spec),
-        with_boundary(&with_step_neighbours(wgsl!("passes/forces.wgsl")), spec)
+        with_boundary(
+            &with_step_neighbours(&with_neighbour_positions(wgsl!("passes/forces.wgsl"))),
+            spec,
+        )
     )
 }
 
@@ -244,6 +250,11 @@ fn step_neighbour_capacity() -> String {
 }
 
 /// A pass after density that reads the step's neighbour list (composed after the grid walk).
+/// A pass that gathers the sorted positions from their texture (`lib/neighbour_positions.wgsl`).
+fn with_neighbour_positions(pass: &str) -> String {
+    format!("{}\n{pass}", wgsl!("lib/neighbour_positions.wgsl"))
+}
+
 fn with_step_neighbours(pass: &str) -> String {
     format!(
         "{}\n{}\n{pass}",
@@ -289,7 +300,10 @@ pub fn dfsph_factor(spec: Specialisation) -> String {
         wgsl!("variants/dfsph_walls_list_none.wgsl")
     };
     dfsph(
-        &with_step_neighbours(&format!("{walls}\n{}", wgsl!("passes/dfsph_factor.wgsl"))),
+        &with_step_neighbours(&with_neighbour_positions(&format!(
+            "{walls}\n{}",
+            wgsl!("passes/dfsph_factor.wgsl")
+        ))),
         spec,
     )
 }
@@ -333,7 +347,7 @@ pub fn dfsph_walls(spec: Specialisation) -> String {
             "{}\n{}\n{}",
             step_neighbour_capacity(),
             wgsl!("lib/dfsph_residual.wgsl"),
-            wgsl!("passes/dfsph_walls.wgsl")
+            with_neighbour_positions(wgsl!("passes/dfsph_walls.wgsl"))
         ),
         spec,
     )
