@@ -5,7 +5,10 @@
 // the density the equation of state gives that pressure, and without slip the velocity
 // 2 v_wall - v_f = -sum_f v_f W_wf / sum_f W_wf. A wall particle with no fluid in reach rests.
 
-@group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
+// The fluid's state as the neighbour loops gather it: positions (lib/neighbour_positions.wgsl)
+// and velocities written after the sort, density and pressure by density before this pass.
+@group(0) @binding(SLOT_NEIGHBOUR_VELOCITIES) var neighbour_velocities: texture_2d<f32>;
+@group(0) @binding(SLOT_NEIGHBOUR_PRESSURES) var neighbour_pressures: texture_2d<f32>;
 @group(0) @binding(SLOT_BOUNDARY_SAMPLES) var<storage, read> boundary_samples: array<vec4<f32>>;
 @group(0) @binding(SLOT_WALL_STATE) var<storage, read_write> wall_state: array<WallState>;
 
@@ -24,13 +27,21 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var walk = walk_cells(home);
     while (next_neighbour(&walk)) {
         let j = walk.index;
-        let pj = particles[j];
-        let r = separation(xb, pj.position);
-        let w = kernel_w(dot(r, r));
+        // Position first: a candidate beyond the kernel radius has zero weight and adds nothing.
+        let r = separation(xb, neighbour_position(j));
+        let r2 = dot(r, r);
+        if (r2 >= params.h2) {
+            continue;
+        }
+        let texel = neighbour_texel(j);
+        let state = textureLoad(neighbour_pressures, texel, 0);
+        let w = kernel_w(r2);
         weight += w;
-        pressure += pj.pressure * w;
-        density_moment += pj.density * w * r;
-        velocity += pj.velocity * w;
+        pressure += state.y * w;
+        density_moment += state.x * w * r;
+        if (NO_SLIP) {
+            velocity += textureLoad(neighbour_velocities, texel, 0).xyz * w;
+        }
     }
     var velocity_out = vec3<f32>(0.0);
     var p = 0.0;

@@ -213,7 +213,7 @@ pub fn wall_pressure(spec: Specialisation) -> String {
             spec.no_slip,
             spec.conservative_walls,
             wgsl!("lib/eos.wgsl"),
-            wgsl!("passes/wall_pressure.wgsl")
+            with_neighbour_positions(wgsl!("passes/wall_pressure.wgsl"))
         ),
         spec,
     )

@@ -1,5 +1,6 @@
 //! Dummy-particle walls: each wall particle's pressure, density and velocity extrapolated from
-//! the fluid around it (Adami et al. 2012), after density and before the forces read them.
+//! the fluid around it (Adami et al. 2012), after density and before the forces read them; the
+//! fluid's state gathered from the neighbour textures.
 
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
@@ -19,17 +20,22 @@ impl WallPressure {
         let boundary = data.boundary.as_ref()?;
         let wall_state = boundary.wall_state.as_ref()?;
         let source = shaders::wall_pressure(spec);
-        let pass = BoundKernel::new(
+        let textures = &data.neighbour_textures;
+        let pass = BoundKernel::with_views(
             device,
             "wall_pressure",
             &source,
             &[
                 (Slot::Params, Uniform, &data.params),
-                (Slot::Sorted, StorageRead, &data.sorted),
                 (Slot::CellStart, StorageRead, &data.cell_start),
                 (Slot::CellCount, StorageRead, &data.cell_count),
                 (Slot::BoundarySamples, StorageRead, &boundary.samples),
                 (Slot::WallState, StorageReadWrite, wall_state),
+            ],
+            &[
+                (Slot::NeighbourPositions, Texture, &textures.positions),
+                (Slot::NeighbourVelocities, Texture, &textures.velocities),
+                (Slot::NeighbourPressures, Texture, &textures.pressures),
             ],
             &[("EOS", spec.eos as f64)],
         );
