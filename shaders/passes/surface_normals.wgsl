@@ -4,6 +4,8 @@
 
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_NORMALS) var<storage, read_write> normals: array<vec4<f32>>;
+// (density, pressure) of each sorted particle, written by density.
+@group(0) @binding(SLOT_NEIGHBOUR_PRESSURES) var neighbour_pressures: texture_2d<f32>;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -17,12 +19,13 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var walk = walk_cells(home);
     while (next_neighbour(&walk)) {
         let j = walk.index;
-        let r = separation(xi, particles[j].position);
+        let r = separation(xi, neighbour_position(j));
         let r2 = dot(r, r);
         if (j == i || r2 >= params.h2) {
             continue;
         }
-        n += params.mass / particles[j].density * (-density_kernel_slope(r2)) * r;
+        let rho_j = textureLoad(neighbour_pressures, neighbour_texel(j), 0).x;
+        n += params.mass / rho_j * (-density_kernel_slope(r2)) * r;
     }
     // The colour field rises into the fluid; its negative gradient points out of it.
     normals[i] = vec4<f32>(-params.h * n, 0.0);

@@ -18,12 +18,18 @@ impl GradientCorrection {
         let correction = data.correction.as_ref()?;
         let mut entries = neighbour_bindings(data, StorageRead);
         entries.push((Slot::Correction, StorageReadWrite, correction));
+        let mut views = crate::sim::passes::positions_and_boundary_views(data);
+        views.push((
+            Slot::NeighbourPressures,
+            Texture,
+            &data.neighbour_textures.pressures,
+        ));
         let pass = BoundKernel::with_views(
             device,
             "gradient_correction",
             &shaders::gradient_correction(spec),
             &entries,
-            &crate::sim::passes::boundary_views(data),
+            &views,
             &[],
         );
         Some(Self { pass })

@@ -203,7 +203,10 @@ pub fn density(spec: Specialisation, shared_walk: Option<u32>) -> String {
 }
 
 pub fn gradient_correction(spec: Specialisation) -> String {
-    with_boundary(wgsl!("passes/gradient_correction.wgsl"), spec)
+    with_boundary(
+        &with_neighbour_positions(wgsl!("passes/gradient_correction.wgsl")),
+        spec,
+    )
 }
 
 pub fn wall_pressure(spec: Specialisation) -> String {
@@ -220,7 +223,10 @@ pub fn wall_pressure(spec: Specialisation) -> String {
 }
 
 pub fn surface_normals(spec: Specialisation) -> String {
-    with_neighbours(wgsl!("passes/surface_normals.wgsl"), spec)
+    with_neighbours(
+        &with_neighbour_positions(wgsl!("passes/surface_normals.wgsl")),
+        spec,
+    )
 }
 
 /// Forces: the boundary's terms, surface tension's pair term (or one that adds nothing) and the

@@ -14,7 +14,8 @@ impl SurfaceNormals {
     pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
         use Binding::*;
         let normals = data.normals.as_ref()?;
-        let pass = BoundKernel::new(
+        let textures = &data.neighbour_textures;
+        let pass = BoundKernel::with_views(
             device,
             "surface_normals",
             &shaders::surface_normals(spec),
@@ -24,6 +25,10 @@ impl SurfaceNormals {
                 (Slot::CellStart, StorageRead, &data.cell_start),
                 (Slot::CellCount, StorageRead, &data.cell_count),
                 (Slot::Normals, StorageReadWrite, normals),
+            ],
+            &[
+                (Slot::NeighbourPositions, Texture, &textures.positions),
+                (Slot::NeighbourPressures, Texture, &textures.pressures),
             ],
             &[],
         );
