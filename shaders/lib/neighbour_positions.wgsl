@@ -1,6 +1,7 @@
 // The sorted positions as the neighbour loops gather them: the first neighbour texture, written
 // after the sort (neighbour_textures.wgsl); no particle moves again until integrate, so density,
-// forces and DFSPH's factor and solves all read it. Composed after lib/neighbour_textures.wgsl.
+// the walls' pressure, the gradient correction, the surface normals, forces and DFSPH's factor,
+// solves and walls all read it. Composed after lib/neighbour_textures.wgsl.
 
 @group(0) @binding(SLOT_NEIGHBOUR_POSITIONS) var neighbour_positions: texture_2d<f32>;
 

@@ -78,7 +78,8 @@ pub(crate) fn boundary_views(
 }
 
 /// The sorted positions' texture and the boundary samples' one: what the passes composed with
-/// `lib/neighbour_positions.wgsl` and the boundary bind (DFSPH's factor and solves).
+/// `lib/neighbour_positions.wgsl` and the boundary bind (DFSPH's factor, solves and walls, the
+/// gradient correction).
 pub(crate) fn positions_and_boundary_views(
     data: &crate::sim::data::SimData,
 ) -> Vec<(Slot, crate::gpu::Binding, &wgpu::TextureView)> {
