@@ -16,9 +16,9 @@ writes sweep.md, sweep.csv and sweep.png: front error (raw and clock-fitted) aga
 the cheapest run of each code within 5% and 3% by each error, and wgsph's cost at each of
 SPlisHSPlasH's errors; --settings paper,paper_cfl,paper_viscous,tait,dfsph picks wgsph's settings
 (default all five; paper_viscous is the paper model with SPlisHSPlasH's viscosity, so both codes
-simulate one fluid); --peer-viscosity NU sets SPlisHSPlasH's viscosity, and that setting's
-(default its DamBreakModel's 0.01 m^2/s) and --peer-viscous-step SHARE its longest step (SHARE spacing^2 / NU, default
-0.1; 0: none); --remeasure measures the outputs an earlier run left in the same --out folder
+simulate one fluid); --peer-viscosity NU sets that viscosity for SPlisHSPlasH and paper_viscous
+(default its DamBreakModel's 0.01 m^2/s) and --peer-viscous-step SHARE SPlisHSPlasH's longest
+step (SHARE spacing^2 / NU, default 0.1; 0: none); --remeasure measures the outputs an earlier run left in the same --out folder
 again, with its recorded timings, instead of running.
 """
 
@@ -449,7 +449,8 @@ def parse_args():
         type=float,
         default=CASE["peer_viscosity"],
         metavar="M2_PER_S",
-        help="SPlisHSPlasH's standard (kinematic) viscosity; its longest step follows it",
+        help="SPlisHSPlasH's standard (kinematic) viscosity, and wgsph's with --settings "
+        "paper_viscous; SPlisHSPlasH's longest step follows it",
     )
     parser.add_argument(
         "--peer-viscous-step",
