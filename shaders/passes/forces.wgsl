@@ -13,7 +13,6 @@ override PRESSURE_FORM: u32 = 0u;
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_ACCELERATION) var<storage, read_write> acceleration: array<vec4<f32>>;
 @group(0) @binding(SLOT_NEIGHBOUR_VELOCITIES) var neighbour_velocities: texture_2d<f32>;
-@group(0) @binding(SLOT_NEIGHBOUR_PRESSURES) var neighbour_pressures: texture_2d<f32>;
 
 // Neighbour j's velocity, density and pressure from the neighbour textures. DFSPH's
 // divergence solve changes the velocities after the sort, so there they come from the sorted

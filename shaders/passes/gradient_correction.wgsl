@@ -7,8 +7,6 @@
 
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_CORRECTION) var<storage, read_write> correction: array<mat3x3<f32>>;
-// (density, pressure) of each sorted particle, written by density.
-@group(0) @binding(SLOT_NEIGHBOUR_PRESSURES) var neighbour_pressures: texture_2d<f32>;
 
 // M^-1 of a matrix with determinant det != 0, from the cross products of its columns.
 fn inverse3(m: mat3x3<f32>, det: f32) -> mat3x3<f32> {
@@ -33,7 +31,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         if (j == i || r2 >= params.h2 || r2 < 1e-12 * params.h2) {
             continue;
         }
-        let rho_j = textureLoad(neighbour_pressures, neighbour_texel(j), 0).x;
+        let rho_j = neighbour_density(j);
         m += correction_term(r, sqrt(r2), params.mass / rho_j);
     }
     let det = determinant(m);

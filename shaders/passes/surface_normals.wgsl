@@ -4,8 +4,6 @@
 
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
 @group(0) @binding(SLOT_NORMALS) var<storage, read_write> normals: array<vec4<f32>>;
-// (density, pressure) of each sorted particle, written by density.
-@group(0) @binding(SLOT_NEIGHBOUR_PRESSURES) var neighbour_pressures: texture_2d<f32>;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -24,7 +22,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         if (j == i || r2 >= params.h2) {
             continue;
         }
-        let rho_j = textureLoad(neighbour_pressures, neighbour_texel(j), 0).x;
+        let rho_j = neighbour_density(j);
         n += params.mass / rho_j * (-density_kernel_slope(r2)) * r;
     }
     // The colour field rises into the fluid; its negative gradient points out of it.

@@ -6,9 +6,9 @@
 // 2 v_wall - v_f = -sum_f v_f W_wf / sum_f W_wf. A wall particle with no fluid in reach rests.
 
 // The fluid's state as the neighbour loops gather it: positions (lib/neighbour_positions.wgsl)
-// and velocities written after the sort, density and pressure by density before this pass.
+// and velocities written after the sort, density and pressure by density before this pass
+// (lib/neighbour_densities.wgsl).
 @group(0) @binding(SLOT_NEIGHBOUR_VELOCITIES) var neighbour_velocities: texture_2d<f32>;
-@group(0) @binding(SLOT_NEIGHBOUR_PRESSURES) var neighbour_pressures: texture_2d<f32>;
 @group(0) @binding(SLOT_BOUNDARY_SAMPLES) var<storage, read> boundary_samples: array<vec4<f32>>;
 @group(0) @binding(SLOT_WALL_STATE) var<storage, read_write> wall_state: array<WallState>;
 

@@ -204,7 +204,7 @@ pub fn density(spec: Specialisation, shared_walk: Option<u32>) -> String {
 
 pub fn gradient_correction(spec: Specialisation) -> String {
     with_boundary(
-        &with_neighbour_positions(wgsl!("passes/gradient_correction.wgsl")),
+        &with_neighbour_densities(wgsl!("passes/gradient_correction.wgsl")),
         spec,
     )
 }
@@ -216,7 +216,7 @@ pub fn wall_pressure(spec: Specialisation) -> String {
             spec.no_slip,
             spec.conservative_walls,
             wgsl!("lib/eos.wgsl"),
-            with_neighbour_positions(wgsl!("passes/wall_pressure.wgsl"))
+            with_neighbour_densities(wgsl!("passes/wall_pressure.wgsl"))
         ),
         spec,
     )
@@ -224,7 +224,7 @@ pub fn wall_pressure(spec: Specialisation) -> String {
 
 pub fn surface_normals(spec: Specialisation) -> String {
     with_neighbours(
-        &with_neighbour_positions(wgsl!("passes/surface_normals.wgsl")),
+        &with_neighbour_densities(wgsl!("passes/surface_normals.wgsl")),
         spec,
     )
 }
@@ -241,7 +241,7 @@ pub fn forces(spec: Specialisation) -> String {
         "{tension}\n{}\n{}",
         gradient_correction_variant(spec),
         with_boundary(
-            &with_step_neighbours(&with_neighbour_positions(wgsl!("passes/forces.wgsl"))),
+            &with_step_neighbours(&with_neighbour_densities(wgsl!("passes/forces.wgsl"))),
             spec,
         )
     )
@@ -255,12 +255,21 @@ fn step_neighbour_capacity() -> String {
     )
 }
 
-/// A pass after density that reads the step's neighbour list (composed after the grid walk).
 /// A pass that gathers the sorted positions from their texture (`lib/neighbour_positions.wgsl`).
 fn with_neighbour_positions(pass: &str) -> String {
     format!("{}\n{pass}", wgsl!("lib/neighbour_positions.wgsl"))
 }
 
+/// A pass after density that gathers the positions and density's (density, pressure) texture
+/// (`lib/neighbour_densities.wgsl`).
+fn with_neighbour_densities(pass: &str) -> String {
+    with_neighbour_positions(&format!(
+        "{}\n{pass}",
+        wgsl!("lib/neighbour_densities.wgsl")
+    ))
+}
+
+/// A pass after density that reads the step's neighbour list (composed after the grid walk).
 fn with_step_neighbours(pass: &str) -> String {
     format!(
         "{}\n{}\n{pass}",
