@@ -441,8 +441,9 @@ pub fn pass_floor_bytes(pass: &str, cells_per_particle: f64) -> f64 {
         "scan" => 8.0 * cells_per_particle,
         // read particle, cell, rank and the cell start; write the particle
         "reorder" => 48.0 + 12.0 + 48.0,
-        // read each cell's particles' ids and write them back in order
-        "sort_cells" => 2.0 * 48.0,
+        // read each cell's particles' ids and write them back in order, then write their
+        // position and velocity texels
+        "sort_cells" => 2.0 * 48.0 + 32.0,
         "copy" => 2.0 * 48.0,
         // read the sorted particle, write its position and velocity texels
         "neighbour_textures" => 48.0 + 32.0,
@@ -451,10 +452,9 @@ pub fn pass_floor_bytes(pass: &str, cells_per_particle: f64) -> f64 {
         "surface_normals" => 48.0 + 16.0,
         // read the particle, write its acceleration
         "forces" => 48.0 + 16.0,
-        "step_stats" => 48.0 + 16.0,
         "time_step" => 0.0,
-        // read the sorted particle and its acceleration, write the state
-        "integrate" => 48.0 + 16.0 + 48.0,
+        // read the sorted particle and its acceleration, write the state and its cell and rank
+        "integrate" => 48.0 + 16.0 + 48.0 + 8.0,
         _ => 0.0,
     }
 }

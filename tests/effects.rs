@@ -29,14 +29,7 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
         let e = &scene.effects;
         let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
         use PassKind::*;
-        let mut expected = vec![
-            GridCount,
-            Scan,
-            Reorder,
-            SortCells,
-            NeighbourTextures,
-            Density,
-        ];
+        let mut expected = vec![GridCount, Scan, Reorder, SortCells, Density];
         if e.gradient_correction.is_some() {
             expected.push(GradientCorrection);
         }
@@ -58,7 +51,7 @@ fn every_shipped_scene_plans_exactly_the_passes_its_effects_need() {
             expected.push(Probes);
         }
         if scene.adaptive.is_some() {
-            expected.extend([StepStats, TimeStep]);
+            expected.push(TimeStep);
         }
         if dfsph.is_some() {
             expected.extend([DfsphPredict, DensitySolve]);

@@ -177,3 +177,63 @@ fn half_radius_cells_sort_and_find_the_same_neighbours_and_densities() {
         "seed {seed}: neighbour sets"
     );
 }
+
+#[test]
+fn sort_with_a_one_workgroup_scan() {
+    // About 60 x 40 x 3 cells: more than one scan block, few enough for the single
+    // workgroup's scan (one dispatch, each lane a run of cells).
+    let ctx = gpu();
+    let mut scene = load_scene("tests/scenes/tiny.toml");
+    scene.domain.max = glam::Vec3::new(0.6, 0.4, 0.03);
+    scene.spacing = 0.005;
+    scene.kernel_radius = 0.01;
+    let seed = Rng::seed_from_env();
+    println!("seed {seed}");
+    let mut rng = Rng::new(seed);
+    let input = random_particles(&mut rng, 5_000, [0.0; 3], [0.6, 0.4, 0.03]);
+    let sim = Simulation::with_particles(&ctx, &scene, &input, NeighbourSearch::Grid).unwrap();
+    let cells = sim.params.cell_count;
+    assert!(cells > wgsph::sim::layout::SCAN_BLOCK, "{cells} cells");
+    assert_eq!(wgsph::sim::layout::scan_level_lengths(cells).len(), 1);
+    assert!(sim.plan.applies("one workgroup"), "{}", sim.plan);
+    check_sort(&sim, &ctx, &input, seed);
+}
+
+#[test]
+fn integrate_leaves_the_next_steps_cell_counts() {
+    // Only a submission's first step runs grid_count; every later one sorts by the counts the
+    // integrate before it made. After steps fast enough to cross cells, the counts must be
+    // those of the state as it now is.
+    let ctx = gpu();
+    let scene = load_scene("tests/scenes/tiny.toml");
+    let seed = Rng::seed_from_env();
+    println!("seed {seed}");
+    let mut rng = Rng::new(seed);
+    let mut input = random_particles(&mut rng, 400, [0.01; 3], [0.29, 0.19, 0.09]);
+    for p in &mut input {
+        p.velocity = [0, 1, 2].map(|_| rng.range(-8.0, 8.0));
+    }
+    let mut sim = Simulation::with_particles(&ctx, &scene, &input, NeighbourSearch::Grid).unwrap();
+    let cells_before: Vec<u32> = input.iter().map(|p| sim.cell_of(p.position)).collect();
+    sim.step(&ctx, 3);
+    ctx.wait_idle();
+    let state = sim.read_particles(&ctx).unwrap();
+    let counts = sim.read_cell_counts(&ctx).unwrap();
+    let binned = sim.read_particle_cells(&ctx).unwrap();
+    let mut expected = vec![0u32; counts.len()];
+    let mut moved = 0;
+    for (i, p) in state.iter().enumerate() {
+        let cell = sim.cell_of(p.position);
+        assert_eq!(
+            binned[i], cell,
+            "seed {seed}: particle {i} counted in the wrong cell"
+        );
+        expected[cell as usize] += 1;
+        moved += (cell != cells_before[p.id as usize]) as usize;
+    }
+    assert!(
+        moved > 100,
+        "seed {seed}: only {moved} particles changed cell"
+    );
+    assert_eq!(counts, expected, "seed {seed}: cell counts after the steps");
+}

@@ -1,5 +1,5 @@
 // Two maxima over a workgroup, by a tree in workgroup memory: `reduce_max2(lane, a, b)` returns
-// the largest a and the largest b of the group in every lane. Shared by step_stats and watchdog.
+// the largest a and the largest b of the group in every lane. Used by the watchdog.
 
 var<workgroup> reduce_a: array<f32, WORKGROUP_SIZE>;
 var<workgroup> reduce_b: array<f32, WORKGROUP_SIZE>;

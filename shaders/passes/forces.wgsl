@@ -1,5 +1,6 @@
 // Pressure force (paper eq. 7, spiky gradient) and the scene's viscosity method, summed over the
-// 27 surrounding cells into an acceleration.
+// 27 surrounding cells into an acceleration; for adaptive runs also the largest speed and
+// acceleration the time_step pass reads.
 
 override ALL_PAIRS: bool = false;
 // 0: no viscosity (compiled out), 1: Müller (eq. 8, viscosity laplacian), 2: XSPH, 3: Monaghan's
@@ -97,12 +98,8 @@ fn total_acceleration(sum: ForceSum, density: f32) -> vec3<f32> {
     return sum.pressure / density;
 }
 
-@compute @workgroup_size(WORKGROUP_SIZE)
-fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
-    let i = linear_index(gid, nwg);
-    if (i >= params.particle_count) {
-        return;
-    }
+// Particle i's acceleration from its neighbours and the walls, written to `acceleration`.
+fn particle_acceleration(i: u32) -> vec3<f32> {
     let pi = particles[i];
     var sum = ForceSum(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     if (ALL_PAIRS) {
@@ -126,4 +123,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         + (corrected_own(i, walls.pressure) + walls.friction)
         + sum.direct;
     acceleration[i] = vec4<f32>(a, 0.0);
+    return a;
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = linear_index(gid, nwg);
+    if (i >= params.particle_count) {
+        return;
+    }
+    let a = particle_acceleration(i);
+    // Adaptive runs: the step statistics (variants/step_stats_*.wgsl).
+    record_step_stats(length(particles[i].velocity), length(a + params.gravity));
 }

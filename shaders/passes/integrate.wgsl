@@ -1,5 +1,5 @@
 // Gravity (when the scene has it), dummy walls' face contact, the settling phase's damping,
-// symplectic Euler integration,
+// symplectic Euler integration, the next step's cell counts,
 // the periodic axes' wrap and the box clamp: for the impulse boundary the paper's collision (a
 // particle that leaves the box, shrunk by wall_margin, is put back on it and its outward
 // velocity reflected with damping); with particle walls the same clamp is a guard that should
@@ -78,4 +78,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     p.position = x;
     p.velocity = v;
     integrated[i] = p;
+    // The next step's cell counts (variants/integrate_count*.wgsl).
+    count_into_cell(i, x);
 }

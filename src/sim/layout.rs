@@ -34,9 +34,17 @@ impl ScanLevelSize {
     }
 }
 
-/// Block counts of each scan level for `len` values, bottom up, until one block remains.
+/// The most values one workgroup scans alone (each of its 256 lanes a run of up to 32,
+/// scan_single.wgsl): a grid this small is scanned in one dispatch.
+pub const SINGLE_SCAN_MAX: u32 = 256 * 32;
+
+/// Block counts of each scan level for `len` values, bottom up, until one block remains; one
+/// level up to `SINGLE_SCAN_MAX` values.
 pub fn scan_level_lengths(len: u32) -> Vec<u32> {
     let mut lengths = vec![len];
+    if len <= SINGLE_SCAN_MAX {
+        return lengths;
+    }
     while *lengths.last().unwrap() > SCAN_BLOCK {
         let next = lengths.last().unwrap().div_ceil(SCAN_BLOCK);
         lengths.push(next);
@@ -328,10 +336,12 @@ mod tests {
     use super::scan_level_lengths;
 
     #[test]
-    fn scan_levels_shrink_to_one_block() {
+    fn scan_levels_shrink_to_one_block_or_one_workgroup() {
         assert_eq!(scan_level_lengths(100), vec![100]);
         assert_eq!(scan_level_lengths(1024), vec![1024]);
-        assert_eq!(scan_level_lengths(1025), vec![1025, 2]);
+        assert_eq!(scan_level_lengths(1025), vec![1025]);
+        assert_eq!(scan_level_lengths(8192), vec![8192]);
+        assert_eq!(scan_level_lengths(8193), vec![8193, 9]);
         assert_eq!(scan_level_lengths(2_000_000), vec![2_000_000, 1954, 2]);
     }
 }

@@ -308,9 +308,11 @@ impl Simulation {
         self.record_pass(encoder, PassKind::Integrate);
     }
 
-    /// One time step: the plan's passes in order.
-    pub fn record_step(&self, encoder: &mut wgpu::CommandEncoder) {
-        self.record_planned(encoder, |_| true);
+    /// One time step: the plan's passes in order. `counted`: the step recorded just before it
+    /// left the particles counted into their cells (integrate does with the grid search), so
+    /// its grid_count pass is left out.
+    pub fn record_step(&self, encoder: &mut wgpu::CommandEncoder, counted: bool) {
+        self.record_planned(encoder, |kind| !(counted && kind == PassKind::GridCount));
     }
 
     /// Computes density and pressure of the current state without moving it, so the initial

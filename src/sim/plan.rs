@@ -37,7 +37,6 @@ pub enum PassKind {
     Forces,
     /// `[probes]`: one workgroup samples every probe when a sample is due.
     Probes,
-    StepStats,
     TimeStep,
     Integrate,
     /// DFSPH: alpha_i after the density.
@@ -66,7 +65,6 @@ impl PassKind {
             PassKind::SurfaceNormals => "surface_normals",
             PassKind::Forces => "forces",
             PassKind::Probes => "probes",
-            PassKind::StepStats => "step_stats",
             PassKind::TimeStep => "time_step",
             PassKind::Integrate => "integrate",
             PassKind::DfsphFactor => "dfsph_factor",
@@ -145,10 +143,13 @@ fn guard_description(scene: &Scene, place: &str) -> String {
 
 /// The sort's passes: count, scan, scatter and the in-cell order, or the all-pairs copy.
 fn sort_passes(grid: Grid, search: NeighbourSearch, cell_order: CellOrder) -> Vec<PlannedPass> {
+    const TEXTURES: &str =
+        "positions and velocities into the textures the neighbour loops gather from";
     let mut passes = Vec::new();
     match search {
         NeighbourSearch::Grid => {
-            let levels = scan_level_lengths(grid.cell_count() as u32).len();
+            let cells = grid.cell_count() as u32;
+            let levels = scan_level_lengths(cells).len();
             passes.push(pass(
                 PassKind::GridCount,
                 "per particle",
@@ -160,10 +161,14 @@ fn sort_passes(grid: Grid, search: NeighbourSearch, cell_order: CellOrder) -> Ve
             passes.push(pass(
                 PassKind::Scan,
                 "per cell",
-                vec![format!(
-                    "parallel exclusive prefix sum of the cell counts ({levels} level{})",
-                    if levels == 1 { "" } else { "s" }
-                )],
+                vec![if cells > crate::sim::layout::SCAN_BLOCK && levels == 1 {
+                    "parallel exclusive prefix sum of the cell counts (one workgroup, a run of cells a lane)".to_string()
+                } else {
+                    format!(
+                        "parallel exclusive prefix sum of the cell counts ({levels} level{})",
+                        if levels == 1 { "" } else { "s" }
+                    )
+                }],
             ));
             passes.push(pass(
                 PassKind::Reorder,
@@ -171,11 +176,16 @@ fn sort_passes(grid: Grid, search: NeighbourSearch, cell_order: CellOrder) -> Ve
                 vec!["scatter into cell order".into()],
             ));
             if cell_order == CellOrder::ById {
+                // The pass that orders a cell also writes its textures: a dispatch fewer.
                 passes.push(pass(
                     PassKind::SortCells,
                     "per cell",
-                    vec!["order each cell by particle id (bit-reproducible runs)".into()],
+                    vec![
+                        "order each cell by particle id (bit-reproducible runs)".into(),
+                        TEXTURES.into(),
+                    ],
                 ));
+                return passes;
             }
         }
         NeighbourSearch::AllPairs => passes.push(pass(
@@ -187,7 +197,7 @@ fn sort_passes(grid: Grid, search: NeighbourSearch, cell_order: CellOrder) -> Ve
     passes.push(pass(
         PassKind::NeighbourTextures,
         "per particle",
-        vec!["positions and velocities into the textures the neighbour loops gather from".into()],
+        vec![TEXTURES.into()],
     ));
 
     passes
@@ -276,6 +286,10 @@ fn stage_prose(scene: &Scene) -> StageProse {
             "surface tension: akinci (gamma = {}; cohesion + curvature)",
             t.gamma()
         ));
+    }
+    if scene.adaptive.is_some() {
+        // The adaptive step's statistics come from the pass that has both values at hand.
+        forces.push("largest speed and acceleration for the time step (atomic max)".into());
     }
     // Gravity and damping advance the velocity: in integrate, or with DFSPH in dfsph_predict
     // (before the constant-density solve), where integrate only moves the particles.
@@ -532,11 +546,6 @@ impl Plan {
             ));
         }
         if let Some(a) = scene.adaptive {
-            passes.push(pass(
-                PassKind::StepStats,
-                "per particle",
-                vec!["largest speed and acceleration (workgroup reduction)".into()],
-            ));
             passes.push(pass(
                 PassKind::TimeStep,
                 "one thread",

@@ -14,8 +14,8 @@ use crate::sim::passes::{
     density::Density, dfsph_factor::DfsphFactor, dfsph_predict::DfsphPredict, forces::Forces,
     gradient_correction::GradientCorrection, grid_count::GridCount, integrate::Integrate,
     neighbour_textures::NeighbourTextures, probes::Probes, reorder::Reorder, scan::Scan,
-    sort_cells::SortCells, step_stats::StepStats, surface_normals::SurfaceNormals,
-    time_step::TimeStep, wall_pressure::WallPressure,
+    sort_cells::SortCells, surface_normals::SurfaceNormals, time_step::TimeStep,
+    wall_pressure::WallPressure,
 };
 use crate::sim::plan::{PassKind, Plan};
 
@@ -33,7 +33,6 @@ enum BuiltPass {
     SurfaceNormals(SurfaceNormals),
     Forces(Forces),
     Probes(Probes),
-    StepStats(StepStats),
     TimeStep(TimeStep),
     Integrate(Integrate),
     DfsphFactor(DfsphFactor),
@@ -105,13 +104,12 @@ impl Step {
                     PassKind::Probes => BuiltPass::Probes(
                         Probes::new(device, data, spec).ok_or_else(|| missing("probe"))?,
                     ),
-                    PassKind::StepStats => BuiltPass::StepStats(
-                        StepStats::new(device, data).ok_or_else(|| missing("adaptive step"))?,
-                    ),
                     PassKind::TimeStep => BuiltPass::TimeStep(
                         TimeStep::new(device, data).ok_or_else(|| missing("adaptive step"))?,
                     ),
-                    PassKind::Integrate => BuiltPass::Integrate(Integrate::new(device, data, spec)),
+                    PassKind::Integrate => {
+                        BuiltPass::Integrate(Integrate::new(device, data, spec, search))
+                    }
                     PassKind::DfsphFactor => BuiltPass::DfsphFactor(
                         DfsphFactor::new(device, data, spec).ok_or_else(|| missing("dfsph"))?,
                     ),
@@ -198,7 +196,6 @@ fn record_pass(
         BuiltPass::SurfaceNormals(p) => p.record(encoder, n),
         BuiltPass::Forces(p) => p.record(encoder, n),
         BuiltPass::Probes(p) => p.record(encoder),
-        BuiltPass::StepStats(p) => p.record(encoder, data, n),
         BuiltPass::TimeStep(p) => p.record(encoder),
         BuiltPass::Integrate(p) => p.record(encoder, n),
         BuiltPass::DfsphFactor(p) => p.record(encoder, n),

@@ -245,11 +245,16 @@ impl Simulation {
             return;
         }
         let mut left = steps;
+        // The first step counts the particles into their cells itself (the state may have been
+        // written or restored since the last integrate counted it); the others take the counts
+        // the integrate before them left.
+        let mut counted = false;
         while left > 0 {
             let batch = left.min(STEPS_PER_SUBMIT);
             let mut encoder = ctx.device.create_command_encoder(&Default::default());
             for _ in 0..batch {
-                self.record_step(&mut encoder);
+                self.record_step(&mut encoder, counted);
+                counted = true;
             }
             ctx.queue.submit([encoder.finish()]);
             left -= batch;

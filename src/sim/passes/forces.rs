@@ -1,5 +1,5 @@
 //! Pressure force, the viscosity method and the boundary particles' forces into a per-particle
-//! acceleration.
+//! acceleration; in adaptive runs also the largest speed and acceleration for the time step.
 
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
@@ -11,6 +11,8 @@ use crate::sim::NeighbourSearch;
 
 pub struct Forces {
     pass: BoundKernel,
+    /// The adaptive step's statistics, cleared before each dispatch.
+    stats: Option<wgpu::Buffer>,
 }
 
 impl Forces {
@@ -31,6 +33,14 @@ impl Forces {
         if let Some(wall_state) = data.boundary.as_ref().and_then(|b| b.wall_state.as_ref()) {
             entries.push((Slot::WallState, StorageRead, wall_state));
         }
+        // The composer adds the reduction exactly when the step is adaptive.
+        let stats = spec
+            .adaptive
+            .then(|| data.adaptive.as_ref().map(|a| &a.stats))
+            .flatten();
+        if let Some(stats) = stats {
+            entries.push((Slot::Stats, StorageReadWrite, stats));
+        }
         let textures = &data.neighbour_textures;
         let mut views = vec![
             (Slot::NeighbourPositions, Texture, &textures.positions),
@@ -50,10 +60,17 @@ impl Forces {
                 ("PRESSURE_FORM", spec.pressure_form as f64),
             ],
         );
-        Self { pass }
+        Self {
+            pass,
+            stats: stats.cloned(),
+        }
     }
 
+    /// Clears the step statistics (adaptive runs), then sums.
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {
+        if let Some(stats) = &self.stats {
+            encoder.clear_buffer(stats, 0, None);
+        }
         self.pass.dispatch(encoder, particles);
     }
 }

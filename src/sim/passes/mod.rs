@@ -20,7 +20,6 @@ pub mod scan;
 pub mod shaders;
 pub mod slots;
 pub mod sort_cells;
-pub mod step_stats;
 pub mod surface_normals;
 pub mod time_step;
 pub mod wall_pressure;

@@ -1,15 +1,18 @@
 //! Counting sort step 2: a parallel exclusive prefix sum of the cell counts (replacing the
 //! paper's single-thread scan, its named bottleneck). Each level scans blocks of `SCAN_BLOCK`
 //! values in one workgroup each (256 threads, four values a thread); the block totals are
-//! scanned by the next level and added back down.
+//! scanned by the next level and added back down. A grid of at most `SINGLE_SCAN_MAX` cells is
+//! scanned by one workgroup in one dispatch (scan_single.wgsl) instead.
 
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
-use crate::sim::layout::SCAN_BLOCK;
+use crate::sim::layout::{SCAN_BLOCK, SINGLE_SCAN_MAX};
 use crate::sim::passes::shaders;
 use crate::sim::passes::slots::Slot;
 
 pub struct Scan {
+    /// One workgroup over the whole grid, when it is small enough: (kernel, bind group).
+    single: Option<(Kernel, wgpu::BindGroup)>,
     blocks: Kernel,
     add: Kernel,
     /// Per level: (values scanned, bind group of the block scan, bind group of the add-back).
@@ -43,6 +46,31 @@ impl Scan {
             &[],
         );
         let levels_data = &data.scan_levels;
+        let single = match levels_data.as_slice() {
+            [level] if level.len > SCAN_BLOCK && level.len <= SINGLE_SCAN_MAX => {
+                let kernel = Kernel::with_bindings(
+                    device,
+                    "scan_single",
+                    &shaders::scan_single(),
+                    &[
+                        (Slot::ScanLevel, Uniform),
+                        (Slot::ScanValues, StorageRead),
+                        (Slot::ScanPrefix, StorageReadWrite),
+                    ],
+                    &[],
+                );
+                let bind_group = kernel.bind(
+                    device,
+                    &[
+                        (Slot::ScanLevel, &level.uniform),
+                        (Slot::ScanValues, &data.cell_count),
+                        (Slot::ScanPrefix, &data.cell_start),
+                    ],
+                );
+                Some((kernel, bind_group))
+            }
+            _ => None,
+        };
         let levels = levels_data
             .iter()
             .enumerate()
@@ -76,6 +104,7 @@ impl Scan {
             })
             .collect();
         Self {
+            single,
             blocks,
             add,
             levels,
@@ -83,6 +112,10 @@ impl Scan {
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+        if let Some((kernel, bind_group)) = &self.single {
+            kernel.dispatch(encoder, bind_group, 1, 1);
+            return;
+        }
         for (len, bind_group, _) in &self.levels {
             self.blocks.dispatch(encoder, bind_group, *len, SCAN_BLOCK);
         }

@@ -152,6 +152,14 @@ pub fn scan_blocks() -> String {
     )
 }
 
+pub fn scan_single() -> String {
+    format!(
+        "{}\n{}",
+        slots::wgsl_constants(),
+        wgsl!("passes/scan_single.wgsl")
+    )
+}
+
 pub fn scan_add() -> String {
     format!(
         "{}\n{}",
@@ -165,7 +173,12 @@ pub fn reorder() -> String {
 }
 
 pub fn sort_cells() -> String {
-    with_common(wgsl!("passes/sort_cells.wgsl"))
+    format!(
+        "{}\n{}\n{}",
+        common(),
+        neighbour_textures(),
+        wgsl!("passes/sort_cells.wgsl")
+    )
 }
 
 /// The neighbour textures' texel lookup, with their width as a constant.
@@ -237,8 +250,13 @@ pub fn forces(spec: Specialisation) -> String {
     } else {
         wgsl!("variants/surface_tension_none.wgsl")
     };
+    let step_stats = if spec.adaptive {
+        wgsl!("variants/step_stats_reduce.wgsl")
+    } else {
+        wgsl!("variants/step_stats_none.wgsl")
+    };
     format!(
-        "{tension}\n{}\n{}",
+        "{tension}\n{step_stats}\n{}\n{}",
         gradient_correction_variant(spec),
         with_boundary(
             &with_step_neighbours(&with_neighbour_densities(wgsl!("passes/forces.wgsl"))),
@@ -278,24 +296,26 @@ fn with_step_neighbours(pass: &str) -> String {
     )
 }
 
-pub fn step_stats() -> String {
-    with_reduction(wgsl!("passes/step_stats.wgsl"))
-}
-
 pub fn time_step() -> String {
     with_common(wgsl!("passes/time_step.wgsl"))
 }
 
-/// Integrate: the clock (adaptive runs), the walls' face contact, and the obstacles' contact
-/// and guard (scenes with obstacles) bound only where used.
-pub fn integrate(spec: Specialisation) -> String {
+/// Integrate: the clock (adaptive runs), the walls' face contact, the obstacles' contact and
+/// guard (scenes with obstacles) and the next step's cell counts (the grid search) bound only
+/// where used.
+pub fn integrate(spec: Specialisation, counts_cells: bool) -> String {
     let obstacles = if spec.obstacles {
         wgsl!("variants/obstacles_guard.wgsl")
     } else {
         wgsl!("variants/obstacles_none.wgsl")
     };
+    let count = if counts_cells {
+        wgsl!("variants/integrate_count.wgsl")
+    } else {
+        wgsl!("variants/integrate_count_none.wgsl")
+    };
     format!(
-        "{}\n{}\n{}\n{}\n{obstacles}\n{}",
+        "{}\n{}\n{}\n{}\n{obstacles}\n{count}\n{}",
         common(),
         periodic_constant(spec),
         clock_variant(spec),
@@ -427,6 +447,7 @@ pub fn every_compute_shader(spec: Specialisation) -> Vec<(&'static str, String)>
         ("grid_count", grid_count()),
         ("scan_blocks", scan_blocks()),
         ("scan_add", scan_add()),
+        ("scan_single", scan_single()),
         ("reorder", reorder()),
         ("sort_cells", sort_cells()),
         ("neighbour_textures", neighbour_textures_pass()),
@@ -436,9 +457,9 @@ pub fn every_compute_shader(spec: Specialisation) -> Vec<(&'static str, String)>
         ("wall_pressure", wall_pressure(spec)),
         ("surface_normals", surface_normals(spec)),
         ("forces", forces(spec)),
-        ("step_stats", step_stats()),
         ("time_step", time_step()),
-        ("integrate", integrate(spec)),
+        ("integrate", integrate(spec, true)),
+        ("integrate_all_pairs", integrate(spec, false)),
         ("watchdog", watchdog()),
         ("dfsph_factor", dfsph_factor(spec)),
         ("dfsph_warm_start", dfsph_warm_start(spec)),

@@ -1,4 +1,6 @@
-//! Counting sort step 4 (for deterministic runs): order each cell's particles by id.
+//! Counting sort step 4 (for deterministic runs): order each cell's particles by id, then write
+//! them into the neighbour textures (`SimData::neighbour_textures`), the `NeighbourTextures`
+//! pass's work where the cells are not ordered.
 
 use crate::gpu::{Binding, BoundKernel};
 use crate::sim::data::SimData;
@@ -12,7 +14,8 @@ pub struct SortCells {
 impl SortCells {
     pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
         use Binding::*;
-        let pass = BoundKernel::new(
+        let textures = &data.neighbour_textures;
+        let pass = BoundKernel::with_views(
             device,
             "sort_cells",
             &shaders::sort_cells(),
@@ -21,6 +24,18 @@ impl SortCells {
                 (Slot::Sorted, StorageReadWrite, &data.sorted),
                 (Slot::CellStart, StorageRead, &data.cell_start),
                 (Slot::CellCount, StorageRead, &data.cell_count),
+            ],
+            &[
+                (
+                    Slot::NeighbourPositions,
+                    StorageTextureWrite,
+                    &textures.positions,
+                ),
+                (
+                    Slot::NeighbourVelocities,
+                    StorageTextureWrite,
+                    &textures.velocities,
+                ),
             ],
             &[],
         );
