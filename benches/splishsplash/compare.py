@@ -14,9 +14,11 @@ out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --du
 --sweep N1,N2,... runs every code at a/N1, a/N2, ... particles across the column instead and
 writes sweep.md, sweep.csv and sweep.png: front error (raw and clock-fitted) against wall time,
 the cheapest run of each code within 5% and 3% by each error, and wgsph's cost at each of
-SPlisHSPlasH's errors; --settings paper,paper_cfl,paper_viscous,tait,dfsph picks wgsph's settings
-(default all five; paper_viscous is the paper model with SPlisHSPlasH's viscosity, so both codes
-simulate one fluid); --peer-viscosity NU sets that viscosity for SPlisHSPlasH and paper_viscous
+SPlisHSPlasH's errors; --settings paper,paper_cfl,paper_viscous,paper_compact,tait,dfsph picks
+wgsph's settings (default all six; paper_viscous is the paper model with SPlisHSPlasH's viscosity,
+so both codes simulate one fluid, and paper_compact the same with a kernel support of 1.6 spacings
+instead of 2 and CFL 0.9); --peer-viscosity NU sets that viscosity for SPlisHSPlasH, paper_viscous
+and paper_compact
 (default its DamBreakModel's 0.01 m^2/s) and --peer-viscous-step SHARE SPlisHSPlasH's longest
 step (SHARE spacing^2 / NU, default 0.1; 0: none); --remeasure measures the outputs an earlier run left in the same --out folder
 again, with its recorded timings, instead of running.
@@ -134,23 +136,26 @@ dt = 0.001
 duration = {case["duration"]}
 frame_rate = {case["frame_rate"]}
 """
-    # Steps as long as the CFL condition allows (at 0.8), up to 10 ms.
-    time_cfl = f"""
+    # Steps as long as the CFL condition allows (at `cfl`), up to 10 ms.
+    def time_adaptive(cfl):
+        return f"""
 [time]
 dt = 0.01
 duration = {case["duration"]}
 frame_rate = {case["frame_rate"]}
 [time.adaptive]
-cfl = 0.8
+cfl = {cfl}
 """
+
+    time_cfl = time_adaptive(0.8)
 
     # The paper's model: Müller's kernels, Yan's equation of state, Müller's viscosity (its
     # dynamic viscosity mu, Pa s), and its impulse boundary.
-    def paper_model(mu):
+    def paper_model(mu, kernel_radius_factor=2.0):
         return f"""
 [particles]
 spacing = {s}
-kernel_radius_factor = 2.0
+kernel_radius_factor = {kernel_radius_factor}
 [pressure]
 method = "yan"
 stiffness = 33000.0
@@ -181,6 +186,11 @@ name = "peer_paper_cfl"
         f"wgsph paper WCSPH, the peer's viscosity (nu = {case['peer_viscosity']} m^2/s, impulse walls, CFL 0.8)": f"""
 name = "peer_paper_viscous"
 {paper_model(case["peer_viscosity"] * case["rest_density"])}{time_cfl}{common}""",
+        # The same fluid with a compact kernel: a support of 1.6 spacings (about 17 neighbours
+        # within it against 34 at 2) and CFL 0.9: cheaper steps, a little more front error.
+        f"wgsph paper WCSPH, the peer's viscosity, compact kernel (support 1.6 spacings, CFL 0.9)": f"""
+name = "peer_paper_compact"
+{paper_model(case["peer_viscosity"] * case["rest_density"], 1.6)}{time_adaptive(0.9)}{common}""",
         # The validated model of scenes/martin_moyce.toml.
         f"wgsph Tait c = {c} m/s (dummy walls, CFL 0.4)": f"""
 name = "peer_tait"
@@ -450,7 +460,7 @@ def parse_args():
         default=CASE["peer_viscosity"],
         metavar="M2_PER_S",
         help="SPlisHSPlasH's standard (kinematic) viscosity, and wgsph's with --settings "
-        "paper_viscous; SPlisHSPlasH's longest step follows it",
+        "paper_viscous and paper_compact; SPlisHSPlasH's longest step follows it",
     )
     parser.add_argument(
         "--peer-viscous-step",
@@ -484,7 +494,7 @@ def parse_args():
 
 
 # wgsph's settings, by their scenes' name suffixes.
-SETTINGS = ("paper", "paper_cfl", "paper_viscous", "tait", "dfsph")
+SETTINGS = ("paper", "paper_cfl", "paper_viscous", "paper_compact", "tait", "dfsph")
 
 
 def case_runs(case, out, models, settings=SETTINGS):
