@@ -563,6 +563,13 @@ impl Plan {
                 solve_description(Solve::Density, d),
             ));
         }
+        let mut integrate = integrate;
+        if search == NeighbourSearch::Grid {
+            integrate.push(
+                "the next step's cell counts (so grid_count runs only in the first step of a submission)"
+                    .into(),
+            );
+        }
         passes.push(pass(PassKind::Integrate, "per particle", integrate));
 
         let buffers = BufferLayout::new(scene, particles, grid, boundary.samples);
