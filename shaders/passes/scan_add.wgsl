@@ -1,17 +1,6 @@
 // Parallel exclusive prefix sum, step 2: add each block's scanned offset to its values (a
 // workgroup of LANES threads per block of BLOCK values, as scan_blocks).
 
-struct ScanParams {
-    len: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
-}
-
-const LANES: u32 = 256u;
-const PER_LANE: u32 = 4u;
-const BLOCK: u32 = LANES * PER_LANE;
-
 @group(0) @binding(SLOT_SCAN_LEVEL) var<uniform> scan: ScanParams;
 @group(0) @binding(SLOT_SCAN_PREFIX) var<storage, read_write> prefix: array<u32>;
 @group(0) @binding(SLOT_SCAN_BLOCK_OFFSETS) var<storage, read> block_offsets: array<u32>;

@@ -4,20 +4,9 @@
 // runs before its own. One dispatch where the block scan needs a second level and an add-back:
 // at small sizes the dispatches, not the values, are the cost.
 
-struct ScanParams {
-    len: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
-}
-
-const LANES: u32 = 256u;
-
 @group(0) @binding(SLOT_SCAN_LEVEL) var<uniform> scan: ScanParams;
 @group(0) @binding(SLOT_SCAN_VALUES) var<storage, read> values: array<u32>;
 @group(0) @binding(SLOT_SCAN_PREFIX) var<storage, read_write> prefix: array<u32>;
-
-var<workgroup> lane_totals: array<u32, 256>;
 
 @compute @workgroup_size(256)
 fn main(@builtin(local_invocation_index) lane: u32) {
@@ -30,19 +19,7 @@ fn main(@builtin(local_invocation_index) lane: u32) {
         prefix[i] = running;
         running = running + value;
     }
-    lane_totals[lane] = running;
-    workgroupBarrier();
-    for (var offset = 1u; offset < LANES; offset = offset * 2u) {
-        var left = 0u;
-        if (lane >= offset) {
-            left = lane_totals[lane - offset];
-        }
-        workgroupBarrier();
-        lane_totals[lane] = lane_totals[lane] + left;
-        workgroupBarrier();
-    }
-    // lane_totals is now inclusive: the runs before this one sum to it less this run's own.
-    let before = lane_totals[lane] - running;
+    let before = runs_before(lane, running);
     for (var i = start; i < end; i++) {
         prefix[i] = prefix[i] + before;
     }

@@ -76,6 +76,27 @@ pub(crate) fn boundary_views(
         .collect()
 }
 
+/// The sorted positions' and velocities' textures as the pass that fills them after the sort
+/// binds them (`sort_cells`, or `neighbour_textures` where the cells are not ordered).
+pub(crate) fn neighbour_texture_writes(
+    data: &crate::sim::data::SimData,
+) -> [(Slot, crate::gpu::Binding, &wgpu::TextureView); 2] {
+    use crate::gpu::Binding::StorageTextureWrite;
+    let textures = &data.neighbour_textures;
+    [
+        (
+            Slot::NeighbourPositions,
+            StorageTextureWrite,
+            &textures.positions,
+        ),
+        (
+            Slot::NeighbourVelocities,
+            StorageTextureWrite,
+            &textures.velocities,
+        ),
+    ]
+}
+
 /// The sorted positions' texture and the boundary samples' one: what the passes composed with
 /// `lib/neighbour_positions.wgsl` and the boundary bind (DFSPH's factor, solves and walls, the
 /// gradient correction).

@@ -13,7 +13,6 @@ pub struct NeighbourTextures {
 impl NeighbourTextures {
     pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
         use Binding::*;
-        let textures = &data.neighbour_textures;
         let pass = BoundKernel::with_views(
             device,
             "neighbour_textures",
@@ -22,18 +21,7 @@ impl NeighbourTextures {
                 (Slot::Params, Uniform, &data.params),
                 (Slot::Sorted, StorageRead, &data.sorted),
             ],
-            &[
-                (
-                    Slot::NeighbourPositions,
-                    StorageTextureWrite,
-                    &textures.positions,
-                ),
-                (
-                    Slot::NeighbourVelocities,
-                    StorageTextureWrite,
-                    &textures.velocities,
-                ),
-            ],
+            &crate::sim::passes::neighbour_texture_writes(data),
             &[],
         );
         Self { pass }

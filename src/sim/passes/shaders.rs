@@ -143,29 +143,26 @@ pub fn grid_count() -> String {
     with_common(wgsl!("passes/grid_count.wgsl"))
 }
 
-/// The prefix sum's passes bind by slot but share no structs with the particle passes.
-pub fn scan_blocks() -> String {
+/// The prefix sum's passes bind by slot but share no structs with the particle passes, only
+/// `lib/scan.wgsl` with one another.
+fn scan_pass(pass: &str) -> String {
     format!(
-        "{}\n{}",
+        "{}\n{}\n{pass}",
         slots::wgsl_constants(),
-        wgsl!("passes/scan_blocks.wgsl")
+        wgsl!("lib/scan.wgsl")
     )
+}
+
+pub fn scan_blocks() -> String {
+    scan_pass(wgsl!("passes/scan_blocks.wgsl"))
 }
 
 pub fn scan_single() -> String {
-    format!(
-        "{}\n{}",
-        slots::wgsl_constants(),
-        wgsl!("passes/scan_single.wgsl")
-    )
+    scan_pass(wgsl!("passes/scan_single.wgsl"))
 }
 
 pub fn scan_add() -> String {
-    format!(
-        "{}\n{}",
-        slots::wgsl_constants(),
-        wgsl!("passes/scan_add.wgsl")
-    )
+    scan_pass(wgsl!("passes/scan_add.wgsl"))
 }
 
 pub fn reorder() -> String {

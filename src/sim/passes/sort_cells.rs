@@ -14,7 +14,6 @@ pub struct SortCells {
 impl SortCells {
     pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
         use Binding::*;
-        let textures = &data.neighbour_textures;
         let pass = BoundKernel::with_views(
             device,
             "sort_cells",
@@ -25,18 +24,7 @@ impl SortCells {
                 (Slot::CellStart, StorageRead, &data.cell_start),
                 (Slot::CellCount, StorageRead, &data.cell_count),
             ],
-            &[
-                (
-                    Slot::NeighbourPositions,
-                    StorageTextureWrite,
-                    &textures.positions,
-                ),
-                (
-                    Slot::NeighbourVelocities,
-                    StorageTextureWrite,
-                    &textures.velocities,
-                ),
-            ],
+            &crate::sim::passes::neighbour_texture_writes(data),
             &[],
         );
         Self { pass }
