@@ -133,6 +133,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         return;
     }
     let a = particle_acceleration(i);
-    // Adaptive runs: the step statistics (variants/step_stats_*.wgsl).
+    // Adaptive runs: the step statistics (variants/step_stats_max.wgsl, or nothing).
     record_step_stats(length(particles[i].velocity), length(a + params.gravity));
 }

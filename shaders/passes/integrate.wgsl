@@ -78,6 +78,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     p.position = x;
     p.velocity = v;
     integrated[i] = p;
-    // The next step's cell counts (variants/integrate_count*.wgsl).
+    // The next step's cell counts (lib/cell_count.wgsl, or nothing without the grid search).
     count_into_cell(i, x);
 }

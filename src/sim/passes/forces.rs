@@ -33,7 +33,8 @@ impl Forces {
         if let Some(wall_state) = data.boundary.as_ref().and_then(|b| b.wall_state.as_ref()) {
             entries.push((Slot::WallState, StorageRead, wall_state));
         }
-        // The composer adds the reduction exactly when the step is adaptive.
+        // The composer adds the maxima (variants/step_stats_max.wgsl) exactly when the step is
+        // adaptive.
         let stats = spec
             .adaptive
             .then(|| data.adaptive.as_ref().map(|a| &a.stats))

@@ -140,7 +140,12 @@ fn dfsph_with_static_cache(pass: &str, spec: Specialisation) -> String {
 }
 
 pub fn grid_count() -> String {
-    with_common(wgsl!("passes/grid_count.wgsl"))
+    format!(
+        "{}\n{}\n{}",
+        common(),
+        wgsl!("lib/cell_count.wgsl"),
+        wgsl!("passes/grid_count.wgsl")
+    )
 }
 
 /// The prefix sum's passes bind by slot but share no structs with the particle passes, only
@@ -248,7 +253,7 @@ pub fn forces(spec: Specialisation) -> String {
         wgsl!("variants/surface_tension_none.wgsl")
     };
     let step_stats = if spec.adaptive {
-        wgsl!("variants/step_stats_reduce.wgsl")
+        wgsl!("variants/step_stats_max.wgsl")
     } else {
         wgsl!("variants/step_stats_none.wgsl")
     };
@@ -307,7 +312,7 @@ pub fn integrate(spec: Specialisation, counts_cells: bool) -> String {
         wgsl!("variants/obstacles_none.wgsl")
     };
     let count = if counts_cells {
-        wgsl!("variants/integrate_count.wgsl")
+        wgsl!("lib/cell_count.wgsl")
     } else {
         wgsl!("variants/integrate_count_none.wgsl")
     };

@@ -1,6 +1,7 @@
-// Composed into integrate with the grid search: the next step's counting sort, step 1 (as
-// grid_count.wgsl), done where the new position is made, so that only the first step of a
-// submission needs a grid_count pass of its own. The cell counts were cleared before this pass.
+// Counting sort, step 1 (Hoetzlein 2014): a particle finds its cell and takes a slot in it with
+// an atomic add; the returned old count is its rank inside the cell. Used by grid_count and, for
+// the next step, by integrate where it makes the new position (with the grid search), so only a
+// submission's first step needs a grid_count pass. The counts were cleared before either pass.
 
 @group(0) @binding(SLOT_CELL_COUNT) var<storage, read_write> cell_count: array<atomic<u32>>;
 @group(0) @binding(SLOT_PARTICLE_CELL) var<storage, read_write> particle_cell: array<u32>;
