@@ -38,6 +38,12 @@ impl ScanLevelSize {
 /// scan_single.wgsl): a grid this small is scanned in one dispatch.
 pub const SINGLE_SCAN_MAX: u32 = 256 * 32;
 
+/// Whether a grid of `len` cells is scanned by one workgroup (scan_single.wgsl): more than one
+/// block, at most `SINGLE_SCAN_MAX`.
+pub fn single_workgroup_scan(len: u32) -> bool {
+    len > SCAN_BLOCK && len <= SINGLE_SCAN_MAX
+}
+
 /// Block counts of each scan level for `len` values, bottom up, until one block remains; one
 /// level up to `SINGLE_SCAN_MAX` values.
 pub fn scan_level_lengths(len: u32) -> Vec<u32> {

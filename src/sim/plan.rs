@@ -161,7 +161,7 @@ fn sort_passes(grid: Grid, search: NeighbourSearch, cell_order: CellOrder) -> Ve
             passes.push(pass(
                 PassKind::Scan,
                 "per cell",
-                vec![if cells > crate::sim::layout::SCAN_BLOCK && levels == 1 {
+                vec![if crate::sim::layout::single_workgroup_scan(cells) {
                     "parallel exclusive prefix sum of the cell counts (one workgroup, a run of cells a lane)".to_string()
                 } else {
                     format!(
@@ -477,7 +477,7 @@ impl Plan {
             density,
             forces,
             velocity,
-            integrate,
+            mut integrate,
         } = prose;
         passes.push(pass(PassKind::Density, "per particle", density));
         if let Some(c) = effects.gradient_correction {
@@ -563,7 +563,6 @@ impl Plan {
                 solve_description(Solve::Density, d),
             ));
         }
-        let mut integrate = integrate;
         if search == NeighbourSearch::Grid {
             integrate.push(
                 "the next step's cell counts (so grid_count runs only in the first step of a submission)"

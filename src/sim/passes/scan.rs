@@ -6,7 +6,7 @@
 
 use crate::gpu::{Binding, Kernel};
 use crate::sim::data::SimData;
-use crate::sim::layout::{SCAN_BLOCK, SINGLE_SCAN_MAX};
+use crate::sim::layout::{single_workgroup_scan, SCAN_BLOCK};
 use crate::sim::passes::shaders;
 use crate::sim::passes::slots::Slot;
 
@@ -47,7 +47,7 @@ impl Scan {
         );
         let levels_data = &data.scan_levels;
         let single = match levels_data.as_slice() {
-            [level] if level.len > SCAN_BLOCK && level.len <= SINGLE_SCAN_MAX => {
+            [level] if single_workgroup_scan(level.len) => {
                 let kernel = Kernel::with_bindings(
                     device,
                     "scan_single",
