@@ -175,12 +175,7 @@ pub fn reorder() -> String {
 }
 
 pub fn sort_cells() -> String {
-    format!(
-        "{}\n{}\n{}",
-        common(),
-        neighbour_textures(),
-        wgsl!("passes/sort_cells.wgsl")
-    )
+    filling_neighbour_textures(wgsl!("passes/sort_cells.wgsl"))
 }
 
 /// The neighbour textures' texel lookup, with their width as a constant.
@@ -192,13 +187,14 @@ fn neighbour_textures() -> String {
     )
 }
 
+/// A pass that fills the neighbour textures after the sort (`sort_cells`, or this one where the
+/// cells are not ordered): the shared code and the texel lookup.
+fn filling_neighbour_textures(pass: &str) -> String {
+    format!("{}\n{}\n{pass}", common(), neighbour_textures())
+}
+
 pub fn neighbour_textures_pass() -> String {
-    format!(
-        "{}\n{}\n{}",
-        common(),
-        neighbour_textures(),
-        wgsl!("passes/neighbour_textures.wgsl")
-    )
+    filling_neighbour_textures(wgsl!("passes/neighbour_textures.wgsl"))
 }
 
 /// Density, its lanes walking the grid per particle or, with `shared_walk` lanes a workgroup,
