@@ -39,13 +39,22 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let ctx = GpuContext::new()?;
     crate::run::interrupt::install();
     eprintln!("{plan}");
+    let steps = match &scene.adaptive {
+        Some(adaptive) => format!(
+            "adaptive steps (CFL {}) of at most {} s",
+            adaptive.cfl, scene.dt
+        ),
+        None => format!(
+            "{} steps of {} s",
+            scene.steps_until_frame(scene.frame_count() - 1),
+            scene.dt
+        ),
+    };
     eprintln!(
-        "wgsph: {} on {}: {} frames, {} steps of {} s",
+        "wgsph: {} on {}: {} frames, {steps}",
         scene.source.display(),
         ctx.adapter_summary(),
         scene.frame_count(),
-        scene.steps_until_frame(scene.frame_count() - 1),
-        scene.dt
     );
     let summary = run_scene(&ctx, &scene, &options)?;
     println!("{summary}");
