@@ -7,19 +7,20 @@ surge front of each frame is measured as `wgsph validate` measures it: the third
 particle within 0.2 a (and at least two spacings) of the floor plus half a spacing, Z = front /
 a, T = t sqrt(2 g / a), against the bundled Martin & Moyce (1952) fronts; its RMS relative
 error both on the measurements' own clock and with their clock origin fitted (one offset in T,
-0 to 0.5, the one with the least error, as `wgsph validate` reports it).
+0 to 0.5, the one with the least error, as `wgsph validate` reports it); and how far each
+fluid is compressed (the largest 99th percentile of rho / rho0 over the frames after the first).
 
 Run it through run.sh, which makes the environment. Arguments: --out DIR (default
 out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --duration S;
 --sweep N1,N2,... runs every code at a/N1, a/N2, ... particles across the column instead and
 writes sweep.md, sweep.csv and sweep.png: front error (raw and clock-fitted) against wall time,
 the cheapest run of each code within 5% and 3% by each error, and wgsph's cost at each of
-SPlisHSPlasH's errors; --settings paper,paper_cfl,paper_viscous,paper_compact,tait,dfsph picks
-wgsph's settings (default all six; paper_viscous is the paper model with SPlisHSPlasH's viscosity,
-so both codes simulate one fluid, and paper_compact the same with a kernel support of 1.6 spacings
-instead of 2 and CFL 0.9); --peer-viscosity NU sets that viscosity for SPlisHSPlasH, paper_viscous
-and paper_compact
-(default its DamBreakModel's 0.01 m^2/s) and --peer-viscous-step SHARE SPlisHSPlasH's longest
+SPlisHSPlasH's errors; --settings paper,paper_cfl,paper_viscous,paper_compact,paper_soft,tait,dfsph
+picks wgsph's settings (default all seven; paper_viscous is the paper model with SPlisHSPlasH's
+viscosity, so both codes simulate one fluid, paper_compact the same with a kernel support of 1.6
+spacings instead of 2 and CFL 0.9, paper_soft the same with a third of the paper's stiffness);
+--peer-viscosity NU sets that viscosity for SPlisHSPlasH, paper_viscous, paper_compact and
+paper_soft (default its DamBreakModel's 0.01 m^2/s) and --peer-viscous-step SHARE SPlisHSPlasH's longest
 step (SHARE spacing^2 / NU, default 0.1; 0: none); --remeasure measures the outputs an earlier run left in the same --out folder
 again, with its recorded timings, instead of running.
 """
@@ -50,7 +51,14 @@ CLOCK_MAX_OFFSET = 0.5
 CLOCK_OFFSET_STEP = 0.001
 # The row keys of the two errors, and how tables name them.
 RAW, FITTED = "front RMS error (%)", "front RMS error, clock fitted (%)"
+# The row key of the fluid's compression (compression() below).
+COMPRESSION = "compression, largest 99th percentile of rho / rho0 - 1 (%)"
 ERRORS = ((RAW, "front error"), (FITTED, "front error with the clock origin fitted"))
+
+# Yan's equation of state as the paper sets it (Pa; sound speed sqrt(3 k / rho0) = 9.95 m/s),
+# and the paper_soft setting's, a third of it (5.5 m/s).
+PAPER_STIFFNESS = 33000.0
+SOFT_STIFFNESS = 10000.0
 
 # The default scene's geometry (scenes/dam_break.toml): a column a = 0.15 m wide and 2a high in
 # the corner of a 0.6 x 0.4 x 0.15 m tank, spacing 0.0125 m (12 x 24 x 12 = 3,456 particles).
@@ -151,14 +159,14 @@ cfl = {cfl}
 
     # The paper's model: Müller's kernels, Yan's equation of state, Müller's viscosity (its
     # dynamic viscosity mu, Pa s), and its impulse boundary.
-    def paper_model(mu, kernel_radius_factor=2.0):
+    def paper_model(mu, kernel_radius_factor=2.0, stiffness=PAPER_STIFFNESS):
         return f"""
 [particles]
 spacing = {s}
 kernel_radius_factor = {kernel_radius_factor}
 [pressure]
 method = "yan"
-stiffness = 33000.0
+stiffness = {stiffness}
 [viscosity]
 method = "muller"
 mu = {mu}
@@ -191,6 +199,12 @@ name = "peer_paper_viscous"
         f"wgsph paper WCSPH, the peer's viscosity, compact kernel (support 1.6 spacings, CFL 0.9)": f"""
 name = "peer_paper_compact"
 {paper_model(case["peer_viscosity"] * case["rest_density"], 1.6)}{time_adaptive(0.9)}{common}""",
+        # The same fluid with a softer equation of state (SOFT_STIFFNESS, sound speed 5.5 m/s
+        # against 9.95): longer CFL steps, at the price of a fluid compressed further (the
+        # tables' compression column).
+        f"wgsph paper WCSPH, the peer's viscosity, soft equation of state (k = {SOFT_STIFFNESS:.0f} Pa, CFL 0.8)": f"""
+name = "peer_paper_soft"
+{paper_model(case["peer_viscosity"] * case["rest_density"], 2.0, SOFT_STIFFNESS)}{time_cfl}{common}""",
         # The validated model of scenes/martin_moyce.toml.
         f"wgsph Tait c = {c} m/s (dummy walls, CFL 0.4)": f"""
 name = "peer_tait"
@@ -309,7 +323,9 @@ def splishsplash_scene(case, models):
     }
 
 
-def read_points(path):
+def read_frame(path):
+    """(positions, densities) of the particles in one frame file; densities None where the
+    file has none."""
     import vtk
 
     if path.suffix == ".vtu":
@@ -320,12 +336,29 @@ def read_points(path):
         reader.ReadAllVectorsOn()
     reader.SetFileName(str(path))
     reader.Update()
-    points = reader.GetOutput().GetPoints()
+    grid = reader.GetOutput()
+    points = grid.GetPoints()
     if points is None:
         raise SystemExit(f"{path}: no points")
     from vtk.util.numpy_support import vtk_to_numpy
 
-    return vtk_to_numpy(points.GetData()).astype(float)
+    density = grid.GetPointData().GetArray("density")
+    return (
+        vtk_to_numpy(points.GetData()).astype(float),
+        None if density is None else vtk_to_numpy(density).astype(float),
+    )
+
+
+def compression(frames, case):
+    """How far the fluid is compressed: the largest over the frames after the first of the
+    99th percentile of rho / rho0, less 1 (the first frame is the set-up, before any step of
+    SPlisHSPlasH's); None where a frame has no densities."""
+    worst = 0.0
+    for _, density in frames[1:]:
+        if density is None:
+            return None
+        worst = max(worst, float(np.percentile(density, 99.0)) / case["rest_density"] - 1.0)
+    return worst
 
 
 def front_of(points, case, back=0.0):
@@ -460,7 +493,7 @@ def parse_args():
         default=CASE["peer_viscosity"],
         metavar="M2_PER_S",
         help="SPlisHSPlasH's standard (kinematic) viscosity, and wgsph's with --settings "
-        "paper_viscous and paper_compact; SPlisHSPlasH's longest step follows it",
+        "paper_viscous, paper_compact and paper_soft; SPlisHSPlasH's longest step follows it",
     )
     parser.add_argument(
         "--peer-viscous-step",
@@ -494,7 +527,7 @@ def parse_args():
 
 
 # wgsph's settings, by their scenes' name suffixes.
-SETTINGS = ("paper", "paper_cfl", "paper_viscous", "paper_compact", "tait", "dfsph")
+SETTINGS = ("paper", "paper_cfl", "paper_viscous", "paper_compact", "paper_soft", "tait", "dfsph")
 
 
 def case_runs(case, out, models, settings=SETTINGS):
@@ -611,9 +644,11 @@ def measure_case(runs, case, out, times, own, failed):
         frames = wgsph_frames(run_out) if code == "wgsph" else splishsplash_frames(run_out, case)
         if not frames:
             raise SystemExit(f"{name}: no frames in {run_out}")
-        particles = len(read_points(frames[0][1]))
         back = 0.0 if code == "wgsph" else case["peer_gap"]
-        samples = [(t, front_of(read_points(f), case, back)) for t, f in frames]
+        states = [read_frame(f) for _, f in frames]
+        particles = len(states[0][0])
+        samples = [(t, front_of(points, case, back)) for (t, _), (points, _) in zip(frames, states)]
+        compressed = compression(states, case)
         fronts[name] = samples
         fronts_only = [(t, z) for t, (z, _) in samples]
         error, points = rms_error(fronts_only, case)
@@ -634,9 +669,15 @@ def measure_case(runs, case, out, times, own, failed):
                 "measured points": points,
                 FITTED: 100.0 * fitted,
                 "clock offset (T)": offset,
+                COMPRESSION: "" if compressed is None else 100.0 * compressed,
             }
         )
     return rows, fronts
+
+
+def percent(value):
+    """A table cell for a percentage that may be missing (a CSV from before it was measured)."""
+    return "-" if value in (None, "") else f"{float(value):.1f}%"
 
 
 def write_csv(path, rows):
@@ -706,15 +747,15 @@ def main():
         f"{case['duration']} s of the dam break, {args.repeats} runs of each, back to back; "
         f"OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH",
         "",
-        "| run | particles | steps | wall time, median (fastest - slowest) | its own timing | per simulated second | front RMS error | clock fitted (offset T) |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|",
+        "| run | particles | steps | wall time, median (fastest - slowest) | its own timing | per simulated second | front RMS error | clock fitted (offset T) | compression (largest 99th percentile of rho / rho0, less 1) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         table.append(
             f"| {r['run']} | {r['particles']:,} | {r['steps']:,} | {r['wall time median (s)']:.1f} s "
             f"({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | {r['own timing median (s)']:.1f} s | "
             f"{r['wall time per simulated second (s)']:.1f} s | {r[RAW]:.2f}% | "
-            f"{r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) |"
+            f"{r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) | {percent(r.get(COMPRESSION))} |"
         )
     text = "\n".join(table) + "\n"
     (out / "peer.md").write_text(text)
@@ -760,17 +801,18 @@ def sweep_table(rows, failures, case, args, peer_env):
         f"back to back; OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH "
         f"({peer_settings(case, one_spacing=False)}, its column a spacing off the walls)",
         "",
-        "| run | a / spacing | particles | steps | wall time, median (fastest - slowest) | per simulated second | front RMS error | clock fitted (offset T) |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|",
+        "| run | a / spacing | particles | steps | wall time, median (fastest - slowest) | per simulated second | front RMS error | clock fitted (offset T) | compression |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         lines.append(
             f"| {r['run']} | {r['a over spacing']} | {r['particles']:,} | {r['steps']:,} | "
             f"{r['wall time median (s)']:.1f} s ({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | "
-            f"{r[cost]:.1f} s | {r[RAW]:.2f}% | {r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) |"
+            f"{r[cost]:.1f} s | {r[RAW]:.2f}% | {r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) | "
+            f"{percent(r.get(COMPRESSION))} |"
         )
     for n, name, why in failures:
-        lines.append(f"| {name} | {n} | | | stopped: {' '.join(why)} | | | |")
+        lines.append(f"| {name} | {n} | | | stopped: {' '.join(why)} | | | | |")
     for err, what in ERRORS:
         lines += ["", f"The cheapest run of each code within each {what}:", ""]
         lines += ["| run | within 5% | within 3% |", "|---|---|---|"]

@@ -5,7 +5,7 @@
 #   bash benches/splishsplash/run.sh [--repeats N] [--duration S] [--out DIR]
 #                                    [--peer-gap METRES] [--peer-walls volume_maps|akinci] [--peer-viscosity M2_PER_S]
 #                                    [--peer-viscous-step SHARE]
-#                                    [--sweep N1,N2,...] [--settings paper,paper_cfl,paper_viscous,paper_compact,tait,dfsph]
+#                                    [--sweep N1,N2,...] [--settings paper,paper_cfl,paper_viscous,paper_compact,paper_soft,tait,dfsph]
 #
 # Makes benches/splishsplash/.venv (pysplishsplash 2.19.0, VTK, NumPy, Matplotlib), builds
 # wgsph (release), and writes DIR/peer.md, peer.csv, fronts.csv and peer.png (default
