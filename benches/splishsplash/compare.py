@@ -8,7 +8,8 @@ particle within 0.2 a (and at least two spacings) of the floor plus half a spaci
 a, T = t sqrt(2 g / a), against the bundled Martin & Moyce (1952) fronts; its RMS relative
 error both on the measurements' own clock and with their clock origin fitted (one offset in T,
 0 to 0.5, the one with the least error, as `wgsph validate` reports it); and how far each
-fluid is compressed (the largest 99th percentile of rho / rho0 over the frames after the first).
+fluid is compressed (the largest 99th percentile of rho / rho0 over the frames after the first,
+over every particle and over those more than two spacings from the walls).
 
 Run it through run.sh, which makes the environment. Arguments: --out DIR (default
 out/peer_splishsplash), --repeats N (default 3), --wgsph PATH (the binary), --duration S;
@@ -53,6 +54,10 @@ CLOCK_OFFSET_STEP = 0.001
 RAW, FITTED = "front RMS error (%)", "front RMS error, clock fitted (%)"
 # The row key of the fluid's compression (compression() below).
 COMPRESSION = "compression, largest 99th percentile of rho / rho0 - 1 (%)"
+COMPRESSION_INSIDE = "the same, particles more than two spacings from the walls (%)"
+# The interior compression leaves out the particles this many spacings from a wall (a kernel
+# radius of the paper model).
+COMPRESSION_WALL_SPACINGS = 2.0
 ERRORS = ((RAW, "front error"), (FITTED, "front error with the clock origin fitted"))
 
 # Yan's equation of state as the paper sets it (Pa; sound speed sqrt(3 k / rho0) = 9.95 m/s),
@@ -349,16 +354,24 @@ def read_frame(path):
     )
 
 
-def compression(frames, case):
+def compression(frames, case, tank_max):
     """How far the fluid is compressed: the largest over the frames after the first of the
     99th percentile of rho / rho0, less 1 (the first frame is the set-up, before any step of
-    SPlisHSPlasH's); None where a frame has no densities."""
-    worst = 0.0
-    for _, density in frames[1:]:
+    SPlisHSPlasH's), over every particle and over those more than COMPRESSION_WALL_SPACINGS
+    spacings from every wall of the tank (0 to tank_max), where a boundary model's own density
+    near the walls does not count; (None, None) where a frame has no densities."""
+    whole, inside = 0.0, 0.0
+    away = COMPRESSION_WALL_SPACINGS * case["spacing"]
+    for points, density in frames[1:]:
         if density is None:
-            return None
-        worst = max(worst, float(np.percentile(density, 99.0)) / case["rest_density"] - 1.0)
-    return worst
+            return None, None
+        ratio = density / case["rest_density"]
+        whole = max(whole, float(np.percentile(ratio, 99.0)) - 1.0)
+        to_wall = np.minimum(points, np.asarray(tank_max) - points).min(axis=1)
+        interior = ratio[to_wall > away]
+        if len(interior):
+            inside = max(inside, float(np.percentile(interior, 99.0)) - 1.0)
+    return whole, inside
 
 
 def front_of(points, case, back=0.0):
@@ -648,7 +661,11 @@ def measure_case(runs, case, out, times, own, failed):
         states = [read_frame(f) for _, f in frames]
         particles = len(states[0][0])
         samples = [(t, front_of(points, case, back)) for (t, _), (points, _) in zip(frames, states)]
-        compressed = compression(states, case)
+        tank = list(case["tank"])
+        if code != "wgsph":
+            # SPlisHSPlasH's tank is wider by the column's gap on either side.
+            tank[2] += 2.0 * case["peer_gap"]
+        compressed, compressed_inside = compression(states, case, tank)
         fronts[name] = samples
         fronts_only = [(t, z) for t, (z, _) in samples]
         error, points = rms_error(fronts_only, case)
@@ -670,6 +687,7 @@ def measure_case(runs, case, out, times, own, failed):
                 FITTED: 100.0 * fitted,
                 "clock offset (T)": offset,
                 COMPRESSION: "" if compressed is None else 100.0 * compressed,
+                COMPRESSION_INSIDE: "" if compressed_inside is None else 100.0 * compressed_inside,
             }
         )
     return rows, fronts
@@ -747,7 +765,7 @@ def main():
         f"{case['duration']} s of the dam break, {args.repeats} runs of each, back to back; "
         f"OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH",
         "",
-        "| run | particles | steps | wall time, median (fastest - slowest) | its own timing | per simulated second | front RMS error | clock fitted (offset T) | compression (largest 99th percentile of rho / rho0, less 1) |",
+        "| run | particles | steps | wall time, median (fastest - slowest) | its own timing | per simulated second | front RMS error | clock fitted (offset T) | compression (largest 99th percentile of rho / rho0, less 1): every particle / more than two spacings from the walls |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
@@ -755,7 +773,8 @@ def main():
             f"| {r['run']} | {r['particles']:,} | {r['steps']:,} | {r['wall time median (s)']:.1f} s "
             f"({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | {r['own timing median (s)']:.1f} s | "
             f"{r['wall time per simulated second (s)']:.1f} s | {r[RAW]:.2f}% | "
-            f"{r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) | {percent(r.get(COMPRESSION))} |"
+            f"{r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) | {percent(r.get(COMPRESSION))} / "
+            f"{percent(r.get(COMPRESSION_INSIDE))} |"
         )
     text = "\n".join(table) + "\n"
     (out / "peer.md").write_text(text)
@@ -801,7 +820,7 @@ def sweep_table(rows, failures, case, args, peer_env):
         f"back to back; OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH "
         f"({peer_settings(case, one_spacing=False)}, its column a spacing off the walls)",
         "",
-        "| run | a / spacing | particles | steps | wall time, median (fastest - slowest) | per simulated second | front RMS error | clock fitted (offset T) | compression |",
+        "| run | a / spacing | particles | steps | wall time, median (fastest - slowest) | per simulated second | front RMS error | clock fitted (offset T) | compression: every particle / away from the walls |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
@@ -809,7 +828,7 @@ def sweep_table(rows, failures, case, args, peer_env):
             f"| {r['run']} | {r['a over spacing']} | {r['particles']:,} | {r['steps']:,} | "
             f"{r['wall time median (s)']:.1f} s ({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | "
             f"{r[cost]:.1f} s | {r[RAW]:.2f}% | {r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) | "
-            f"{percent(r.get(COMPRESSION))} |"
+            f"{percent(r.get(COMPRESSION))} / {percent(r.get(COMPRESSION_INSIDE))} |"
         )
     for n, name, why in failures:
         lines.append(f"| {name} | {n} | | | stopped: {' '.join(why)} | | | | |")
