@@ -663,7 +663,7 @@ def measure_case(runs, case, out, times, own, failed):
         samples = [(t, front_of(points, case, back)) for (t, _), (points, _) in zip(frames, states)]
         tank = list(case["tank"])
         if code != "wgsph":
-            # SPlisHSPlasH's tank is wider by the column's gap on either side.
+            # SPlisHSPlasH's tank is wider across (z) by the column's gap on either side.
             tank[2] += 2.0 * case["peer_gap"]
         compressed, compressed_inside = compression(states, case, tank)
         fronts[name] = samples
