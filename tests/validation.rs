@@ -60,6 +60,14 @@ fn front_follows_the_measurements(scene: &wgsph::Scene) {
         "the fitted offset T = {} is at an end of its range",
         fit.offset
     );
+    // Weakly compressible: the densest 1% of the fluid away from the walls stays within 2% of
+    // the rest density in every frame.
+    let compression = result.largest_compression();
+    assert!(
+        compression.away_from_walls < 0.02,
+        "the 99th percentile of rho / rho0 away from the walls reached 1 + {:.4} (bound 2%)",
+        compression.away_from_walls
+    );
     let tank = (scene.domain.size().x as f64) / result.a;
     let reached = result.samples.iter().map(|s| s.front).fold(0.0, f64::max);
     assert!(

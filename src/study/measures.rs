@@ -105,6 +105,7 @@ pub fn measure(ctx: &GpuContext, case: &Case, scene: &Scene) -> Result<Measured>
             // The residual column at the back wall, H / a, beside the front: where it was
             // when the front reached the far wall's last measured point, and at the end.
             let last = result.samples.last();
+            let compression = result.largest_compression();
             Ok(Measured {
                 timed_seconds: None,
                 particles: result.particles,
@@ -125,6 +126,13 @@ pub fn measure(ctx: &GpuContext, case: &Case, scene: &Scene) -> Result<Measured>
                     (
                         "final_column".to_string(),
                         last.map_or(f64::NAN, |s| s.column),
+                    ),
+                    // How far the fluid was compressed (the most compressed frame's 99th
+                    // percentile of rho / rho0, less 1), and away from the walls.
+                    ("compression".to_string(), compression.every_particle),
+                    (
+                        "compression_away_from_walls".to_string(),
+                        compression.away_from_walls,
                     ),
                 ]
                 .into_iter()

@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
 use crate::run::FrameStepper;
 use crate::scene::Scene;
+use crate::sim::params::Particle;
 
 /// How close to the floor a particle counts towards the front, and to the back wall towards the
 /// residual column, over a: two spacings at the bundled a/10, and the same depth in metres at
@@ -39,6 +40,60 @@ pub struct SurgeSample {
     pub density_max: f64,
     /// The mean compression, mean over particles of max(rho / rho0 - 1, 0).
     pub compression_mean: f64,
+    /// How far the frame's fluid is compressed, by its densest 1%.
+    pub compression: Compression,
+}
+
+/// How far a frame's fluid is compressed: the 99th percentile of rho / rho0, less 1, over every
+/// particle and over the particles more than a kernel radius from every wall of the domain (a
+/// periodic axis has none), where no boundary model's own density at the walls counts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Compression {
+    pub every_particle: f64,
+    /// NaN where no particle is that far from the walls.
+    pub away_from_walls: f64,
+}
+
+impl Compression {
+    pub fn of(scene: &Scene, particles: &[Particle]) -> Self {
+        let rho0 = scene.material.rest_density as f64;
+        let reach = scene.kernel_radius as f64;
+        let (lo, hi) = (scene.domain.min, scene.domain.max);
+        let away = |p: &Particle| {
+            (0..3).all(|axis| {
+                let x = p.position[axis] as f64;
+                scene.periodic[axis] || (x - lo[axis] as f64 > reach && hi[axis] as f64 - x > reach)
+            })
+        };
+        let ratio = |p: &Particle| p.density as f64 / rho0;
+        Self {
+            every_particle: percentile_99(particles.iter().map(ratio).collect()) - 1.0,
+            away_from_walls: percentile_99(
+                particles.iter().filter(|p| away(p)).map(ratio).collect(),
+            ) - 1.0,
+        }
+    }
+
+    /// The larger of each measure (a NaN gives way to a number).
+    fn max(self, other: Self) -> Self {
+        Self {
+            every_particle: self.every_particle.max(other.every_particle),
+            away_from_walls: self.away_from_walls.max(other.away_from_walls),
+        }
+    }
+}
+
+/// The 99th percentile, interpolated linearly between the sorted values' ranks (as NumPy's
+/// default); NaN for no value.
+fn percentile_99(mut values: Vec<f64>) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    values.sort_by(f64::total_cmp);
+    let rank = 0.99 * (values.len() - 1) as f64;
+    let below = rank.floor() as usize;
+    let above = (below + 1).min(values.len() - 1);
+    values[below] + (rank - below as f64) * (values[above] - values[below])
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -234,6 +289,7 @@ pub fn surge_front(
             column: height / a,
             density_max,
             compression_mean,
+            compression: Compression::of(scene, &particles),
         });
     }
     let points = compare(&samples, data);
@@ -252,6 +308,19 @@ pub fn surge_front(
 }
 
 impl SurgeComparison {
+    /// The most compressed frame's measures, each over the frames after the first (the
+    /// initial state is not a solution).
+    pub fn largest_compression(&self) -> Compression {
+        let none = Compression {
+            every_particle: f64::NAN,
+            away_from_walls: f64::NAN,
+        };
+        self.samples
+            .iter()
+            .map(|s| s.compression)
+            .fold(none, Compression::max)
+    }
+
     /// `t,T,Z,H` for every frame.
     pub fn samples_csv(&self) -> String {
         let mut out = String::from("t,T,Z_front,H_column\n");
@@ -284,6 +353,12 @@ impl SurgeComparison {
             "With the measurements' clock origin fitted (offset T = {:.3}): {:.2}%\n",
             self.clock_fit.offset,
             100.0 * self.clock_fit.rms_relative_error
+        ));
+        let compression = self.largest_compression();
+        out.push_str(&format!(
+            "Compression, the largest over the frames of the 99th percentile of rho / rho0 less 1: {:.2}% over every particle, {:.2}% over those more than a kernel radius from the walls\n",
+            100.0 * compression.every_particle,
+            100.0 * compression.away_from_walls
         ));
         out
     }
@@ -391,6 +466,10 @@ mod tests {
                     column: 2.0,
                     density_max: 1.0,
                     compression_mean: 0.0,
+                    compression: Compression {
+                        every_particle: 0.0,
+                        away_from_walls: 0.0,
+                    },
                 }
             })
             .collect()
@@ -400,6 +479,62 @@ mod tests {
         (1..=12)
             .map(|k| (0.3 * k as f64, 1.0 + 0.25 * k as f64))
             .collect()
+    }
+
+    fn particle_at(position: [f32; 3], density: f32) -> Particle {
+        let mut p = Particle::new(0, position, [0.0; 3]);
+        p.density = density;
+        p
+    }
+
+    #[test]
+    fn compression_is_the_99th_percentile_and_leaves_out_the_layer_at_the_walls() {
+        // The bundled dam break: domain 0.6 x 0.4 x 0.15 m, kernel radius 0.025 m.
+        let mut scene = Scene::default_scene();
+        let rho0 = scene.material.rest_density;
+        // 101 particles in the middle, rho0 (1 + k / 1000) for k = 0..=100, and 50 far denser
+        // ones at the floor and 50 at a side wall (z), each within a kernel radius of it.
+        let mut particles: Vec<Particle> = (0..=100)
+            .map(|k| particle_at([0.3, 0.2, 0.075], rho0 * (1.0 + k as f32 / 1000.0)))
+            .collect();
+        particles.extend((0..50).map(|_| particle_at([0.3, 0.01, 0.075], 1.5 * rho0)));
+        particles.extend((0..50).map(|_| particle_at([0.3, 0.2, 0.02], 1.5 * rho0)));
+        let naive_99th = |mut ratios: Vec<f64>| {
+            ratios.sort_by(f64::total_cmp);
+            let rank = 0.99 * (ratios.len() - 1) as f64;
+            let (i, f) = (rank.floor() as usize, rank.fract());
+            ratios[i] * (1.0 - f) + ratios[(i + 1).min(ratios.len() - 1)] * f
+        };
+        let ratios = |ps: &[Particle]| -> Vec<f64> {
+            ps.iter().map(|p| p.density as f64 / rho0 as f64).collect()
+        };
+        let measured = Compression::of(&scene, &particles);
+        // Away from the walls: the middle's 99th percentile, k = 99 (rank 0.99 * 100).
+        assert!(
+            (measured.away_from_walls - 0.099).abs() < 1e-6,
+            "{measured:?}"
+        );
+        assert!(
+            (measured.away_from_walls - (naive_99th(ratios(&particles[..101])) - 1.0)).abs()
+                < 1e-12
+        );
+        // Over every particle the walls' layer sets it.
+        assert!((measured.every_particle - 0.5).abs() < 1e-6, "{measured:?}");
+        assert!((measured.every_particle - (naive_99th(ratios(&particles)) - 1.0)).abs() < 1e-12);
+        // A periodic z has no side walls: the particles by z = 0 count as away from them.
+        scene.periodic[2] = true;
+        let periodic = Compression::of(&scene, &particles);
+        assert!(
+            (periodic.away_from_walls - 0.5).abs() < 1e-6,
+            "{periodic:?}"
+        );
+        // No particle away from the walls: no number, and the larger of two frames keeps the other's.
+        let at_walls = Compression::of(&scene, &particles[101..151]);
+        assert!(at_walls.away_from_walls.is_nan());
+        assert_eq!(
+            at_walls.max(measured).away_from_walls,
+            measured.away_from_walls
+        );
     }
 
     #[test]

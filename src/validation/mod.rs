@@ -9,6 +9,7 @@ pub mod summary;
 
 pub use hydrostatic::{wall_contact_fraction, HydrostaticState, WallContact};
 pub use martin_moyce::{
-    load_front_data, load_front_data_from, surge_front, ClockFit, SurgeComparison, SurgeSample,
+    load_front_data, load_front_data_from, surge_front, ClockFit, Compression, SurgeComparison,
+    SurgeSample,
 };
 pub use summary::StateSummary;
