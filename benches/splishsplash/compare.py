@@ -59,6 +59,16 @@ COMPRESSION_INSIDE = "the same, particles more than two spacings from the walls 
 # radius of the paper model).
 COMPRESSION_WALL_SPACINGS = 2.0
 ERRORS = ((RAW, "front error"), (FITTED, "front error with the clock origin fitted"))
+# A wgsph run whose fluid away from the walls is compressed further than this (%) is not
+# offered as reaching SPlisHSPlasH's accuracy: the front measure alone would not see it.
+COMPRESSION_LIMIT = 10.0
+
+
+def offered(row):
+    """Whether a wgsph run may stand for the peer's accuracy: its interior compression, where
+    measured, within COMPRESSION_LIMIT."""
+    value = row.get(COMPRESSION_INSIDE)
+    return value in (None, "") or float(value) <= COMPRESSION_LIMIT
 
 # Yan's equation of state as the paper sets it (Pa; sound speed sqrt(3 k / rho0) = 9.95 m/s),
 # and the paper_soft setting's, a third of it (5.5 m/s).
@@ -693,6 +703,11 @@ def measure_case(runs, case, out, times, own, failed):
     return rows, fronts
 
 
+def seconds(value):
+    """A time in seconds to three significant figures, so that sub-second runs still compare."""
+    return f"{value:.2f}" if value < 10 else f"{value:.1f}" if value < 100 else f"{value:.0f}"
+
+
 def percent(value):
     """A table cell for a percentage that may be missing (a CSV from before it was measured)."""
     return "-" if value in (None, "") else f"{float(value):.1f}%"
@@ -765,21 +780,44 @@ def main():
         f"{case['duration']} s of the dam break, {args.repeats} runs of each, back to back; "
         f"OMP_NUM_THREADS={peer_env['OMP_NUM_THREADS']} for SPlisHSPlasH",
         "",
-        "| run | particles | steps | wall time, median (fastest - slowest) | its own timing | per simulated second | front RMS error | clock fitted (offset T) | compression (largest 99th percentile of rho / rho0, less 1): every particle / more than two spacings from the walls |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| run | particles | steps | wall time, median (fastest - slowest) | its own timing | per simulated second | against SPlisHSPlasH's | front RMS error | clock fitted (offset T) | compression (largest 99th percentile of rho / rho0, less 1): every particle / more than two spacings from the walls |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
+    cost = "wall time per simulated second (s)"
+    peer = next((r for r in rows if r["run"] == peer_label(case)), None)
     for r in rows:
+        ratio = f"{r[cost] / peer[cost]:.2f}x" if peer else "-"
         table.append(
-            f"| {r['run']} | {r['particles']:,} | {r['steps']:,} | {r['wall time median (s)']:.1f} s "
-            f"({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | {r['own timing median (s)']:.1f} s | "
-            f"{r['wall time per simulated second (s)']:.1f} s | {r[RAW]:.2f}% | "
+            f"| {r['run']} | {r['particles']:,} | {r['steps']:,} | {seconds(r['wall time median (s)'])} s "
+            f"({seconds(r['fastest (s)'])} - {seconds(r['slowest (s)'])}) | {seconds(r['own timing median (s)'])} s | "
+            f"{seconds(r[cost])} s | {ratio} | {r[RAW]:.2f}% | "
             f"{r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) | {percent(r.get(COMPRESSION))} / "
             f"{percent(r.get(COMPRESSION_INSIDE))} |"
         )
+    if peer:
+        table += ["", equal_accuracy_verdict([r for r in rows if r is not peer], peer, cost)]
     text = "\n".join(table) + "\n"
     (out / "peer.md").write_text(text)
     print(text)
     plot(out, fronts, rows, case)
+
+
+def equal_accuracy_verdict(rows, peer, cost):
+    """One sentence: the cheapest of wgsph's `rows` whose raw front error is within a point of
+    SPlisHSPlasH's `peer` row, and its cost against SPlisHSPlasH's."""
+    within = [r for r in rows if r[RAW] <= peer[RAW] + 1.0 and offered(r)]
+    condition = (
+        f"within a point of SPlisHSPlasH's raw front error ({peer[RAW]:.2f}%) with its fluid "
+        f"compressed by at most {COMPRESSION_LIMIT:.0f}% away from the walls"
+    )
+    if not within:
+        return f"No wgsph run came {condition}."
+    best = min(within, key=lambda r: r[cost])
+    return (
+        f"The cheapest wgsph run {condition} is {best['run']} ({best[RAW]:.2f}%, "
+        f"{seconds(best[cost])} s per simulated second against {seconds(peer[cost])} s): "
+        f"{best[cost] / peer[cost]:.2f} times SPlisHSPlasH's wall time."
+    )
 
 
 def sweep(args, case, out, env, peer_env):
@@ -826,8 +864,8 @@ def sweep_table(rows, failures, case, args, peer_env):
     for r in rows:
         lines.append(
             f"| {r['run']} | {r['a over spacing']} | {r['particles']:,} | {r['steps']:,} | "
-            f"{r['wall time median (s)']:.1f} s ({r['fastest (s)']:.1f} - {r['slowest (s)']:.1f}) | "
-            f"{r[cost]:.1f} s | {r[RAW]:.2f}% | {r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) | "
+            f"{seconds(r['wall time median (s)'])} s ({seconds(r['fastest (s)'])} - {seconds(r['slowest (s)'])}) | "
+            f"{seconds(r[cost])} s | {r[RAW]:.2f}% | {r[FITTED]:.2f}% ({r['clock offset (T)']:.3f}) | "
             f"{percent(r.get(COMPRESSION))} / {percent(r.get(COMPRESSION_INSIDE))} |"
         )
     for n, name, why in failures:
@@ -841,29 +879,50 @@ def sweep_table(rows, failures, case, args, peer_env):
                 within = [r for r in rows if r["run"] == name and r[err] <= target]
                 if within:
                     best = min(within, key=lambda r: r[cost])
-                    cells.append(f"a/{best['a over spacing']}: {best[cost]:.1f} s per simulated second ({best[err]:.2f}%)")
+                    cells.append(f"a/{best['a over spacing']}: {seconds(best[cost])} s per simulated second ({best[err]:.2f}%)")
                 else:
                     cells.append("not reached")
             lines.append(f"| {name} | {cells[0]} | {cells[1]} |")
         lines += [
             "",
-            f"At each of SPlisHSPlasH's errors ({what}), wgsph's cheapest run no more than a point worse:",
+            f"At each of SPlisHSPlasH's errors ({what}), wgsph's cheapest run no more than a point worse "
+            f"(of those compressed by at most {COMPRESSION_LIMIT:.0f}% away from the walls):",
             "",
             "| SPlisHSPlasH run | its error | its cost per simulated second | wgsph's cheapest within a point | its cost | wgsph / SPlisHSPlasH |",
             "|---|---:|---:|---|---:|---:|",
         ]
-        ours = [r for r in rows if r["run"] != PEER]
+        ours = [r for r in rows if r["run"] != PEER and offered(r)]
         for peer in (r for r in rows if r["run"] == PEER):
             within = [r for r in ours if r[err] <= peer[err] + 1.0]
             if within:
                 best = min(within, key=lambda r: r[cost])
                 lines.append(
-                    f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {peer[cost]:.1f} s | "
-                    f"{best['run']}, a/{best['a over spacing']} ({best[err]:.2f}%) | {best[cost]:.1f} s | "
+                    f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {seconds(peer[cost])} s | "
+                    f"{best['run']}, a/{best['a over spacing']} ({best[err]:.2f}%) | {seconds(best[cost])} s | "
                     f"{best[cost] / peer[cost]:.2f} |"
                 )
             else:
-                lines.append(f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {peer[cost]:.1f} s | none | | |")
+                lines.append(f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {seconds(peer[cost])} s | none | | |")
+        lines += [
+            "",
+            f"At each resolution, wgsph's cheapest run there no more than a point worse than "
+            f"SPlisHSPlasH's ({what}; the same particles, compressed by at most "
+            f"{COMPRESSION_LIMIT:.0f}% away from the walls):",
+            "",
+            "| a / spacing | SPlisHSPlasH's error | its cost per simulated second | wgsph's cheapest within a point | its error | its cost | wgsph / SPlisHSPlasH |",
+            "|---:|---:|---:|---|---:|---:|---:|",
+        ]
+        for peer in (r for r in rows if r["run"] == PEER):
+            n = peer["a over spacing"]
+            within = [r for r in ours if r["a over spacing"] == n and r[err] <= peer[err] + 1.0]
+            if within:
+                best = min(within, key=lambda r: r[cost])
+                lines.append(
+                    f"| {n} | {peer[err]:.2f}% | {seconds(peer[cost])} s | {best['run']} | "
+                    f"{best[err]:.2f}% | {seconds(best[cost])} s | {best[cost] / peer[cost]:.2f} |"
+                )
+            else:
+                lines.append(f"| {n} | {peer[err]:.2f}% | {seconds(peer[cost])} s | none | | | |")
     return "\n".join(lines) + "\n"
 
 
@@ -924,7 +983,9 @@ def plot(out, fronts, rows, case):
     import matplotlib.pyplot as plt
 
     a, g = case["column"][0], case["gravity"]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 6.5))
+    # The legend below both plots, one line per run and the measurements: room for it.
+    legend_height = 0.18 * (len(fronts) + 1) + 0.2
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 5 + legend_height))
     data = measured_fronts()
     t_end = case["duration"] * (2 * g / a) ** 0.5
     data = data[data[:, 0] <= t_end]
@@ -956,7 +1017,7 @@ def plot(out, fronts, rows, case):
     right.set_ylabel("front RMS error against Martin & Moyce (%)")
     log_time_axis(right)
     fig.legend(loc="lower center", ncol=1, fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0, 0.22, 1, 1))
+    fig.tight_layout(rect=(0, legend_height / (5 + legend_height), 1, 1))
     fig.savefig(out / "peer.png", dpi=110)
 
 
