@@ -656,8 +656,24 @@ def read_rows(path):
         return list(csv.DictReader(f))
 
 
-def measure_case(runs, case, out, times, own, failed):
-    """One row per run that finished: its timings and its front error; and each run's fronts."""
+# The row key of a run's count of rounds in which it took less wall time than SPlisHSPlasH's
+# run of the same round ("k/n"), for a paired view of the noisy timings.
+ROUNDS_FASTER = "rounds faster than SPlisHSPlasH"
+
+
+def rounds_faster(times, name):
+    """'k/n': in k of the n rounds run `name` took less wall time than SPlisHSPlasH's run of
+    that round; '' for SPlisHSPlasH itself or where the rounds do not pair up."""
+    mine, peer = times.get(name, []), times.get(PEER, [])
+    if name == PEER or not peer or len(mine) != len(peer):
+        return ""
+    return f"{sum(a < b for a, b in zip(mine, peer))}/{len(mine)}"
+
+
+def measure_case(runs, case, out, times, own, failed, earlier=None):
+    """One row per run that finished: its timings and its front error; and each run's fronts.
+    With `earlier` (the rows of an earlier run being measured again) the paired round counts
+    come from those rows."""
     rows = []
     fronts = {}
     for name, (code, scene) in runs.items():
@@ -698,6 +714,9 @@ def measure_case(runs, case, out, times, own, failed):
                 "clock offset (T)": offset,
                 COMPRESSION: "" if compressed is None else 100.0 * compressed,
                 COMPRESSION_INSIDE: "" if compressed_inside is None else 100.0 * compressed_inside,
+                ROUNDS_FASTER: rounds_faster(times, name)
+                if earlier is None
+                else next((r.get(ROUNDS_FASTER, "") for r in earlier if r["run"] == name), ""),
             }
         )
     return rows, fronts
@@ -759,10 +778,11 @@ def main():
                 r["run"] = PEER
         times, own, failed = recorded_timings(runs, rows)
     else:
+        rows = None
         times, own, failed = run_case(runs, case, out, args, env, peer_env)
     if failed:
         raise SystemExit(f"runs failed: {failed}")
-    rows, fronts = measure_case(runs, case, out, times, own, failed)
+    rows, fronts = measure_case(runs, case, out, times, own, failed, earlier=rows)
     for r in rows:
         if r["run"] == PEER:
             r["run"] = peer_label(case)
@@ -787,6 +807,8 @@ def main():
     peer = next((r for r in rows if r["run"] == peer_label(case)), None)
     for r in rows:
         ratio = f"{r[cost] / peer[cost]:.2f}x" if peer else "-"
+        if r.get(ROUNDS_FASTER):
+            ratio += f" (faster in {r[ROUNDS_FASTER]} rounds)"
         table.append(
             f"| {r['run']} | {r['particles']:,} | {r['steps']:,} | {seconds(r['wall time median (s)'])} s "
             f"({seconds(r['fastest (s)'])} - {seconds(r['slowest (s)'])}) | {seconds(r['own timing median (s)'])} s | "
@@ -813,10 +835,11 @@ def equal_accuracy_verdict(rows, peer, cost):
     if not within:
         return f"No wgsph run came {condition}."
     best = min(within, key=lambda r: r[cost])
+    rounds = f", faster in {best[ROUNDS_FASTER]} rounds" if best.get(ROUNDS_FASTER) else ""
     return (
         f"The cheapest wgsph run {condition} is {best['run']} ({best[RAW]:.2f}%, "
         f"{seconds(best[cost])} s per simulated second against {seconds(peer[cost])} s): "
-        f"{best[cost] / peer[cost]:.2f} times SPlisHSPlasH's wall time."
+        f"{best[cost] / peer[cost]:.2f} times SPlisHSPlasH's wall time{rounds}."
     )
 
 
@@ -841,7 +864,9 @@ def sweep(args, case, out, env, peer_env):
         else:
             times, own, failed = run_case(runs, case_n, out_n, args, env, peer_env)
         failures += [(n, name, why) for name, why in failed.items()]
-        case_rows, _ = measure_case(runs, case_n, out_n, times, own, failed)
+        case_rows, _ = measure_case(
+            runs, case_n, out_n, times, own, failed, earlier=mine if earlier is not None else None
+        )
         for r in case_rows:
             rows.append(dict({"a over spacing": n}, **r))
     write_csv(out / "sweep.csv", rows)
@@ -909,8 +934,8 @@ def sweep_table(rows, failures, case, args, peer_env):
             f"SPlisHSPlasH's ({what}; the same particles, compressed by at most "
             f"{COMPRESSION_LIMIT:.0f}% away from the walls):",
             "",
-            "| a / spacing | SPlisHSPlasH's error | its cost per simulated second | wgsph's cheapest within a point | its error | its cost | wgsph / SPlisHSPlasH |",
-            "|---:|---:|---:|---|---:|---:|---:|",
+            "| a / spacing | SPlisHSPlasH's error | its cost per simulated second | wgsph's cheapest within a point | its error | its cost | wgsph / SPlisHSPlasH | rounds in which it was faster |",
+            "|---:|---:|---:|---|---:|---:|---:|---:|",
         ]
         for peer in (r for r in rows if r["run"] == PEER):
             n = peer["a over spacing"]
@@ -919,10 +944,11 @@ def sweep_table(rows, failures, case, args, peer_env):
                 best = min(within, key=lambda r: r[cost])
                 lines.append(
                     f"| {n} | {peer[err]:.2f}% | {seconds(peer[cost])} s | {best['run']} | "
-                    f"{best[err]:.2f}% | {seconds(best[cost])} s | {best[cost] / peer[cost]:.2f} |"
+                    f"{best[err]:.2f}% | {seconds(best[cost])} s | {best[cost] / peer[cost]:.2f} | "
+                    f"{best.get(ROUNDS_FASTER) or '-'} |"
                 )
             else:
-                lines.append(f"| {n} | {peer[err]:.2f}% | {seconds(peer[cost])} s | none | | | |")
+                lines.append(f"| {n} | {peer[err]:.2f}% | {seconds(peer[cost])} s | none | | | | |")
     return "\n".join(lines) + "\n"
 
 
