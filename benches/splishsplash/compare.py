@@ -70,6 +70,13 @@ def offered(row):
     value = row.get(COMPRESSION_INSIDE)
     return value in (None, "") or float(value) <= COMPRESSION_LIMIT
 
+
+def cheapest_within_a_point(ours, peer, err, cost):
+    """The cheapest of wgsph's rows `ours` that may stand for the peer's accuracy (`offered`)
+    with error `err` no more than a point above the peer row's; None if there is none."""
+    within = [r for r in ours if offered(r) and r[err] <= peer[err] + 1.0]
+    return min(within, key=lambda r: r[cost]) if within else None
+
 # Yan's equation of state as the paper sets it (Pa; sound speed sqrt(3 k / rho0) = 9.95 m/s),
 # and the paper_soft setting's, a third of it (5.5 m/s).
 PAPER_STIFFNESS = 33000.0
@@ -827,14 +834,13 @@ def main():
 def equal_accuracy_verdict(rows, peer, cost):
     """One sentence: the cheapest of wgsph's `rows` whose raw front error is within a point of
     SPlisHSPlasH's `peer` row, and its cost against SPlisHSPlasH's."""
-    within = [r for r in rows if r[RAW] <= peer[RAW] + 1.0 and offered(r)]
     condition = (
         f"within a point of SPlisHSPlasH's raw front error ({peer[RAW]:.2f}%) with its fluid "
         f"compressed by at most {COMPRESSION_LIMIT:.0f}% away from the walls"
     )
-    if not within:
+    best = cheapest_within_a_point(rows, peer, RAW, cost)
+    if best is None:
         return f"No wgsph run came {condition}."
-    best = min(within, key=lambda r: r[cost])
     rounds = f", faster in {best[ROUNDS_FASTER]} rounds" if best.get(ROUNDS_FASTER) else ""
     return (
         f"The cheapest wgsph run {condition} is {best['run']} ({best[RAW]:.2f}%, "
@@ -916,11 +922,11 @@ def sweep_table(rows, failures, case, args, peer_env):
             "| SPlisHSPlasH run | its error | its cost per simulated second | wgsph's cheapest within a point | its cost | wgsph / SPlisHSPlasH |",
             "|---|---:|---:|---|---:|---:|",
         ]
-        ours = [r for r in rows if r["run"] != PEER and offered(r)]
-        for peer in (r for r in rows if r["run"] == PEER):
-            within = [r for r in ours if r[err] <= peer[err] + 1.0]
-            if within:
-                best = min(within, key=lambda r: r[cost])
+        ours = [r for r in rows if r["run"] != PEER]
+        peers = [r for r in rows if r["run"] == PEER]
+        for peer in peers:
+            best = cheapest_within_a_point(ours, peer, err, cost)
+            if best:
                 lines.append(
                     f"| a/{peer['a over spacing']} | {peer[err]:.2f}% | {seconds(peer[cost])} s | "
                     f"{best['run']}, a/{best['a over spacing']} ({best[err]:.2f}%) | {seconds(best[cost])} s | "
@@ -937,11 +943,10 @@ def sweep_table(rows, failures, case, args, peer_env):
             "| a / spacing | SPlisHSPlasH's error | its cost per simulated second | wgsph's cheapest within a point | its error | its cost | wgsph / SPlisHSPlasH | rounds in which it was faster |",
             "|---:|---:|---:|---|---:|---:|---:|---:|",
         ]
-        for peer in (r for r in rows if r["run"] == PEER):
+        for peer in peers:
             n = peer["a over spacing"]
-            within = [r for r in ours if r["a over spacing"] == n and r[err] <= peer[err] + 1.0]
-            if within:
-                best = min(within, key=lambda r: r[cost])
+            best = cheapest_within_a_point([r for r in ours if r["a over spacing"] == n], peer, err, cost)
+            if best:
                 lines.append(
                     f"| {n} | {peer[err]:.2f}% | {seconds(peer[cost])} s | {best['run']} | "
                     f"{best[err]:.2f}% | {seconds(best[cost])} s | {best[cost] / peer[cost]:.2f} | "
