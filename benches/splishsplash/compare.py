@@ -77,6 +77,7 @@ def cheapest_within_a_point(ours, peer, err, cost):
     within = [r for r in ours if offered(r) and r[err] <= peer[err] + 1.0]
     return min(within, key=lambda r: r[cost]) if within else None
 
+
 # Yan's equation of state as the paper sets it (Pa; sound speed sqrt(3 k / rho0) = 9.95 m/s),
 # and the paper_soft setting's, a third of it (5.5 m/s).
 PAPER_STIFFNESS = 33000.0
@@ -833,7 +834,7 @@ def main():
 
 def equal_accuracy_verdict(rows, peer, cost):
     """One sentence: the cheapest of wgsph's `rows` whose raw front error is within a point of
-    SPlisHSPlasH's `peer` row, and its cost against SPlisHSPlasH's."""
+    SPlisHSPlasH's `peer` row (of those `offered`), and its cost against SPlisHSPlasH's."""
     condition = (
         f"within a point of SPlisHSPlasH's raw front error ({peer[RAW]:.2f}%) with its fluid "
         f"compressed by at most {COMPRESSION_LIMIT:.0f}% away from the walls"
