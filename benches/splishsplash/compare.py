@@ -780,17 +780,17 @@ def main():
 
     runs = case_runs(case, out, args.models, args.settings)
     if args.remeasure:
-        rows = read_rows(out / "peer.csv")
-        for r in rows:
+        earlier = read_rows(out / "peer.csv")
+        for r in earlier:
             if r["run"] == peer_label(case):
                 r["run"] = PEER
-        times, own, failed = recorded_timings(runs, rows)
+        times, own, failed = recorded_timings(runs, earlier)
     else:
-        rows = None
+        earlier = None
         times, own, failed = run_case(runs, case, out, args, env, peer_env)
     if failed:
         raise SystemExit(f"runs failed: {failed}")
-    rows, fronts = measure_case(runs, case, out, times, own, failed, earlier=rows)
+    rows, fronts = measure_case(runs, case, out, times, own, failed, earlier=earlier)
     for r in rows:
         if r["run"] == PEER:
             r["run"] = peer_label(case)
@@ -865,15 +865,13 @@ def sweep(args, case, out, env, peer_env):
         out_n = out / f"a_over_{n}"
         out_n.mkdir(parents=True, exist_ok=True)
         runs = case_runs(case_n, out_n, args.models, args.settings)
-        if earlier is not None:
-            mine = [r for r in earlier if int(r["a over spacing"]) == n]
+        mine = None if earlier is None else [r for r in earlier if int(r["a over spacing"]) == n]
+        if mine is not None:
             times, own, failed = recorded_timings(runs, mine)
         else:
             times, own, failed = run_case(runs, case_n, out_n, args, env, peer_env)
         failures += [(n, name, why) for name, why in failed.items()]
-        case_rows, _ = measure_case(
-            runs, case_n, out_n, times, own, failed, earlier=mine if earlier is not None else None
-        )
+        case_rows, _ = measure_case(runs, case_n, out_n, times, own, failed, earlier=mine)
         for r in case_rows:
             rows.append(dict({"a over spacing": n}, **r))
     write_csv(out / "sweep.csv", rows)
