@@ -164,7 +164,7 @@ pub fn overlap_run(ctx: &GpuContext, scene: &Scene, frames: u32, dir: &Path) -> 
         out_dir: dir.join(name),
         outputs,
         show_progress: false,
-        resume: false,
+        takeover: crate::run::Takeover::Overwrite,
         resume_command: String::new(),
     };
     let steps_only = run_scene(ctx, &scene, &options(none, "steps"))?.wall_time;

@@ -300,6 +300,7 @@ fn bench_sizes_command(
         let scene = crate::bench::scaled_scene(base, size);
         crate::sim::data::check_limits(
             ctx,
+            &scene.source,
             lattice_particle_count(&scene),
             crate::sim::params::Grid::for_scene(&scene),
         )?;

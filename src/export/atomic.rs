@@ -13,14 +13,63 @@ fn track(temp: &Path, keep: bool) {
     open.push((temp.to_path_buf(), keep));
 }
 
-/// Creates a temporary file and registers it in one step under the registry's lock, so an
-/// exit that removes unfinished files cannot miss it.
-fn create_tracked(temp: &Path) -> std::io::Result<File> {
+/// Creates a temporary file beside `path` and registers it in one step under the registry's
+/// lock, so an exit that removes unfinished files cannot miss it. The name is unpredictable and
+/// the file is created exclusively (`O_EXCL`), so nothing planted in the folder, a link
+/// least of all, is ever opened or written through.
+fn create_tracked(path: &Path) -> std::io::Result<(File, PathBuf)> {
+    use std::os::unix::fs::PermissionsExt;
     let mut open = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
-    let file = File::create(temp)?;
-    open.retain(|(p, _)| p != temp);
-    open.push((temp.to_path_buf(), false));
-    Ok(file)
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    // Modes as a plain create gives them (the umask applies), not tempfile's private 0600.
+    let (file, temp) = tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(PARTIAL_SUFFIX)
+        .permissions(std::fs::Permissions::from_mode(0o666))
+        .tempfile_in(dir)?
+        .keep()
+        .map_err(|e| e.error)?;
+    open.retain(|(p, _)| p != &temp);
+    open.push((temp.clone(), false));
+    Ok((file, temp))
+}
+
+/// How every temporary file's name ends.
+pub const PARTIAL_SUFFIX: &str = ".partial";
+
+/// Whether `name` is a temporary file of ours (a `.NAME.XXXXXX.partial`).
+pub fn is_partial_file_name(name: &str) -> bool {
+    name.starts_with('.') && name.ends_with(PARTIAL_SUFFIX)
+}
+
+/// Refuses to let a finished file replace what stands at `path` when that is a link, a folder
+/// or a file nobody may write: the user put it there, and should hear of it.
+pub fn check_replaceable(path: &Path) -> Result<()> {
+    let refuse = |problem: &str| Error::Write {
+        path: path.to_path_buf(),
+        message: problem.to_string(),
+    };
+    match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(write_error(path, e)),
+        Ok(meta) if meta.file_type().is_symlink() => Err(refuse(
+            "it is a symbolic link, and wgsph neither writes through a link nor replaces one; remove the link, or choose another --out",
+        )),
+        Ok(meta) if meta.is_dir() => Err(refuse(
+            "a folder stands at that name; remove it, or choose another --out",
+        )),
+        Ok(meta) if meta.permissions().readonly() => Err(refuse(
+            "the file there is write-protected, and wgsph does not replace a file you protected; make it writable (chmod u+w), remove it, or choose another --out",
+        )),
+        Ok(_) => Ok(()),
+    }
 }
 
 fn untrack(temp: &Path) {
@@ -52,14 +101,6 @@ pub struct AtomicFile {
     keep_partial: bool,
 }
 
-fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.partial"))
-}
-
 fn write_error(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Write {
         path: path.to_path_buf(),
@@ -69,8 +110,8 @@ fn write_error(path: &Path, e: impl std::fmt::Display) -> Error {
 
 impl AtomicFile {
     pub fn create(path: &Path) -> Result<Self> {
-        let temp = temp_path(path);
-        let file = create_tracked(&temp).map_err(|e| write_error(path, e))?;
+        check_replaceable(path)?;
+        let (file, temp) = create_tracked(path).map_err(|e| write_error(path, e))?;
         Ok(Self {
             temp,
             path: path.to_path_buf(),
@@ -80,12 +121,20 @@ impl AtomicFile {
         })
     }
 
-    /// Reopens the temporary file of an interrupted run's `path`, cut back to its first `len`
-    /// bytes (what a restart file recorded), to go on writing at its end; it is kept if
-    /// dropped uncommitted.
-    pub fn resume(path: &Path, len: u64) -> Result<Self> {
+    /// Reopens the temporary file `partial` (a name in `path`'s folder, as a restart file
+    /// recorded it) of an interrupted run's `path`, cut back to its first `len` bytes, to go on
+    /// writing at its end; it is kept if dropped uncommitted. A link at that name is refused.
+    pub fn resume(path: &Path, partial: &str, len: u64) -> Result<Self> {
         use std::io::{Seek, SeekFrom};
-        let temp = temp_path(path);
+        use std::os::unix::fs::OpenOptionsExt;
+        check_replaceable(path)?;
+        if !is_partial_file_name(partial) || partial.contains('/') {
+            return Err(Error::Write {
+                path: path.to_path_buf(),
+                message: format!("cannot resume it: the restart file names {partial:?} as its partial file, which is not one of wgsph's"),
+            });
+        }
+        let temp = path.with_file_name(partial);
         let missing = |found: String| {
             Error::Write {
             path: path.to_path_buf(),
@@ -98,6 +147,7 @@ impl AtomicFile {
         let mut file = std::fs::OpenOptions::new()
             .read(true)
             .write(true)
+            .custom_flags(libc::O_NOFOLLOW)
             .open(&temp)
             .map_err(|e| missing(format!("cannot be opened ({e})")))?;
         let have = file.metadata().map_err(|e| write_error(path, e))?.len();
@@ -131,6 +181,14 @@ impl AtomicFile {
         &self.path
     }
 
+    /// The temporary file's name in the folder, for a restart file to find it again.
+    pub fn partial_name(&self) -> String {
+        self.temp
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    }
+
     /// Hands the stream to an encoder that owns it; give it back with `commit_with`.
     pub fn take_writer(&mut self) -> BufWriter<File> {
         self.writer.take().expect("writer taken once")
@@ -147,6 +205,8 @@ impl AtomicFile {
             .into_inner()
             .map_err(|e| write_error(&self.path, e.error()))?;
         file.sync_all().map_err(|e| write_error(&self.path, e))?;
+        // Again at the end: something may have been put there while the file was written.
+        check_replaceable(&self.path)?;
         std::fs::rename(&self.temp, &self.path).map_err(|e| write_error(&self.path, e))?;
         self.committed = true;
         untrack(&self.temp);

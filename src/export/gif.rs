@@ -66,12 +66,12 @@ impl GifWriter {
         width: u32,
         height: u32,
         frame_rate: f32,
-        bytes: u64,
+        (bytes, partial): (u64, &str),
     ) -> Result<Self> {
         let (w, h) = dimensions(path, width, height)?;
         // The encoder writes its trailer when dropped: measure the header before.
         let header = encoder(path, Vec::new(), w, h)?.get_ref().len() as u64;
-        let atomic = AtomicFile::resume(path, bytes)?;
+        let atomic = AtomicFile::resume(path, partial, bytes)?;
         Self::on(path, atomic, width, height, frame_rate, header)
     }
 
@@ -122,6 +122,14 @@ impl GifWriter {
             .metadata()
             .map_err(|e| io_error(&self.file_path, e))?
             .len())
+    }
+
+    /// The name of the GIF's temporary file, for a restart file.
+    pub fn partial_name(&self) -> String {
+        self.file
+            .as_ref()
+            .map(AtomicFile::partial_name)
+            .unwrap_or_default()
     }
 
     pub fn finish(mut self) -> Result<PathBuf> {

@@ -9,7 +9,10 @@ pub mod surface;
 pub mod vtk;
 mod vtu_encode;
 
-pub use atomic::{exit_removing_unfinished_files, write_atomically, write_text, AtomicFile};
+pub use atomic::{
+    check_replaceable, exit_removing_unfinished_files, is_partial_file_name, write_atomically,
+    write_text, AtomicFile,
+};
 
 use crate::sim::params::Particle;
 

@@ -179,15 +179,111 @@ pub(crate) fn xml_escape(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
+/// The most a zlib stream expands (deflate's limit is about 1032:1), to bound what a file of a
+/// given length can hold.
+const MAX_EXPANSION: u64 = 1100;
+
+/// Refuses a VTK XML file whose headers claim more data than its length can hold, before a
+/// reader allocates what they claim: the counts of points and cells, and each inline binary
+/// array's block header (VTK's layout: block count, block size, last block's size, then the
+/// compressed sizes; or, uncompressed, the byte count).
+pub fn check_declared_sizes(bytes: &[u8]) -> std::result::Result<(), String> {
+    use base64::Engine as _;
+    let text = String::from_utf8_lossy(bytes);
+    let len = bytes.len() as u64;
+    let most = len.saturating_mul(MAX_EXPANSION);
+    let attribute = |from: &str, name: &str| -> Option<String> {
+        let start = from.find(&format!("{name}=\""))? + name.len() + 2;
+        Some(from[start..].split('"').next()?.to_string())
+    };
+    if text.contains("<AppendedData") {
+        return Err("appended data is not read; save it with inline binary or ASCII arrays".into());
+    }
+    let header_bytes: usize = match attribute(&text, "header_type").as_deref() {
+        None | Some("UInt32") => 4,
+        Some("UInt64") => 8,
+        Some(other) => return Err(format!("its header_type {other:?} is neither UInt32 nor UInt64")),
+    };
+    let compressed = attribute(&text, "compressor").is_some();
+    for key in ["NumberOfPoints", "NumberOfCells"] {
+        for (at, _) in text.match_indices(&format!("{key}=\"")) {
+            let value = attribute(&text[at..], key).unwrap_or_default();
+            let count: u64 = value
+                .trim()
+                .parse()
+                .map_err(|_| format!("its {key} {value:?} is not a count"))?;
+            if count > most {
+                return Err(format!("it declares {count} for {key}, more than a file of {len} bytes can hold"));
+            }
+        }
+    }
+    let word = |b: &[u8], i: usize| -> u64 {
+        let mut w = [0u8; 8];
+        w[..header_bytes].copy_from_slice(&b[i * header_bytes..(i + 1) * header_bytes]);
+        u64::from_le_bytes(w)
+    };
+    for (at, _) in text.match_indices("format=\"binary\"") {
+        let rest = &text[at..];
+        let Some(open) = rest.find('>') else { continue };
+        let data = rest[open + 1..].split('<').next().unwrap_or("").trim();
+        let data_bytes = data.len() as u64 * 3 / 4;
+        // The first words of the header: three when compressed, one when not.
+        let words = if compressed { 3 } else { 1 };
+        let chars = (words * header_bytes).div_ceil(3) * 4;
+        let head = base64::engine::general_purpose::STANDARD_NO_PAD
+            .decode(data.get(..chars).ok_or("an inline array is shorter than its header")?)
+            .map_err(|_| "an inline array's header is not base64".to_string())?;
+        if compressed {
+            let (blocks, block, last) = (word(&head, 0), word(&head, 1), word(&head, 2));
+            let full = if last == 0 { block } else { last };
+            let claimed = blocks
+                .checked_sub(1)
+                .map_or(Some(0), |n| n.checked_mul(block)?.checked_add(full));
+            let header_fits = blocks.saturating_mul(header_bytes as u64) <= data_bytes;
+            if !header_fits || block > most || claimed.is_none_or(|c| c > most) {
+                return Err(format!(
+                    "an array's header claims {blocks} blocks of {block} bytes, more than a file of {len} bytes can hold: the file is damaged"
+                ));
+            }
+        } else {
+            let claimed = word(&head, 0);
+            if claimed > data_bytes {
+                return Err(format!(
+                    "an array's header claims {claimed} bytes, more than its {data_bytes} bytes of data: the file is damaged"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Reads a particle state back from a `.vtu` this module wrote (points, `id`, `velocity`,
 /// `density`, `pressure`), for `wgsph inspect` and analyses of finished runs.
 pub fn read_vtu(path: &Path) -> Result<Vec<Particle>> {
+    let bytes = std::fs::read(path).map_err(|e| crate::error::Error::Read {
+        path: path.to_path_buf(),
+        message: format!("cannot be read: {e}"),
+    })?;
+    read_vtu_bytes(path, &bytes)
+}
+
+/// `read_vtu` on a file's bytes; `path` names it in errors.
+pub fn read_vtu_bytes(path: &Path, text: &[u8]) -> Result<Vec<Particle>> {
     use vtkio::model::IOBuffer;
     let bad = |message: String| crate::error::Error::Read {
         path: path.to_path_buf(),
         message,
     };
-    let vtk = Vtk::import(path).map_err(|e| bad(format!("not a readable VTK file: {e}")))?;
+    check_declared_sizes(text).map_err(bad)?;
+    // The sizes are bounded above; vtkio's own checks may still panic on a crafted file, and
+    // a panic here is a damaged file, not a bug of this program.
+    let previous_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let parsed = std::panic::catch_unwind(|| Vtk::parse_xml(std::io::BufReader::new(text)));
+    std::panic::set_hook(previous_hook);
+    let vtk = parsed
+        .map_err(|_| bad("not a readable VTK file: its structure is damaged".into()))?
+        .map_err(|e| bad(format!("not a readable VTK file: {e}")))?;
     let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
         return Err(bad("not an UnstructuredGrid".into()));
     };

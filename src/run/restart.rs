@@ -22,7 +22,7 @@ use crate::sim::snapshot::SimSnapshot;
 
 const MAGIC: &[u8; 8] = b"WGSPHRST";
 const END: &[u8; 8] = b"WGSPHEND";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 /// The restart file of a run writing into `out`.
 pub fn restart_path(out: &Path) -> PathBuf {
@@ -48,12 +48,20 @@ pub struct Fingerprints {
     pub outputs: u64,
     /// The compute and render shaders of this build, as composed for the scene.
     pub shaders: u64,
+    /// The image size and the frame count, apart from the scene's fingerprint so that a refusal
+    /// can name the one that changed (`--size`, `--frames`).
+    pub image_size: [u32; 2],
+    pub frames: u32,
 }
 
 impl Fingerprints {
     pub fn new(scene: &Scene, outputs: Outputs, shaders: &[String]) -> Self {
         let mut located_nowhere = scene.clone();
         located_nowhere.source = PathBuf::new();
+        let image_size = [scene.camera.width, scene.camera.height];
+        let frames = scene.frame_count();
+        (located_nowhere.camera.width, located_nowhere.camera.height) = (0, 0);
+        (located_nowhere.duration, located_nowhere.frames) = (0.0, None);
         let mut shader_text = String::from(env!("CARGO_PKG_VERSION"));
         for source in shaders {
             shader_text.push_str(source);
@@ -62,6 +70,8 @@ impl Fingerprints {
             scene: fnv1a(format!("{located_nowhere:?}").as_bytes()),
             outputs: fnv1a(format!("{outputs:?}").as_bytes()),
             shaders: fnv1a(shader_text.as_bytes()),
+            image_size,
+            frames,
         }
     }
 }
@@ -74,6 +84,8 @@ pub struct SinkState {
     pub surface_entries: Vec<PvdEntry>,
     pub files: Vec<PathBuf>,
     pub gif_bytes: Option<u64>,
+    /// The GIF's temporary file in the output folder (its name is unpredictable).
+    pub gif_partial: Option<String>,
 }
 
 /// Everything a restart file holds.
@@ -117,6 +129,8 @@ impl Restart {
             "scene_fingerprint": format!("{:016x}", self.fingerprints.scene),
             "outputs_fingerprint": format!("{:016x}", self.fingerprints.outputs),
             "shader_fingerprint": format!("{:016x}", self.fingerprints.shaders),
+            "image_size": self.fingerprints.image_size,
+            "frames": self.fingerprints.frames,
             "frame": self.frame,
             "elapsed_s": self.elapsed_s,
             "retries": self.retries,
@@ -129,6 +143,7 @@ impl Restart {
             "surface_entries": pvd_json(&self.sinks.surface_entries),
             "files": self.sinks.files,
             "gif_bytes": self.sinks.gif_bytes,
+            "gif_partial": self.sinks.gif_partial,
             "probe_row_width": self.probe_rows.first().map(|r| r.values.len()),
         })
         .to_string();
@@ -183,6 +198,19 @@ impl Restart {
             path: path.to_path_buf(),
             problem: problem.into(),
         };
+        let (was, now) = (restart.fingerprints, expected);
+        if was.image_size != now.image_size {
+            return Err(refuse(&format!(
+                "it was written at an image size of {}x{}, and this run asks for {}x{} (--size or [camera] width and height); resume with the same size",
+                was.image_size[0], was.image_size[1], now.image_size[0], now.image_size[1]
+            )));
+        }
+        if was.frames != now.frames {
+            return Err(refuse(&format!(
+                "it was written by a run of {} frames, and this run has {} (--frames or [time] duration); resume with the same length",
+                was.frames, now.frames
+            )));
+        }
         if restart.fingerprints.scene != expected.scene {
             return Err(refuse("it was written for another scene (or the scene file has changed since); resume with the scene it was written for, or run without --resume"));
         }
@@ -311,6 +339,9 @@ impl Restart {
                 scene: hex("scene_fingerprint")?,
                 outputs: hex("outputs_fingerprint")?,
                 shaders: hex("shader_fingerprint")?,
+                image_size: serde_json::from_value(field("image_size")?.clone())
+                    .map_err(|e| format!("its header's image size is not valid: {e}"))?,
+                frames: number("frames")? as u32,
             },
             frame: number("frame")? as u32,
             elapsed_s: field("elapsed_s")?.as_f64().unwrap_or(0.0),
@@ -327,6 +358,10 @@ impl Restart {
                 files: serde_json::from_value(field("files")?.clone())
                     .map_err(|e| format!("its header's file list is not valid: {e}"))?,
                 gif_bytes: field("gif_bytes")?.as_u64(),
+                gif_partial: header
+                    .get("gif_partial")
+                    .and_then(|v| v.as_str())
+                    .map(str::to_string),
             },
             sim: SimSnapshot {
                 steps_done: number("steps_done")?,
@@ -372,6 +407,8 @@ mod tests {
                 scene: 1,
                 outputs: 2,
                 shaders: 3,
+                image_size: [96, 64],
+                frames: 12,
             },
             frame: 4,
             elapsed_s: 1.5,
@@ -390,6 +427,7 @@ mod tests {
                 surface_entries: Vec::new(),
                 files: vec![PathBuf::from("out/x/frames/frame_00000.png")],
                 gif_bytes: Some(1234),
+                gif_partial: Some(".dam_break.gif.a1B2c3.partial".into()),
             },
             sim: SimSnapshot {
                 steps_done: 40,

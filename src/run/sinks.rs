@@ -29,12 +29,7 @@ pub struct OutputSinks {
     pub files: Vec<PathBuf>,
 }
 
-fn make_dir(path: &Path) -> Result<()> {
-    std::fs::create_dir_all(path).map_err(|reason| Error::OutputDir {
-        path: path.to_path_buf(),
-        reason,
-    })
-}
+use crate::run::folder::make_real_dir as make_dir;
 
 /// What meshing a frame needs of the scene.
 struct Meshing {
@@ -72,10 +67,13 @@ impl OutputSinks {
                 width,
                 height,
                 scene.frame_rate,
-                state.gif_bytes.ok_or_else(|| Error::Write {
-                    path: gif_path.clone(),
-                    message: "the restart file has no GIF to go on with".into(),
-                })?,
+                state
+                    .gif_bytes
+                    .zip(state.gif_partial.as_deref())
+                    .ok_or_else(|| Error::Write {
+                        path: gif_path.clone(),
+                        message: "the restart file has no GIF to go on with".into(),
+                    })?,
             )?),
             (true, None) => Some(GifWriter::create(
                 &gif_path,
@@ -240,6 +238,7 @@ impl OutputSinks {
             surface_entries: self.surface_entries.clone(),
             files: self.files.clone(),
             gif_bytes: self.gif.as_mut().map(GifWriter::flushed_len).transpose()?,
+            gif_partial: self.gif.as_ref().map(GifWriter::partial_name),
         })
     }
 

@@ -172,14 +172,25 @@ fn write_restart(
 /// go on once the trouble is fixed.
 pub fn with_resume_hint(error: Error, target: &RestartTarget) -> Error {
     match (error, target.last_frame) {
-        (Error::Write { path, message }, Some(frame)) => Error::Write {
-            path,
-            message: format!(
-                "{message}. Every complete output and the restart file {} (after frame {frame}) are kept: once there is room, resume with: {}",
-                target.path.display(),
-                target.resume_command
-            ),
-        },
+        (Error::Write { path, message }, Some(frame)) => {
+            // The OS's own words for a full disk, a quota and a file-size limit.
+            let room = ["No space left", "Disk quota", "File too large"]
+                .iter()
+                .any(|words| message.contains(words));
+            let when = if room {
+                "once there is room"
+            } else {
+                "once that is put right"
+            };
+            Error::Write {
+                path,
+                message: format!(
+                    "{message}. Every complete output and the restart file {} (after frame {frame}) are kept: {when}, resume with: {}",
+                    target.path.display(),
+                    target.resume_command
+                ),
+            }
+        }
         (error, _) => error,
     }
 }
