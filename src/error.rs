@@ -42,8 +42,24 @@ pub enum Error {
         allowed: String,
     },
 
+    /// A scene whose buffers exceed the adapter's limits; `key` is what to change.
+    #[error(
+        "{path}: the scene needs {needed} for {what}, but this adapter allows at most {allowed}; `{key}` sets its size"
+    )]
+    SceneTooLarge {
+        path: PathBuf,
+        key: &'static str,
+        what: String,
+        needed: String,
+        allowed: String,
+    },
+
     #[error("GPU read-back failed: {0}")]
     Readback(String),
+
+    /// An output folder refused: a link, another run's, or an unfinished run's.
+    #[error("output folder {path}: {problem}")]
+    OutputFolder { path: PathBuf, problem: String },
 
     #[error("output folder {path} cannot be used: {reason}")]
     OutputDir {
@@ -82,6 +98,28 @@ pub enum Error {
     /// A restart file that cannot be resumed from: missing, damaged, or another run's.
     #[error("restart file {path}: {problem}")]
     Restart { path: PathBuf, problem: String },
+
+    /// A frame given up part-way because the run was asked to stop (the simulation is back at
+    /// the frame before it).
+    #[error("the run was asked to stop during a frame")]
+    FrameGivenUp,
+
+    /// SIGINT or SIGTERM during a long frame: the frame was given up, the state is the last
+    /// whole frame's, and the last restart file written (if any) is kept.
+    #[error(
+        "interrupted by {signal} during frame {frame}, which was given up (frames are kept whole); {}",
+        match (restart, restart_frame) {
+            (Some(path), Some(at)) => format!("the restart file {} holds frame {at}. Resume with: {resume}", path.display()),
+            _ => "no restart file was written yet, so the run starts again from frame 0".to_string(),
+        }
+    )]
+    InterruptedDuringFrame {
+        signal: &'static str,
+        frame: u32,
+        restart: Option<PathBuf>,
+        restart_frame: Option<u32>,
+        resume: String,
+    },
 
     /// SIGINT or SIGTERM: the run stopped after a whole frame, its restart file written.
     #[error(

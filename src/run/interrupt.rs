@@ -51,6 +51,11 @@ pub fn requested() -> Option<&'static str> {
     (SIGNALS.load(Ordering::SeqCst) > 0).then(|| name(LAST_SIGNAL.load(Ordering::SeqCst)))
 }
 
+/// Whether a stop was asked for, for the simulation to ask between submissions.
+pub fn stop_requested() -> bool {
+    SIGNALS.load(Ordering::SeqCst) > 0
+}
+
 /// The exit status for a run stopped by `signal`: 128 + its number (130 for SIGINT, 143 for
 /// SIGTERM), as shells report it.
 pub fn exit_status(signal: &str) -> u8 {

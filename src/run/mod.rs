@@ -2,6 +2,7 @@
 //! frame of a scene, then the summary and run.json.
 
 mod capture;
+pub mod folder;
 pub mod interrupt;
 mod probe_log;
 pub mod restart;
@@ -19,6 +20,7 @@ use crate::error::Result;
 use crate::gpu::GpuContext;
 use crate::scene::{BoundaryMethod, Outputs, Scene};
 
+pub use folder::{OutputFolder, Takeover};
 pub use probe_log::{ProbeColumnSummary, ProbeLog};
 pub use sinks::OutputSinks;
 pub use stepper::{FrameStepper, MAX_FRAME_RETRIES};
@@ -33,8 +35,9 @@ pub struct RunOptions {
     pub out_dir: PathBuf,
     pub outputs: Outputs,
     pub show_progress: bool,
-    /// Go on from the restart file in `out_dir` instead of starting at frame 0.
-    pub resume: bool,
+    /// Whether to start afresh (deleting an unfinished run's restart file, or refusing to), or
+    /// go on from the restart file in `out_dir`.
+    pub takeover: Takeover,
     /// The command that resumes this run, for the message an interruption prints.
     pub resume_command: String,
 }
@@ -46,7 +49,7 @@ impl RunOptions {
             out_dir: Path::new("out").join(&scene.name),
             outputs: scene.outputs,
             show_progress: true,
-            resume: false,
+            takeover: Takeover::Fresh,
             resume_command: format!("wgsph run {} --resume", scene.source.display()),
         }
     }
@@ -95,6 +98,7 @@ pub fn write_outputs_only(
     sim.prime(ctx);
     ctx.wait_idle();
     let start = Instant::now();
+    let _folder = OutputFolder::claim(&options.out_dir, options.takeover)?;
     let sinks = OutputSinks::open(scene, options.outputs, &options.out_dir, None)?;
     let capture = FrameCapture::new(ctx, scene, options.outputs);
     let mut writer = OutputWriter::start(
@@ -133,20 +137,27 @@ pub fn fingerprints(scene: &Scene, outputs: Outputs, sim: &crate::sim::Simulatio
 }
 
 /// Runs `scene` on `ctx` and writes the chosen outputs into `options.out_dir`; with
-/// `options.resume`, goes on from the restart file there.
+/// `options.takeover` resuming, goes on from the restart file there.
 pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
     let out = &options.out_dir;
     let restart_file = restart_path(out);
     // The simulation first: a scene too large for the adapter fails before any file exists.
     if options.outputs.any_image() {
-        crate::render::check_limits(&ctx.limits, scene.camera.width, scene.camera.height)?;
+        crate::render::check_limits(
+            &ctx.limits,
+            scene.camera.width,
+            scene.camera.height,
+            "[camera] width and height",
+        )?;
     }
     let start = Instant::now();
     let mut stepper = FrameStepper::new(ctx, scene)?;
+    stepper.sim.stop_when(interrupt::stop_requested);
     let expected = fingerprints(scene, options.outputs, &stepper.sim);
-    let resumed = match options.resume {
-        true => Some(Restart::read(&restart_file, expected)?),
-        false => None,
+    let folder = OutputFolder::claim(out, options.takeover)?;
+    let resumed = match options.takeover {
+        Takeover::Resume => Some(Restart::read(&restart_file, expected)?),
+        Takeover::Fresh | Takeover::Overwrite => None,
     };
     let mut frame_log = Vec::new();
     let mut earlier = Duration::ZERO;
@@ -154,12 +165,6 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         stepper.resume(ctx, restart)?;
         frame_log = restart.frame_log.clone();
         earlier = Duration::from_secs_f64(restart.elapsed_s);
-    } else if restart_file.exists() {
-        // A fresh run: an earlier run's restart file no longer describes these outputs.
-        std::fs::remove_file(&restart_file).map_err(|e| crate::error::Error::Write {
-            path: restart_file.clone(),
-            message: format!("cannot remove the earlier run's restart file: {e}"),
-        })?;
     }
     let sinks = OutputSinks::open(
         scene,
@@ -179,6 +184,24 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     let frames = scene.frame_count();
     let progress = frame_progress(options.show_progress, frames);
     progress.set_position(stepper.next_frame() as u64);
+    for note in &folder.notes {
+        say(&progress, note.clone());
+    }
+    if let Some(restart) = &resumed {
+        let missing: Vec<&PathBuf> = restart.sinks.files.iter().filter(|f| !f.exists()).collect();
+        if let Some(first) = missing.first() {
+            say(
+                &progress,
+                format!(
+                    "{} file{} of the frames before the restart {} missing (the first: {}); a restart holds only its last frame, so they cannot be rewritten: start again with --overwrite to have every frame",
+                    missing.len(),
+                    if missing.len() == 1 { "" } else { "s" },
+                    if missing.len() == 1 { "is" } else { "are" },
+                    first.display()
+                ),
+            );
+        }
+    }
     if let Some(restart) = &resumed {
         say(
             &progress,
@@ -195,6 +218,8 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     let walls_hold_by_themselves = !matches!(scene.effects.boundary, BoundaryMethod::Impulse(_));
     // The frame whose read-backs are in flight, with its restart file's log when one is due.
     let mut in_flight: Option<(PendingFrame, Option<RestartLog>)> = None;
+    // The frame of the newest restart file queued or written.
+    let mut restart_frame = resumed.as_ref().map(|r| r.frame);
     loop {
         let advanced = stepper.advance(ctx, scene);
         // The previous frame's copies went out before these steps: hand them to the writer.
@@ -205,6 +230,17 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         let (frame, stats) = match advanced {
             Ok(Some(next)) => next,
             Ok(None) => break,
+            Err(crate::error::Error::FrameGivenUp) => {
+                progress.finish_and_clear();
+                writer.stop()?;
+                return Err(crate::error::Error::InterruptedDuringFrame {
+                    signal: interrupt::requested().unwrap_or("SIGINT"),
+                    frame: stepper.next_frame(),
+                    restart: restart_frame.map(|_| restart_file.clone()),
+                    restart_frame,
+                    resume: options.resume_command.clone(),
+                });
+            }
             Err(error) => {
                 progress.finish_and_clear();
                 writer.stop()?;
@@ -270,6 +306,9 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
                 .as_ref()
                 .map_or_else(Vec::new, |log| log.rows.clone()),
         });
+        if restart_due {
+            restart_frame = Some(frame);
+        }
         in_flight = Some((capture.record(ctx, sim, frame, restart_due), log));
         progress.set_message(format!("t = {:.3} s", sim.simulated_time()));
         progress.inc(1);
@@ -292,10 +331,13 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     if let Some(log) = &stepper.probe_log {
         files.extend(log.write(out, &scene.name)?);
     }
+    let earlier_removed = folder.remove_earlier_outputs(&files, &scene.name)?;
     progress.finish_and_clear();
     let mut summary = RunSummary::new(ctx, scene, &stepper, earlier + start.elapsed(), out, files);
     summary.restart_writes = report.restart_writes;
     summary.restart_time = report.restart_time;
+    summary.files_from_earlier_pieces = resumed.as_ref().map_or(0, |r| r.sinks.files.len());
+    summary.earlier_outputs_removed = earlier_removed;
     let text = summary.json(scene, frame_log);
     summary
         .files

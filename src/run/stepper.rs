@@ -67,7 +67,14 @@ impl FrameStepper {
         self.sim.checkpoint(ctx);
         let mut attempts = 0;
         loop {
-            let stats = self.sim.advance_to(ctx, time)?;
+            let stats = match self.sim.advance_to(ctx, time) {
+                Err(Error::FrameGivenUp) => {
+                    // Back to the last whole frame, which is what a restart file holds.
+                    self.sim.restore_checkpoint(ctx);
+                    return Err(Error::FrameGivenUp);
+                }
+                other => other?,
+            };
             let health = self.sim.health(ctx, stats.dt_max)?;
             let Some(problem) = health.problem() else {
                 self.frame_guard_events = health.guard_events;

@@ -33,6 +33,10 @@ pub struct RunSummary {
     /// Restart files this piece of the run wrote, and the time spent on them.
     pub restart_writes: u32,
     pub restart_time: Duration,
+    /// Of `files`, those the earlier pieces of a resumed run wrote.
+    pub files_from_earlier_pieces: usize,
+    /// Files of an earlier run into the folder that this run did not write, removed.
+    pub earlier_outputs_removed: usize,
 }
 
 impl RunSummary {
@@ -70,6 +74,8 @@ impl RunSummary {
             files,
             restart_writes: 0,
             restart_time: Duration::ZERO,
+            files_from_earlier_pieces: 0,
+            earlier_outputs_removed: 0,
         }
     }
 
@@ -195,6 +201,22 @@ impl std::fmt::Display for RunSummary {
                 kinds.join(", ")
             },
             self.out_dir.display()
-        )
+        )?;
+        if self.files_from_earlier_pieces > 0 {
+            write!(
+                f,
+                " ({} by this piece of the run, {} before the restart)",
+                self.files.len().saturating_sub(self.files_from_earlier_pieces),
+                self.files_from_earlier_pieces
+            )?;
+        }
+        if self.earlier_outputs_removed > 0 {
+            write!(
+                f,
+                "\nearlier outputs  {} files of an earlier run that this one did not write, removed",
+                self.earlier_outputs_removed
+            )?;
+        }
+        Ok(())
     }
 }

@@ -1,5 +1,7 @@
 //! Particle and grid buffers only; the passes that read and write them live in `passes/`.
 
+use std::path::Path;
+
 use wgpu::util::DeviceExt;
 use wgpu::BufferUsages as U;
 
@@ -174,14 +176,21 @@ fn sized_storage(device: &wgpu::Device, label: &str, size: u64, extra: U) -> wgp
 }
 
 /// Checks that every buffer fits the adapter before anything is allocated.
-pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result<()> {
+pub fn check_limits(
+    ctx: &GpuContext,
+    scene: &Path,
+    particle_count: u64,
+    grid: Grid,
+) -> Result<()> {
     let max = ctx
         .limits
         .max_storage_buffer_binding_size
         .min(ctx.limits.max_buffer_size);
     let particle_bytes = particle_count * std::mem::size_of::<Particle>() as u64;
     if particle_bytes > max {
-        return Err(Error::TooLarge {
+        return Err(Error::SceneTooLarge {
+            path: scene.to_path_buf(),
+            key: "particles.spacing",
             what: format!("{particle_count} particles"),
             needed: format!("{particle_bytes} bytes"),
             allowed: format!(
@@ -192,7 +201,7 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
     }
     let max_rows = ctx.limits.max_texture_dimension_2d;
     let width = crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH as u64;
-    texels_fit(max_rows, particle_count, || {
+    texels_fit(scene, "particles.spacing", max_rows, particle_count, || {
         (
             format!("{particle_count} particles"),
             format!("at most {} particles fit", max_rows as u64 * width),
@@ -200,7 +209,9 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
     })?;
     let cell_bytes = grid.cell_count() * 4;
     if cell_bytes > max || grid.cell_count() > u32::MAX as u64 {
-        return Err(Error::TooLarge {
+        return Err(Error::SceneTooLarge {
+            path: scene.to_path_buf(),
+            key: "particles.kernel_radius",
             what: format!("a grid of {:?} cells", grid.dims),
             needed: format!("{cell_bytes} bytes"),
             allowed: format!(
@@ -215,6 +226,8 @@ pub fn check_limits(ctx: &GpuContext, particle_count: u64, grid: Grid) -> Result
 /// need more rows than the adapter's largest 2D texture; `describe` gives what they are and
 /// what to do.
 fn texels_fit(
+    scene: &Path,
+    key: &'static str,
     max_rows: u32,
     count: u64,
     describe: impl FnOnce() -> (String, String),
@@ -224,7 +237,9 @@ fn texels_fit(
         return Ok(());
     }
     let (what, advice) = describe();
-    Err(Error::TooLarge {
+    Err(Error::SceneTooLarge {
+        path: scene.to_path_buf(),
+        key,
         what,
         needed: format!(
             "a texture {} texels wide and {rows} rows high",
@@ -246,6 +261,8 @@ pub fn check_layout(
     boundary_samples: usize,
 ) -> Result<()> {
     texels_fit(
+        &scene.source,
+        "particles.spacing",
         limits.max_texture_dimension_2d,
         boundary_samples as u64,
         || {
@@ -274,7 +291,8 @@ pub fn check_layout(
         return Ok(());
     };
     let total = layout(particles).total_bytes();
-    let advice = if too_large(0).is_some() {
+    let fixed = too_large(0).is_some();
+    let advice = if fixed {
         "it does not shrink with fewer particles: use a larger kernel radius or a smaller domain (fewer cells), or a coarser wall (fewer samples)".to_string()
     } else {
         // The largest count that fits: every buffer is monotone in the particle count.
@@ -289,7 +307,13 @@ pub fn check_layout(
         }
         format!("at most {fits} particles fit")
     };
-    Err(Error::TooLarge {
+    Err(Error::SceneTooLarge {
+        path: scene.source.clone(),
+        key: if fixed {
+            "particles.kernel_radius"
+        } else {
+            "particles.spacing"
+        },
         what: format!(
             "the {} buffer of {particles} particles (all buffers together: {:.1} MiB)",
             largest.name,

@@ -33,19 +33,5 @@ pub fn lattice_particles(scene: &Scene) -> Vec<Particle> {
 /// Number of particles the scene's blocks hold, without building them (unless obstacles cut
 /// into the blocks).
 pub fn lattice_particle_count(scene: &Scene) -> u64 {
-    if !scene.obstacles.is_empty() {
-        return lattice_particles(scene).len() as u64;
-    }
-    let s = scene.spacing;
-    scene
-        .fluids
-        .iter()
-        .map(|block| {
-            let size = block.region.size();
-            [size.x, size.y, size.z]
-                .map(|len| ((len / s + 1e-3).floor() as u64).max(1))
-                .iter()
-                .product::<u64>()
-        })
-        .sum()
+    scene.fluid_particle_count()
 }

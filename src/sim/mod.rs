@@ -58,6 +58,8 @@ pub struct Simulation {
     /// Adaptive runs: the GPU clock as last read.
     clock: Option<params::Clock>,
     damping: Option<crate::scene::Damping>,
+    /// Asked between submissions of a long frame: whether the run should stop now.
+    stop_requested: Option<fn() -> bool>,
 }
 
 /// What advancing to one output frame took.
@@ -106,6 +108,7 @@ impl Simulation {
         let options = options.into();
         data::check_limits(
             ctx,
+            &scene.source,
             init::lattice_particle_count(scene),
             options.grid(scene),
         )?;
@@ -122,7 +125,7 @@ impl Simulation {
     ) -> Result<Self> {
         let options = options.into();
         let grid = options.grid(scene);
-        data::check_limits(ctx, particles.len() as u64, grid)?;
+        data::check_limits(ctx, &scene.source, particles.len() as u64, grid)?;
         let dfsph_params = scene.effects.pressure.dfsph();
         if dfsph_params.is_some() && options.search == NeighbourSearch::AllPairs {
             return Err(crate::error::Error::InvalidOption {
@@ -207,6 +210,7 @@ impl Simulation {
             data,
             steps_done: 0,
             damping: scene.effects.damping,
+            stop_requested: None,
         })
     }
 

@@ -1,13 +1,19 @@
 //! Advancing in time: fixed and adaptive steps to each output frame (the GPU clock), the
 //! DFSPH solver's trimmed frames, checkpoints, the watchdog's check and the settling phase.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gpu::{read_buffer_as, GpuContext};
 use crate::sim::dfsph::DfsphCheck;
 use crate::sim::{params, truncate, watchdog, FrameStats, Particle, Simulation, STEPS_PER_SUBMIT};
 
 /// The most steps an adaptive frame submits before it reads the clock back.
 pub const MAX_ADAPTIVE_BATCH: u32 = 200;
+
+/// Steps in a frame past which `run_steps` paces its submissions to answer a stop request.
+const LONG_FRAME_STEPS: u32 = 40 * STEPS_PER_SUBMIT;
+
+/// How long an adaptive frame runs before a stop request gives it up rather than waiting.
+const LONG_FRAME_TIME: std::time::Duration = std::time::Duration::from_millis(500);
 
 impl Simulation {
     /// The GPU clock of an adaptive run, read back now.
@@ -55,7 +61,7 @@ impl Simulation {
         let Some(mut clock) = self.clock else {
             let target = (time / self.params.dt as f64).round() as u64;
             let steps = target.saturating_sub(self.steps_done);
-            self.run_steps(ctx, steps as u32);
+            self.run_steps(ctx, steps as u32)?;
             self.collect_probe_rows(ctx)?;
             let dt = self.params.dt;
             return Ok(FrameStats {
@@ -80,11 +86,16 @@ impl Simulation {
         ctx.queue
             .write_buffer(&adaptive.clock, 0, bytemuck::bytes_of(&clock));
         let mut guard = 0u64;
+        let started = std::time::Instant::now();
         while clock.time < clock.frame_end {
             let remaining = (clock.frame_end - clock.time) as f64;
             let batch = ((remaining / estimate).ceil() as u32).clamp(1, MAX_ADAPTIVE_BATCH);
-            self.run_steps(ctx, batch);
+            self.run_steps(ctx, batch)?;
             clock = self.read_clock(ctx)?.expect("adaptive clock");
+            // A frame about to end is finished and kept; a long one is given up.
+            if started.elapsed() > LONG_FRAME_TIME && self.stop_now() {
+                return Err(Error::FrameGivenUp);
+            }
             self.collect_probe_rows(ctx)?;
             if clock.dt_max > 0.0 {
                 estimate = clock.dt_min.max(self.params.min_dt) as f64;
@@ -231,19 +242,39 @@ impl Simulation {
         if let Some(d) = &self.dfsph {
             d.record_all_iterations();
         }
-        self.run_steps(ctx, steps);
+        // Only a stop request fails run_steps, and only `stop_when` asks for one: whoever
+        // steps by hand has not.
+        let _ = self.run_steps(ctx, steps);
     }
 
-    fn run_steps(&mut self, ctx: &GpuContext, steps: u32) {
+    /// Has `run_steps` ask `requested` between the submissions of a long frame, and give the
+    /// frame up (`Error::FrameGivenUp`) when it says so.
+    pub fn stop_when(&mut self, requested: fn() -> bool) {
+        self.stop_requested = Some(requested);
+    }
+
+    fn stop_now(&self) -> bool {
+        self.stop_requested.is_some_and(|requested| requested())
+    }
+
+    fn run_steps(&mut self, ctx: &GpuContext, steps: u32) -> Result<()> {
         self.update_damping(ctx);
         if let Some(DfsphCheck::Readback { every }) = self.dfsph.as_ref().map(|d| d.check_mode) {
-            for _ in 0..steps {
+            for done in 0..steps {
+                if self.stop_now() {
+                    self.steps_done += done as u64;
+                    return Err(Error::FrameGivenUp);
+                }
                 self.step
                     .run_with_readback(ctx, &self.data, &self.params, every);
             }
             self.steps_done += steps as u64;
-            return;
+            return Ok(());
         }
+        // A long frame keeps at most two submissions in flight and asks whether to stop
+        // between them; a short one is submitted at once, as it always was.
+        let watch = self.stop_requested.is_some() && steps > LONG_FRAME_STEPS;
+        let mut in_flight: Option<wgpu::SubmissionIndex> = None;
         let mut left = steps;
         // The first step counts the particles into their cells itself (the state may have been
         // written or restored since the last integrate counted it); the others take the counts
@@ -256,9 +287,22 @@ impl Simulation {
                 self.record_step(&mut encoder, counted);
                 counted = true;
             }
-            ctx.queue.submit([encoder.finish()]);
+            let submitted = ctx.queue.submit([encoder.finish()]);
             left -= batch;
+            if watch {
+                if let Some(previous) = in_flight.replace(submitted) {
+                    let _ = ctx.device.poll(wgpu::PollType::Wait {
+                        submission_index: Some(previous),
+                        timeout: None,
+                    });
+                }
+                if left > 0 && self.stop_now() {
+                    self.steps_done += (steps - left) as u64;
+                    return Err(Error::FrameGivenUp);
+                }
+            }
         }
         self.steps_done += steps as u64;
+        Ok(())
     }
 }
