@@ -106,8 +106,15 @@ pub struct RunArgs {
     pub plan: bool,
     /// Go on from the restart file in the output folder (restart.bin) of an interrupted run,
     /// with the same scene, options and build.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "overwrite")]
     pub resume: bool,
+    /// Start afresh in an output folder that holds an unfinished run, deleting its restart
+    /// file (a fresh run refuses to).
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Allow a run longer than the sane bounds (10,000,000 frames or 1,000,000,000 steps).
+    #[arg(long)]
+    pub allow_long_run: bool,
     /// Write the restart file after every N frames, overriding [output] restart_interval
     /// (0: never).
     #[arg(long, value_name = "N")]
@@ -255,6 +262,12 @@ pub struct BenchArgs {
 }
 
 pub fn main() -> ExitCode {
+    // Rust ignores SIGPIPE, so a print to a closed pipe (`wgsph info | head -1`) would panic;
+    // the default ends the process quietly (status 141), as other command-line tools do.
+    // SAFETY: restoring a signal's default disposition, before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     // Mesa's Vulkan loader prints an alarming "error:" line when this is unset; any writable
     // folder silences it. Set before any thread exists.
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
@@ -266,9 +279,10 @@ pub fn main() -> ExitCode {
         Err(e) => {
             eprintln!("error: {e:#}");
             match e.downcast_ref::<crate::error::Error>() {
-                Some(crate::error::Error::Interrupted { signal, .. }) => {
-                    ExitCode::from(crate::run::interrupt::exit_status(signal))
-                }
+                Some(
+                    crate::error::Error::Interrupted { signal, .. }
+                    | crate::error::Error::InterruptedDuringFrame { signal, .. },
+                ) => ExitCode::from(crate::run::interrupt::exit_status(signal)),
                 _ => ExitCode::FAILURE,
             }
         }

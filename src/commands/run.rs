@@ -6,7 +6,7 @@ use anyhow::bail;
 
 use crate::cli::{parse_size, RunArgs};
 use crate::gpu::GpuContext;
-use crate::run::{run_scene, RunOptions};
+use crate::run::{run_scene, RunOptions, Takeover};
 use crate::scene::{Outputs, Scene};
 use crate::sim::init::lattice_particle_count;
 use crate::sim::{SimOptions, Simulation};
@@ -17,8 +17,12 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let mut options = RunOptions::for_scene(&scene);
     options.outputs = choose_outputs(scene.outputs, &args)?;
     options.show_progress = !args.quiet;
-    options.resume = args.resume;
-    let mut command: Vec<String> = std::env::args().collect();
+    options.takeover = match (args.resume, args.overwrite) {
+        (true, _) => Takeover::Resume,
+        (false, true) => Takeover::Overwrite,
+        (false, false) => Takeover::Fresh,
+    };
+    let mut command: Vec<String> = std::env::args().filter(|a| a != "--overwrite").collect();
     if !args.resume {
         command.push("--resume".into());
     }
@@ -26,6 +30,9 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     options.resume_command = command.join(" ");
     if let Some(out) = args.out {
         options.out_dir = out;
+    }
+    if !args.allow_long_run {
+        scene.check_run_length()?;
     }
     let plan = Simulation::plan(
         &scene,
@@ -37,6 +44,10 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let ctx = GpuContext::new()?;
+    if args.size.is_some() && options.outputs.any_image() {
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        crate::render::check_limits(&ctx.limits, w, h, "--size")?;
+    }
     crate::run::interrupt::install();
     eprintln!("{plan}");
     let steps = match &scene.adaptive {

@@ -250,6 +250,9 @@ pub struct Scene {
     pub dt: f32,
     pub adaptive: Option<AdaptiveTimeStep>,
     pub duration: f32,
+    /// The exact frame count `--frames` asked for, which `duration` (an f32) cannot hold at
+    /// every size.
+    pub frames: Option<u32>,
     pub frame_rate: f32,
     pub camera: Camera,
     pub render: RenderSettings,
@@ -324,8 +327,38 @@ impl ObstacleMotion {
 /// Obstacle boxes a scene may hold.
 pub const MAX_OBSTACLES: usize = 16;
 
-/// The largest image side we accept; larger textures exceed common adapter limits.
-pub const MAX_IMAGE_SIDE: u32 = 8192;
+/// The largest image side a scene may ask for (the GIF's own limit); the adapter's, often
+/// lower, is checked when a run starts.
+pub const MAX_IMAGE_SIDE: u32 = 65535;
+
+/// The longest line of a parser's message that an error repeats (it quotes the scene's line).
+pub const MAX_EXCERPT_LINE: usize = 160;
+
+/// `message` with each line cut to `MAX_EXCERPT_LINE` characters, so a huge line in a scene
+/// file does not flood the terminal.
+fn excerpt(message: &str) -> String {
+    message
+        .lines()
+        .map(|line| match line.char_indices().nth(MAX_EXCERPT_LINE) {
+            Some((cut, _)) => format!("{} ... ({} more characters)", &line[..cut], line[cut..].chars().count()),
+            None => line.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The most fluid particles a scene may hold (far beyond any adapter's buffers; it bounds what
+/// validation and the plan walk).
+pub const MAX_PARTICLES: u64 = 100_000_000;
+
+/// The most frames a run may have without `--allow-long-run`.
+pub const MAX_FRAMES: u64 = 10_000_000;
+/// The most steps a run may take without `--allow-long-run`.
+pub const MAX_STEPS: u64 = 1_000_000_000;
+/// The most steps one frame may take: the step count of a submission is a u32.
+pub const MAX_STEPS_PER_FRAME: f64 = 2_147_483_648.0;
+/// The most marching-cubes cells `[surface] cell_size` may lay over the domain.
+pub const MAX_SURFACE_CELLS: f64 = 1.0e9;
 
 /// Iterations a DFSPH solve may record per step (each is three dispatches).
 pub const MAX_DFSPH_ITERATIONS: u32 = 1000;
@@ -399,14 +432,83 @@ impl Scene {
     pub fn from_toml(text: &str, path: &Path) -> Result<Self> {
         let raw: RawScene = toml::from_str(text).map_err(|e| Error::SceneParse {
             path: path.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
+            message: excerpt(e.to_string().trim_end()),
         })?;
         Validator { path, text }.scene(raw)
     }
 
     /// Number of output frames for the scene's duration (frame 0 is the initial state).
     pub fn frame_count(&self) -> u32 {
-        (self.duration * self.frame_rate + 1e-4).floor() as u32 + 1
+        self.frames.unwrap_or_else(|| {
+            ((self.duration * self.frame_rate + 1e-4).floor() as u32).saturating_add(1)
+        })
+    }
+
+    /// The frames and steps a run of the scene takes, in f64 so that no count wraps.
+    pub fn run_length(&self) -> (f64, f64) {
+        let frames = match self.frames {
+            Some(n) => n as f64,
+            None => (self.duration as f64 * self.frame_rate as f64 + 1e-4).floor() + 1.0,
+        };
+        let steps = (frames - 1.0) / self.frame_rate as f64 / self.dt as f64;
+        (frames, steps)
+    }
+
+    /// Refuses a run past the sane bounds (`MAX_FRAMES`, `MAX_STEPS`): almost always a typo in
+    /// `time.duration` or `time.dt`. `--allow-long-run` skips this check.
+    pub fn check_run_length(&self) -> Result<()> {
+        let (frames, steps) = self.run_length();
+        let invalid = |key: &str, problem: String| Error::SceneInvalid {
+            path: self.source.clone(),
+            key: key.into(),
+            problem,
+        };
+        let duration_key = if self.frames.is_some() { "--frames" } else { "time.duration" };
+        if frames > MAX_FRAMES as f64 {
+            return Err(invalid(
+                duration_key,
+                format!(
+                    "gives {frames:.0} frames at time.frame_rate = {}, more than the {MAX_FRAMES} a run is allowed without --allow-long-run",
+                    self.frame_rate
+                ),
+            ));
+        }
+        if steps > MAX_STEPS as f64 {
+            return Err(invalid(
+                "time.dt",
+                format!(
+                    "gives {steps:.3e} steps over the run ({} s of {} s steps), more than the {MAX_STEPS} a run is allowed without --allow-long-run",
+                    (frames - 1.0) / self.frame_rate as f64,
+                    self.dt
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Fluid particles the blocks' lattices hold once obstacles have taken theirs.
+    pub fn fluid_particle_count(&self) -> u64 {
+        let s = self.spacing;
+        let lattice = |block: &FluidBlock| {
+            let size = block.region.size();
+            [size.x, size.y, size.z].map(|len| ((len / s + 1e-3).floor() as u64).max(1))
+        };
+        if self.obstacles.is_empty() {
+            return self.fluids.iter().map(|b| lattice(b).iter().product::<u64>()).sum();
+        }
+        let mut count = 0;
+        for block in &self.fluids {
+            let [nx, ny, nz] = lattice(block);
+            for k in 0..nz {
+                for j in 0..ny {
+                    for i in 0..nx {
+                        let p = block.region.min + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * s;
+                        count += u64::from(!self.in_obstacle(p, 0.25 * s));
+                    }
+                }
+            }
+        }
+        count
     }
 
     /// Steps from the start to output frame `frame`, rounded so that frame times follow
@@ -417,12 +519,16 @@ impl Scene {
 
     /// Overrides the image size (the CLI's `--size`).
     pub fn set_image_size(&mut self, width: u32, height: u32) -> Result<()> {
-        let validator = Validator {
-            path: &self.source,
-            text: "",
-        };
-        validator.image_side("camera.width", width)?;
-        validator.image_side("camera.height", height)?;
+        for (side, value) in [("width", width), ("height", height)] {
+            if !(1..=MAX_IMAGE_SIDE).contains(&value) {
+                return Err(Error::InvalidOption {
+                    option: "--size".into(),
+                    problem: format!(
+                        "the {side} must be between 1 and {MAX_IMAGE_SIDE} pixels, got {value}"
+                    ),
+                });
+            }
+        }
         self.camera.width = width;
         self.camera.height = height;
         Ok(())
@@ -437,6 +543,7 @@ impl Scene {
             });
         }
         self.duration = (frames - 1) as f32 / self.frame_rate;
+        self.frames = Some(frames);
         Ok(())
     }
 }

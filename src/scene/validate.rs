@@ -257,7 +257,7 @@ impl Validator<'_> {
         let (dt, duration, frame_rate) = self.time(&raw.time)?;
         let camera = self.camera(&raw.camera)?;
         let render = self.render(&raw.render, &fluids, &effects, &material, spacing)?;
-        Ok(Scene {
+        let scene = Scene {
             name,
             source: self.path.to_path_buf(),
             domain,
@@ -280,7 +280,45 @@ impl Validator<'_> {
             outputs: raw.output,
             probes,
             surface: self.surface(raw.surface, raw.output)?,
-        })
+            frames: None,
+        };
+        self.runnable(&scene)?;
+        Ok(scene)
+    }
+
+    /// What only the whole scene shows: that it has fluid, walls to sample when its boundary
+    /// is made of particles, and a surface grid of a sane size.
+    fn runnable(&self, scene: &Scene) -> Result<()> {
+        if scene.fluid_particle_count() == 0 {
+            return Err(self.invalid(
+                "fluid",
+                "holds no particle: the obstacles cover every [[fluid]] block; move the blocks or the obstacles",
+            ));
+        }
+        if scene.effects.boundary.has_particles()
+            && scene.periodic.iter().all(|&p| p)
+            && scene.obstacles.is_empty()
+        {
+            return Err(self.invalid(
+                "domain.periodic",
+                "makes every axis periodic, so there is no wall for the [boundary] particles to sample; keep one axis bounded, or use [boundary] method = \"impulse\"",
+            ));
+        }
+        if scene.outputs.surface {
+            let cell = (scene.surface.cell_size * scene.spacing) as f64;
+            let size = scene.domain.size().as_dvec3();
+            let cells = (size / cell).ceil().element_product();
+            if cells > MAX_SURFACE_CELLS {
+                return Err(self.invalid(
+                    "surface.cell_size",
+                    format!(
+                        "lays {cells:.3e} cells over the domain, more than the {MAX_SURFACE_CELLS:.0e} a mesh may take; use a larger cell_size (in particle spacings, default {})",
+                        SurfaceSettings::default().cell_size
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// `[surface]`: positive sizes, an iso level between 0 and 1, and only with the output on.
@@ -311,28 +349,33 @@ impl Validator<'_> {
         Ok(s)
     }
 
+    /// The scene's name, from `name` or else the file's stem: it names the output folder, so
+    /// both are held to the same characters and no output path leaves `out/`.
     fn name(&self, raw: &RawScene) -> Result<String> {
-        Ok(match raw.name.clone() {
-            Some(name) => {
-                let valid = !name.is_empty()
-                    && name
-                        .chars()
-                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-                if !valid {
-                    return Err(self.invalid(
+        let valid = |name: &str| {
+            !name.is_empty()
+                && name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        };
+        const RULE: &str = "must be letters, digits, '_' or '-' (it names the output folder)";
+        match raw.name.clone() {
+            Some(name) if valid(&name) => Ok(name),
+            Some(name) => Err(self.invalid("name", format!("{RULE}, got {name:?}"))),
+            None => {
+                let stem = self.path.file_stem().map(|s| s.to_string_lossy().into_owned());
+                match stem {
+                    Some(stem) if valid(&stem) => Ok(stem),
+                    stem => Err(self.invalid(
                         "name",
-                        format!("must be letters, digits, '_' or '-' (it names the output folder), got {name:?}"),
-                    ));
+                        format!(
+                            "is not given, and the file name's stem {:?} cannot stand in for it: a name {RULE}; add a line such as name = \"my_scene\"",
+                            stem.unwrap_or_default()
+                        ),
+                    )),
                 }
-                name
             }
-            None => self
-                .path
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("scene")
-                .to_string(),
-        })
+        }
     }
 
     fn kernel_radius(&self, particles: &RawParticles, domain: Aabb, spacing: f32) -> Result<f32> {
@@ -348,9 +391,13 @@ impl Validator<'_> {
             (None, Some(f)) => self.positive("particles.kernel_radius_factor", f)? * spacing,
             (None, None) => 2.0 * spacing,
         };
+        let key = match raw.kernel_radius_factor {
+            Some(_) => "particles.kernel_radius_factor",
+            None => "particles.kernel_radius",
+        };
         if kernel_radius < spacing {
             return Err(self.invalid(
-                "particles.kernel_radius",
+                key,
                 format!(
                     "must be at least the spacing ({spacing}) so particles see their neighbours, got {kernel_radius}"
                 ),
@@ -359,7 +406,7 @@ impl Validator<'_> {
         let smallest_side = domain.size().min_element();
         if kernel_radius > smallest_side {
             return Err(self.invalid(
-                "particles.kernel_radius",
+                key,
                 format!("must not exceed the domain's smallest side ({smallest_side}), got {kernel_radius}"),
             ));
         }
@@ -398,7 +445,38 @@ impl Validator<'_> {
                 ));
             }
             let velocity = self.finite3(&format!("{key}.velocity"), block.velocity)?;
+            // Blocks may meet; where they overlap the lattices would double the density.
+            let tolerance = 1e-3 * spacing;
+            if let Some(j) = fluids.iter().position(|other: &FluidBlock| {
+                (region.max.min(other.region.max) - region.min.max(other.region.min))
+                    .cmpgt(Vec3::splat(tolerance))
+                    .all()
+            }) {
+                let (lo, hi) = (
+                    region.min.max(fluids[j].region.min),
+                    region.max.min(fluids[j].region.max),
+                );
+                return Err(self.invalid(
+                    &key,
+                    format!(
+                        "overlaps fluid[{j}] in {lo:?}..{hi:?}, which would start there at twice the rest density; let the blocks meet without overlapping"
+                    ),
+                ));
+            }
             fluids.push(FluidBlock { region, velocity });
+        }
+        let lattice: f64 = fluids
+            .iter()
+            .map(|b| {
+                let size = b.region.size().as_dvec3() / spacing as f64;
+                size.floor().max(glam::DVec3::ONE).element_product()
+            })
+            .sum();
+        if lattice > MAX_PARTICLES as f64 {
+            return Err(self.invalid(
+                "particles.spacing",
+                format!("fills the [[fluid]] blocks with {lattice:.3e} particles, more than the {MAX_PARTICLES} a scene may hold; use a larger spacing"),
+            ));
         }
 
         Ok(fluids)
@@ -521,6 +599,20 @@ impl Validator<'_> {
             }
         }
 
+        let frames = duration as f64 * frame_rate as f64;
+        if frames >= u32::MAX as f64 {
+            return Err(self.invalid(
+                "time.duration",
+                format!("gives {frames:.3e} frames at time.frame_rate = {frame_rate}; a run has at most {} frames", u32::MAX - 1),
+            ));
+        }
+        let steps_per_frame = 1.0 / (frame_rate as f64 * dt as f64);
+        if steps_per_frame > MAX_STEPS_PER_FRAME {
+            return Err(self.invalid(
+                "time.dt",
+                format!("gives {steps_per_frame:.3e} steps a frame at time.frame_rate = {frame_rate}; a frame takes at most {MAX_STEPS_PER_FRAME:.0}"),
+            ));
+        }
         Ok((dt, duration, frame_rate))
     }
 
