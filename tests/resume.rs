@@ -202,10 +202,11 @@ fn a_second_ctrl_c_stops_at_once_leaving_only_complete_files() {
     for (name, bytes) in files(&stopped) {
         let file = name.file_name().unwrap().to_string_lossy().to_string();
         if file.starts_with('.') {
-            // The GIF's partial file, which a restart file needs; no other.
-            assert_eq!(
-                file,
-                ".dam_break.gif.partial",
+            // The GIF's partial file, which a restart file needs, and the folder's lock; no
+            // other.
+            let gif_partial = file.starts_with(".dam_break.gif.") && file.ends_with(".partial");
+            assert!(
+                gif_partial || file == ".wgsph.lock",
                 "{} left behind",
                 name.display()
             );

@@ -23,7 +23,7 @@ fn options(dir: &std::path::Path) -> RunOptions {
             restart_interval: 1,
         },
         show_progress: false,
-        resume: false,
+        takeover: wgsph::run::Takeover::Overwrite,
         resume_command: String::new(),
     }
 }
