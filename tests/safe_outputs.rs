@@ -136,8 +136,15 @@ fn a_write_protected_output_is_not_replaced() {
     std::fs::set_permissions(&kept, std::fs::Permissions::from_mode(0o444)).unwrap();
     let output = run_tiny(&out, &["--frames", "2"]);
     assert!(!output.status.success(), "{}", text(&output));
-    assert!(text(&output).contains("write-protected"), "{}", text(&output));
-    assert_eq!(std::fs::read_to_string(&kept).unwrap(), "an earlier run's record");
+    assert!(
+        text(&output).contains("write-protected"),
+        "{}",
+        text(&output)
+    );
+    assert_eq!(
+        std::fs::read_to_string(&kept).unwrap(),
+        "an earlier run's record"
+    );
 }
 
 #[test]
@@ -146,23 +153,34 @@ fn temporary_files_have_unpredictable_names_and_outputs_the_usual_modes() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     // A long run, stopped while its GIF's partial file exists.
-    let scene = tiny_variant(dir.path(), "slow.toml", |t| t.replace("dt = 0.001", "dt = 0.0001"));
+    let scene = tiny_variant(dir.path(), "slow.toml", |t| {
+        t.replace("dt = 0.001", "dt = 0.0001")
+    });
     let mut child = start_until(&scene, &out, &["--frames", "4"], "frames/frame_00001.png");
     let partials: Vec<String> = files_named(&out, ".partial");
     child.kill().unwrap();
     child.wait().unwrap();
-    let gif: Vec<&String> = partials.iter().filter(|n| n.starts_with(".tiny.gif.")).collect();
+    let gif: Vec<&String> = partials
+        .iter()
+        .filter(|n| n.starts_with(".tiny.gif."))
+        .collect();
     assert_eq!(gif.len(), 1, "{partials:?}");
     assert_ne!(gif[0], ".tiny.gif.partial", "a predictable temporary name");
     let png = std::fs::metadata(out.join("frames/frame_00000.png")).unwrap();
-    assert_ne!(png.permissions().mode() & 0o044, 0, "outputs lost their read bits");
+    assert_ne!(
+        png.permissions().mode() & 0o044,
+        0,
+        "outputs lost their read bits"
+    );
 }
 
 #[test]
 fn a_second_run_into_the_same_folder_is_refused_while_the_first_finishes_whole() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let scene = tiny_variant(dir.path(), "slow.toml", |t| t.replace("dt = 0.001", "dt = 0.0002"));
+    let scene = tiny_variant(dir.path(), "slow.toml", |t| {
+        t.replace("dt = 0.001", "dt = 0.0002")
+    });
     let first = start_until(&scene, &out, &["--frames", "6"], "frames/frame_00001.png");
     let second = wgsph(
         &[
@@ -182,7 +200,11 @@ fn a_second_run_into_the_same_folder_is_refused_while_the_first_finishes_whole()
     assert!(said.contains(&format!("process {}", first.id())), "{said}");
     assert!(said.contains(out.to_str().unwrap()), "{said}");
     let first = first.wait_with_output().unwrap();
-    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
     // Every frame of the first run's GIF decodes.
     let mut options = gif::DecodeOptions::new();
     options.set_color_output(gif::ColorOutput::RGBA);
@@ -217,7 +239,9 @@ fn a_stale_lock_of_a_dead_process_is_taken_over_with_a_note() {
 fn a_fresh_run_never_destroys_an_interrupted_one() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let scene = tiny_variant(dir.path(), "slow.toml", |t| t.replace("dt = 0.001", "dt = 0.0002"));
+    let scene = tiny_variant(dir.path(), "slow.toml", |t| {
+        t.replace("dt = 0.001", "dt = 0.0002")
+    });
     let mut child = start_until(&scene, &out, &["--frames", "5"], "frames/frame_00002.png");
     child.kill().unwrap();
     child.wait().unwrap();
@@ -244,10 +268,18 @@ fn a_fresh_run_never_destroys_an_interrupted_one() {
         wgsph(&args, dir.path())
     };
     assert!(!resized.status.success());
-    assert!(text(&resized).contains("image size of 48x32"), "{}", text(&resized));
+    assert!(
+        text(&resized).contains("image size of 48x32"),
+        "{}",
+        text(&resized)
+    );
     let resumed = fresh(&["--resume"]);
     assert!(resumed.status.success(), "{}", text(&resumed));
-    assert!(text(&resumed).contains("before the restart"), "{}", text(&resumed));
+    assert!(
+        text(&resumed).contains("before the restart"),
+        "{}",
+        text(&resumed)
+    );
     assert_eq!(files_named(&out.join("frames"), ".png").len(), 5);
     assert!(!out.join("restart.bin").exists());
 }
@@ -256,7 +288,9 @@ fn a_fresh_run_never_destroys_an_interrupted_one() {
 fn overwrite_starts_again_over_an_interrupted_run() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let scene = tiny_variant(dir.path(), "slow.toml", |t| t.replace("dt = 0.001", "dt = 0.0002"));
+    let scene = tiny_variant(dir.path(), "slow.toml", |t| {
+        t.replace("dt = 0.001", "dt = 0.0002")
+    });
     let mut child = start_until(&scene, &out, &["--frames", "5"], "frames/frame_00002.png");
     child.kill().unwrap();
     child.wait().unwrap();
@@ -294,7 +328,10 @@ fn a_shorter_rerun_leaves_exactly_its_own_frames() {
     assert!(files_named(&out.join("ply"), ".ply").is_empty());
     assert!(text(&second).contains("earlier run"), "{}", text(&second));
     // What is not a frame series of ours stays.
-    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
 }
 
 #[test]
@@ -306,7 +343,11 @@ fn a_scene_named_dot_dot_writes_nothing_outside_out() {
     let output = wgsph(&["run", scene.to_str().unwrap(), "--quiet"], dir.path());
     assert!(!output.status.success(), "{}", text(&output));
     assert!(text(&output).contains("`name`"), "{}", text(&output));
-    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
     assert_eq!(left, vec![std::ffi::OsString::from("scenes")]);
 }
 
@@ -324,13 +365,19 @@ fn ctrl_c_in_a_long_frame_is_honoured_within_a_second() {
     let child = start_until(&scene, &out, &["--frames", "3"], ".wgsph.lock");
     std::thread::sleep(Duration::from_secs(2));
     // SAFETY: a plain kill(2) of our own child process.
-    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) }, 0);
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) },
+        0
+    );
     let asked = Instant::now();
     let output = child.wait_with_output().unwrap();
     let took = asked.elapsed();
     let said = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(130), "{said}");
-    assert!(took < Duration::from_secs(3), "stopped {took:?} after Ctrl-C: {said}");
+    assert!(
+        took < Duration::from_secs(1),
+        "stopped {took:?} after Ctrl-C: {said}"
+    );
     assert!(said.contains("during frame 1"), "{said}");
     assert!(said.contains("holds frame 0"), "{said}");
     assert!(out.join("restart.bin").exists());
@@ -340,7 +387,11 @@ fn ctrl_c_in_a_long_frame_is_honoured_within_a_second() {
 fn commands_that_print_end_quietly_when_their_reader_goes_away() {
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_path(TINY);
-    for args in [vec!["run", scene.to_str().unwrap(), "--plan"], vec!["info"], vec!["--help"]] {
+    for args in [
+        vec!["run", scene.to_str().unwrap(), "--plan"],
+        vec!["info"],
+        vec!["--help"],
+    ] {
         let (reader, writer) = std::io::pipe().unwrap();
         drop(reader);
         let output = Command::new(env!("CARGO_BIN_EXE_wgsph"))
@@ -354,7 +405,8 @@ fn commands_that_print_end_quietly_when_their_reader_goes_away() {
         let said = String::from_utf8_lossy(&output.stderr);
         assert!(!said.contains("panicked"), "{args:?}: {said}");
         use std::os::unix::process::ExitStatusExt;
-        let quiet = output.status.code() == Some(0) || output.status.signal() == Some(libc::SIGPIPE);
+        let quiet =
+            output.status.code() == Some(0) || output.status.signal() == Some(libc::SIGPIPE);
         assert!(quiet, "{args:?}: {:?} {said}", output.status);
     }
 }

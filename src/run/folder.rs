@@ -84,7 +84,9 @@ impl OutputFolder {
         }
         Err(folder_error(
             path,
-            format!("its lock file {LOCK_FILE} keeps being replaced; is another program removing it?"),
+            format!(
+                "its lock file {LOCK_FILE} keeps being replaced; is another program removing it?"
+            ),
         ))
     }
 
@@ -163,6 +165,7 @@ impl OutputFolder {
         let restart = restart_path(&self.path);
         let unfinished = std::fs::symlink_metadata(&restart).is_ok();
         match takeover {
+            // The restart file names the partial file it goes on with: `remove_stale_partials`.
             Takeover::Resume => return Ok(self),
             Takeover::Fresh if unfinished => {
                 return Err(folder_error(
@@ -181,8 +184,15 @@ impl OutputFolder {
                 message: format!("cannot remove the earlier run's restart file: {e}"),
             })?;
         }
-        // No run holds the folder but this one: any partial file is a stopped run's.
-        let removed = self.remove_matching(|name| is_partial_file_name(name), &HashSet::new())?;
+        self.remove_stale_partials(&[])?;
+        Ok(self)
+    }
+
+    /// Removes the partial files in the folder but those named in `resumed` (the ones a restart
+    /// file goes on with): no run holds the folder but this one, so they are a stopped run's.
+    pub fn remove_stale_partials(&mut self, resumed: &[&str]) -> Result<()> {
+        let keep: HashSet<PathBuf> = resumed.iter().map(|name| self.path.join(name)).collect();
+        let removed = self.remove_matching(is_partial_file_name, &keep)?;
         if removed > 0 {
             self.notes.push(format!(
                 "{}: removed {removed} partial file{} of an earlier, stopped run",
@@ -190,7 +200,7 @@ impl OutputFolder {
                 if removed == 1 { "" } else { "s" }
             ));
         }
-        Ok(self)
+        Ok(())
     }
 
     pub fn path(&self) -> &Path {
@@ -222,7 +232,11 @@ impl OutputFolder {
 
     /// Removes the plain files in the folder and its series folders whose names match and that
     /// are not in `keep`. Links are never followed.
-    fn remove_matching(&self, matches: impl Fn(&str) -> bool, keep: &HashSet<PathBuf>) -> Result<usize> {
+    fn remove_matching(
+        &self,
+        matches: impl Fn(&str) -> bool,
+        keep: &HashSet<PathBuf>,
+    ) -> Result<usize> {
         let mut removed = 0;
         let folders = std::iter::once(self.path.clone())
             .chain(SERIES_FOLDERS.iter().map(|sub| self.path.join(sub)));
@@ -261,7 +275,9 @@ pub fn is_series_file_name(name: &str) -> bool {
     let numbered = |prefix: &str, exts: &[&str]| {
         name.strip_prefix(prefix).is_some_and(|rest| {
             rest.split_once('.').is_some_and(|(digits, ext)| {
-                digits.len() >= 5 && digits.bytes().all(|b| b.is_ascii_digit()) && exts.contains(&ext)
+                digits.len() >= 5
+                    && digits.bytes().all(|b| b.is_ascii_digit())
+                    && exts.contains(&ext)
             })
         })
     };
@@ -286,10 +302,22 @@ mod tests {
 
     #[test]
     fn series_file_names() {
-        for name in ["frame_00000.png", "frame_12345.vtu", "frame_00001.ply", "obstacles_00003.vtu", "obstacles.vtu"] {
+        for name in [
+            "frame_00000.png",
+            "frame_12345.vtu",
+            "frame_00001.ply",
+            "obstacles_00003.vtu",
+            "obstacles.vtu",
+        ] {
             assert!(is_series_file_name(name), "{name}");
         }
-        for name in ["run.json", "frame_1.png", "frame_00001.txt", "notes.vtu", "frame_0000a.png"] {
+        for name in [
+            "run.json",
+            "frame_1.png",
+            "frame_00001.txt",
+            "notes.vtu",
+            "frame_0000a.png",
+        ] {
             assert!(!is_series_file_name(name), "{name}");
         }
     }
@@ -301,11 +329,16 @@ mod tests {
         let first = OutputFolder::claim(&out, Takeover::Fresh).unwrap();
         // A second open file description of the same lock file conflicts, as another
         // process's would.
-        let error = OutputFolder::claim(&out, Takeover::Fresh).unwrap_err().to_string();
+        let error = OutputFolder::claim(&out, Takeover::Fresh)
+            .unwrap_err()
+            .to_string();
         assert!(error.contains("another wgsph run"), "{error}");
         assert!(out.join(LOCK_FILE).exists());
         drop(first);
-        assert!(!out.join(LOCK_FILE).exists(), "a finished run's folder keeps its lock file");
+        assert!(
+            !out.join(LOCK_FILE).exists(),
+            "a finished run's folder keeps its lock file"
+        );
         OutputFolder::claim(&out, Takeover::Fresh).unwrap();
     }
 }

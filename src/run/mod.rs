@@ -154,11 +154,15 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     let mut stepper = FrameStepper::new(ctx, scene)?;
     stepper.sim.stop_when(interrupt::stop_requested);
     let expected = fingerprints(scene, options.outputs, &stepper.sim);
-    let folder = OutputFolder::claim(out, options.takeover)?;
+    let mut folder = OutputFolder::claim(out, options.takeover)?;
     let resumed = match options.takeover {
         Takeover::Resume => Some(Restart::read(&restart_file, expected)?),
         Takeover::Fresh | Takeover::Overwrite => None,
     };
+    if let Some(restart) = &resumed {
+        let gif = restart.sinks.gif_partial.as_deref();
+        folder.remove_stale_partials(gif.as_slice())?;
+    }
     let mut frame_log = Vec::new();
     let mut earlier = Duration::ZERO;
     if let Some(restart) = &resumed {

@@ -206,7 +206,9 @@ impl std::fmt::Display for RunSummary {
             write!(
                 f,
                 " ({} by this piece of the run, {} before the restart)",
-                self.files.len().saturating_sub(self.files_from_earlier_pieces),
+                self.files
+                    .len()
+                    .saturating_sub(self.files_from_earlier_pieces),
                 self.files_from_earlier_pieces
             )?;
         }

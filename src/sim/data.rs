@@ -176,12 +176,7 @@ fn sized_storage(device: &wgpu::Device, label: &str, size: u64, extra: U) -> wgp
 }
 
 /// Checks that every buffer fits the adapter before anything is allocated.
-pub fn check_limits(
-    ctx: &GpuContext,
-    scene: &Path,
-    particle_count: u64,
-    grid: Grid,
-) -> Result<()> {
+pub fn check_limits(ctx: &GpuContext, scene: &Path, particle_count: u64, grid: Grid) -> Result<()> {
     let max = ctx
         .limits
         .max_storage_buffer_binding_size

@@ -58,8 +58,13 @@ pub struct Simulation {
     /// Adaptive runs: the GPU clock as last read.
     clock: Option<params::Clock>,
     damping: Option<crate::scene::Damping>,
-    /// Asked between submissions of a long frame: whether the run should stop now.
+    /// Asked between submissions: whether the run should stop now.
     stop_requested: Option<fn() -> bool>,
+    /// When the frame being advanced began, so that only a long one is given up on a stop.
+    frame_started: std::time::Instant,
+    /// Steps a submission holds while a stop may be requested: from one, more while they are
+    /// quick, up to `STEPS_PER_SUBMIT`.
+    steps_per_submit: u32,
 }
 
 /// What advancing to one output frame took.
@@ -211,6 +216,8 @@ impl Simulation {
             steps_done: 0,
             damping: scene.effects.damping,
             stop_requested: None,
+            frame_started: std::time::Instant::now(),
+            steps_per_submit: 1,
         })
     }
 

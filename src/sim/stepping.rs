@@ -5,15 +5,17 @@ use crate::error::{Error, Result};
 use crate::gpu::{read_buffer_as, GpuContext};
 use crate::sim::dfsph::DfsphCheck;
 use crate::sim::{params, truncate, watchdog, FrameStats, Particle, Simulation, STEPS_PER_SUBMIT};
+use std::time::{Duration, Instant};
 
 /// The most steps an adaptive frame submits before it reads the clock back.
 pub const MAX_ADAPTIVE_BATCH: u32 = 200;
 
-/// Steps in a frame past which `run_steps` paces its submissions to answer a stop request.
-const LONG_FRAME_STEPS: u32 = 40 * STEPS_PER_SUBMIT;
+/// How long a frame runs before a stop request gives it up rather than waiting for its end.
+const LONG_FRAME_TIME: Duration = Duration::from_millis(250);
 
-/// How long an adaptive frame runs before a stop request gives it up rather than waiting.
-const LONG_FRAME_TIME: std::time::Duration = std::time::Duration::from_millis(500);
+/// The longest a submission should take while a stop request may come, so that one is
+/// answered within a second (two are in flight).
+const SUBMISSION_TIME: Duration = Duration::from_millis(200);
 
 impl Simulation {
     /// The GPU clock of an adaptive run, read back now.
@@ -30,6 +32,7 @@ impl Simulation {
     /// steps: batches sized from the last step until the GPU clock reports the time reached (the
     /// last step is shortened to land on it; a batch's surplus steps stand still).
     pub fn advance_to(&mut self, ctx: &GpuContext, time: f64) -> Result<FrameStats> {
+        self.frame_started = Instant::now();
         let Some(solver) = self.dfsph.clone() else {
             return self.advance_frame(ctx, time);
         };
@@ -86,14 +89,12 @@ impl Simulation {
         ctx.queue
             .write_buffer(&adaptive.clock, 0, bytemuck::bytes_of(&clock));
         let mut guard = 0u64;
-        let started = std::time::Instant::now();
         while clock.time < clock.frame_end {
             let remaining = (clock.frame_end - clock.time) as f64;
             let batch = ((remaining / estimate).ceil() as u32).clamp(1, MAX_ADAPTIVE_BATCH);
             self.run_steps(ctx, batch)?;
             clock = self.read_clock(ctx)?.expect("adaptive clock");
-            // A frame about to end is finished and kept; a long one is given up.
-            if started.elapsed() > LONG_FRAME_TIME && self.stop_now() {
+            if self.give_up_now() {
                 return Err(Error::FrameGivenUp);
             }
             self.collect_probe_rows(ctx)?;
@@ -247,21 +248,23 @@ impl Simulation {
         let _ = self.run_steps(ctx, steps);
     }
 
-    /// Has `run_steps` ask `requested` between the submissions of a long frame, and give the
-    /// frame up (`Error::FrameGivenUp`) when it says so.
+    /// Has `run_steps` ask `requested` between submissions, and give a long frame up
+    /// (`Error::FrameGivenUp`) when it says so.
     pub fn stop_when(&mut self, requested: fn() -> bool) {
         self.stop_requested = Some(requested);
     }
 
-    fn stop_now(&self) -> bool {
-        self.stop_requested.is_some_and(|requested| requested())
+    /// A frame about to end is finished and kept; a long one is given up.
+    fn give_up_now(&self) -> bool {
+        self.frame_started.elapsed() > LONG_FRAME_TIME
+            && self.stop_requested.is_some_and(|requested| requested())
     }
 
     fn run_steps(&mut self, ctx: &GpuContext, steps: u32) -> Result<()> {
         self.update_damping(ctx);
         if let Some(DfsphCheck::Readback { every }) = self.dfsph.as_ref().map(|d| d.check_mode) {
             for done in 0..steps {
-                if self.stop_now() {
+                if self.give_up_now() {
                     self.steps_done += done as u64;
                     return Err(Error::FrameGivenUp);
                 }
@@ -271,17 +274,23 @@ impl Simulation {
             self.steps_done += steps as u64;
             return Ok(());
         }
-        // A long frame keeps at most two submissions in flight and asks whether to stop
-        // between them; a short one is submitted at once, as it always was.
-        let watch = self.stop_requested.is_some() && steps > LONG_FRAME_STEPS;
+        // While a stop may be requested, at most two submissions are in flight, each short
+        // enough to end soon, and the request is asked between them. Results do not depend
+        // on how steps are batched.
+        let watch = self.stop_requested.is_some();
         let mut in_flight: Option<wgpu::SubmissionIndex> = None;
+        let mut last_done = Instant::now();
         let mut left = steps;
         // The first step counts the particles into their cells itself (the state may have been
         // written or restored since the last integrate counted it); the others take the counts
         // the integrate before them left.
         let mut counted = false;
         while left > 0 {
-            let batch = left.min(STEPS_PER_SUBMIT);
+            let batch = left.min(if watch {
+                self.steps_per_submit
+            } else {
+                STEPS_PER_SUBMIT
+            });
             let mut encoder = ctx.device.create_command_encoder(&Default::default());
             for _ in 0..batch {
                 self.record_step(&mut encoder, counted);
@@ -295,8 +304,15 @@ impl Simulation {
                         submission_index: Some(previous),
                         timeout: None,
                     });
+                    let took = last_done.elapsed();
+                    if took > SUBMISSION_TIME {
+                        self.steps_per_submit = (self.steps_per_submit / 2).max(1);
+                    } else if took < SUBMISSION_TIME / 4 {
+                        self.steps_per_submit = (self.steps_per_submit * 2).min(STEPS_PER_SUBMIT);
+                    }
+                    last_done = Instant::now();
                 }
-                if left > 0 && self.stop_now() {
+                if left > 0 && self.give_up_now() {
                     self.steps_done += (steps - left) as u64;
                     return Err(Error::FrameGivenUp);
                 }
