@@ -14,9 +14,15 @@ use common::scene_path;
 enum Input {
     /// The tiny dam break edited by `(from, to)` replacements, as `scene.toml`, run with
     /// `args` after the scene.
-    Tiny(&'static [(&'static str, &'static str)], &'static [&'static str]),
+    Tiny(
+        &'static [(&'static str, &'static str)],
+        &'static [&'static str],
+    ),
     /// The periodic box on dummy wall particles, edited likewise.
-    PeriodicBox(&'static [(&'static str, &'static str)], &'static [&'static str]),
+    PeriodicBox(
+        &'static [(&'static str, &'static str)],
+        &'static [&'static str],
+    ),
     /// The tiny dam break without its `name`, saved under this file name, with `--plan`.
     Unnamed(&'static str),
     /// `wgsph inspect` on a VTU whose first array's block header is this (UInt64 words in
@@ -232,15 +238,25 @@ fn bad_scenes_files_and_flags_are_refused_before_anything_is_written() {
             }
             Input::Unnamed(file) => {
                 let text = edited("tests/scenes/tiny.toml", &[("name = \"tiny\"\n", "")]);
-                (*file, text, vec!["run".into(), file.to_string(), "--plan".into()])
+                (
+                    *file,
+                    text,
+                    vec!["run".into(), file.to_string(), "--plan".into()],
+                )
             }
             Input::Vtu(header) => {
-                let base64 = header.bytes().all(|b| b.is_ascii_alphanumeric() || b"+/=".contains(&b));
+                let base64 = header
+                    .bytes()
+                    .all(|b| b.is_ascii_alphanumeric() || b"+/=".contains(&b));
                 let text = match base64 {
                     true => format!("{VTU_HEAD}{header}{VTU_TAIL}"),
                     false => header.to_string(),
                 };
-                ("crafted.vtu", text, vec!["inspect".into(), "crafted.vtu".into()])
+                (
+                    "crafted.vtu",
+                    text,
+                    vec!["inspect".into(), "crafted.vtu".into()],
+                )
             }
         };
         std::fs::write(dir.path().join(file), &text).unwrap();
@@ -254,7 +270,11 @@ fn bad_scenes_files_and_flags_are_refused_before_anything_is_written() {
         let said = String::from_utf8_lossy(&output.stderr).to_string();
         let mut problems = Vec::new();
         if output.status.code() != Some(case.status) {
-            problems.push(format!("exit {:?}, not {}", output.status.code(), case.status));
+            problems.push(format!(
+                "exit {:?}, not {}",
+                output.status.code(),
+                case.status
+            ));
         }
         for needle in case.needles {
             if !said.contains(needle) {

@@ -202,7 +202,11 @@ pub fn check_declared_sizes(bytes: &[u8]) -> std::result::Result<(), String> {
     let header_bytes: usize = match attribute(&text, "header_type").as_deref() {
         None | Some("UInt32") => 4,
         Some("UInt64") => 8,
-        Some(other) => return Err(format!("its header_type {other:?} is neither UInt32 nor UInt64")),
+        Some(other) => {
+            return Err(format!(
+                "its header_type {other:?} is neither UInt32 nor UInt64"
+            ))
+        }
     };
     let compressed = attribute(&text, "compressor").is_some();
     for key in ["NumberOfPoints", "NumberOfCells"] {
@@ -213,7 +217,9 @@ pub fn check_declared_sizes(bytes: &[u8]) -> std::result::Result<(), String> {
                 .parse()
                 .map_err(|_| format!("its {key} {value:?} is not a count"))?;
             if count > most {
-                return Err(format!("it declares {count} for {key}, more than a file of {len} bytes can hold"));
+                return Err(format!(
+                    "it declares {count} for {key}, more than a file of {len} bytes can hold"
+                ));
             }
         }
     }
@@ -231,7 +237,10 @@ pub fn check_declared_sizes(bytes: &[u8]) -> std::result::Result<(), String> {
         let words = if compressed { 3 } else { 1 };
         let chars = (words * header_bytes).div_ceil(3) * 4;
         let head = base64::engine::general_purpose::STANDARD_NO_PAD
-            .decode(data.get(..chars).ok_or("an inline array is shorter than its header")?)
+            .decode(
+                data.get(..chars)
+                    .ok_or("an inline array is shorter than its header")?,
+            )
             .map_err(|_| "an inline array's header is not base64".to_string())?;
         if compressed {
             let (blocks, block, last) = (word(&head, 0), word(&head, 1), word(&head, 2));

@@ -340,7 +340,11 @@ fn excerpt(message: &str) -> String {
     message
         .lines()
         .map(|line| match line.char_indices().nth(MAX_EXCERPT_LINE) {
-            Some((cut, _)) => format!("{} ... ({} more characters)", &line[..cut], line[cut..].chars().count()),
+            Some((cut, _)) => format!(
+                "{} ... ({} more characters)",
+                &line[..cut],
+                line[cut..].chars().count()
+            ),
             None => line.to_string(),
         })
         .collect::<Vec<_>>()
@@ -463,7 +467,11 @@ impl Scene {
             key: key.into(),
             problem,
         };
-        let duration_key = if self.frames.is_some() { "--frames" } else { "time.duration" };
+        let duration_key = if self.frames.is_some() {
+            "--frames"
+        } else {
+            "time.duration"
+        };
         if frames > MAX_FRAMES as f64 {
             return Err(invalid(
                 duration_key,
@@ -494,7 +502,11 @@ impl Scene {
             [size.x, size.y, size.z].map(|len| ((len / s + 1e-3).floor() as u64).max(1))
         };
         if self.obstacles.is_empty() {
-            return self.fluids.iter().map(|b| lattice(b).iter().product::<u64>()).sum();
+            return self
+                .fluids
+                .iter()
+                .map(|b| lattice(b).iter().product::<u64>())
+                .sum();
         }
         let mut count = 0;
         for block in &self.fluids {
@@ -502,7 +514,8 @@ impl Scene {
             for k in 0..nz {
                 for j in 0..ny {
                     for i in 0..nx {
-                        let p = block.region.min + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * s;
+                        let p =
+                            block.region.min + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * s;
                         count += u64::from(!self.in_obstacle(p, 0.25 * s));
                     }
                 }
@@ -565,5 +578,15 @@ mod tests {
         scene.set_frame_count(5).unwrap();
         assert_eq!(scene.frame_count(), 5);
         assert!(scene.set_frame_count(0).is_err());
+    }
+
+    #[test]
+    fn frames_override_is_exact_where_an_f32_duration_is_not() {
+        let mut scene = Scene::default_scene();
+        for frames in [16_777_217, 999_999_999, 1_000_000_000, u32::MAX] {
+            scene.set_frame_count(frames).unwrap();
+            assert_eq!(scene.frame_count(), frames);
+            assert_eq!(scene.run_length().0, frames as f64);
+        }
     }
 }

@@ -363,7 +363,10 @@ impl Validator<'_> {
             Some(name) if valid(&name) => Ok(name),
             Some(name) => Err(self.invalid("name", format!("{RULE}, got {name:?}"))),
             None => {
-                let stem = self.path.file_stem().map(|s| s.to_string_lossy().into_owned());
+                let stem = self
+                    .path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned());
                 match stem {
                     Some(stem) if valid(&stem) => Ok(stem),
                     stem => Err(self.invalid(
