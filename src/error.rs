@@ -135,3 +135,12 @@ pub enum Error {
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// A planned pass whose buffer the data does not hold: a bug, named for a report.
+    pub(crate) fn missing_buffer(pass: &str, buffer: &str) -> Self {
+        Error::Internal(format!(
+            "the plan's {pass} pass needs the {buffer} buffers, which were not made"
+        ))
+    }
+}

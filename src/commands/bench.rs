@@ -1,13 +1,78 @@
 //! `wgsph bench`: step throughput, per-pass costs and the size sweep.
 
+use std::path::PathBuf;
+
 use anyhow::{bail, Context};
+use clap::Args;
 
 use crate::bench::{bench_scene, effect_variants, markdown_table, pass_cost_table, pass_costs};
-use crate::cli::BenchArgs;
 use crate::gpu::GpuContext;
 use crate::scene::Scene;
 use crate::sim::init::lattice_particle_count;
 use crate::sim::{CellOrder, NeighbourSearch, SimOptions, Simulation};
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Scene files to measure [default: the bundled dam break].
+    pub scenes: Vec<PathBuf>,
+    /// Timed steps per measurement.
+    #[arg(long, default_value_t = 100)]
+    pub steps: u32,
+    /// Untimed warm-up steps before each measurement.
+    #[arg(long, default_value_t = 5)]
+    pub warmup: u32,
+    /// Also measure the all-pairs neighbour search (the paper's ablation).
+    #[arg(long)]
+    pub all_pairs: bool,
+    /// Steps for the all-pairs measurement [default: --steps].
+    #[arg(long)]
+    pub all_pairs_steps: Option<u32>,
+    /// Also measure the grid search without the per-cell id order (the cost of determinism).
+    #[arg(long)]
+    pub arbitrary_order: bool,
+    /// Also measure a grid of half-kernel-radius cells (125 searched, ~42% less volume).
+    #[arg(long)]
+    pub half_cells: bool,
+    /// Also measure density's other walk over the cells: the per-particle walk on a CPU
+    /// adapter, the shared walk on a GPU (the same results, another time).
+    #[arg(long)]
+    pub other_walk: bool,
+    /// Instead of throughput, time each pass of the plan for the scene and for variants of its
+    /// effects (viscosity methods, no viscosity, no gravity): the cost of each effect.
+    #[arg(long)]
+    pub per_pass: bool,
+    /// Instead, step each scene frame by frame as `wgsph run` does (no outputs) and time every
+    /// compute pass with GPU timestamps: where a real run's time goes, DFSPH's iterations
+    /// included.
+    #[arg(long)]
+    pub profile: bool,
+    /// With --profile: only the first N output frames (frame 0 is the initial state).
+    #[arg(long, value_name = "N", requires = "profile")]
+    pub frames: Option<u32>,
+    /// Instead, the dam break (or the one scene given) scaled to each particle count in the same
+    /// tank, e.g. 10000,40000: whole-step and per-pass throughput, bytes per particle, a plot.
+    #[arg(long, value_delimiter = ',', value_name = "N,N,...")]
+    pub sizes: Option<Vec<u64>>,
+    /// Instead, time one rendered frame of each scene's initial state in each style (particles,
+    /// surface), read-back included.
+    #[arg(long)]
+    pub render: bool,
+    /// Instead, time the surface mesh ([output] surface) of each scene's initial state, or with
+    /// --sizes of the dam break scaled to each count (CPU only).
+    #[arg(long)]
+    pub surface: bool,
+    /// Instead, the per-frame cost of each output (read-back, render, PNG, GIF, VTK, PLY) of
+    /// each scene's initial state.
+    #[arg(long)]
+    pub outputs: bool,
+    /// With --outputs: also run each scene for N frames of one step each with every output,
+    /// with none, and the outputs alone (do the outputs overlap the steps?).
+    #[arg(long, value_name = "N")]
+    pub overlap: Option<u32>,
+    /// Where --sizes writes its CSV, table and plot.
+    #[arg(long, default_value = "out/bench")]
+    pub out: PathBuf,
+}
 
 pub fn execute(args: BenchArgs) -> anyhow::Result<()> {
     let scenes = if args.scenes.is_empty() {

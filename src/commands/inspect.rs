@@ -1,8 +1,19 @@
 //! `wgsph inspect`: a written state in numbers (`validation::StateSummary`).
 
-use crate::cli::InspectArgs;
+use std::path::PathBuf;
+
 use crate::scene::Scene;
 use crate::validation::StateSummary;
+use clap::Args;
+
+#[derive(Debug, Args)]
+pub struct InspectArgs {
+    /// A .vtu file written by `wgsph run`.
+    pub file: PathBuf,
+    /// The scene it came from: adds density over rho0 and the fraction of particles at walls.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+}
 
 pub fn execute(args: InspectArgs) -> anyhow::Result<()> {
     let particles = crate::export::vtk::read_vtu(&args.file)?;

@@ -1,15 +1,77 @@
 //! `wgsph run`: simulate a scene and write its outputs.
 
+use anyhow::Context;
+use clap::Args;
 use std::path::PathBuf;
 
 use anyhow::bail;
 
-use crate::cli::{parse_size, RunArgs};
 use crate::gpu::GpuContext;
 use crate::run::{run_scene, RunOptions, Takeover};
 use crate::scene::{Outputs, Scene};
 use crate::sim::init::lattice_particle_count;
 use crate::sim::{SimOptions, Simulation};
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scene file (TOML); without one the bundled default dam break runs.
+    pub scene: Option<PathBuf>,
+    /// Output folder [default: out/<scene name>].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write exactly N output frames (frame 0 is the initial state); sets the duration.
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
+    /// Image size, e.g. 800x600.
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+    /// Outputs to write, overriding the scene's [output] table: any of png,gif,vtk,ply,surface or none.
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
+    pub outputs: Option<Vec<String>>,
+    /// Do not write PNG frames.
+    #[arg(long)]
+    pub no_png: bool,
+    /// Do not write the GIF.
+    #[arg(long)]
+    pub no_gif: bool,
+    /// Do not write VTK files.
+    #[arg(long)]
+    pub no_vtk: bool,
+    /// Do not write PLY files.
+    #[arg(long)]
+    pub no_ply: bool,
+    /// Hide the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print the step's plan (its passes, the effects each applies, its buffers) and exit
+    /// without simulating.
+    #[arg(long)]
+    pub plan: bool,
+    /// Go on from the restart file in the output folder (restart.bin) of an interrupted run,
+    /// with the same scene, options and build.
+    #[arg(long, conflicts_with = "overwrite")]
+    pub resume: bool,
+    /// Start afresh in an output folder that holds an unfinished run, deleting its restart
+    /// file (a fresh run refuses to).
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Allow a run longer than the sane bounds (10,000,000 frames or 1,000,000,000 steps).
+    #[arg(long)]
+    pub allow_long_run: bool,
+    /// Write the restart file after every N frames, overriding [output] restart_interval
+    /// (0: never).
+    #[arg(long, value_name = "N")]
+    pub restart_interval: Option<u32>,
+}
+
+/// Parses `WxH`.
+pub fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
+    let parse = || -> Option<(u32, u32)> {
+        let (w, h) = text.split_once(['x', 'X'])?;
+        Some((w.trim().parse().ok()?, h.trim().parse().ok()?))
+    };
+    parse().with_context(|| format!("--size must look like 800x600, got {text:?}"))
+}
 
 pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let mut scene = load_scene(args.scene.as_ref())?;

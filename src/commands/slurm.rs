@@ -2,12 +2,39 @@
 //! shared output folder; a second job, started once the array has ended, runs `--collect`.
 //! Nothing in the scripts is site-specific beyond the options given.
 
+use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use anyhow::{bail, Context};
 
-use crate::cli::SlurmArgs;
+#[derive(Debug, Args)]
+pub struct SlurmArgs {
+    /// The study definition (TOML) [default: the bundled scenes/studies/default.toml].
+    pub study: Option<PathBuf>,
+    /// Each task's quick sweep (as `wgsph study --quick`).
+    #[arg(long)]
+    pub quick: bool,
+    /// The study's output folder, on storage every node sees: runs/, the CSV, table and plots,
+    /// and slurm/ with the scripts and logs.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// The partition to run in [default: the cluster's].
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// GPUs each task asks for (0: no GPU request, e.g. for a CPU-only Vulkan driver).
+    #[arg(long, default_value_t = 1)]
+    pub gpus_per_task: u32,
+    /// Each task's time limit, in Slurm's format (e.g. 30:00 or 2:00:00).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// At most this many tasks at once (the array's `%N`).
+    #[arg(long)]
+    pub max_parallel: Option<u32>,
+    /// Submit the array and the collect job with sbatch, and print their job ids.
+    #[arg(long)]
+    pub submit: bool,
+}
 
 /// A path as the scripts name it: absolute, since tasks start in Slurm's working folder.
 fn absolute(path: &Path) -> anyhow::Result<PathBuf> {
@@ -56,10 +83,7 @@ pub fn scripts(
         .max_parallel
         .map(|n| format!("%{n}"))
         .unwrap_or_default();
-    array.insert(
-        1,
-        format!("#SBATCH --array=0-{}{parallel}", runs.saturating_sub(1)),
-    );
+    array.insert(1, format!("#SBATCH --array=1-{runs}{parallel}"));
     if args.gpus_per_task > 0 {
         array.push(format!("#SBATCH --gpus-per-task={}", args.gpus_per_task));
     }

@@ -1,7 +1,36 @@
 //! `wgsph study`: what accuracy costs in time, swept and plotted.
 
-use crate::cli::StudyArgs;
+use std::path::PathBuf;
+
 use crate::gpu::GpuContext;
+use clap::Args;
+
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// The study definition (TOML) [default: the bundled scenes/studies/default.toml, with the
+    /// scenes and data it names].
+    pub study: Option<PathBuf>,
+    /// Run each case's `quick` sweep and duration: a few minutes on a software GPU.
+    #[arg(long)]
+    pub quick: bool,
+    /// Where the CSV, table and plots go (and, with --only or --shard, each run's folder).
+    #[arg(long, default_value = "out/study")]
+    pub out: PathBuf,
+    /// Print the study's runs, one a line: index and key, then exit.
+    #[arg(long)]
+    pub list: bool,
+    /// Run only these runs (indices from --list, from 1), each into OUT/runs/KEY/; a run already
+    /// there is skipped.
+    #[arg(long, value_delimiter = ',', value_name = "I,J,...")]
+    pub only: Option<Vec<usize>>,
+    /// Run every Nth run from the Kth (K from 1 to N), as --only does.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Merge the runs' results in DIR (written by --only / --shard) into the CSV, table and
+    /// plots, in DIR; names any run still missing.
+    #[arg(long, value_name = "DIR")]
+    pub collect: Option<PathBuf>,
+}
 
 pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
     let study = match &args.study {

@@ -1,10 +1,26 @@
 //! `wgsph validate`: the dam break against Martin & Moyce's measurements.
 
-use anyhow::Context;
+use std::path::PathBuf;
 
-use crate::cli::ValidateArgs;
+use anyhow::Context;
+use clap::Args;
+
 use crate::gpu::GpuContext;
 use crate::scene::Scene;
+
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// The dam-break scene; its first fluid block is the column [default: the bundled
+    /// scenes/martin_moyce.toml].
+    pub scene: Option<PathBuf>,
+    /// Measured front positions, T,Z [default: the bundled Martin & Moyce (1952) fronts,
+    /// validation/martin_moyce_1952_front_n2_2.csv].
+    #[arg(long)]
+    pub data: Option<PathBuf>,
+    /// Where the CSV, table and plot go.
+    #[arg(long, default_value = "out/validation")]
+    pub out: PathBuf,
+}
 
 pub fn execute(args: ValidateArgs) -> anyhow::Result<()> {
     use crate::bundled::{Source, VALIDATION_DATA, VALIDATION_SCENE};

@@ -11,6 +11,7 @@ use vtkio::model::{
 
 use crate::error::Result;
 use crate::export::atomic::io_error;
+use crate::export::vtu_encode::xml_escape;
 use crate::export::{by_id, write_atomically};
 use crate::sim::params::Particle;
 
@@ -170,13 +171,6 @@ pub fn write_pvd(path: &Path, entries: &[PvdEntry]) -> Result<PathBuf> {
         text.push_str("  </Collection>\n</VTKFile>\n");
         w.write_all(text.as_bytes()).map_err(|e| io_error(path, e))
     })
-}
-
-pub(crate) fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('"', "&quot;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 /// The most a zlib stream expands (deflate's limit is about 1032:1), to bound what a file of a
@@ -350,4 +344,45 @@ pub fn read_vtu_bytes(path: &Path, text: &[u8]) -> Result<Vec<Particle>> {
             p
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn particles(n: u32) -> Vec<Particle> {
+        (0..n)
+            .map(|i| {
+                let f = i as f32;
+                let mut p = Particle::new(
+                    i,
+                    [(0.37 * f).sin(), (0.11 * f).cos(), 1e-4 * f],
+                    [0.1 * f.sin(), -0.2, 1e-5 * f],
+                );
+                p.density = 1000.0 + (0.7 * f).sin();
+                p.pressure = 50.0 * (0.3 * f).cos();
+                p
+            })
+            .collect()
+    }
+
+    #[test]
+    fn particles_read_back_exactly_through_vtkio() {
+        let dir = tempfile::tempdir().unwrap();
+        // 8,192 particles make the cells' offsets exactly two full blocks.
+        for n in [0, 1, 432, 8192, 20_000] {
+            let path = dir.path().join(format!("frame_{n}.vtu"));
+            let written = particles(n);
+            write_vtu(&path, &written, "round trip").unwrap();
+            let read = read_vtu(&path).unwrap();
+            assert_eq!(read.len(), written.len(), "{n} particles");
+            for (a, b) in read.iter().zip(&written) {
+                assert_eq!(
+                    (a.id, a.position, a.velocity, a.density, a.pressure),
+                    (b.id, b.position, b.velocity, b.density, b.pressure),
+                    "{n} particles"
+                );
+            }
+        }
+    }
 }

@@ -6,7 +6,6 @@
 
 use std::fmt::Write as _;
 
-use crate::export::vtk::xml_escape;
 use base64::Engine as _;
 use flate2::{Compress, Compression, FlushCompress, Status};
 use vtkio::model::{Attribute, DataSet, ElementType, IOBuffer, Piece, VertexNumbers, Vtk};
@@ -243,27 +242,17 @@ impl BlockEncoder {
     }
 }
 
+/// Escapes the characters XML attributes cannot hold.
+pub(crate) fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('"', "&quot;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::export::vtk::{read_vtu, write_vtu};
-    use crate::sim::params::Particle;
-
-    fn particles(n: u32) -> Vec<Particle> {
-        (0..n)
-            .map(|i| {
-                let f = i as f32;
-                let mut p = Particle::new(
-                    i,
-                    [(0.37 * f).sin(), (0.11 * f).cos(), 1e-4 * f],
-                    [0.1 * f.sin(), -0.2, 1e-5 * f],
-                );
-                p.density = 1000.0 + (0.7 * f).sin();
-                p.pressure = 50.0 * (0.3 * f).cos();
-                p
-            })
-            .collect()
-    }
 
     #[test]
     fn every_array_ends_in_a_partial_block() {
@@ -306,26 +295,6 @@ mod tests {
             let expected = &bytes[k * BLOCK_BYTES..((k + 1) * BLOCK_BYTES).min(bytes.len())];
             assert_eq!(block, expected, "block {k}");
             at += size;
-        }
-    }
-
-    #[test]
-    fn particles_read_back_exactly_through_vtkio() {
-        let dir = tempfile::tempdir().unwrap();
-        // 8,192 particles make the cells' offsets exactly two full blocks.
-        for n in [0, 1, 432, 8192, 20_000] {
-            let path = dir.path().join(format!("frame_{n}.vtu"));
-            let written = particles(n);
-            write_vtu(&path, &written, "round trip").unwrap();
-            let read = read_vtu(&path).unwrap();
-            assert_eq!(read.len(), written.len(), "{n} particles");
-            for (a, b) in read.iter().zip(&written) {
-                assert_eq!(
-                    (a.id, a.position, a.velocity, a.density, a.pressure),
-                    (b.id, b.position, b.velocity, b.density, b.pressure),
-                    "{n} particles"
-                );
-            }
         }
     }
 }

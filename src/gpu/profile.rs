@@ -188,3 +188,13 @@ pub fn finish(ctx: &GpuContext) -> Result<Option<PassProfile>> {
     flush(ctx)?;
     Ok(ACTIVE.with(|a| a.borrow_mut().take().map(|active| active.profile)))
 }
+
+/// One dispatch in its own compute pass.
+pub fn in_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &'static str,
+    record: impl FnOnce(&mut wgpu::ComputePass<'_>),
+) {
+    let mut pass = compute_pass(encoder, label);
+    record(&mut pass);
+}

@@ -9,7 +9,7 @@ use crate::scene::RenderSettings;
 
 /// Draws the bar into `rgba` (tight RGBA8 rows, `width` x `height`).
 pub fn draw(rgba: &mut [u8], width: u32, height: u32, settings: &RenderSettings) -> Result<()> {
-    crate::study::plot::register_font();
+    crate::plot::register_font();
     let mut rgb: Vec<u8> = rgba
         .chunks_exact(4)
         .flat_map(|p| [p[0], p[1], p[2]])

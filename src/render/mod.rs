@@ -5,6 +5,7 @@ pub mod camera;
 pub mod colormap;
 pub mod colour_bar;
 mod impostors;
+mod pipelines;
 pub mod surface;
 
 pub use impostors::Renderer;

@@ -2,7 +2,7 @@
 //! fluid, the spheres' nearest depth and summed thickness, the filter's two passes and the shading,
 //! all off-screen at the frame's size.
 
-use crate::render::impostors::{
+use crate::render::pipelines::{
     render_pipeline, sphere_pipeline, DepthUse, ImpostorVertex, PipelineSpec, COLOR_FORMAT,
     FLUID_STENCIL, IMPOSTOR_VERTICES,
 };

@@ -5,7 +5,8 @@
 
 use std::cell::{Cell, RefCell};
 
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::gpu::profile::in_pass;
 use crate::gpu::{read_buffer_as, GpuContext};
 use crate::sim::data::SimData;
 use crate::sim::dfsph::{
@@ -17,7 +18,6 @@ use crate::sim::passes::dfsph_check::{CheckStage, DfsphCheck as DfsphCheckPass};
 use crate::sim::passes::{
     dfsph_correct::DfsphCorrect, dfsph_source::DfsphSource, dfsph_warm_start::DfsphWarmStart,
 };
-use crate::sim::step::{in_pass, missing_buffer};
 
 pub struct DfsphSolver {
     pub settings: DfsphSettings,
@@ -51,8 +51,8 @@ impl DfsphSolver {
         let buffers = data
             .dfsph
             .as_ref()
-            .ok_or_else(|| missing_buffer("dfsph", "dfsph"))?;
-        let missing = |pass| missing_buffer(pass, "dfsph");
+            .ok_or_else(|| Error::missing_buffer("dfsph", "dfsph"))?;
+        let missing = |pass| Error::missing_buffer(pass, "dfsph");
         let cap = match check_mode {
             DfsphCheck::Trimmed { first_cap } if first_cap > 0 => {
                 first_cap.min(settings.max_iterations)

@@ -45,13 +45,6 @@ pub struct Step {
     passes: Vec<(PassKind, BuiltPass)>,
 }
 
-/// The error of a planned pass whose buffer the data does not hold: a bug, named for a report.
-pub(crate) fn missing_buffer(pass: &str, buffer: &str) -> Error {
-    Error::Internal(format!(
-        "the plan's {pass} pass needs the {buffer} buffers, which were not made"
-    ))
-}
-
 impl Step {
     /// Builds every pass of `plan` on `data`; `dfsph` is the solver the plan's solves record,
     /// `shared_walk` density's workgroup width when its lanes walk the cells together
@@ -68,14 +61,14 @@ impl Step {
         let solver = |kind: PassKind| {
             dfsph
                 .cloned()
-                .ok_or_else(|| missing_buffer(kind.name(), "dfsph"))
+                .ok_or_else(|| Error::missing_buffer(kind.name(), "dfsph"))
         };
         let passes = plan
             .passes
             .iter()
             .map(|planned| {
                 let kind = planned.kind;
-                let missing = |buffer| missing_buffer(kind.name(), buffer);
+                let missing = |buffer| Error::missing_buffer(kind.name(), buffer);
                 let built = match kind {
                     PassKind::GridCount => BuiltPass::GridCount(GridCount::new(device, data)),
                     PassKind::Scan => BuiltPass::Scan(Scan::new(device, data)),
@@ -202,14 +195,4 @@ fn record_pass(
         BuiltPass::DfsphPredict(p) => p.record(encoder, n),
         BuiltPass::Solve(solver, solve) => solver.record_solve(encoder, *solve, None),
     }
-}
-
-/// One dispatch in its own compute pass.
-pub(crate) fn in_pass(
-    encoder: &mut wgpu::CommandEncoder,
-    label: &'static str,
-    record: impl FnOnce(&mut wgpu::ComputePass<'_>),
-) {
-    let mut pass = crate::gpu::profile::compute_pass(encoder, label);
-    record(&mut pass);
 }
