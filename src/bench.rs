@@ -626,7 +626,7 @@ pub fn write_sizes_plot(
     let x_max = xy.iter().map(|p| p.0).fold(1.0, f64::max) * 1.1;
     let y_max = xy.iter().map(|p| p.1).fold(1e-3, f64::max) * 1.2;
     let (width, height) = (960u32, 640u32);
-    crate::study::plot::write_canvas(path, width, height, |root| {
+    crate::plot::write_canvas(path, width, height, |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(
                 format!("dam break: time per step against particles ({adapter})"),

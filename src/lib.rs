@@ -13,6 +13,7 @@ pub mod export;
 pub mod golden;
 pub mod gpu;
 pub mod output_bench;
+pub mod plot;
 pub mod reference;
 pub mod render;
 pub mod run;

@@ -177,7 +177,7 @@ impl ProbeLog {
             RGBColor(220, 90, 180),
             RGBColor(90, 90, 90),
         ];
-        crate::study::plot::write_canvas(path, 960, 560, |root| {
+        crate::plot::write_canvas(path, 960, 560, |root| {
             let mut chart = ChartBuilder::on(root)
                 .caption(format!("Probes: {kind} against time"), ("sans-serif", 18))
                 .margin(16)

@@ -414,15 +414,22 @@ pub struct DummyBoundary {
     #[serde(default)]
     pub pressure: WallPressure,
     /// The wall faces' contact stops a particle coming at a face up to this fraction of the
-    /// speed of sound (default `crate::sim::params::FACE_CONTACT_SPEED`). A soft equation of
+    /// speed of sound (default `FACE_CONTACT_SPEED`). A soft equation of
     /// state, whose c is only a few times the fastest flow, needs more; the contact's period
     /// over 2 pi is `FACE_CONTACT_RANGE` spacings over (this c), which the step must resolve.
     #[serde(default = "default_face_contact_speed")]
     pub face_contact_speed: f32,
 }
 
+/// The face contact's default stiffness as a speed, over the speed of sound (`[boundary]
+/// face_contact_speed`): it stops a particle coming at the face up to this speed (scenes take c
+/// about ten times the fastest flow), and is soft enough that a step the CFL condition allows
+/// resolves it (its period over 2 pi, d0 / (this c), is 1.6 spacings over c; the step is at
+/// most 0.8 spacings over c at CFL 0.4).
+pub const FACE_CONTACT_SPEED: f32 = 0.25;
+
 fn default_face_contact_speed() -> f32 {
-    crate::sim::params::FACE_CONTACT_SPEED
+    FACE_CONTACT_SPEED
 }
 
 impl Default for DummyBoundary {

@@ -400,13 +400,6 @@ pub const CONTACT_RADIUS: f32 = 0.9;
 /// resting lattice keeps from a face, so the lattice never feels it.
 pub const FACE_CONTACT_RANGE: f32 = 0.4;
 
-/// The face contact's default stiffness as a speed, over the speed of sound (`[boundary]
-/// face_contact_speed`): it stops a particle coming at the face up to this speed (scenes take c
-/// about ten times the fastest flow), and is soft enough that a step the CFL condition allows
-/// resolves it (its period over 2 pi, d0 / (this c), is 1.6 spacings over c; the step is at
-/// most 0.8 spacings over c at CFL 0.4).
-pub const FACE_CONTACT_SPEED: f32 = 0.25;
-
 /// Conservative dummy walls: a wall particle whose rest fluid density is below this fraction of
 /// the largest any wall particle has (the first layer of a flat wall), deep in the wall or in a
 /// corner and barely in reach of any fluid site, stores no energy and never pushes, since

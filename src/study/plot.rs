@@ -4,59 +4,16 @@
 //! top edge.
 
 use std::path::{Path, PathBuf};
-use std::sync::Once;
 
 use plotters::prelude::*;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 use super::{pareto_front, Point};
-
-/// DejaVu Sans, shipped with the crate (assets/fonts/LICENSE-DejaVu.txt).
-const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
-
-pub(crate) fn register_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // The font is compiled in; it parses.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
-    });
-}
-
-/// What a plot's drawing returns: plotters' errors, boxed.
-pub(crate) type DrawResult = std::result::Result<(), Box<dyn std::error::Error>>;
-
-/// Draws on a white `width` x `height` canvas with the bundled font and writes it to `path` as
-/// PNG: the set-up every plot shares.
-pub(crate) fn write_canvas(
-    path: &Path,
-    width: u32,
-    height: u32,
-    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> DrawResult,
-) -> Result<PathBuf> {
-    register_font();
-    let mut rgb = vec![0u8; (width * height * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
-        let drawn = root
-            .fill(&WHITE)
-            .map_err(Box::<dyn std::error::Error>::from)
-            .and_then(|()| draw(&root))
-            .and_then(|()| root.present().map_err(Into::into));
-        drawn.map_err(|e| plot_error(path, e))?;
-    }
-    crate::export::png::write_rgb_png(path, &rgb, width, height)
-}
+use crate::plot::{write_canvas, DrawResult};
 
 const WIDTH: u32 = 960;
 const HEIGHT: u32 = 640;
-
-fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Write {
-        path: path.to_path_buf(),
-        message: format!("plotting failed: {e}"),
-    }
-}
 
 /// A log axis's range around positive `values`, widened by `pad` on each side ((1e-3, 1) when
 /// there are none).

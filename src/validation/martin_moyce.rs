@@ -382,7 +382,7 @@ impl SurgeComparison {
             .chain(self.points.iter().map(|p| p.1))
             .fold(1.0, f64::max)
             * 1.05;
-        crate::study::plot::write_canvas(path, WIDTH, HEIGHT, |root| {
+        crate::plot::write_canvas(path, WIDTH, HEIGHT, |root| {
             let mut chart = ChartBuilder::on(root)
                 .caption(
                     format!(
