@@ -221,21 +221,25 @@ fn a_sharded_study_collects_to_the_single_process_rows() {
         .map(|l| l.split('\t').nth(1).unwrap().to_string())
         .collect();
     assert_eq!(keys.len(), 9, "{listed}");
+    assert!(
+        listed.starts_with("1\t") && listed.contains("\n9\t"),
+        "runs count from 1: {listed}"
+    );
     let unique: std::collections::BTreeSet<_> = keys.iter().collect();
     assert_eq!(unique.len(), keys.len(), "keys repeat: {listed}");
 
     let (ok, text) = study(&[], &single);
     assert!(ok, "{text}");
-    let (ok, text) = study(&["--shard", "0/2"], &sharded);
+    let (ok, text) = study(&["--shard", "1/2"], &sharded);
     assert!(ok, "{text}");
     let (ok, text) = study(&["--collect", sharded.to_str().unwrap()], &sharded);
     assert!(!ok, "collected with a shard missing: {text}");
     assert!(text.contains("4 of 9 runs have no result"), "{text}");
     assert!(text.contains(&keys[1]), "names the missing runs: {text}");
     // The second shard in a process of its own, the first again: nothing left to run there.
-    let (ok, text) = study(&["--shard", "1/2"], &sharded);
+    let (ok, text) = study(&["--shard", "2/2"], &sharded);
     assert!(ok, "{text}");
-    let (ok, text) = study(&["--shard", "0/2"], &sharded);
+    let (ok, text) = study(&["--shard", "1/2"], &sharded);
     assert!(
         ok && text.contains("0 runs done, 5 already complete"),
         "{text}"
@@ -311,7 +315,7 @@ fn the_slurm_scripts_run_one_run_per_task_and_collect_after() {
     let array = std::fs::read_to_string(out.join("slurm").join("array.sbatch")).unwrap();
     let collect = std::fs::read_to_string(out.join("slurm").join("collect.sbatch")).unwrap();
     for line in [
-        "#SBATCH --array=0-8%2",
+        "#SBATCH --array=1-9%2",
         "#SBATCH --partition=gpu",
         "#SBATCH --time=30:00",
         "#SBATCH --gpus-per-task=1",
@@ -346,5 +350,6 @@ fn the_slurm_scripts_run_one_run_per_task_and_collect_after() {
         .map(|e| e.file_name().to_string_lossy().to_string())
         .collect();
     let study = wgsph::study::Study::load(&definition, true).unwrap();
-    assert_eq!(done, vec![study.runs()[3].key.clone()]);
+    let third = study.runs().into_iter().find(|r| r.index == 3).unwrap();
+    assert_eq!(done, vec![third.key.clone()]);
 }

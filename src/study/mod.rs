@@ -496,13 +496,13 @@ impl Study {
         self.cases.iter().map(|c| c.settings.len()).sum()
     }
 
-    /// Every run in order, each with its stable index and key.
+    /// Every run in order, each with its stable index (from 1) and key.
     pub fn runs(&self) -> Vec<shard::Run<'_>> {
         let mut out = Vec::new();
         for case in &self.cases {
             for setting in &case.settings {
                 out.push(shard::Run {
-                    index: out.len(),
+                    index: out.len() + 1,
                     key: shard::run_key(&case.name, setting),
                     case,
                     setting,

@@ -36,8 +36,9 @@ pub fn point_path(out: &Path, key: &str) -> PathBuf {
     out.join("runs").join(key).join("point.json")
 }
 
-/// The runs `--only I,J,..` names, or those of `--shard K/N` (index modulo N equal to K), in
-/// the study's order; `what` names the option in errors.
+/// The runs `--only I,J,..` names, or those of `--shard K/N` (every Nth run from the Kth), in
+/// the study's order. Runs, K and the array's tasks count from 1, as Slurm arrays, cargo
+/// nextest's partitions and most shard options do.
 pub fn select<'a>(
     runs: &'a [Run<'a>],
     only: Option<&[usize]>,
@@ -48,19 +49,19 @@ pub fn select<'a>(
         (Some(indices), None) => indices
             .iter()
             .map(|&i| {
-                runs.get(i).ok_or(format!(
-                    "--only {i}: the study has runs 0 to {} (see --list)",
-                    runs.len().saturating_sub(1)
+                runs.iter().find(|r| r.index == i).ok_or(format!(
+                    "--only {i}: the study has runs 1 to {} (see --list)",
+                    runs.len()
                 ))
             })
             .collect(),
         (None, Some((k, n))) => {
-            if n == 0 || k >= n {
+            if k == 0 || k > n {
                 return Err(format!(
-                    "--shard {k}/{n}: K counts from 0 and must be below N (e.g. 0/4 .. 3/4)"
+                    "--shard {k}/{n}: K counts from 1 to N (e.g. 1/4 .. 4/4)"
                 ));
             }
-            Ok(runs.iter().filter(|r| r.index % n == k).collect())
+            Ok(runs.iter().filter(|r| (r.index - 1) % n == k - 1).collect())
         }
         (None, None) => Ok(runs.iter().collect()),
     }
@@ -72,7 +73,7 @@ pub fn parse_shard(text: &str) -> std::result::Result<(usize, usize), String> {
         let (k, n) = text.split_once('/')?;
         Some((k.trim().parse().ok()?, n.trim().parse().ok()?))
     };
-    parse().ok_or(format!("--shard {text:?}: expected K/N, e.g. 0/4"))
+    parse().ok_or(format!("--shard {text:?}: expected K/N, e.g. 1/4"))
 }
 
 /// A run's result as JSON: its measured numbers, the errors also as their f64 bit patterns so
