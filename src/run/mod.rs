@@ -192,29 +192,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         say(&progress, note.clone());
     }
     if let Some(restart) = &resumed {
-        let missing: Vec<&PathBuf> = restart.sinks.files.iter().filter(|f| !f.exists()).collect();
-        if let Some(first) = missing.first() {
-            say(
-                &progress,
-                format!(
-                    "{} file{} of the frames before the restart {} missing (the first: {}); a restart holds only its last frame, so they cannot be rewritten: start again with --overwrite to have every frame",
-                    missing.len(),
-                    if missing.len() == 1 { "" } else { "s" },
-                    if missing.len() == 1 { "is" } else { "are" },
-                    first.display()
-                ),
-            );
-        }
-    }
-    if let Some(restart) = &resumed {
-        say(
-            &progress,
-            format!(
-                "resuming after frame {} of {frames} from {}",
-                restart.frame,
-                restart_file.display()
-            ),
-        );
+        say_resumed(&progress, restart, frames, &restart_file);
     }
     let interval = options.outputs.restart_interval;
     // With particle walls the clamp is a guard whose every move is news; for the impulse
@@ -255,46 +233,15 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             say(&progress, note);
         }
         let sim = &stepper.sim;
-        if (scene.adaptive.is_some() || stats.dfsph.is_some()) && frame > 0 {
-            let mut line = format!(
-                "frame {frame}: t = {:.4} s, {} steps, dt {:.3e} .. {:.3e} s",
-                sim.simulated_time(),
-                stats.steps,
-                stats.dt_min,
-                stats.dt_max
-            );
-            if let Some(dfsph) = &stats.dfsph {
-                line.push_str(&format!("; {dfsph}"));
-            }
-            say(&progress, line);
-        }
-        if let Some(first) = stepper
-            .frame_lowest_guarded
-            .filter(|_| walls_hold_by_themselves)
-        {
-            let [x, y, z] = first.position;
-            let moved = stepper.frame_guard_events;
-            say(
-                &progress,
-                format!(
-                    "frame {frame}: the guard moved {moved} particle{} (the lowest id, {}, is now at ({x:.4}, {y:.4}, {z:.4}) m, {:.2} m/s)",
-                    if moved == 1 { "" } else { "s" },
-                    first.id,
-                    first.speed
-                ),
-            );
-        }
-        frame_log.push(serde_json::json!({
-            "frame": frame,
-            "time_s": sim.simulated_time(),
-            "steps": stats.steps,
-            "dt_min_s": stats.dt_min,
-            "dt_max_s": stats.dt_max,
-            "guard_events": stepper.frame_guard_events,
-            "lowest_guarded": stepper.frame_lowest_guarded,
-            "dfsph": stats.dfsph,
-            "dfsph_steps": sim.dfsph_frame_log().map(|log| log.steps),
-        }));
+        say_frame(
+            &progress,
+            scene,
+            &stepper,
+            frame,
+            &stats,
+            walls_hold_by_themselves,
+        );
+        frame_log.push(frame_entry(&stepper, frame, &stats));
         let signal = interrupt::requested();
         let last = frame + 1 == frames;
         let restart_due =
@@ -354,4 +301,92 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         })?;
     }
     Ok(summary)
+}
+
+/// What a resumed run says first: the frame files of earlier pieces that are gone, and where it
+/// goes on from.
+fn say_resumed(progress: &ProgressBar, restart: &Restart, frames: u32, restart_file: &Path) {
+    let missing: Vec<&PathBuf> = restart.sinks.files.iter().filter(|f| !f.exists()).collect();
+    if let Some(first) = missing.first() {
+        say(
+            progress,
+            format!(
+                "{} file{} of the frames before the restart {} missing (the first: {}); a restart holds only its last frame, so they cannot be rewritten: start again with --overwrite to have every frame",
+                missing.len(),
+                if missing.len() == 1 { "" } else { "s" },
+                if missing.len() == 1 { "is" } else { "are" },
+                first.display()
+            ),
+        );
+    }
+    say(
+        progress,
+        format!(
+            "resuming after frame {} of {frames} from {}",
+            restart.frame,
+            restart_file.display()
+        ),
+    );
+}
+
+/// The lines a frame prints as it ends: its steps where they vary, and where the guard moved
+/// a particle when walls should hold by themselves.
+fn say_frame(
+    progress: &ProgressBar,
+    scene: &Scene,
+    stepper: &FrameStepper,
+    frame: u32,
+    stats: &crate::sim::FrameStats,
+    walls_hold_by_themselves: bool,
+) {
+    let sim = &stepper.sim;
+    if (scene.adaptive.is_some() || stats.dfsph.is_some()) && frame > 0 {
+        let mut line = format!(
+            "frame {frame}: t = {:.4} s, {} steps, dt {:.3e} .. {:.3e} s",
+            sim.simulated_time(),
+            stats.steps,
+            stats.dt_min,
+            stats.dt_max
+        );
+        if let Some(dfsph) = &stats.dfsph {
+            line.push_str(&format!("; {dfsph}"));
+        }
+        say(progress, line);
+    }
+    if let Some(first) = stepper
+        .frame_lowest_guarded
+        .filter(|_| walls_hold_by_themselves)
+    {
+        let [x, y, z] = first.position;
+        let moved = stepper.frame_guard_events;
+        say(
+            progress,
+            format!(
+                "frame {frame}: the guard moved {moved} particle{} (the lowest id, {}, is now at ({x:.4}, {y:.4}, {z:.4}) m, {:.2} m/s)",
+                if moved == 1 { "" } else { "s" },
+                first.id,
+                first.speed
+            ),
+        );
+    }
+}
+
+/// The frame's entry in run.json's per-frame log.
+fn frame_entry(
+    stepper: &FrameStepper,
+    frame: u32,
+    stats: &crate::sim::FrameStats,
+) -> serde_json::Value {
+    let sim = &stepper.sim;
+    serde_json::json!({
+        "frame": frame,
+        "time_s": sim.simulated_time(),
+        "steps": stats.steps,
+        "dt_min_s": stats.dt_min,
+        "dt_max_s": stats.dt_max,
+        "guard_events": stepper.frame_guard_events,
+        "lowest_guarded": stepper.frame_lowest_guarded,
+        "dfsph": stats.dfsph,
+        "dfsph_steps": sim.dfsph_frame_log().map(|log| log.steps),
+    })
 }
