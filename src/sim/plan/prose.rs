@@ -1,0 +1,259 @@
+//! The plan in words: what each pass applies, as `wgsph run --plan` prints it. The decisions
+//! are the plan's (`super`); this only describes them.
+
+use super::*;
+
+/// What integrate's guard does, and where: it counts every particle it moves (the watchdog
+/// reports them per frame), since with particle walls it should never act.
+fn guard_description(scene: &Scene, place: &str) -> String {
+    let mut text = format!("guard: clamp into the box {place} (counted)");
+    if !scene.obstacles.is_empty() {
+        text.push_str(&format!(
+            ", and out of {} obstacle box(es)",
+            scene.obstacles.len()
+        ));
+        let lifted: Vec<String> = scene
+            .obstacle_lift_speeds
+            .iter()
+            .filter(|&&v| v > 0.0)
+            .map(|v| format!("{v} m/s"))
+            .collect();
+        if !lifted.is_empty() {
+            // The boundary's walks leave out what a lifted box has risen off (boundary_lift.wgsl).
+            text.push_str(&format!(
+                " ({} lifted from t = 0 at {}, their wall particles below the risen box left out of every boundary sum)",
+                lifted.len(),
+                lifted.join(", ")
+            ));
+        }
+    }
+    text
+}
+
+/// What density, forces, the velocity update and integrate apply, in words, before the
+/// boundary's share.
+pub(super) struct StageProse {
+    pub(super) density: Vec<String>,
+    pub(super) forces: Vec<String>,
+    /// Gravity and damping: integrate's, or with DFSPH dfsph_predict's.
+    pub(super) velocity: Vec<String>,
+    pub(super) integrate: Vec<String>,
+}
+
+pub(super) fn stage_prose(scene: &Scene) -> StageProse {
+    let effects = &scene.effects;
+    let pressure = &effects.pressure;
+    let dfsph = pressure.dfsph();
+    let mut density = vec![match scene.kernel {
+        crate::scene::SmoothingKernel::Muller => {
+            "density (W_poly6 over the neighbours, listed for the passes after it)".to_string()
+        }
+        crate::scene::SmoothingKernel::Wendland => {
+            "density (Wendland C2 over the neighbours, listed for the passes after it)".to_string()
+        }
+    }];
+    let axes: Vec<&str> = ["x", "y", "z"]
+        .iter()
+        .zip(scene.periodic)
+        .filter(|(_, p)| *p)
+        .map(|(a, _)| *a)
+        .collect();
+    if !axes.is_empty() {
+        density.push(format!(
+            "periodic along {}: neighbours across the seam",
+            axes.join(", ")
+        ));
+    }
+    let mut forces = Vec::new();
+    match dfsph {
+        None => {
+            density.push(format!(
+                "pressure: {} (k = {} Pa, c = {:.2} m/s{})",
+                pressure.method(),
+                pressure.stiffness(scene.material.rest_density),
+                pressure.speed_of_sound(scene.material.rest_density),
+                if pressure.clamp_negative() {
+                    ", negative pressure clamped"
+                } else {
+                    ""
+                }
+            ));
+            forces.push(format!(
+                "pressure force ({} form, {} gradient)",
+                match effects.pressure.force() {
+                    crate::scene::PressureForce::Harada => "harada",
+                    crate::scene::PressureForce::Monaghan => "monaghan",
+                },
+                match scene.kernel {
+                    crate::scene::SmoothingKernel::Muller => "spiky",
+                    crate::scene::SmoothingKernel::Wendland => "wendland",
+                }
+            ));
+        }
+        Some(_) => {
+            density.push("no equation of state (DFSPH solves for the pressure)".into());
+            forces.push("no pressure term (DFSPH: the non-pressure forces only)".into());
+        }
+    }
+    if let Some(v) = effects.viscosity {
+        forces.push(match v {
+            Viscosity::Muller(m) => format!("viscosity: muller (mu = {})", m.mu),
+            Viscosity::Xsph(x) => format!("viscosity: xsph (epsilon = {})", x.epsilon),
+            Viscosity::Artificial(a) => format!(
+                "viscosity: artificial (alpha = {}, c = {} m/s)",
+                a.alpha,
+                a.speed_of_sound.unwrap_or_else(|| effects
+                    .pressure
+                    .speed_of_sound(scene.material.rest_density))
+            ),
+        });
+    }
+    if let Some(t) = effects.surface_tension {
+        forces.push(format!(
+            "surface tension: akinci (gamma = {}; cohesion + curvature)",
+            t.gamma()
+        ));
+    }
+    if scene.adaptive.is_some() {
+        // The adaptive step's statistics come from the pass that has both values at hand.
+        forces.push("largest speed and acceleration for the time step (atomic max)".into());
+    }
+    // Gravity and damping advance the velocity: in integrate, or with DFSPH in dfsph_predict
+    // (before the constant-density solve), where integrate only moves the particles.
+    let mut velocity = Vec::new();
+    if let Some(g) = effects.gravity {
+        velocity.push(format!("gravity {:?} m/s^2", g.acceleration));
+    }
+    if let Some(d) = effects.damping {
+        velocity.push(format!(
+            "damping: velocities decay at {} /s until t = {} s",
+            d.rate, d.until
+        ));
+    }
+    let mut integrate = match dfsph {
+        None => std::mem::take(&mut velocity),
+        Some(_) => {
+            velocity.push("v* = v + dt a (non-pressure forces)".to_string());
+            vec!["positions only (the velocity is advanced)".to_string()]
+        }
+    };
+    if !axes.is_empty() {
+        integrate.push(format!("positions wrap along {}", axes.join(", ")));
+    }
+    match scene.adaptive {
+        Some(_) => integrate.push("symplectic Euler (dt from the clock)".to_string()),
+        None => integrate.push(format!("symplectic Euler (dt = {} s)", scene.dt)),
+    }
+    StageProse {
+        density,
+        forces,
+        velocity,
+        integrate,
+    }
+}
+
+/// The boundary's share of density, forces and integrate, in words.
+pub(super) fn boundary_prose(scene: &Scene, boundary: &BoundaryInfo, prose: &mut StageProse) {
+    let effects = &scene.effects;
+    let dfsph = effects.pressure.dfsph();
+    let StageProse {
+        density,
+        forces,
+        integrate,
+        ..
+    } = prose;
+    match effects.boundary {
+        BoundaryMethod::Impulse(b) => {
+            density.push(format!(
+                "boundary impulse: pseudo wall particle (scale {:.3})",
+                boundary.wall_density_scale
+            ));
+            integrate.push(format!(
+                "boundary impulse: collision with restitution {}",
+                b.restitution
+            ));
+        }
+        BoundaryMethod::Particles(b) => {
+            density.push(match b.sampling {
+                crate::scene::BoundarySampling::Surface => format!(
+                    "boundary particles: density of {} samples (Akinci volumes x {:.3})",
+                    boundary.samples, boundary.volume_scale
+                ),
+                crate::scene::BoundarySampling::Lattice => format!(
+                    "boundary particles: density of {} samples on the fluid lattice, one kernel radius deep (a fluid particle's mass x {:.3})",
+                    boundary.samples, boundary.volume_scale
+                ),
+            });
+            let solved = b.pressure == crate::scene::SamplePressure::Solved;
+            forces.push(format!(
+                "boundary particles: {}{}",
+                match (dfsph.is_some(), solved) {
+                    (true, true) => "no pressure force here (the DFSPH solves give each sample a stiffness of its own: dfsph_walls after dfsph_factor and after each dfsph_source, reading the fluid within h from the step's lists, rho_w = rho0 + sum_f m W - (its rest fluid share) held to rho0, relaxed by half)",
+                    (true, false) => "no pressure force here (the DFSPH solves push against the samples with each particle's own pressure mirrored)",
+                    _ => "pressure force",
+                },
+                match (b.friction > 0.0, dfsph.is_some()) {
+                    (true, _) => format!(", friction {}", b.friction),
+                    // The shader skips the walk that would only sum zeros.
+                    (false, true) => "; without friction no sample is walked here".to_string(),
+                    (false, false) => String::new(),
+                }
+            ));
+            integrate.push(guard_description(
+                scene,
+                if solved {
+                    "at the wall faces"
+                } else {
+                    "half a spacing inside the walls"
+                },
+            ));
+        }
+        BoundaryMethod::DummyParticles(d) => {
+            density.push(format!(
+                "boundary dummy_particles: density of {} wall particles on the fluid lattice, one kernel radius deep (a fluid particle's mass each)",
+                boundary.samples
+            ));
+            forces.push(format!(
+                "boundary dummy_particles: pressure force with each wall particle's pressure and density (monaghan form), contact repulsion within {} spacings{}",
+                crate::sim::params::CONTACT_RADIUS,
+                match (d.slip, effects.viscosity) {
+                    (crate::scene::Slip::No, Some(_)) =>
+                        ", viscosity against the extrapolated wall velocity (no slip)",
+                    (crate::scene::Slip::No, None) => ", no slip (no viscosity to apply it)",
+                    (crate::scene::Slip::Free, _) => ", free slip",
+                }
+            ));
+            integrate.push(format!(
+                "face contact: within {} spacings of a wall face, pushed off by ({} c)^2/2 (1 - d/d0)^2",
+                crate::sim::params::FACE_CONTACT_RANGE,
+                d.face_contact_speed
+            ));
+            integrate.push(guard_description(scene, "at the wall faces"));
+        }
+    }
+}
+
+pub(super) fn solve_description(solve: Solve, d: &crate::scene::DfsphParams) -> Vec<String> {
+    let (what, residual, tolerance) = match solve {
+        Solve::Divergence => (
+            "divergence-free solve",
+            "max(D rho/Dt, 0) dt / rho0",
+            d.divergence_tolerance,
+        ),
+        Solve::Density => (
+            "constant-density solve",
+            "max(rho* - rho0, 0) / rho0",
+            d.density_tolerance,
+        ),
+    };
+    vec![format!(
+            "{what}: {}Jacobi iterations of dfsph_source + dfsph_correct until the average {residual} <= {tolerance} ({} to {} iterations; convergence judged on the GPU by dfsph_check)",
+            if d.warm_start {
+                "warm start from the last step's pressure, then "
+            } else {
+                ""
+            },
+            d.min_iterations,
+            d.max_iterations,
+        )]
+}
