@@ -203,7 +203,7 @@ fn side_by_side(ctx: &GpuContext, span: f64) -> String {
         ctx.wait_idle();
         let wall = start.elapsed().as_secs_f64();
         let particles = sim.read_particles(ctx).unwrap();
-        let state = wgsph::validation::HydrostaticState::measure(&scene, &particles);
+        let state = wgsph::measure::validation::HydrostaticState::measure(&scene, &particles);
         let steps = sim.steps_done();
         let mut solver = match scene
             .effects
@@ -244,7 +244,7 @@ fn side_by_side(ctx: &GpuContext, span: f64) -> String {
 /// WCSPH and DFSPH on the Martin & Moyce dam break, each its full duration, in this process.
 fn dam_break_side_by_side(ctx: &GpuContext) -> String {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let data = wgsph::validation::load_front_data(
+    let data = wgsph::measure::validation::load_front_data(
         &root.join("validation/martin_moyce_1952_front_n2_2.csv"),
     )
     .expect("the Martin & Moyce data");
@@ -255,7 +255,7 @@ fn dam_break_side_by_side(ctx: &GpuContext) -> String {
     for name in ["scenes/martin_moyce.toml", "scenes/martin_moyce_dfsph.toml"] {
         let scene = Scene::load(&root.join(name)).expect("a bundled scene");
         let start = Instant::now();
-        let result = wgsph::validation::surge_front(ctx, &scene, &data).unwrap();
+        let result = wgsph::measure::validation::surge_front(ctx, &scene, &data).unwrap();
         ctx.wait_idle();
         let wall = start.elapsed().as_secs_f64();
         let frames = result.samples.len().max(1) as f64;

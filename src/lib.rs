@@ -4,23 +4,19 @@
 //! forces -> integrate -> (per output frame) render -> read-back -> PNG/GIF; state read-back ->
 //! VTK/PLY. Writers never reach into the simulation; the simulation never knows about files.
 
-pub mod bench;
 pub mod bundled;
 pub mod cli;
 pub mod commands;
 pub mod error;
 pub mod export;
-pub mod golden;
 pub mod gpu;
-pub mod output_bench;
+pub mod measure;
 pub mod plot;
 pub mod reference;
 pub mod render;
 pub mod run;
 pub mod scene;
 pub mod sim;
-pub mod study;
-pub mod validation;
 
 pub use error::{Error, Result};
 pub use gpu::GpuContext;

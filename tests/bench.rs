@@ -160,7 +160,7 @@ fn the_overlap_bench_steps_an_adaptive_scene_within_its_cfl_limit() {
     assert!(scene.adaptive.is_some());
     scene.dt = 0.01;
     let dir = tempfile::tempdir().unwrap();
-    let run = wgsph::output_bench::overlap_run(&ctx, &scene, 3, dir.path())
+    let run = wgsph::measure::output_bench::overlap_run(&ctx, &scene, 3, dir.path())
         .unwrap_or_else(|e| panic!("the overlap bench refused an adaptive scene: {e}"));
     assert_eq!((run.frames, run.particles), (3, 1200));
     assert!(run.steps_only_s > 0.0 && run.outputs_only_s > 0.0 && run.both_s > 0.0);

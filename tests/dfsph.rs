@@ -675,7 +675,7 @@ fn the_run_log_and_run_json_carry_each_steps_iterations() {
 /// surface-sampled walls it blew up (non-finite after 0.2 s, speeds up to 0.6 m/s).
 #[test]
 fn the_dfsph_tank_stays_bounded() {
-    use wgsph::validation::HydrostaticState;
+    use wgsph::measure::validation::HydrostaticState;
     let ctx = gpu();
     let scene = load_scene("scenes/hydrostatic_tank_dfsph.toml");
     assert!(matches!(

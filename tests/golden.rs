@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::*;
-use wgsph::golden::{check_scene, Tolerance};
+use wgsph::measure::golden::{check_scene, Tolerance};
 use wgsph::Scene;
 
 const FRAMES: u32 = 7;

@@ -26,9 +26,9 @@
 mod common;
 
 use common::*;
+use wgsph::measure::validation::energy::total_energy;
+use wgsph::measure::validation::HydrostaticState;
 use wgsph::scene::{BoundaryMethod, PressureModel};
-use wgsph::validation::energy::total_energy;
-use wgsph::validation::HydrostaticState;
 use wgsph::{SimOptions, Simulation};
 
 /// Runs a tank scene and asserts every bound of the module's comment.

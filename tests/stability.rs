@@ -7,11 +7,11 @@ mod common;
 
 use common::*;
 use glam::Vec3;
+use wgsph::measure::validation::energy::{kinetic_and_potential as energies, total_energy};
 use wgsph::scene::{
     Aabb, AdaptiveTimeStep, ArtificialViscosity, BoundaryMethod, FluidBlock, ImpulseBoundary,
     ParticleBoundary, PressureModel, TaitParams, Viscosity,
 };
-use wgsph::validation::energy::{kinetic_and_potential as energies, total_energy};
 use wgsph::{GpuContext, Particle, Scene, SimOptions, Simulation};
 
 const G: f32 = 9.81;

@@ -24,7 +24,7 @@ fn quick_study_writes_a_row_per_run_a_table_and_plots() {
     let adapter = gpu().adapter_summary();
     assert!(stderr.contains(&adapter), "{adapter:?} not in {stderr}");
 
-    let study = wgsph::study::Study::load(&definition, true).unwrap();
+    let study = wgsph::measure::study::Study::load(&definition, true).unwrap();
     let runs = study.run_count();
     assert_eq!(runs, 9);
     let csv = std::fs::read_to_string(out.join("tiny.csv")).unwrap();
@@ -349,7 +349,7 @@ fn the_slurm_scripts_run_one_run_per_task_and_collect_after() {
         .flatten()
         .map(|e| e.file_name().to_string_lossy().to_string())
         .collect();
-    let study = wgsph::study::Study::load(&definition, true).unwrap();
+    let study = wgsph::measure::study::Study::load(&definition, true).unwrap();
     let third = study.runs().into_iter().find(|r| r.index == 3).unwrap();
     assert_eq!(done, vec![third.key.clone()]);
 }

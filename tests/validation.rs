@@ -8,8 +8,8 @@
 mod common;
 
 use common::*;
+use wgsph::measure::validation::{load_front_data, surge_front};
 use wgsph::scene::PressureModel;
-use wgsph::validation::{load_front_data, surge_front};
 
 #[test]
 fn dam_break_front_follows_martin_and_moyce() {
@@ -56,7 +56,7 @@ fn front_follows_the_measurements(scene: &wgsph::Scene) {
         100.0 * fit.rms_relative_error
     );
     assert!(
-        fit.offset > 0.0 && fit.offset < wgsph::validation::ClockFit::MAX_OFFSET,
+        fit.offset > 0.0 && fit.offset < wgsph::measure::validation::ClockFit::MAX_OFFSET,
         "the fitted offset T = {} is at an end of its range",
         fit.offset
     );

@@ -5,9 +5,9 @@
 mod common;
 
 use common::*;
+use wgsph::measure::validation::energy::total_energy;
 use wgsph::run::FrameStepper;
 use wgsph::scene::{BoundaryMethod, DummyBoundary, SmoothingKernel};
-use wgsph::validation::energy::total_energy;
 use wgsph::{Particle, Scene, SimOptions, Simulation};
 
 /// Runs a scene for its whole duration under the watchdog, as `wgsph run` does, and returns the
@@ -49,7 +49,8 @@ fn a_closed_box_keeps_its_energy_and_never_touches_the_guard() {
         let state = stepper.sim.read_particles(&ctx).unwrap();
         let e = total_energy(&scene, &state);
         drift = drift.max((e - initial).abs() / initial);
-        let (kinetic, _) = wgsph::validation::energy::kinetic_and_potential(&scene, &state);
+        let (kinetic, _) =
+            wgsph::measure::validation::energy::kinetic_and_potential(&scene, &state);
         lowest_kinetic_share = lowest_kinetic_share.min(kinetic / initial);
     }
     println!(
@@ -62,7 +63,7 @@ fn a_closed_box_keeps_its_energy_and_never_touches_the_guard() {
     assert_eq!(stepper.guard_events, 0);
     // It did move: a box at rest would conserve energy trivially.
     let moving = stepper.sim.read_particles(&ctx).unwrap();
-    let (kinetic, _) = wgsph::validation::energy::kinetic_and_potential(&scene, &moving);
+    let (kinetic, _) = wgsph::measure::validation::energy::kinetic_and_potential(&scene, &moving);
     assert!(
         kinetic > 0.05 * initial,
         "the block hardly moves: kinetic {kinetic:.3e} of {initial:.3e} J/kg"

@@ -42,12 +42,12 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[2]
 DATA = REPO / "validation" / "martin_moyce_1952_front_n2_2.csv"
 # The front and the residual column are measured in bands this deep, over a, and at least
-# two spacings (as src/validation/martin_moyce.rs measure_band): the same depth at a/10 and
+# two spacings (as src/measure/validation/martin_moyce.rs measure_band): the same depth at a/10 and
 # finer, two layers of particles at coarser resolutions.
 MEASURE_BAND = 0.2
 MEASURE_BAND_MIN_SPACINGS = 2.0
 # The measurements' clock origin is fitted over offsets 0 to CLOCK_MAX_OFFSET in T, this far
-# apart (as src/validation/martin_moyce.rs ClockFit).
+# apart (as src/measure/validation/martin_moyce.rs ClockFit).
 CLOCK_MAX_OFFSET = 0.5
 CLOCK_OFFSET_STEP = 0.001
 # The row keys of the two errors, and how tables name them.

@@ -5,8 +5,10 @@ use std::path::PathBuf;
 use anyhow::{bail, Context};
 use clap::Args;
 
-use crate::bench::{bench_scene, effect_variants, markdown_table, pass_cost_table, pass_costs};
 use crate::gpu::GpuContext;
+use crate::measure::bench::{
+    bench_scene, effect_variants, markdown_table, pass_cost_table, pass_costs,
+};
 use crate::scene::Scene;
 use crate::sim::init::lattice_particle_count;
 use crate::sim::{CellOrder, NeighbourSearch, SimOptions, Simulation};
@@ -128,7 +130,7 @@ pub fn execute(args: BenchArgs) -> anyhow::Result<()> {
         let shared_by_default = crate::sim::DensityWalk::default()
             .shared_lanes(&ctx.adapter_info)
             .is_some();
-        for (label, options) in crate::bench::search_variants(
+        for (label, options) in crate::measure::bench::search_variants(
             args.half_cells,
             args.arbitrary_order,
             args.other_walk,
@@ -255,7 +257,7 @@ fn bench_outputs(ctx: &GpuContext, args: &BenchArgs, scenes: &[Scene]) -> anyhow
     println!("|---|---:|---|---:|---:|---:|---:|---:|---:|");
     for scene in scenes {
         eprintln!("bench: outputs of {}", scene.name);
-        let c = crate::output_bench::output_costs(ctx, scene, &dir)?;
+        let c = crate::measure::output_bench::output_costs(ctx, scene, &dir)?;
         println!(
             "| {} | {} | {} x {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} |",
             c.scene,
@@ -279,7 +281,7 @@ fn bench_outputs(ctx: &GpuContext, args: &BenchArgs, scenes: &[Scene]) -> anyhow
                 "bench: {} for {frames} frames, with and without outputs",
                 scene.name
             );
-            let r = crate::output_bench::overlap_run(ctx, scene, frames, &dir)?;
+            let r = crate::measure::output_bench::overlap_run(ctx, scene, frames, &dir)?;
             println!(
                 "| {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.0} / {:.0} |",
                 r.scene,
@@ -310,7 +312,7 @@ fn bench_surface(args: &BenchArgs, scenes: &[Scene]) -> anyhow::Result<()> {
     let scenes: Vec<Scene> = match (&args.sizes, scenes) {
         (Some(sizes), [base]) => sizes
             .iter()
-            .map(|&n| crate::bench::scaled_scene(base, n))
+            .map(|&n| crate::measure::bench::scaled_scene(base, n))
             .collect(),
         (Some(_), _) => bail!("--surface --sizes scales one scene; give one (or none)"),
         (None, _) => scenes.to_vec(),
@@ -362,7 +364,7 @@ fn bench_sizes_command(
     }
     // Every size must fit before any is run.
     for &size in sizes {
-        let scene = crate::bench::scaled_scene(base, size);
+        let scene = crate::measure::bench::scaled_scene(base, size);
         crate::sim::data::check_limits(
             ctx,
             &scene.source,
@@ -373,25 +375,26 @@ fn bench_sizes_command(
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("output folder {}", args.out.display()))?;
     let adapter = ctx.adapter_summary();
-    let results = crate::bench::bench_sizes(ctx, base, sizes, args.warmup, args.steps, |r| {
-        eprintln!(
-            "bench: {} particles, {:.3} ms per step, {:.3e} particle-steps/s",
-            r.particles,
-            r.ms_per_step(),
-            r.particle_steps_per_second()
-        );
-    })?;
+    let results =
+        crate::measure::bench::bench_sizes(ctx, base, sizes, args.warmup, args.steps, |r| {
+            eprintln!(
+                "bench: {} particles, {:.3} ms per step, {:.3e} particle-steps/s",
+                r.particles,
+                r.ms_per_step(),
+                r.particle_steps_per_second()
+            );
+        })?;
     let largest = results.last().map(|r| r.particles as u64).unwrap_or(1);
     // Large enough to leave the caches; a copy of less measures cache bandwidth.
-    let bandwidth = crate::bench::copy_bandwidth(ctx, (largest * 48).max(64 << 20));
-    let table = crate::bench::sizes_markdown(&adapter, &results, bandwidth);
+    let bandwidth = crate::measure::bench::copy_bandwidth(ctx, (largest * 48).max(64 << 20));
+    let table = crate::measure::bench::sizes_markdown(&adapter, &results, bandwidth);
     let files = [
         crate::export::write_text(
             &args.out.join("sizes.csv"),
-            &crate::bench::sizes_csv(&results),
+            &crate::measure::bench::sizes_csv(&results),
         )?,
         crate::export::write_text(&args.out.join("sizes.md"), &table)?,
-        crate::bench::write_sizes_plot(&args.out.join("sizes.png"), &adapter, &results)?,
+        crate::measure::bench::write_sizes_plot(&args.out.join("sizes.png"), &adapter, &results)?,
     ];
     print!("{table}");
     for f in files {
@@ -415,21 +418,24 @@ fn bench_profile(ctx: &GpuContext, args: &BenchArgs, scenes: &[Scene]) -> anyhow
         let profile = profile.context("the profile ended before its run")?;
         print!(
             "{}",
-            crate::bench::profile_table(&ctx.adapter_summary(), &scene, &run, &profile)
+            crate::measure::bench::profile_table(&ctx.adapter_summary(), &scene, &run, &profile)
         );
         println!();
     }
     Ok(())
 }
 
-fn profile_run(ctx: &GpuContext, scene: &Scene) -> anyhow::Result<crate::bench::ProfiledRun> {
+fn profile_run(
+    ctx: &GpuContext,
+    scene: &Scene,
+) -> anyhow::Result<crate::measure::bench::ProfiledRun> {
     use crate::run::FrameStepper;
     let mut stepper = FrameStepper::new(ctx, scene)?;
     ctx.wait_idle();
     crate::gpu::profile::start(ctx)?;
     let frames = scene.frame_count();
     let started = std::time::Instant::now();
-    let mut run = crate::bench::ProfiledRun {
+    let mut run = crate::measure::bench::ProfiledRun {
         particles: stepper.sim.particle_count() as u64,
         ..Default::default()
     };

@@ -6,8 +6,8 @@ use anyhow::bail;
 use clap::Args;
 
 use crate::commands::run::apply_frames_and_size;
-use crate::golden::{check_scene, Tolerance};
 use crate::gpu::GpuContext;
+use crate::measure::golden::{check_scene, Tolerance};
 use crate::scene::Scene;
 
 #[derive(Debug, Args)]

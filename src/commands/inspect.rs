@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
+use crate::measure::validation::StateSummary;
 use crate::scene::Scene;
-use crate::validation::StateSummary;
 use clap::Args;
 
 #[derive(Debug, Args)]

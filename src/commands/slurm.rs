@@ -130,8 +130,8 @@ fn sbatch(args: &[&str]) -> anyhow::Result<String> {
 
 pub fn execute(args: SlurmArgs) -> anyhow::Result<()> {
     let study = match &args.study {
-        Some(path) => crate::study::Study::load(path, args.quick)?,
-        None => crate::study::Study::default_study(args.quick)?,
+        Some(path) => crate::measure::study::Study::load(path, args.quick)?,
+        None => crate::measure::study::Study::default_study(args.quick)?,
     };
     let out = absolute(&args.out)?;
     let study_path = args.study.as_deref().map(absolute).transpose()?;

@@ -34,8 +34,8 @@ pub struct StudyArgs {
 
 pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
     let study = match &args.study {
-        Some(path) => crate::study::Study::load(path, args.quick)?,
-        None => crate::study::Study::default_study(args.quick)?,
+        Some(path) => crate::measure::study::Study::load(path, args.quick)?,
+        None => crate::measure::study::Study::default_study(args.quick)?,
     };
     if args.list {
         for run in study.runs() {
@@ -44,11 +44,14 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     if let Some(dir) = &args.collect {
-        let points = crate::study::shard::collect(&study, dir)?;
+        let points = crate::measure::study::shard::collect(&study, dir)?;
         let adapter = adapters_of(dir, &study)?;
-        let files = crate::study::write_outputs(dir, &study, &adapter, &points)?;
-        print!("{}", crate::study::markdown(&adapter, &points));
-        print!("{}", crate::study::convergence_markdown(&study, &points));
+        let files = crate::measure::study::write_outputs(dir, &study, &adapter, &points)?;
+        print!("{}", crate::measure::study::markdown(&adapter, &points));
+        print!(
+            "{}",
+            crate::measure::study::convergence_markdown(&study, &points)
+        );
         println!(
             "\ncollected {} runs; wrote {} files in {}",
             points.len(),
@@ -75,7 +78,7 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
         )
         .expect("valid template"),
     );
-    let points = crate::study::run_study(&ctx, &study, |p| {
+    let points = crate::measure::study::run_study(&ctx, &study, |p| {
         let line = format!(
             "{} / {}: {:.2} s, {}",
             p.case,
@@ -94,19 +97,26 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
     progress.finish_and_clear();
     // Each run's result in its folder too, as the sharded runs leave it.
     for (run, point) in study.runs().iter().zip(&points) {
-        crate::study::shard::write_point(&args.out, run, point, &adapter)?;
+        crate::measure::study::shard::write_point(&args.out, run, point, &adapter)?;
     }
-    let files = crate::study::write_outputs(&args.out, &study, &adapter, &points)?;
-    print!("{}", crate::study::markdown(&adapter, &points));
-    print!("{}", crate::study::convergence_markdown(&study, &points));
+    let files = crate::measure::study::write_outputs(&args.out, &study, &adapter, &points)?;
+    print!("{}", crate::measure::study::markdown(&adapter, &points));
+    print!(
+        "{}",
+        crate::measure::study::convergence_markdown(&study, &points)
+    );
     println!("\nwrote {} files in {}", files.len(), args.out.display());
     Ok(())
 }
 
 /// `--only` / `--shard`: the chosen runs, each into its own folder under `--out`, skipping
 /// those already there; the adapter is recorded beside them for `--collect`.
-fn run_some(ctx: &GpuContext, study: &crate::study::Study, args: &StudyArgs) -> anyhow::Result<()> {
-    use crate::study::shard;
+fn run_some(
+    ctx: &GpuContext,
+    study: &crate::measure::study::Study,
+    args: &StudyArgs,
+) -> anyhow::Result<()> {
+    use crate::measure::study::shard;
     let shard = args
         .shard
         .as_deref()
@@ -129,7 +139,7 @@ fn run_some(ctx: &GpuContext, study: &crate::study::Study, args: &StudyArgs) -> 
             skipped += 1;
             continue;
         }
-        let point = crate::study::run_one(ctx, run.case, run.setting)?;
+        let point = crate::measure::study::run_one(ctx, run.case, run.setting)?;
         shard::write_point(&args.out, run, &point, &adapter)?;
         eprintln!(
             "run {} {}: {:.2} s, {}",
@@ -148,10 +158,13 @@ fn run_some(ctx: &GpuContext, study: &crate::study::Study, args: &StudyArgs) -> 
 }
 
 /// The adapters the collected runs were measured on, as each run's folder records them.
-fn adapters_of(dir: &std::path::Path, study: &crate::study::Study) -> anyhow::Result<String> {
+fn adapters_of(
+    dir: &std::path::Path,
+    study: &crate::measure::study::Study,
+) -> anyhow::Result<String> {
     let mut adapters = std::collections::BTreeSet::new();
     for run in study.runs() {
-        let path = crate::study::shard::adapter_path(dir, &run.key);
+        let path = crate::measure::study::shard::adapter_path(dir, &run.key);
         if let Ok(text) = std::fs::read_to_string(&path) {
             adapters.insert(text.trim().to_string());
         }

@@ -30,16 +30,17 @@ pub fn execute(args: ValidateArgs) -> anyhow::Result<()> {
         None => Scene::load_from(Source::Bundled, Path::new(VALIDATION_SCENE))?,
     };
     let data = match &args.data {
-        Some(path) => crate::validation::load_front_data(path)?,
-        None => {
-            crate::validation::load_front_data_from(Source::Bundled, Path::new(VALIDATION_DATA))?
-        }
+        Some(path) => crate::measure::validation::load_front_data(path)?,
+        None => crate::measure::validation::load_front_data_from(
+            Source::Bundled,
+            Path::new(VALIDATION_DATA),
+        )?,
     };
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("output folder {}", args.out.display()))?;
     let ctx = GpuContext::new()?;
     eprintln!("{} on {}", scene.source.display(), ctx.adapter_summary());
-    let result = crate::validation::surge_front(&ctx, &scene, &data)?;
+    let result = crate::measure::validation::surge_front(&ctx, &scene, &data)?;
     let csv = args.out.join("martin_moyce.csv");
     crate::export::write_text(&csv, &result.samples_csv())?;
     let png = args.out.join("martin_moyce.png");

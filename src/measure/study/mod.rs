@@ -124,7 +124,7 @@ impl Study {
             }
             let data = raw_case
                 .data
-                .map(|d| crate::validation::load_front_data_from(source, &dir.join(d)))
+                .map(|d| crate::measure::validation::load_front_data_from(source, &dir.join(d)))
                 .transpose()?;
             if raw_case.measure == Measure::DamBreakFront && data.is_none() {
                 return Err(invalid(

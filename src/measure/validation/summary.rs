@@ -3,10 +3,10 @@
 
 use std::fmt;
 
+use crate::measure::validation::energy::{internal_energy, kinetic_and_potential, kinetic_energy};
+use crate::measure::validation::hydrostatic::{fill_height, DepthBand, WallContact};
 use crate::scene::Scene;
 use crate::sim::params::Particle;
-use crate::validation::energy::{internal_energy, kinetic_and_potential, kinetic_energy};
-use crate::validation::hydrostatic::{fill_height, DepthBand, WallContact};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct StateSummary {

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::study::{Case, Point, Setting, Study};
+use crate::measure::study::{Case, Point, Setting, Study};
 
 /// One run of a study.
 #[derive(Debug, Clone)]

@@ -6,13 +6,13 @@ use serde::Deserialize;
 
 use crate::error::Result;
 use crate::gpu::GpuContext;
+use crate::measure::validation::energy::total_energy;
+use crate::measure::validation::{surge_front, HydrostaticState};
 use crate::reference::ReferenceSolver;
 use crate::run::FrameStepper;
 use crate::scene::Scene;
 use crate::sim::params::Grid;
 use crate::sim::{boundary, SimOptions, Simulation};
-use crate::validation::energy::total_energy;
-use crate::validation::{surge_front, HydrostaticState};
 
 use super::Case;
 
