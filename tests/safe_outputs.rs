@@ -246,8 +246,10 @@ fn a_fresh_run_never_destroys_an_interrupted_one() {
     child.kill().unwrap();
     child.wait().unwrap();
     let restart = std::fs::read(out.join("restart.bin")).unwrap();
+    // The GIF's partial file, which the restart goes on with (and, when the kill came while
+    // one was written, another file's).
     let partial = files_named(&out, ".partial");
-    assert_eq!(partial.len(), 1, "{partial:?}");
+    assert!(partial.iter().any(|n| n.starts_with(".tiny.gif.")), "{partial:?}");
     let fresh = |extra: &[&str]| {
         let mut args = vec!["run", scene.to_str().unwrap(), "--quiet", "--size", "48x32"];
         args.extend_from_slice(&["--frames", "5", "--out", out.to_str().unwrap()]);
@@ -282,6 +284,7 @@ fn a_fresh_run_never_destroys_an_interrupted_one() {
     );
     assert_eq!(files_named(&out.join("frames"), ".png").len(), 5);
     assert!(!out.join("restart.bin").exists());
+    assert_eq!(files_named(&out, ".partial"), Vec::<String>::new());
 }
 
 #[test]
