@@ -90,8 +90,9 @@ while squeue -h -j "$array_job,$collect_job" 2>/dev/null | grep -q .; do
 done
 array_s=$(since "$start")
 grep -E "ArrayJobId=${array_job} |JobId=${collect_job} " /var/log/slurm/jobcomp.log | tee "$out/jobcomp.log"
-runs_s=$(python3 -c "import csv,sys; print(sum(float(r['wall_s']) for r in csv.DictReader(open(sys.argv[1]))))" "$out/single/tiny.csv")
-echo "single process: ${single_s} s (its runs' own wall times: ${runs_s} s); array of 8 tasks, 2 at once, submitted to collected: ${array_s} s" | tee "$out/overhead.txt"
+runs_s=$(python3 -c "import csv,sys; print(round(sum(float(r['wall_s']) for r in csv.DictReader(open(sys.argv[1]))), 1))" "$out/single/tiny.csv")
+tasks=$(grep -c "ArrayJobId=${array_job} " "$out/jobcomp.log")
+echo "single process: ${single_s} s (its runs' own wall times: ${runs_s} s); array of ${tasks} tasks, 2 at once, submitted to collected: ${array_s} s" | tee "$out/overhead.txt"
 
 strip() {
   # The CSV without its wall-time column and the notes that time things.
