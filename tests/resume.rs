@@ -7,7 +7,6 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};
-use std::time::{Duration, Instant};
 
 use common::scene_path;
 use wgsph::run::restart::Restart;
@@ -45,15 +44,7 @@ fn start_until(scene: &str, out: &Path, extra: &[&str], file: &str) -> Child {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("start wgsph");
-    let deadline = Instant::now() + Duration::from_secs(600);
-    while !out.join(file).exists() {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the run ended before {file} was written"
-        );
-        assert!(Instant::now() < deadline, "{file} never appeared");
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    common::wait_for_file(&mut child, &out.join(file));
     child
 }
 

@@ -51,15 +51,7 @@ fn start_until(scene: &Path, out: &Path, extra: &[&str], file: &str) -> Child {
         .stderr(Stdio::piped())
         .spawn()
         .expect("start wgsph");
-    let deadline = Instant::now() + Duration::from_secs(600);
-    while !out.join(file).exists() {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the run ended before {file} was written"
-        );
-        assert!(Instant::now() < deadline, "{file} never appeared");
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    common::wait_for_file(&mut child, &out.join(file));
     child
 }
 
@@ -249,7 +241,10 @@ fn a_fresh_run_never_destroys_an_interrupted_one() {
     // The GIF's partial file, which the restart goes on with (and, when the kill came while
     // one was written, another file's).
     let partial = files_named(&out, ".partial");
-    assert!(partial.iter().any(|n| n.starts_with(".tiny.gif.")), "{partial:?}");
+    assert!(
+        partial.iter().any(|n| n.starts_with(".tiny.gif.")),
+        "{partial:?}"
+    );
     let fresh = |extra: &[&str]| {
         let mut args = vec!["run", scene.to_str().unwrap(), "--quiet", "--size", "48x32"];
         args.extend_from_slice(&["--frames", "5", "--out", out.to_str().unwrap()]);

@@ -178,3 +178,21 @@ pub fn python_check(script: &str, args: &[String]) {
     println!("{report}");
     assert!(check.status.success(), "{script} failed:\n{report}");
 }
+
+/// Waits until `file` exists, failing if `child` ends first or ten minutes pass.
+pub fn wait_for_file(child: &mut std::process::Child, file: &Path) {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(600);
+    while !file.exists() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before {} was written",
+            file.display()
+        );
+        assert!(
+            std::time::Instant::now() < deadline,
+            "{} never appeared",
+            file.display()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
