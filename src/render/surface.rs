@@ -73,54 +73,14 @@ impl SurfacePasses {
         size: (u32, u32),
         tinted: bool,
     ) -> Self {
-        let (thickness_format, thickness_vertex, thickness_fragment, shade_fragment) = match tinted
-        {
-            false => (
-                THICKNESS_FORMAT,
-                ImpostorVertex::Shape,
-                "fs_thickness",
-                "fs_shade",
-            ),
-            true => (
-                TINTED_THICKNESS_FORMAT,
-                ImpostorVertex::Coloured,
-                "fs_thickness_tinted",
-                "fs_shade_tinted",
-            ),
-        };
+        let (thickness_format, thickness_vertex, thickness_fragment, shade_fragment) =
+            thickness_style(tinted);
         use wgpu::util::DeviceExt;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface"),
             source: wgpu::ShaderSource::Wgsl(crate::sim::passes::shaders::surface().into()),
         });
-        let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
-        let textures_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("surface textures"),
-            entries: &[
-                texture_entry(0),
-                texture_entry(1),
-                texture_entry(2),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-            ],
-        });
+        let textures_layout = textures_layout(device);
         let scene = target(device, "surface scene", COLOR_FORMAT, size);
         let distance = target(device, "surface distance", DISTANCE_FORMAT, size);
         // Half the resolution: thickness varies slowly, and the second splat of every sphere
@@ -142,28 +102,7 @@ impl SurfacePasses {
                     b: &wgpu::TextureView,
                     c: &wgpu::TextureView,
                     u: &wgpu::Buffer| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("surface textures"),
-                layout: &textures_layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(a),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(b),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: wgpu::BindingResource::TextureView(c),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: u.as_entire_binding(),
-                    },
-                ],
-            })
+            textures_bind_group(device, &textures_layout, [a, b, c], u)
         };
         let (along_x, along_y) = (direction([1, 0]), direction([0, 1]));
         let filter_x = bind(&distance.view, &thickness.view, &scene.view, &along_x);
@@ -184,20 +123,7 @@ impl SurfacePasses {
                 depth,
             )
         };
-        // Every channel summed: the tinted target keeps the colour's blue in alpha.
-        let sum = wgpu::BlendComponent {
-            src_factor: wgpu::BlendFactor::One,
-            dst_factor: wgpu::BlendFactor::One,
-            operation: wgpu::BlendOperation::Add,
-        };
-        let additive = wgpu::BlendState {
-            color: sum,
-            alpha: if tinted {
-                sum
-            } else {
-                wgpu::BlendComponent::REPLACE
-            },
-        };
+        let additive = additive_blend(tinted);
         Self {
             depth_pipeline: splat(
                 "surface depth",
@@ -447,4 +373,107 @@ pub fn surface_normal(
     }
     let n = steps[0].cross(-steps[1]).normalize();
     Some(if n.z < 0.0 { -n } else { n })
+}
+
+/// Group 1 of the full-screen passes: three textures read unfiltered and the filter's
+/// direction.
+fn textures_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("surface textures"),
+        entries: &[
+            texture_entry(0),
+            texture_entry(1),
+            texture_entry(2),
+            wgpu::BindGroupLayoutEntry {
+                binding: 3,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+        ],
+    })
+}
+
+/// `textures` at bindings 0 to 2 and `direction` at 3, in `textures_layout`'s layout.
+fn textures_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    textures: [&wgpu::TextureView; 3],
+    direction: &wgpu::Buffer,
+) -> wgpu::BindGroup {
+    let mut entries: Vec<wgpu::BindGroupEntry<'_>> = textures
+        .iter()
+        .enumerate()
+        .map(|(binding, view)| wgpu::BindGroupEntry {
+            binding: binding as u32,
+            resource: wgpu::BindingResource::TextureView(view),
+        })
+        .collect();
+    entries.push(wgpu::BindGroupEntry {
+        binding: 3,
+        resource: direction.as_entire_binding(),
+    });
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("surface textures"),
+        layout,
+        entries: &entries,
+    })
+}
+
+/// The thickness target's format and the splat's and shading's entry points: plain, or
+/// carrying the colour_by colours.
+fn thickness_style(
+    tinted: bool,
+) -> (
+    wgpu::TextureFormat,
+    ImpostorVertex,
+    &'static str,
+    &'static str,
+) {
+    if tinted {
+        (
+            TINTED_THICKNESS_FORMAT,
+            ImpostorVertex::Coloured,
+            "fs_thickness_tinted",
+            "fs_shade_tinted",
+        )
+    } else {
+        (
+            THICKNESS_FORMAT,
+            ImpostorVertex::Shape,
+            "fs_thickness",
+            "fs_shade",
+        )
+    }
+}
+
+/// Every channel summed: the tinted target keeps the colour's blue in alpha.
+fn additive_blend(tinted: bool) -> wgpu::BlendState {
+    let sum = wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Add,
+    };
+    wgpu::BlendState {
+        color: sum,
+        alpha: if tinted {
+            sum
+        } else {
+            wgpu::BlendComponent::REPLACE
+        },
+    }
 }
