@@ -225,31 +225,7 @@ impl Restart {
 
     /// Parses the bytes; the error says what is wrong with them.
     pub fn from_bytes(bytes: &[u8]) -> std::result::Result<Self, String> {
-        let min = MAGIC.len() + 4 + 16;
-        if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
-            return Err("not a wgsph restart file".into());
-        }
-        if bytes.len() < min || &bytes[bytes.len() - END.len()..] != END {
-            return Err(format!(
-                "truncated ({} bytes, without its end marker): the run that wrote it was stopped while writing, or the file was cut",
-                bytes.len()
-            ));
-        }
-        let body = &bytes[..bytes.len() - END.len() - 8];
-        let stored = u64::from_le_bytes(
-            bytes[body.len()..body.len() + 8]
-                .try_into()
-                .expect("8 bytes"),
-        );
-        if fnv1a(body) != stored {
-            return Err("its checksum does not match: the file is corrupted".into());
-        }
-        let version = u32::from_le_bytes(body[8..12].try_into().expect("4 bytes"));
-        if version != VERSION {
-            return Err(format!(
-                "format version {version}, this build reads version {VERSION}"
-            ));
-        }
+        let body = checked_body(bytes)?;
         let mut sections = Sections {
             bytes: body,
             at: 12,
@@ -304,36 +280,8 @@ impl Restart {
                 .collect::<Option<_>>()
                 .ok_or(format!("its header's {name} are not .pvd entries"))
         };
-        let probe_rows = match field("probe_row_width")?.as_u64() {
-            Some(width) => {
-                let values: Vec<f32> = row_bytes
-                    .chunks_exact(4)
-                    .map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes")))
-                    .collect();
-                values
-                    .chunks_exact(width as usize + 1)
-                    .map(|row| ProbeRow {
-                        time: row[0],
-                        values: row[1..].to_vec(),
-                    })
-                    .collect()
-            }
-            None => Vec::new(),
-        };
-        let dfsph = match field("dfsph")? {
-            serde_json::Value::Null => None,
-            d => {
-                let recorded = d
-                    .get("recorded_iterations")
-                    .and_then(|r| serde_json::from_value::<[u32; 2]>(r.clone()).ok())
-                    .ok_or("its header's DFSPH recording is not valid")?;
-                let redone = d
-                    .get("redone_frames")
-                    .and_then(|r| r.as_u64())
-                    .ok_or("its header's DFSPH redo count is not valid")?;
-                Some((recorded, redone as u32))
-            }
-        };
+        let probe_rows = probe_rows(row_bytes, field("probe_row_width")?.as_u64());
+        let dfsph = dfsph_recording(field("dfsph")?)?;
         Ok(Self {
             fingerprints: Fingerprints {
                 scene: hex("scene_fingerprint")?,
@@ -373,6 +321,77 @@ impl Restart {
             },
         })
     }
+}
+
+/// The restart file's body (past its magic, up to its checksum) once its magic, end marker,
+/// checksum and format version have been checked.
+fn checked_body(bytes: &[u8]) -> std::result::Result<&[u8], String> {
+    let min = MAGIC.len() + 4 + 16;
+    if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
+        return Err("not a wgsph restart file".into());
+    }
+    if bytes.len() < min || &bytes[bytes.len() - END.len()..] != END {
+        return Err(format!(
+            "truncated ({} bytes, without its end marker): the run that wrote it was stopped while writing, or the file was cut",
+            bytes.len()
+        ));
+    }
+    let body = &bytes[..bytes.len() - END.len() - 8];
+    let stored = u64::from_le_bytes(
+        bytes[body.len()..body.len() + 8]
+            .try_into()
+            .expect("8 bytes"),
+    );
+    if fnv1a(body) != stored {
+        return Err("its checksum does not match: the file is corrupted".into());
+    }
+    let version = u32::from_le_bytes(body[8..12].try_into().expect("4 bytes"));
+    if version != VERSION {
+        return Err(format!(
+            "format version {version}, this build reads version {VERSION}"
+        ));
+    }
+    Ok(body)
+}
+
+/// The probe rows as stored: `width` values after each row's time, all little-endian f32.
+fn probe_rows(row_bytes: &[u8], width: Option<u64>) -> Vec<ProbeRow> {
+    match width {
+        Some(width) => {
+            let values: Vec<f32> = row_bytes
+                .chunks_exact(4)
+                .map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes")))
+                .collect();
+            values
+                .chunks_exact(width as usize + 1)
+                .map(|row| ProbeRow {
+                    time: row[0],
+                    values: row[1..].to_vec(),
+                })
+                .collect()
+        }
+        None => Vec::new(),
+    }
+}
+
+/// The DFSPH solver's recorded iterations and redone frames, from the header's `dfsph`.
+fn dfsph_recording(
+    dfsph: &serde_json::Value,
+) -> std::result::Result<Option<([u32; 2], u32)>, String> {
+    Ok(match dfsph {
+        serde_json::Value::Null => None,
+        d => {
+            let recorded = d
+                .get("recorded_iterations")
+                .and_then(|r| serde_json::from_value::<[u32; 2]>(r.clone()).ok())
+                .ok_or("its header's DFSPH recording is not valid")?;
+            let redone = d
+                .get("redone_frames")
+                .and_then(|r| r.as_u64())
+                .ok_or("its header's DFSPH redo count is not valid")?;
+            Some((recorded, redone as u32))
+        }
+    })
 }
 
 /// Length-prefixed sections, in order; `u64::MAX` marks an absent one.
