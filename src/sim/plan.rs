@@ -233,11 +233,7 @@ impl Plan {
             passes.push(pass(
                 PassKind::GradientCorrection,
                 "per particle",
-                vec![format!(
-                    "kernel gradient correction: {} (L_i = (sum V_j grad W_ij x (x_j - x_i))^-1 over fluid and boundary, identity where det < {}), applied to every pressure gradient",
-                    c.method(),
-                    c.min_determinant()
-                )],
+                prose::gradient_correction(&c),
             ));
         }
         passes.extend(wall_pressure_pass(scene));
@@ -245,23 +241,7 @@ impl Plan {
             passes.push(pass(
                 PassKind::DfsphFactor,
                 "per particle",
-                vec![
-                    format!(
-                        "alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) ({})",
-                        match scene.kernel {
-                            crate::scene::SmoothingKernel::Muller => {
-                                "poly6 density gradient, spiky force gradient"
-                            }
-                            crate::scene::SmoothingKernel::Wendland => "Wendland C2 gradients",
-                        }
-                    ),
-                    if scene.effects.dfsph_solved_walls() {
-                        "the static boundary gradients, each wall particle's fluid neighbours and each particle's wall neighbours listed for the solves' iterations"
-                    } else {
-                        "the static boundary gradients kept for the solves' iterations"
-                    }
-                    .into(),
-                ],
+                prose::dfsph_factor(scene),
             ));
             if d.divergence_solve {
                 passes.push(pass(
@@ -275,7 +255,7 @@ impl Plan {
             passes.push(pass(
                 PassKind::SurfaceNormals,
                 "per particle",
-                vec!["surface normals n = h sum m/rho grad W_poly6 (for surface tension)".into()],
+                prose::surface_normals(),
             ));
         }
         passes.push(pass(PassKind::Forces, "per particle", forces));
@@ -283,25 +263,14 @@ impl Plan {
             passes.push(pass(
                 PassKind::Probes,
                 "one workgroup",
-                vec![format!(
-                    "{} probes ({}) sampled {}: Shepard-interpolated over the fluid at each point, the free surface along each gauge, the wall particles' pair forces on each obstacle",
-                    probes.probes.len(),
-                    probes.kinds().join(", "),
-                    match probes.interval {
-                        Some(t) => format!("every {t} s"),
-                        None => "every step".into(),
-                    }
-                )],
+                prose::probes(probes),
             ));
         }
         if let Some(a) = scene.adaptive {
             passes.push(pass(
                 PassKind::TimeStep,
                 "one thread",
-                vec![format!(
-                    "adaptive dt = min(cfl {} h / (c + v_max), {} sqrt(h / a_max), viscous limit, {} s), at least {} s, landing on each frame",
-                    a.cfl, a.force_factor, scene.dt, a.min_dt
-                )],
+                prose::time_step(scene, &a),
             ));
         }
         if let Some(d) = &dfsph {
@@ -313,10 +282,7 @@ impl Plan {
             ));
         }
         if search == NeighbourSearch::Grid {
-            integrate.push(
-                "the next step's cell counts (so grid_count runs only in the first step of a submission)"
-                    .into(),
-            );
+            integrate.push(prose::next_cell_counts());
         }
         passes.push(pass(PassKind::Integrate, "per particle", integrate));
 

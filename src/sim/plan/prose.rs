@@ -257,3 +257,64 @@ pub(super) fn solve_description(solve: Solve, d: &crate::scene::DfsphParams) -> 
             d.max_iterations,
         )]
 }
+
+/// The gradient correction pass, in words.
+pub(super) fn gradient_correction(c: &crate::scene::GradientCorrection) -> Vec<String> {
+    vec![format!(
+        "kernel gradient correction: {} (L_i = (sum V_j grad W_ij x (x_j - x_i))^-1 over fluid and boundary, identity where det < {}), applied to every pressure gradient",
+        c.method(),
+        c.min_determinant()
+    )]
+}
+
+/// The DFSPH factor pass, in words.
+pub(super) fn dfsph_factor(scene: &Scene) -> Vec<String> {
+    vec![
+        format!(
+            "alpha_i = rho_i / (GF.GD + sum m^2 gF.gD) ({})",
+            match scene.kernel {
+                crate::scene::SmoothingKernel::Muller => {
+                    "poly6 density gradient, spiky force gradient"
+                }
+                crate::scene::SmoothingKernel::Wendland => "Wendland C2 gradients",
+            }
+        ),
+        if scene.effects.dfsph_solved_walls() {
+            "the static boundary gradients, each wall particle's fluid neighbours and each particle's wall neighbours listed for the solves' iterations"
+        } else {
+            "the static boundary gradients kept for the solves' iterations"
+        }
+        .into(),
+    ]
+}
+
+/// The surface normals pass, in words.
+pub(super) fn surface_normals() -> Vec<String> {
+    vec!["surface normals n = h sum m/rho grad W_poly6 (for surface tension)".into()]
+}
+
+/// The probes pass, in words.
+pub(super) fn probes(probes: &crate::scene::Probes) -> Vec<String> {
+    vec![format!(
+        "{} probes ({}) sampled {}: Shepard-interpolated over the fluid at each point, the free surface along each gauge, the wall particles' pair forces on each obstacle",
+        probes.probes.len(),
+        probes.kinds().join(", "),
+        match probes.interval {
+            Some(t) => format!("every {t} s"),
+            None => "every step".into(),
+        }
+    )]
+}
+
+/// The adaptive time step's pass, in words.
+pub(super) fn time_step(scene: &Scene, a: &crate::scene::AdaptiveTimeStep) -> Vec<String> {
+    vec![format!(
+        "adaptive dt = min(cfl {} h / (c + v_max), {} sqrt(h / a_max), viscous limit, {} s), at least {} s, landing on each frame",
+        a.cfl, a.force_factor, scene.dt, a.min_dt
+    )]
+}
+
+/// What integrate adds with the grid search.
+pub(super) fn next_cell_counts() -> String {
+    "the next step's cell counts (so grid_count runs only in the first step of a submission)".into()
+}
