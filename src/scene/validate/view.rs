@@ -91,27 +91,7 @@ impl Validator<'_> {
                 ))
             }
         };
-        let range = match (raw.range, colour_by) {
-            (Some(_), ColourBy::Paper) => {
-                return Err(self.invalid(
-                    "render.range",
-                    "the paper's colours use pressure_max and speed_max; a range goes with colour_by = \"pressure\", \"speed\" or \"density\"",
-                ))
-            }
-            (Some([lo, hi]), _) if lo.is_finite() && hi.is_finite() && hi > lo => (lo, hi),
-            (Some([lo, hi]), _) => {
-                return Err(self.invalid(
-                    "render.range",
-                    format!("must be [low, high] with low below high (got [{lo}, {hi}])"),
-                ))
-            }
-            (None, ColourBy::Pressure) => (0.0, pressure_max),
-            (None, ColourBy::Speed | ColourBy::Paper) => (0.0, speed_max),
-            // One percent either way: a weakly compressible fluid's range.
-            (None, ColourBy::Density) => {
-                (0.99 * material.rest_density, 1.01 * material.rest_density)
-            }
-        };
+        let range = self.colour_range(raw.range, colour_by, pressure_max, speed_max, material)?;
         let colour_bar = raw.colour_bar.unwrap_or(false);
         if colour_bar && colour_by == ColourBy::Paper {
             return Err(self.invalid(
@@ -144,19 +124,7 @@ impl Validator<'_> {
             surface_depth: fluid_height,
             tank: raw.tank.unwrap_or(style == RenderStyle::Surface),
             tint,
-            background: match raw.background {
-                Some(b) => {
-                    let b = self.finite3("render.background", b)?;
-                    if !(b.cmpge(Vec3::ZERO).all() && b.cmple(Vec3::ONE).all()) {
-                        return Err(self.invalid(
-                            "render.background",
-                            "needs red, green, blue each between 0 and 1",
-                        ));
-                    }
-                    b
-                }
-                None => Vec3::new(0.08, 0.08, 0.1),
-            },
+            background: self.background(raw.background)?,
             pressure_max,
             speed_max,
             // A surface is splatted from spheres that overlap their neighbours.
@@ -166,6 +134,56 @@ impl Validator<'_> {
                 None => 0.5,
             },
         })
+    }
+
+    /// `render.range`: given only with a field to colour by, low below high; by default the
+    /// field's natural span.
+    fn colour_range(
+        &self,
+        range: Option<[f32; 2]>,
+        colour_by: ColourBy,
+        pressure_max: f32,
+        speed_max: f32,
+        material: &Material,
+    ) -> Result<(f32, f32)> {
+        Ok(match (range, colour_by) {
+            (Some(_), ColourBy::Paper) => {
+                return Err(self.invalid(
+                    "render.range",
+                    "the paper's colours use pressure_max and speed_max; a range goes with colour_by = \"pressure\", \"speed\" or \"density\"",
+                ))
+            }
+            (Some([lo, hi]), _) if lo.is_finite() && hi.is_finite() && hi > lo => (lo, hi),
+            (Some([lo, hi]), _) => {
+                return Err(self.invalid(
+                    "render.range",
+                    format!("must be [low, high] with low below high (got [{lo}, {hi}])"),
+                ))
+            }
+            (None, ColourBy::Pressure) => (0.0, pressure_max),
+            (None, ColourBy::Speed | ColourBy::Paper) => (0.0, speed_max),
+            // One percent either way: a weakly compressible fluid's range.
+            (None, ColourBy::Density) => {
+                (0.99 * material.rest_density, 1.01 * material.rest_density)
+            }
+        })
+    }
+
+    /// `render.background`: red, green and blue each between 0 and 1.
+    fn background(&self, background: Option<[f32; 3]>) -> Result<Vec3> {
+        match background {
+            Some(b) => {
+                let b = self.finite3("render.background", b)?;
+                if !(b.cmpge(Vec3::ZERO).all() && b.cmple(Vec3::ONE).all()) {
+                    return Err(self.invalid(
+                        "render.background",
+                        "needs red, green, blue each between 0 and 1",
+                    ));
+                }
+                Ok(b)
+            }
+            None => Ok(Vec3::new(0.08, 0.08, 0.1)),
+        }
     }
 
     /// `[surface]`: positive sizes, an iso level between 0 and 1, and only with the output on.
