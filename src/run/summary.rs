@@ -162,6 +162,14 @@ impl std::fmt::Display for RunSummary {
                 "dfsph            {n} frames redone with every iteration recorded"
             )?;
         }
+        self.write_probes(f)?;
+        self.write_files(f)
+    }
+}
+
+impl RunSummary {
+    /// Each probe column's range, when the scene has probes.
+    fn write_probes(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         if !self.probes.is_empty() {
             writeln!(
                 f,
@@ -186,6 +194,11 @@ impl std::fmt::Display for RunSummary {
                 )?;
             }
         }
+        Ok(())
+    }
+
+    /// The files written, by kind, and what earlier pieces or runs left.
+    fn write_files(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let kinds: Vec<String> = ["png", "gif", "vtu", "pvd", "ply", "csv"]
             .iter()
             .map(|ext| (ext, self.files_with_extension(ext)))
@@ -214,10 +227,10 @@ impl std::fmt::Display for RunSummary {
         }
         if self.earlier_outputs_removed > 0 {
             write!(
-                f,
-                "\nearlier outputs  {} files of an earlier run that this one did not write, removed",
-                self.earlier_outputs_removed
-            )?;
+            f,
+            "\nearlier outputs  {} files of an earlier run that this one did not write, removed",
+            self.earlier_outputs_removed
+        )?;
         }
         Ok(())
     }
