@@ -64,50 +64,10 @@ pub(super) fn stage_prose(scene: &Scene) -> StageProse {
             axes.join(", ")
         ));
     }
-    let mut forces = Vec::new();
-    match dfsph {
-        None => {
-            density.push(format!(
-                "pressure: {} (k = {} Pa, c = {:.2} m/s{})",
-                pressure.method(),
-                pressure.stiffness(scene.material.rest_density),
-                pressure.speed_of_sound(scene.material.rest_density),
-                if pressure.clamp_negative() {
-                    ", negative pressure clamped"
-                } else {
-                    ""
-                }
-            ));
-            forces.push(format!(
-                "pressure force ({} form, {} gradient)",
-                match effects.pressure.force() {
-                    crate::scene::PressureForce::Harada => "harada",
-                    crate::scene::PressureForce::Monaghan => "monaghan",
-                },
-                match scene.kernel {
-                    crate::scene::SmoothingKernel::Muller => "spiky",
-                    crate::scene::SmoothingKernel::Wendland => "wendland",
-                }
-            ));
-        }
-        Some(_) => {
-            density.push("no equation of state (DFSPH solves for the pressure)".into());
-            forces.push("no pressure term (DFSPH: the non-pressure forces only)".into());
-        }
-    }
-    if let Some(v) = effects.viscosity {
-        forces.push(match v {
-            Viscosity::Muller(m) => format!("viscosity: muller (mu = {})", m.mu),
-            Viscosity::Xsph(x) => format!("viscosity: xsph (epsilon = {})", x.epsilon),
-            Viscosity::Artificial(a) => format!(
-                "viscosity: artificial (alpha = {}, c = {} m/s)",
-                a.alpha,
-                a.speed_of_sound.unwrap_or_else(|| effects
-                    .pressure
-                    .speed_of_sound(scene.material.rest_density))
-            ),
-        });
-    }
+    let (equation_of_state, pressure_force) = pressure_prose(scene);
+    density.push(equation_of_state);
+    let mut forces = vec![pressure_force];
+    forces.extend(effects.viscosity.map(|v| viscosity_prose(scene, v)));
     if let Some(t) = effects.surface_tension {
         forces.push(format!(
             "surface tension: akinci (gamma = {}; cohesion + curvature)",
@@ -317,4 +277,55 @@ pub(super) fn time_step(scene: &Scene, a: &crate::scene::AdaptiveTimeStep) -> Ve
 /// What integrate adds with the grid search.
 pub(super) fn next_cell_counts() -> String {
     "the next step's cell counts (so grid_count runs only in the first step of a submission)".into()
+}
+
+/// The equation of state density applies and the pressure force forces applies, in words.
+fn pressure_prose(scene: &Scene) -> (String, String) {
+    let pressure = &scene.effects.pressure;
+    if pressure.dfsph().is_some() {
+        return (
+            "no equation of state (DFSPH solves for the pressure)".into(),
+            "no pressure term (DFSPH: the non-pressure forces only)".into(),
+        );
+    }
+    let rest_density = scene.material.rest_density;
+    let equation_of_state = format!(
+        "pressure: {} (k = {} Pa, c = {:.2} m/s{})",
+        pressure.method(),
+        pressure.stiffness(rest_density),
+        pressure.speed_of_sound(rest_density),
+        if pressure.clamp_negative() {
+            ", negative pressure clamped"
+        } else {
+            ""
+        }
+    );
+    let pressure_force = format!(
+        "pressure force ({} form, {} gradient)",
+        match pressure.force() {
+            crate::scene::PressureForce::Harada => "harada",
+            crate::scene::PressureForce::Monaghan => "monaghan",
+        },
+        match scene.kernel {
+            crate::scene::SmoothingKernel::Muller => "spiky",
+            crate::scene::SmoothingKernel::Wendland => "wendland",
+        }
+    );
+    (equation_of_state, pressure_force)
+}
+
+/// The viscosity forces applies, in words.
+fn viscosity_prose(scene: &Scene, viscosity: Viscosity) -> String {
+    match viscosity {
+        Viscosity::Muller(m) => format!("viscosity: muller (mu = {})", m.mu),
+        Viscosity::Xsph(x) => format!("viscosity: xsph (epsilon = {})", x.epsilon),
+        Viscosity::Artificial(a) => format!(
+            "viscosity: artificial (alpha = {}, c = {} m/s)",
+            a.alpha,
+            a.speed_of_sound.unwrap_or_else(|| scene
+                .effects
+                .pressure
+                .speed_of_sound(scene.material.rest_density))
+        ),
+    }
 }
