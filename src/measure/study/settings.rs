@@ -94,49 +94,10 @@ impl Setting {
             Setting::Base => {}
             Setting::Spacing(s) => apply_spacing(&mut scene, *s),
             Setting::Dt(dt) => scene.dt = *dt,
-            Setting::Cfl(cfl) => {
-                let adaptive = scene.adaptive.unwrap_or(AdaptiveTimeStep {
-                    cfl: 0.4,
-                    force_factor: 0.25,
-                    viscous_factor: 0.125,
-                    min_dt: 1e-6,
-                });
-                scene.adaptive = Some(AdaptiveTimeStep {
-                    cfl: *cfl,
-                    ..adaptive
-                });
-            }
-            Setting::SpeedOfSound(c) => match &mut scene.effects.pressure {
-                PressureModel::Tait(t) => t.speed_of_sound = *c,
-                PressureModel::Yan(EquationOfStateParams { stiffness, .. }) => {
-                    *stiffness = c * c * rho0 / 3.0
-                }
-                PressureModel::IdealGas(EquationOfStateParams { stiffness, .. }) => {
-                    *stiffness = c * c
-                }
-                PressureModel::Dfsph(_) => {
-                    return Err("speed_of_sound: DFSPH has no equation of state".into())
-                }
-            },
+            Setting::Cfl(cfl) => apply_cfl(&mut scene, *cfl),
+            Setting::SpeedOfSound(c) => apply_speed_of_sound(&mut scene, *c, rho0)?,
             Setting::Boundary(method) => apply_boundary(&mut scene, method)?,
-            Setting::PressureForce(form) => {
-                let force = match form.as_str() {
-                    "harada" => PressureForce::Harada,
-                    "monaghan" => PressureForce::Monaghan,
-                    other => {
-                        return Err(format!(
-                            "pressure_force {other:?} is not one of \"harada\", \"monaghan\""
-                        ))
-                    }
-                };
-                match &mut scene.effects.pressure {
-                    PressureModel::Tait(t) => t.force = Some(force),
-                    PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.force = Some(force),
-                    PressureModel::Dfsph(_) => {
-                        return Err("pressure_force: DFSPH's is the symmetric form only".into())
-                    }
-                }
-            }
+            Setting::PressureForce(form) => apply_pressure_force(&mut scene, form)?,
             Setting::Gradient(name) => {
                 scene.gradient = match name.as_str() {
                     "kernel" => crate::scene::GradientNormalisation::Kernel,
@@ -164,26 +125,7 @@ impl Setting {
                     return Err("kernel: DFSPH runs with the paper's kernels".into());
                 }
             }
-            Setting::WallPressure(name) => {
-                let pressure = match name.as_str() {
-                    "conservative" => WallPressure::Conservative,
-                    "extrapolated" => WallPressure::Extrapolated,
-                    other => {
-                        return Err(format!(
-                        "wall_pressure {other:?} is not one of \"conservative\", \"extrapolated\""
-                    ))
-                    }
-                };
-                let walls = match scene.effects.boundary {
-                    BoundaryMethod::DummyParticles(d) => d,
-                    _ => Default::default(),
-                };
-                if scene.effects.pressure.dfsph().is_some() {
-                    return Err("wall_pressure: DFSPH runs on lattice boundary particles".into());
-                }
-                scene.effects.boundary =
-                    BoundaryMethod::DummyParticles(DummyBoundary { pressure, ..walls });
-            }
+            Setting::WallPressure(name) => apply_wall_pressure(&mut scene, name)?,
             Setting::Dfsph { tolerance, dt } => {
                 if scene.has_lifted_obstacles() {
                     return Err("dfsph: DFSPH does not lift obstacles".into());
@@ -204,6 +146,75 @@ impl Setting {
         }
         Ok(scene)
     }
+}
+
+/// The adaptive step's CFL factor, the step made adaptive with the usual factors if it was not.
+fn apply_cfl(scene: &mut Scene, cfl: f32) {
+    let adaptive = scene.adaptive.unwrap_or(AdaptiveTimeStep {
+        cfl: 0.4,
+        force_factor: 0.25,
+        viscous_factor: 0.125,
+        min_dt: 1e-6,
+    });
+    scene.adaptive = Some(AdaptiveTimeStep { cfl, ..adaptive });
+}
+
+/// A speed of sound, as each equation of state takes it.
+fn apply_speed_of_sound(scene: &mut Scene, c: f32, rho0: f32) -> std::result::Result<(), String> {
+    match &mut scene.effects.pressure {
+        PressureModel::Tait(t) => t.speed_of_sound = c,
+        PressureModel::Yan(EquationOfStateParams { stiffness, .. }) => {
+            *stiffness = c * c * rho0 / 3.0
+        }
+        PressureModel::IdealGas(EquationOfStateParams { stiffness, .. }) => *stiffness = c * c,
+        PressureModel::Dfsph(_) => {
+            return Err("speed_of_sound: DFSPH has no equation of state".into())
+        }
+    }
+    Ok(())
+}
+
+/// The pressure force's form, "harada" or "monaghan".
+fn apply_pressure_force(scene: &mut Scene, form: &str) -> std::result::Result<(), String> {
+    let force = match form {
+        "harada" => PressureForce::Harada,
+        "monaghan" => PressureForce::Monaghan,
+        other => {
+            return Err(format!(
+                "pressure_force {other:?} is not one of \"harada\", \"monaghan\""
+            ))
+        }
+    };
+    match &mut scene.effects.pressure {
+        PressureModel::Tait(t) => t.force = Some(force),
+        PressureModel::Yan(p) | PressureModel::IdealGas(p) => p.force = Some(force),
+        PressureModel::Dfsph(_) => {
+            return Err("pressure_force: DFSPH's is the symmetric form only".into())
+        }
+    }
+    Ok(())
+}
+
+/// Dummy walls with the named pressure, "conservative" or "extrapolated".
+fn apply_wall_pressure(scene: &mut Scene, name: &str) -> std::result::Result<(), String> {
+    let pressure = match name {
+        "conservative" => WallPressure::Conservative,
+        "extrapolated" => WallPressure::Extrapolated,
+        other => {
+            return Err(format!(
+                "wall_pressure {other:?} is not one of \"conservative\", \"extrapolated\""
+            ))
+        }
+    };
+    let walls = match scene.effects.boundary {
+        BoundaryMethod::DummyParticles(d) => d,
+        _ => Default::default(),
+    };
+    if scene.effects.pressure.dfsph().is_some() {
+        return Err("wall_pressure: DFSPH runs on lattice boundary particles".into());
+    }
+    scene.effects.boundary = BoundaryMethod::DummyParticles(DummyBoundary { pressure, ..walls });
+    Ok(())
 }
 
 /// A new spacing with the kernel radius's ratio to it kept.
