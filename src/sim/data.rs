@@ -358,28 +358,7 @@ impl SimData {
         });
         let particle_buffer = storage(device, layout.particles, U::VERTEX);
         queue.write_buffer(&particle_buffer, 0, bytemuck::cast_slice(particles));
-        let scan_levels = layout
-            .scan_levels
-            .iter()
-            .map(|level| {
-                let block_bytes = level.blocks as u64 * 4;
-                ScanLevel {
-                    len: level.len,
-                    uniform: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some("scan params"),
-                        contents: bytemuck::cast_slice(&[level.len, 0, 0, 0]),
-                        usage: U::UNIFORM,
-                    }),
-                    sums: sized_storage(device, "scan block sums", block_bytes, U::empty()),
-                    sums_prefix: sized_storage(
-                        device,
-                        "scan block prefix",
-                        block_bytes,
-                        U::empty(),
-                    ),
-                }
-            })
-            .collect();
+        let scan_levels = scan_level_buffers(device, &layout.scan_levels);
         let upload = |buffer: BufferSize, bytes: &[u8]| upload(ctx, buffer, bytes);
         Self {
             neighbour_textures: NeighbourTextures::new(device, layout.neighbour_textures),
@@ -419,21 +398,11 @@ impl SimData {
                 stats: storage(device, a.step_stats, U::empty()),
                 clock: storage(device, a.clock, U::empty()),
             }),
-            dfsph: layout.dfsph.as_ref().zip(dfsph).map(|(d, settings)| {
-                debug_assert_eq!(d.settings.bytes, std::mem::size_of_val(settings) as u64);
-                DfsphBuffers {
-                    settings: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some(d.settings.name),
-                        contents: bytemuck::bytes_of(settings),
-                        usage: U::UNIFORM,
-                    }),
-                    log: storage(device, d.log, U::empty()),
-                    factor: storage(device, d.factor, U::empty()),
-                    kappa: storage(device, d.kappa, U::empty()),
-                    dispatch: storage(device, d.dispatch, U::INDIRECT),
-                    static_gradients: storage(device, d.static_gradients, U::empty()),
-                }
-            }),
+            dfsph: layout
+                .dfsph
+                .as_ref()
+                .zip(dfsph)
+                .map(|(d, settings)| dfsph_buffers(device, d, settings)),
             boundary: layout
                 .boundary
                 .as_ref()
@@ -445,6 +414,53 @@ impl SimData {
                 .zip(probes)
                 .map(|(l, table)| probe_buffers(ctx, l, table)),
         }
+    }
+}
+
+/// Each level of the cell counts' scan: its length as a uniform and its blocks' sums.
+fn scan_level_buffers(
+    device: &wgpu::Device,
+    levels: &[crate::sim::layout::ScanLevelSize],
+) -> Vec<ScanLevel> {
+    levels
+        .iter()
+        .map(|level| {
+            let block_bytes = level.blocks as u64 * 4;
+            ScanLevel {
+                len: level.len,
+                uniform: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("scan params"),
+                    contents: bytemuck::cast_slice(&[level.len, 0, 0, 0]),
+                    usage: U::UNIFORM,
+                }),
+                sums: sized_storage(device, "scan block sums", block_bytes, U::empty()),
+                sums_prefix: sized_storage(device, "scan block prefix", block_bytes, U::empty()),
+            }
+        })
+        .collect()
+}
+
+/// The DFSPH solver's buffers, its settings uploaded.
+fn dfsph_buffers(
+    device: &wgpu::Device,
+    layout: &crate::sim::layout::DfsphLayout,
+    settings: &crate::sim::dfsph::DfsphSettings,
+) -> DfsphBuffers {
+    debug_assert_eq!(
+        layout.settings.bytes,
+        std::mem::size_of_val(settings) as u64
+    );
+    DfsphBuffers {
+        settings: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(layout.settings.name),
+            contents: bytemuck::bytes_of(settings),
+            usage: U::UNIFORM,
+        }),
+        log: storage(device, layout.log, U::empty()),
+        factor: storage(device, layout.factor, U::empty()),
+        kappa: storage(device, layout.kappa, U::empty()),
+        dispatch: storage(device, layout.dispatch, U::INDIRECT),
+        static_gradients: storage(device, layout.static_gradients, U::empty()),
     }
 }
 
