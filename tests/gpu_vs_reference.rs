@@ -571,7 +571,11 @@ fn correction_matches_the_reference(method: &str) {
     scene.effects.gradient_correction = Some(gradient_correction(method));
     let min_det = scene.effects.gradient_correction.unwrap().min_determinant() as f64;
     let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
-    assert!(sim.plan.to_string().contains("kernel gradient correction"));
+    assert!(sim
+        .plan
+        .passes
+        .iter()
+        .any(|p| p.kind == wgsph::sim::plan::PassKind::GradientCorrection));
     sim.run_recorded(&ctx, |e| {
         sim.record_sort(e);
         sim.record_density(e);

@@ -124,7 +124,7 @@ fn half_radius_cells_sort_and_find_the_same_neighbours_and_densities() {
         ..Default::default()
     };
     let sim = Simulation::with_particles(&ctx, &scene, &input, half).unwrap();
-    assert!(sim.plan.applies("1/2 kernel radius"), "{}", sim.plan);
+    assert_eq!(sim.plan.grid.cells_per_kernel_radius, 2, "{}", sim.plan);
     assert_eq!(sim.grid.cell_count(), 8 * 6 * 14 * 4);
     check_sort(&sim, &ctx, &input, seed);
     let paper = SimOptions {
@@ -195,7 +195,11 @@ fn sort_with_a_one_workgroup_scan() {
     let cells = sim.params.cell_count;
     assert!(cells > wgsph::sim::layout::SCAN_BLOCK, "{cells} cells");
     assert_eq!(wgsph::sim::layout::scan_level_lengths(cells).len(), 1);
-    assert!(sim.plan.applies("one workgroup"), "{}", sim.plan);
+    assert!(
+        wgsph::sim::layout::single_workgroup_scan(cells),
+        "the scan runs in one workgroup: {}",
+        sim.plan
+    );
     check_sort(&sim, &ctx, &input, seed);
 }
 

@@ -307,14 +307,6 @@ impl Plan {
         }
     }
 
-    /// Whether any pass applies something whose description contains `word`.
-    pub fn applies(&self, word: &str) -> bool {
-        self.passes
-            .iter()
-            .flat_map(|p| &p.applies)
-            .any(|a| a.contains(word))
-    }
-
     pub fn total_buffer_bytes(&self) -> u64 {
         self.buffers.total_bytes()
     }
