@@ -112,7 +112,7 @@ fn check_table(ctx: &GpuContext, name: &str, steps: u32, small_cap: Option<u32>)
     let mut table = format!(
         "\nDFSPH convergence check, {} ({} particles), {steps} steps of {} s, max_iterations {max_iterations}, on {}\n\n| check | wall time (s) | ms per step | mean iterations (divergence + density) | vs on the GPU |\n|---|---|---|---|---|\n",
         scene.name,
-        wgsph::sim::init::lattice_particle_count(&scene),
+        scene.fluid_particle_count(),
         scene.dt,
         ctx.adapter_summary()
     );

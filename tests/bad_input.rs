@@ -313,7 +313,7 @@ fn a_parse_error_quotes_a_huge_line_cut_short() {
 
 mod odd_scenes {
     use proptest::prelude::*;
-    use wgsph::sim::{init::lattice_particle_count, SimOptions, Simulation};
+    use wgsph::sim::{SimOptions, Simulation};
     use wgsph::Scene;
 
     /// A scene of odd but well-formed values: the domain, spacing, blocks, kernel, time, walls
@@ -358,7 +358,7 @@ mod odd_scenes {
         fn validation_and_the_plan_never_panic(text in scene_text()) {
             if let Ok(scene) = Scene::from_toml(&text, std::path::Path::new("odd.toml")) {
                 let _ = scene.check_run_length();
-                let particles = lattice_particle_count(&scene);
+                let particles = scene.fluid_particle_count();
                 prop_assert!(particles > 0, "a valid scene without fluid:\n{text}");
                 let plan = Simulation::plan(&scene, particles, SimOptions::default());
                 prop_assert!(!plan.to_string().is_empty());

@@ -8,12 +8,11 @@ use common::*;
 use wgsph::scene::{
     ArtificialViscosity, Damping, Gravity, MullerViscosity, Viscosity, XsphViscosity,
 };
-use wgsph::sim::init::lattice_particle_count;
 use wgsph::sim::plan::{PassKind, Plan};
 use wgsph::{Particle, Scene, SimOptions, Simulation};
 
 fn plan_of(scene: &Scene) -> Plan {
-    Simulation::plan(scene, lattice_particle_count(scene), SimOptions::default())
+    Simulation::plan(scene, scene.fluid_particle_count(), SimOptions::default())
 }
 
 #[test]

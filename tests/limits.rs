@@ -6,7 +6,6 @@ mod common;
 
 use wgsph::sim::boundary::boundary_samples;
 use wgsph::sim::data::check_layout;
-use wgsph::sim::init::lattice_particle_count;
 use wgsph::sim::layout::BufferLayout;
 use wgsph::SimOptions;
 
@@ -24,7 +23,7 @@ fn the_largest_buffer_over_the_limit_is_named_with_what_would_fit() {
     let scene = common::load_scene("scenes/martin_moyce.toml");
     let grid = SimOptions::default().grid(&scene);
     let samples = boundary_samples(&scene, grid).unwrap().samples.len();
-    let particles = lattice_particle_count(&scene);
+    let particles = scene.fluid_particle_count();
     let size = |particles: u64, name: &str| {
         BufferLayout::new(&scene, particles, grid, samples)
             .buffers()

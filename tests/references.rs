@@ -54,7 +54,7 @@ fn the_first_scene_in_the_readme_is_what_it_says() {
     assert_eq!(scene_text.lines().count(), 10, "README calls it ten lines");
     let scene = wgsph::Scene::from_toml(scene_text, Path::new("column.toml")).unwrap();
     assert_eq!(scene.name, "column");
-    assert_eq!(wgsph::sim::init::lattice_particle_count(&scene), 5760);
+    assert_eq!(scene.fluid_particle_count(), 5760);
     assert_eq!(scene.frame_count(), 31);
     assert!(section.contains("5,760 particles") && section.contains("31"));
 }

@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use wgsph::sim::{init::lattice_particle_count, SimOptions, Simulation};
+use wgsph::sim::{SimOptions, Simulation};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
@@ -13,7 +13,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let _ = scene.check_run_length();
-    let particles = lattice_particle_count(&scene);
+    let particles = scene.fluid_particle_count();
     assert!(particles > 0, "validation let through a scene without fluid");
     let _ = Simulation::plan(&scene, particles, SimOptions::default()).to_string();
 });

@@ -10,7 +10,6 @@ use crate::measure::bench::{
     bench_scene, effect_variants, markdown_table, pass_cost_table, pass_costs,
 };
 use crate::scene::Scene;
-use crate::sim::init::lattice_particle_count;
 use crate::sim::{CellOrder, NeighbourSearch, SimOptions, Simulation};
 
 #[derive(Debug, Args)]
@@ -118,7 +117,7 @@ pub fn execute(args: BenchArgs) -> anyhow::Result<()> {
             println!(
                 "### {} ({} particles)\n",
                 scene.name,
-                lattice_particle_count(scene)
+                scene.fluid_particle_count()
             );
             print!("{}", pass_cost_table(&ctx.adapter_summary(), &columns));
             println!();
@@ -368,7 +367,7 @@ fn bench_sizes_command(
         crate::sim::data::check_limits(
             ctx,
             &scene.source,
-            lattice_particle_count(&scene),
+            scene.fluid_particle_count(),
             crate::sim::params::Grid::for_scene(&scene),
         )?;
     }

@@ -9,7 +9,6 @@ use anyhow::bail;
 use crate::gpu::GpuContext;
 use crate::run::{run_scene, RunOptions, Takeover};
 use crate::scene::{Outputs, Scene};
-use crate::sim::init::lattice_particle_count;
 use crate::sim::{SimOptions, Simulation};
 
 #[derive(Debug, Args)]
@@ -96,11 +95,7 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     if !args.allow_long_run {
         scene.check_run_length()?;
     }
-    let plan = Simulation::plan(
-        &scene,
-        lattice_particle_count(&scene),
-        SimOptions::default(),
-    );
+    let plan = Simulation::plan(&scene, scene.fluid_particle_count(), SimOptions::default());
     if args.plan {
         println!("{plan}");
         return Ok(());

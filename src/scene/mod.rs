@@ -494,34 +494,39 @@ impl Scene {
         Ok(())
     }
 
-    /// Fluid particles the blocks' lattices hold once obstacles have taken theirs.
-    pub fn fluid_particle_count(&self) -> u64 {
+    /// Lattice sites along each axis of `block` at the scene's spacing (at least one).
+    fn lattice_dims(&self, block: &FluidBlock) -> [u64; 3] {
+        let size = block.region.size();
+        [size.x, size.y, size.z].map(|len| ((len / self.spacing + 1e-3).floor() as u64).max(1))
+    }
+
+    /// Every fluid lattice site the obstacles leave, block by block in x-fastest order, with
+    /// its block. A block's first layer sits half a spacing inside its face.
+    pub fn fluid_sites(&self) -> impl Iterator<Item = (Vec3, &FluidBlock)> + '_ {
         let s = self.spacing;
-        let lattice = |block: &FluidBlock| {
-            let size = block.region.size();
-            [size.x, size.y, size.z].map(|len| ((len / s + 1e-3).floor() as u64).max(1))
-        };
+        self.fluids.iter().flat_map(move |block| {
+            let [nx, ny, nz] = self.lattice_dims(block);
+            (0..nz)
+                .flat_map(move |k| (0..ny).flat_map(move |j| (0..nx).map(move |i| [i, j, k])))
+                .map(move |[i, j, k]| {
+                    let site = Vec3::new(i as f32, j as f32, k as f32) + 0.5;
+                    (block.region.min + site * s, block)
+                })
+                .filter(move |(p, _)| !self.in_obstacle(*p, 0.25 * s))
+        })
+    }
+
+    /// Fluid particles the blocks' lattices hold once obstacles have taken theirs; without
+    /// obstacles, without walking the sites.
+    pub fn fluid_particle_count(&self) -> u64 {
         if self.obstacles.is_empty() {
             return self
                 .fluids
                 .iter()
-                .map(|b| lattice(b).iter().product::<u64>())
+                .map(|b| self.lattice_dims(b).iter().product::<u64>())
                 .sum();
         }
-        let mut count = 0;
-        for block in &self.fluids {
-            let [nx, ny, nz] = lattice(block);
-            for k in 0..nz {
-                for j in 0..ny {
-                    for i in 0..nx {
-                        let p =
-                            block.region.min + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * s;
-                        count += u64::from(!self.in_obstacle(p, 0.25 * s));
-                    }
-                }
-            }
-        }
-        count
+        self.fluid_sites().count() as u64
     }
 
     /// Steps from the start to output frame `frame`, rounded so that frame times follow

@@ -114,7 +114,7 @@ impl Simulation {
         data::check_limits(
             ctx,
             &scene.source,
-            init::lattice_particle_count(scene),
+            scene.fluid_particle_count(),
             options.grid(scene),
         )?;
         let particles = init::lattice_particles(scene);

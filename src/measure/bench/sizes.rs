@@ -7,7 +7,7 @@ use super::*;
 /// (N0 / N)^(1/3), the kernel radius keeping its ratio to it, and the step scaled with it so the
 /// Courant number stays the same.
 pub fn scaled_scene(base: &Scene, particles: u64) -> Scene {
-    let n0 = crate::sim::init::lattice_particle_count(base).max(1) as f64;
+    let n0 = base.fluid_particle_count().max(1) as f64;
     let factor = (n0 / particles.max(1) as f64).cbrt() as f32;
     let mut scene = base.clone();
     let ratio = scene.kernel_radius / scene.spacing;
