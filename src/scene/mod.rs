@@ -450,10 +450,7 @@ impl Scene {
 
     /// The frames and steps a run of the scene takes, in f64 so that no count wraps.
     pub fn run_length(&self) -> (f64, f64) {
-        let frames = match self.frames {
-            Some(n) => n as f64,
-            None => (self.duration as f64 * self.frame_rate as f64 + 1e-4).floor() + 1.0,
-        };
+        let frames = self.frame_count() as f64;
         let steps = (frames - 1.0) / self.frame_rate as f64 / self.dt as f64;
         (frames, steps)
     }
