@@ -108,16 +108,16 @@ pub enum Error {
     /// whole frame's, and the last restart file written (if any) is kept.
     #[error(
         "interrupted by {signal} during frame {frame}, which was given up (frames are kept whole); {}",
-        match (restart, restart_frame) {
-            (Some(path), Some(at)) => format!("the restart file {} holds frame {at}. Resume with: {resume}", path.display()),
-            _ => "no restart file was written yet, so the run starts again from frame 0".to_string(),
+        match restart {
+            Some((path, at)) => format!("the restart file {} holds frame {at}. Resume with: {resume}", path.display()),
+            None => "no restart file was written yet, so the run starts again from frame 0".to_string(),
         }
     )]
     InterruptedDuringFrame {
         signal: &'static str,
         frame: u32,
-        restart: Option<PathBuf>,
-        restart_frame: Option<u32>,
+        /// The restart file kept and the frame it holds.
+        restart: Option<(PathBuf, u32)>,
         resume: String,
     },
 

@@ -48,7 +48,7 @@ pub fn install() {
 
 /// The signal that asked the run to stop, if one has.
 pub fn requested() -> Option<&'static str> {
-    (SIGNALS.load(Ordering::SeqCst) > 0).then(|| name(LAST_SIGNAL.load(Ordering::SeqCst)))
+    stop_requested().then(|| name(LAST_SIGNAL.load(Ordering::SeqCst)))
 }
 
 /// Whether a stop was asked for, for the simulation to ask between submissions.

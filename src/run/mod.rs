@@ -200,8 +200,6 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     let walls_hold_by_themselves = !matches!(scene.effects.boundary, BoundaryMethod::Impulse(_));
     // The frame whose read-backs are in flight, with its restart file's log when one is due.
     let mut in_flight: Option<(PendingFrame, Option<RestartLog>)> = None;
-    // The frame of the newest restart file queued or written.
-    let mut restart_frame = resumed.as_ref().map(|r| r.frame);
     loop {
         let advanced = stepper.advance(ctx, scene);
         // The previous frame's copies went out before these steps: hand them to the writer.
@@ -214,12 +212,12 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             Ok(None) => break,
             Err(crate::error::Error::FrameGivenUp) => {
                 progress.finish_and_clear();
-                writer.stop()?;
+                // Every queued frame is written first, its restart file with it.
+                let written = writer.stop()?;
                 return Err(crate::error::Error::InterruptedDuringFrame {
                     signal: interrupt::requested().unwrap_or("SIGINT"),
                     frame: stepper.next_frame(),
-                    restart: restart_frame.map(|_| restart_file.clone()),
-                    restart_frame,
+                    restart: written.restart_frame.map(|at| (restart_file.clone(), at)),
                     resume: options.resume_command.clone(),
                 });
             }
@@ -257,9 +255,6 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
                 .as_ref()
                 .map_or_else(Vec::new, |log| log.rows.clone()),
         });
-        if restart_due {
-            restart_frame = Some(frame);
-        }
         in_flight = Some((capture.record(ctx, sim, frame, restart_due), log));
         progress.set_message(format!("t = {:.3} s", sim.simulated_time()));
         progress.inc(1);

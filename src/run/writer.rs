@@ -41,6 +41,8 @@ pub struct WriterReport {
     pub files: Vec<PathBuf>,
     pub restart_writes: u32,
     pub restart_time: Duration,
+    /// The frame the restart file on disk holds, if there is one.
+    pub restart_frame: Option<u32>,
 }
 
 /// Where restart files go and how an error says to resume.
@@ -117,7 +119,10 @@ fn write_jobs(
     mut target: RestartTarget,
     jobs: Receiver<Job>,
 ) -> Result<WriterReport> {
-    let mut report = WriterReport::default();
+    let mut report = WriterReport {
+        restart_frame: target.last_frame,
+        ..Default::default()
+    };
     while let Ok(job) = jobs.recv() {
         match job {
             Job::Frame(frame, restart) => {
@@ -131,6 +136,7 @@ fn write_jobs(
                     write_restart(&target.path, *frame, *log, state)
                         .map_err(|e| with_resume_hint(e, &target))?;
                     target.last_frame = Some(number);
+                    report.restart_frame = Some(number);
                     report.restart_writes += 1;
                     report.restart_time += started.elapsed();
                 }
