@@ -135,6 +135,14 @@ const CASES: &[Case] = &[
         needles: &["--size", "between 1 and"],
     },
     Case {
+        // Within a scene's bound, past every adapter's texture side (lavapipe's 16384, the
+        // largest GPUs' 32768): refused when the run starts, before any file.
+        name: "--size past the adapter's texture limit, named as the flag",
+        input: Input::Tiny(&[], &["--frames", "2", "--size", "40000x16"]),
+        status: 1,
+        needles: &["40000x16 frame", "lower --size"],
+    },
+    Case {
         name: "--size 100000x100000, named as the flag",
         input: Input::Tiny(&[], &["--plan", "--size", "100000x100000"]),
         status: 1,

@@ -25,6 +25,7 @@ fn options(dir: &std::path::Path) -> RunOptions {
         show_progress: false,
         takeover: wgsph::run::Takeover::Overwrite,
         resume_command: String::new(),
+        image_size_source: "[camera] width and height",
     }
 }
 

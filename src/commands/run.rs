@@ -78,6 +78,9 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let mut options = RunOptions::for_scene(&scene);
     options.outputs = choose_outputs(scene.outputs, &args)?;
     options.show_progress = !args.quiet;
+    if args.size.is_some() {
+        options.image_size_source = "--size";
+    }
     options.takeover = match (args.resume, args.overwrite) {
         (true, _) => Takeover::Resume,
         (false, true) => Takeover::Overwrite,
@@ -101,10 +104,6 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let ctx = GpuContext::new()?;
-    if args.size.is_some() && options.outputs.any_image() {
-        let (w, h) = (scene.camera.width, scene.camera.height);
-        crate::render::check_limits(&ctx.limits, w, h, "--size")?;
-    }
     crate::run::interrupt::install();
     eprintln!("{plan}");
     let steps = match &scene.adaptive {

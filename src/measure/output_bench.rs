@@ -166,6 +166,7 @@ pub fn overlap_run(ctx: &GpuContext, scene: &Scene, frames: u32, dir: &Path) -> 
         show_progress: false,
         takeover: crate::run::Takeover::Overwrite,
         resume_command: String::new(),
+        image_size_source: "[camera] width and height",
     };
     let steps_only = run_scene(ctx, &scene, &options(none, "steps"))?.wall_time;
     let outputs_only = write_outputs_only(ctx, &scene, &options(every, "outputs"), frames)?;

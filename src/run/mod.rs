@@ -40,6 +40,9 @@ pub struct RunOptions {
     pub takeover: Takeover,
     /// The command that resumes this run, for the message an interruption prints.
     pub resume_command: String,
+    /// What set the image size, for a size the adapter cannot render to name: the scene's
+    /// camera, or the CLI's `--size`.
+    pub image_size_source: &'static str,
 }
 
 impl RunOptions {
@@ -51,6 +54,7 @@ impl RunOptions {
             show_progress: true,
             takeover: Takeover::Fresh,
             resume_command: format!("wgsph run {} --resume", scene.source.display()),
+            image_size_source: "[camera] width and height",
         }
     }
 }
@@ -147,7 +151,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             &ctx.limits,
             scene.camera.width,
             scene.camera.height,
-            "[camera] width and height",
+            options.image_size_source,
         )?;
     }
     let start = Instant::now();
