@@ -14,8 +14,32 @@ use crate::run::restart::restart_path;
 /// The lock file in every output folder; it names the process that holds the folder.
 pub const LOCK_FILE: &str = ".wgsph.lock";
 
-/// The folders of per-frame series, each holding only the frames of the run that wrote last.
+/// The folders of per-frame series (PNG, VTU, PLY, surface meshes), each holding only the frames
+/// of the run that wrote last.
 pub const SERIES_FOLDERS: [&str; 4] = ["frames", "vtk", "ply", "surface"];
+
+/// The files a run writes once, beside its series folders.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunFile {
+    Gif,
+    Pvd,
+    ObstaclesPvd,
+    SurfacePvd,
+}
+
+impl RunFile {
+    pub const ALL: [RunFile; 4] = [Self::Gif, Self::Pvd, Self::ObstaclesPvd, Self::SurfacePvd];
+}
+
+/// Where the run of scene `name` in `out` writes `file`.
+pub fn run_file(out: &Path, name: &str, file: RunFile) -> PathBuf {
+    out.join(match file {
+        RunFile::Gif => format!("{name}.gif"),
+        RunFile::Pvd => format!("{name}.pvd"),
+        RunFile::ObstaclesPvd => format!("{name}_obstacles.pvd"),
+        RunFile::SurfacePvd => format!("{name}_surface.pvd"),
+    })
+}
 
 /// How a run takes a folder that may hold an earlier run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -203,24 +227,14 @@ impl OutputFolder {
         Ok(())
     }
 
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
     /// After a whole run: removes the earlier runs' frames and series files that this run did
     /// not write (`written`), so every series folder holds exactly this run's frames. Returns
     /// how many files went.
     pub fn remove_earlier_outputs(&self, written: &[PathBuf], scene_name: &str) -> Result<usize> {
         let keep: HashSet<PathBuf> = written.iter().cloned().collect();
-        let top_level = [
-            format!("{scene_name}.gif"),
-            format!("{scene_name}.pvd"),
-            format!("{scene_name}_obstacles.pvd"),
-            format!("{scene_name}_surface.pvd"),
-        ];
         let mut removed = self.remove_matching(is_series_file_name, &keep)?;
-        for name in top_level {
-            let path = self.path.join(name);
+        for file in RunFile::ALL {
+            let path = run_file(&self.path, scene_name, file);
             let is_file = std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_file());
             if is_file && !keep.contains(&path) {
                 remove(&path)?;

@@ -29,7 +29,7 @@ pub struct OutputSinks {
     pub files: Vec<PathBuf>,
 }
 
-use crate::run::folder::make_real_dir as make_dir;
+use crate::run::folder::{make_real_dir, run_file, RunFile, SERIES_FOLDERS};
 
 /// What meshing a frame needs of the scene.
 struct Meshing {
@@ -47,18 +47,14 @@ impl OutputSinks {
         out: &Path,
         resume: Option<&SinkState>,
     ) -> Result<Self> {
-        make_dir(out)?;
-        for (wanted, sub) in [
-            (outputs.png, "frames"),
-            (outputs.vtk, "vtk"),
-            (outputs.ply, "ply"),
-            (outputs.surface, "surface"),
-        ] {
+        make_real_dir(out)?;
+        let wanted = [outputs.png, outputs.vtk, outputs.ply, outputs.surface];
+        for (wanted, sub) in wanted.into_iter().zip(SERIES_FOLDERS) {
             if wanted {
-                make_dir(&out.join(sub))?;
+                make_real_dir(&out.join(sub))?;
             }
         }
-        let gif_path = out.join(format!("{}.gif", scene.name));
+        let gif_path = run_file(out, &scene.name, RunFile::Gif);
         let (width, height) = (scene.camera.width, scene.camera.height);
         let gif = match (outputs.gif, resume) {
             (false, _) => None,
@@ -243,15 +239,15 @@ impl OutputSinks {
     }
 
     fn pvd_path(&self) -> PathBuf {
-        self.out.join(format!("{}.pvd", self.name))
+        run_file(&self.out, &self.name, RunFile::Pvd)
     }
 
     fn obstacles_pvd_path(&self) -> PathBuf {
-        self.out.join(format!("{}_obstacles.pvd", self.name))
+        run_file(&self.out, &self.name, RunFile::ObstaclesPvd)
     }
 
     fn surface_pvd_path(&self) -> PathBuf {
-        self.out.join(format!("{}_surface.pvd", self.name))
+        run_file(&self.out, &self.name, RunFile::SurfacePvd)
     }
 
     /// Closes the GIF; returns every file written.
