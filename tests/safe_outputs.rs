@@ -170,8 +170,10 @@ fn temporary_files_have_unpredictable_names_and_outputs_the_usual_modes() {
 fn a_second_run_into_the_same_folder_is_refused_while_the_first_finishes_whole() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
+    // Frames of about 800 steps: the first run is still stepping for seconds after its first
+    // frame, longer than the second needs to start and reach the folder.
     let scene = tiny_variant(dir.path(), "slow.toml", |t| {
-        t.replace("dt = 0.001", "dt = 0.0002")
+        t.replace("dt = 0.001", "dt = 0.00004")
     });
     let first = start_until(&scene, &out, &["--frames", "6"], "frames/frame_00001.png");
     let second = wgsph(
