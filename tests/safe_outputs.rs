@@ -77,6 +77,24 @@ fn tiny_variant(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> Path
     path
 }
 
+/// The tiny scene with steps of `dt` instead of 1 ms, as `slow.toml` in `dir`: the same frames,
+/// more steps each.
+fn slow_tiny(dir: &Path, dt: &str) -> PathBuf {
+    tiny_variant(dir, "slow.toml", |t| {
+        t.replace("dt = 0.001", &format!("dt = {dt}"))
+    })
+}
+
+/// A five-frame run of the slow tiny scene into `out`, killed once it has written frame 2:
+/// a restart file and partial files left behind. Returns its scene.
+fn killed_run(dir: &Path, out: &Path) -> PathBuf {
+    let scene = slow_tiny(dir, "0.0002");
+    let mut child = start_until(&scene, out, &["--frames", "5"], "frames/frame_00002.png");
+    child.kill().unwrap();
+    child.wait().unwrap();
+    scene
+}
+
 #[test]
 fn links_planted_where_a_run_writes_are_refused_and_their_targets_untouched() {
     let dir = tempfile::tempdir().unwrap();
@@ -145,9 +163,7 @@ fn temporary_files_have_unpredictable_names_and_outputs_the_usual_modes() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     // A long run, stopped while its GIF's partial file exists.
-    let scene = tiny_variant(dir.path(), "slow.toml", |t| {
-        t.replace("dt = 0.001", "dt = 0.0001")
-    });
+    let scene = slow_tiny(dir.path(), "0.0001");
     let mut child = start_until(&scene, &out, &["--frames", "4"], "frames/frame_00001.png");
     let partials: Vec<String> = files_named(&out, ".partial");
     child.kill().unwrap();
@@ -172,9 +188,7 @@ fn a_second_run_into_the_same_folder_is_refused_while_the_first_finishes_whole()
     let out = dir.path().join("run");
     // Frames of about 800 steps: the first run is still stepping for seconds after its first
     // frame, longer than the second needs to start and reach the folder.
-    let scene = tiny_variant(dir.path(), "slow.toml", |t| {
-        t.replace("dt = 0.001", "dt = 0.00004")
-    });
+    let scene = slow_tiny(dir.path(), "0.00004");
     let first = start_until(&scene, &out, &["--frames", "6"], "frames/frame_00001.png");
     let second = wgsph(
         &[
@@ -233,12 +247,7 @@ fn a_stale_lock_of_a_dead_process_is_taken_over_with_a_note() {
 fn a_fresh_run_never_destroys_an_interrupted_one() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let scene = tiny_variant(dir.path(), "slow.toml", |t| {
-        t.replace("dt = 0.001", "dt = 0.0002")
-    });
-    let mut child = start_until(&scene, &out, &["--frames", "5"], "frames/frame_00002.png");
-    child.kill().unwrap();
-    child.wait().unwrap();
+    let scene = killed_run(dir.path(), &out);
     let restart = std::fs::read(out.join("restart.bin")).unwrap();
     // The GIF's partial file, which the restart goes on with (and, when the kill came while
     // one was written, another file's).
@@ -288,12 +297,7 @@ fn a_fresh_run_never_destroys_an_interrupted_one() {
 fn overwrite_starts_again_over_an_interrupted_run() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let scene = tiny_variant(dir.path(), "slow.toml", |t| {
-        t.replace("dt = 0.001", "dt = 0.0002")
-    });
-    let mut child = start_until(&scene, &out, &["--frames", "5"], "frames/frame_00002.png");
-    child.kill().unwrap();
-    child.wait().unwrap();
+    let scene = killed_run(dir.path(), &out);
     let args = [
         "run",
         scene.to_str().unwrap(),
