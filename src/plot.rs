@@ -22,6 +22,25 @@ pub(crate) fn register_font() {
 /// What a plot's drawing returns: plotters' errors, boxed.
 pub(crate) type DrawResult = std::result::Result<(), Box<dyn std::error::Error>>;
 
+/// Draws the chart's legend at `position` in the style every plot shares: a black border
+/// on a translucent white box.
+pub(crate) fn draw_legend<'a, CT>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, CT>,
+    position: SeriesLabelPosition,
+) -> DrawResult
+where
+    CT: plotters::coord::CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .label_font(("sans-serif", 13))
+        .draw()?;
+    Ok(())
+}
+
 /// Draws on a white `width` x `height` canvas with the bundled font and writes it to `path` as
 /// PNG: the set-up every plot shares.
 pub(crate) fn write_canvas(

@@ -215,13 +215,7 @@ impl ProbeLog {
                     }
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .border_style(BLACK)
-                .background_style(WHITE.mix(0.8))
-                .label_font(("sans-serif", 13))
-                .draw()?;
+            crate::plot::draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
             Ok(())
         })
     }

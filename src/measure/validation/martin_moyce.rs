@@ -439,13 +439,7 @@ impl SurgeComparison {
                     100.0 * self.clock_fit.rms_relative_error
                 ))
                 .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.stroke_width(1)));
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .border_style(BLACK)
-                .background_style(WHITE.mix(0.8))
-                .label_font(("sans-serif", 13))
-                .draw()?;
+            crate::plot::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
             Ok(())
         })
     }
