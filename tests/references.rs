@@ -1,5 +1,5 @@
 //! What the docs say that the code decides: docs/cli.md is generated from the flags' own
-//! definitions, and the scene README offers as a first one parses to what it says. Run with
+//! definitions, docs/scene-reference.md from the scene schema, and the scene README offers as a first one parses to what it says. Run with
 //! `WGSPH_UPDATE_REFERENCES=1` to rewrite a stale generated file.
 
 use std::path::{Path, PathBuf};
@@ -37,6 +37,14 @@ fn the_cli_reference_is_generated_from_the_flags() {
         .show_table_of_contents(true);
     let generated = clap_markdown::help_markdown_custom::<wgsph::cli::Cli>(&options);
     check_or_update("docs/cli.md", &generated);
+}
+
+#[test]
+fn the_scene_reference_is_generated_from_the_schema() {
+    check_or_update(
+        "docs/scene-reference.md",
+        &wgsph::scene::reference::markdown_with(&wgsph::sim::plan::costs::note),
+    );
 }
 
 #[test]

@@ -18,17 +18,21 @@ use serde::Deserialize;
 
 use super::Camera;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawKey {
+    /// Seconds of simulated time, after the key before it; the first key is where the path starts.
     pub(super) time: f32,
+    /// The eye at this key, m.
     pub(super) position: [f32; 3],
+    /// The point looked at at this key, m.
     pub(super) target: [f32; 3],
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawOrbit {
+    /// Seconds per turn around the target's vertical axis; negative turns the other way.
     pub(super) period: f32,
 }
 

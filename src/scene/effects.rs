@@ -20,7 +20,7 @@ fn default_restitution() -> f32 {
 }
 
 /// `[particles] gradient`: how the force kernel's gradient is normalised.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum GradientNormalisation {
     /// The kernel's own normalisation (the continuum's).
@@ -34,7 +34,7 @@ pub enum GradientNormalisation {
 }
 
 /// `[particles] kernel`: the smoothing kernel pair of density and forces.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SmoothingKernel {
     /// Müller et al. 2003, the paper's: W_poly6 for the density, the spiky kernel's gradient for
@@ -57,7 +57,7 @@ impl SmoothingKernel {
 }
 
 /// `[pressure]`: the equation of state of the weakly compressible solver (required).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "method", rename_all = "snake_case")]
 pub enum PressureModel {
     /// Yan et al. 2009, the paper's eq. 6: p = k((rho/rho0)^3 - 1).
@@ -84,17 +84,19 @@ fn default_max_iterations() -> u32 {
     100
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DfsphParams {
     /// The constant-density solve stops once the average predicted compression
     /// max(rho* - rho0, 0) / rho0 is at most this (default 0.001, i.e. 0.1%); with
     /// `speed_of_sound`, the average error |rho* - rho0 - p / c^2| / rho0.
     #[serde(default = "default_dfsph_tolerance")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub density_tolerance: f32,
     /// The divergence solve stops once the average compression rate times the step,
     /// max(D rho / Dt, 0) dt / rho0, is at most this (default 0.001).
     #[serde(default = "default_dfsph_tolerance")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub divergence_tolerance: f32,
     /// Run the divergence-free solve (default true); without it the solver is a constant
     /// density (IISPH-like) projection only.
@@ -106,6 +108,7 @@ pub struct DfsphParams {
     /// ... and at most this often (default 100); a solve that reaches it is counted as not
     /// converged in the run log.
     #[serde(default = "default_max_iterations")]
+    #[schemars(range(min = 1, max = MAX_DFSPH_ITERATIONS))]
     pub max_iterations: u32,
     /// Start each solve from the pressure of the last step (default true).
     #[serde(default = "default_true")]
@@ -114,6 +117,7 @@ pub struct DfsphParams {
     /// compression of a linear equation of state with this speed of sound, solved implicitly).
     /// The solve is then two-sided (under-dense particles lose pressure, down to zero), so
     /// voids inside the fluid close. Default: none (incompressible, compression only).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub speed_of_sound: Option<f32>,
 }
 
@@ -132,10 +136,11 @@ impl Default for DfsphParams {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TaitParams {
     /// c, m/s; about ten times the flow's peak speed keeps density within about 1%.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub speed_of_sound: f32,
     /// Drop negative pressures (no tension at the free surface); default true.
     #[serde(default = "default_true")]
@@ -144,10 +149,11 @@ pub struct TaitParams {
     pub force: Option<PressureForce>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EquationOfStateParams {
     /// k, Pa.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub stiffness: f32,
     /// Drop negative pressures (no tension at the free surface); default true.
     #[serde(default = "default_true")]
@@ -157,7 +163,7 @@ pub struct EquationOfStateParams {
 }
 
 /// How the pressure force is discretised.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PressureForce {
     /// Harada 2007, the paper's eq. 7: -sum m (p_i + p_j) / (2 rho_j) grad W, over rho_i. For a
@@ -240,7 +246,7 @@ impl PressureModel {
 }
 
 /// `[viscosity]` (optional).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "method", rename_all = "snake_case")]
 pub enum Viscosity {
     /// Müller et al. 2003, the paper's eq. 8: mu * sum m (v_j - v_i) / rho_j * lap W_visc.
@@ -252,26 +258,30 @@ pub enum Viscosity {
     Artificial(ArtificialViscosity),
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MullerViscosity {
     /// mu, the viscosity coefficient of eq. 8.
+    #[schemars(range(min = 0))]
     pub mu: f32,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct XsphViscosity {
     /// Fraction of the neighbourhood's relative velocity blended in per step, 0..1.
+    #[schemars(range(min = 0, max = 1))]
     pub epsilon: f32,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ArtificialViscosity {
     /// alpha, typically 0.01 to 0.1.
+    #[schemars(range(min = 0))]
     pub alpha: f32,
     /// c in m/s; default: the pressure model's speed of sound at rest density.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub speed_of_sound: Option<f32>,
 }
 
@@ -295,7 +305,7 @@ impl Viscosity {
 }
 
 /// `[surface_tension]` (optional).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "method", rename_all = "snake_case")]
 pub enum SurfaceTension {
     /// Akinci et al. 2013: cohesion through a spline kernel plus a curvature term from surface
@@ -303,10 +313,11 @@ pub enum SurfaceTension {
     Akinci(AkinciSurfaceTension),
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AkinciSurfaceTension {
     /// gamma, the surface tension coefficient of the model.
+    #[schemars(range(min = 0))]
     pub gamma: f32,
 }
 
@@ -319,7 +330,7 @@ impl SurfaceTension {
 }
 
 /// `[gravity]` (optional): a uniform acceleration.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Gravity {
     /// m/s^2.
@@ -329,12 +340,14 @@ pub struct Gravity {
 /// `[damping]` (optional): a settling phase. Every velocity decays as exp(-rate t) while the
 /// simulated time is before `until`, so a tank started from a lattice reaches hydrostatic rest
 /// in a fraction of the time its waves would take to die out; after `until` the flow is free.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Damping {
     /// 1/s.
+    #[schemars(range(min = 0))]
     pub rate: f32,
     /// s; the damping applies to frames that begin before this time.
+    #[schemars(range(min = 0))]
     pub until: f32,
 }
 
@@ -348,7 +361,7 @@ pub struct Damping {
 /// over fluid and boundary neighbours, and L_i grad W_ib against boundary particles; a particle
 /// whose matrix is near singular (few or one-sided neighbours: its determinant under
 /// `min_determinant`) keeps the plain gradient.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "method", rename_all = "snake_case")]
 pub enum GradientCorrection {
     /// L_i grad W_ij in particle i's pressure sum (as Bonet & Lok, and DualSPHysics's kernel
@@ -363,13 +376,14 @@ fn default_min_determinant() -> f32 {
     0.3
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GradientCorrectionParams {
     /// det(sum_j V_j grad W_ij (x) (x_j - x_i)) below which a particle is left uncorrected;
     /// default 0.3 (with h = 2 spacings the rest lattice's is 0.85 inside, 0.42-0.53 in its
     /// top layer).
     #[serde(default = "default_min_determinant")]
+    #[schemars(extend("exclusiveMinimum" = 0, "exclusiveMaximum" = 1))]
     pub min_determinant: f32,
 }
 
@@ -429,26 +443,18 @@ impl PressureModel {
     pub(super) fn validate(&self, v: &Validator) -> Result<()> {
         match self {
             PressureModel::Yan(p) | PressureModel::IdealGas(p) => {
-                v.positive("pressure.stiffness", p.stiffness)?;
+                v.bounded("pressure.stiffness", p.stiffness)?;
             }
             PressureModel::Tait(t) => {
-                v.positive("pressure.speed_of_sound", t.speed_of_sound)?;
+                v.bounded("pressure.speed_of_sound", t.speed_of_sound)?;
             }
             PressureModel::Dfsph(d) => {
-                v.positive("pressure.density_tolerance", d.density_tolerance)?;
-                v.positive("pressure.divergence_tolerance", d.divergence_tolerance)?;
+                v.bounded("pressure.density_tolerance", d.density_tolerance)?;
+                v.bounded("pressure.divergence_tolerance", d.divergence_tolerance)?;
                 if let Some(c) = d.speed_of_sound {
-                    v.positive("pressure.speed_of_sound", c)?;
+                    v.bounded("pressure.speed_of_sound", c)?;
                 }
-                if !(1..=MAX_DFSPH_ITERATIONS).contains(&d.max_iterations) {
-                    return Err(v.invalid(
-                        "pressure.max_iterations",
-                        format!(
-                            "must be between 1 and {MAX_DFSPH_ITERATIONS}, got {}",
-                            d.max_iterations
-                        ),
-                    ));
-                }
+                v.bounded("pressure.max_iterations", d.max_iterations)?;
                 if d.min_iterations > d.max_iterations {
                     return Err(v.invalid(
                         "pressure.min_iterations",
@@ -468,19 +474,16 @@ impl Viscosity {
     pub(super) fn validate(&self, v: &Validator, pressure: &PressureModel) -> Result<()> {
         match self {
             Viscosity::Muller(m) => {
-                v.non_negative("viscosity.mu", m.mu)?;
+                v.bounded("viscosity.mu", m.mu)?;
             }
-            Viscosity::Xsph(x) if !(0.0..=1.0).contains(&x.epsilon) => {
-                return Err(v.invalid(
-                    "viscosity.epsilon",
-                    format!("must be between 0 and 1, got {}", x.epsilon),
-                ));
+            Viscosity::Xsph(x) => {
+                v.bounded("viscosity.epsilon", x.epsilon)?;
             }
             Viscosity::Artificial(a) => {
-                v.non_negative("viscosity.alpha", a.alpha)?;
+                v.bounded("viscosity.alpha", a.alpha)?;
                 match a.speed_of_sound {
                     Some(c) => {
-                        v.positive("viscosity.speed_of_sound", c)?;
+                        v.bounded("viscosity.speed_of_sound", c)?;
                     }
                     None if pressure.dfsph().is_some() => {
                         return Err(v.invalid(
@@ -491,7 +494,6 @@ impl Viscosity {
                     None => {}
                 }
             }
-            Viscosity::Xsph(_) => {}
         }
         Ok(())
     }
@@ -499,7 +501,7 @@ impl Viscosity {
 
 impl SurfaceTension {
     pub(super) fn validate(&self, v: &Validator) -> Result<()> {
-        v.non_negative("surface_tension.gamma", self.gamma())?;
+        v.bounded("surface_tension.gamma", self.gamma())?;
         Ok(())
     }
 }
@@ -513,21 +515,18 @@ impl Gravity {
 
 impl Damping {
     pub(super) fn validate(&self, v: &Validator) -> Result<()> {
-        v.non_negative("damping.rate", self.rate)?;
-        v.non_negative("damping.until", self.until)?;
+        v.bounded("damping.rate", self.rate)?;
+        v.bounded("damping.until", self.until)?;
         Ok(())
     }
 }
 
 impl GradientCorrection {
     pub(super) fn validate(&self, v: &Validator) -> Result<()> {
-        let d = self.min_determinant();
-        if !(d > 0.0 && d < 1.0) {
-            return Err(v.invalid(
-                "gradient_correction.min_determinant",
-                format!("must be between 0 and 1 (exclusive), got {d}"),
-            ));
-        }
+        v.bounded(
+            "gradient_correction.min_determinant",
+            self.min_determinant(),
+        )?;
         Ok(())
     }
 }

@@ -7,6 +7,7 @@ pub mod camera_moves;
 pub mod effects;
 pub mod probes;
 mod raw;
+pub mod reference;
 #[cfg(test)]
 mod rejections;
 mod validate;
@@ -30,20 +31,24 @@ use raw::RawScene;
 use validate::Validator;
 
 /// `[time.adaptive]`: the step follows the CFL condition, with `time.dt` as its largest size.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AdaptiveTimeStep {
     /// lambda in dt <= lambda h / (c + v_max); default 0.4.
     #[serde(default = "default_cfl")]
+    #[schemars(extend("exclusiveMinimum" = 0, "maximum" = 1))]
     pub cfl: f32,
     /// dt <= force_factor sqrt(h / a_max); default 0.25.
     #[serde(default = "default_force_factor")]
+    #[schemars(extend("exclusiveMinimum" = 0, "maximum" = 1))]
     pub force_factor: f32,
     /// dt <= viscous_factor h^2 / nu for the Müller viscosity (nu = mu / rho0); default 0.125.
     #[serde(default = "default_viscous_factor")]
+    #[schemars(extend("exclusiveMinimum" = 0, "maximum" = 1))]
     pub viscous_factor: f32,
     /// The step never falls below this, s; default 1e-6.
     #[serde(default = "default_min_dt")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub min_dt: f32,
 }
 
@@ -61,15 +66,19 @@ fn default_min_dt() -> f32 {
 }
 
 /// Which files a run writes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Outputs {
+    /// Each frame as frames/NNNNN.png.
     #[serde(default = "default_true")]
     pub png: bool,
+    /// All frames as one animation.gif.
     #[serde(default = "default_true")]
     pub gif: bool,
+    /// Each frame's particles as series/ .vtu files with a .pvd (ParaView).
     #[serde(default = "default_true")]
     pub vtk: bool,
+    /// Each frame's particles as a .ply point cloud.
     #[serde(default = "default_true")]
     pub ply: bool,
     /// A surface mesh per frame (`[surface]`), `.vtu` series with its `.pvd` and PLY.
@@ -265,21 +274,25 @@ pub struct Scene {
 
 /// `[surface]`: the surface mesh of each frame (splashsurf_lib's marching cubes over an SPH
 /// density of the particles).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SurfaceSettings {
     /// The surface is where the particles' density falls to this share of the rest density.
     #[serde(default = "default_iso_level")]
+    #[schemars(extend("exclusiveMinimum" = 0, "exclusiveMaximum" = 1))]
     pub iso_level: f32,
     /// The marching cubes' cell edge, in particle spacings.
     #[serde(default = "default_cell_size")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub cell_size: f32,
     /// The density kernel's reach, in particle spacings.
     #[serde(default = "default_kernel_spacings")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub kernel_radius: f32,
     /// Laplacian smoothing iterations of the mesh (each moves a vertex halfway to its
     /// neighbours' mean; it shrinks the volume a little).
     #[serde(default)]
+    #[schemars(range(max = 1000))]
     pub smoothing: u32,
 }
 

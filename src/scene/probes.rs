@@ -29,20 +29,28 @@ use crate::scene::Aabb;
 /// Probes a scene may hold (the GPU pass's table is this long).
 pub const MAX_PROBES: usize = 64;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawProbes {
+    /// Seconds between samples; left out, every step.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub(super) interval: Option<f32>,
     #[serde(rename = "probe", default)]
     pub(super) probes: Vec<RawProbe>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawProbe {
+    /// The probe's column in probes.csv.
     pub(super) name: String,
+    /// `"pressure"`, `"density"` or `"velocity"` at `position` (x, y, z); `"height"`, the free
+    /// surface over the vertical line at `position` (x, z); `"force"`, the fluid's force on
+    /// obstacle number `obstacle`.
     pub(super) kind: String,
+    /// Where a point probe samples (x, y, z), or where a height gauge stands (x, z), m.
     pub(super) position: Option<Vec<f32>>,
+    /// A force probe's obstacle: its index among the `[[obstacle]]` tables, from 0.
     pub(super) obstacle: Option<i64>,
 }
 
@@ -165,15 +173,17 @@ pub(super) fn validate(
     scene: &ProbeContext,
 ) -> std::result::Result<Probes, (String, String)> {
     let interval = match raw.interval {
-        Some(t) if !(t.is_finite() && t > 0.0) => {
-            return Err((
-                "probes.interval".into(),
-                format!(
-                "must be a positive number of seconds (got {t}); leave it out to sample every step"
-            ),
-            ))
-        }
-        other => other,
+        Some(t) => match super::reference::bound("probes.interval") {
+            Some(bound) if bound.contains(t.into()) => Some(t),
+            bound => {
+                let rule = bound.map_or_else(|| "has no bound".into(), |b| b.requirement());
+                return Err((
+                    "probes.interval".into(),
+                    format!("{rule} of seconds, got {t}; leave it out to sample every step"),
+                ));
+            }
+        },
+        None => None,
     };
     if raw.probes.is_empty() {
         return Err((

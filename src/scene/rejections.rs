@@ -134,7 +134,7 @@ const CASES: &[Case] = &[
             "method = \"impulse\"\nrestitution = 0.3\n",
             "method = \"dummy_particles\"\nface_contact_speed = 1.5\n",
         ),
-        needles: &["boundary.face_contact_speed", "at most 1", "1.5"],
+        needles: &["boundary.face_contact_speed", "(0, 1]", "1.5"],
     },
     Case {
         name: "samples with their own pressure outside DFSPH",
@@ -224,7 +224,7 @@ const CASES: &[Case] = &[
     Case {
         name: "an iso level outside 0..1",
         edit: Edit::Append("[output]\nsurface = true\n\n[surface]\niso_level = 1.5\n"),
-        needles: &["surface.iso_level", "between 0 and 1"],
+        needles: &["surface.iso_level", "(0, 1)"],
     },
     Case {
         name: "an unknown render style",

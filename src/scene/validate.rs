@@ -26,19 +26,23 @@ impl Validator<'_> {
         }
     }
 
-    pub(crate) fn positive(&self, key: &str, value: f32) -> Result<f32> {
-        if value.is_finite() && value > 0.0 {
+    /// `value` held to the bound the scene schema gives `key` (`reference.rs`): the one
+    /// definition behind both this check and docs/scene-reference.md.
+    pub(crate) fn bounded<T: Copy + Into<f64> + std::fmt::Display>(
+        &self,
+        key: &str,
+        value: T,
+    ) -> Result<T> {
+        let Some(bound) = super::reference::bound(key) else {
+            return Err(self.invalid(
+                key,
+                "has no bound in the scene schema (a wgsph bug: please report it)",
+            ));
+        };
+        if bound.contains(value.into()) {
             Ok(value)
         } else {
-            Err(self.invalid(key, format!("must be a positive number, got {value}")))
-        }
-    }
-
-    pub(crate) fn non_negative(&self, key: &str, value: f32) -> Result<f32> {
-        if value.is_finite() && value >= 0.0 {
-            Ok(value)
-        } else {
-            Err(self.invalid(key, format!("must be zero or positive, got {value}")))
+            Err(self.invalid(key, format!("{}, got {value}", bound.requirement())))
         }
     }
 
@@ -47,17 +51,6 @@ impl Validator<'_> {
             Ok(Vec3::from(v))
         } else {
             Err(self.invalid(key, format!("must hold three finite numbers, got {v:?}")))
-        }
-    }
-
-    pub(crate) fn image_side(&self, key: &str, value: u32) -> Result<u32> {
-        if (1..=MAX_IMAGE_SIDE).contains(&value) {
-            Ok(value)
-        } else {
-            Err(self.invalid(
-                key,
-                format!("must be between 1 and {MAX_IMAGE_SIDE} pixels, got {value}"),
-            ))
         }
     }
 
@@ -170,12 +163,12 @@ impl Validator<'_> {
                 max: raw.domain.max,
             },
         )?;
-        let spacing = self.positive("particles.spacing", raw.particles.spacing)?;
+        let spacing = self.bounded("particles.spacing", raw.particles.spacing)?;
         let kernel_radius = self.kernel_radius(&raw.particles, domain, spacing)?;
         let periodic = self.periodic(&raw.domain.periodic, domain, spacing, kernel_radius)?;
         let fluids = self.fluids(&raw.fluids, domain, spacing)?;
         let material = Material {
-            rest_density: self.positive("material.rest_density", raw.material.rest_density)?,
+            rest_density: self.bounded("material.rest_density", raw.material.rest_density)?,
         };
         let effects = self.effects(&raw)?;
         self.dfsph_particles(&raw.particles, &effects, kernel_radius / spacing)?;
@@ -302,8 +295,8 @@ impl Validator<'_> {
                     "and `particles.kernel_radius_factor` are both given; give one of them",
                 ))
             }
-            (Some(h), None) => self.positive("particles.kernel_radius", h)?,
-            (None, Some(f)) => self.positive("particles.kernel_radius_factor", f)? * spacing,
+            (Some(h), None) => self.bounded("particles.kernel_radius", h)?,
+            (None, Some(f)) => self.bounded("particles.kernel_radius_factor", f)? * spacing,
             (None, None) => 2.0 * spacing,
         };
         let key = match raw.kernel_radius_factor {
@@ -332,9 +325,9 @@ impl Validator<'_> {
     /// `[time]`: (dt, duration, frame rate), with `[time.adaptive]` checked.
     fn time(&self, time: &RawTime) -> Result<(f32, f32, f32)> {
         let raw = time;
-        let dt = self.positive("time.dt", raw.dt)?;
-        let duration = self.non_negative("time.duration", raw.duration)?;
-        let frame_rate = self.positive("time.frame_rate", raw.frame_rate)?;
+        let dt = self.bounded("time.dt", raw.dt)?;
+        let duration = self.bounded("time.duration", raw.duration)?;
+        let frame_rate = self.bounded("time.frame_rate", raw.frame_rate)?;
         if dt > 1.0 / frame_rate {
             return Err(self.invalid(
                 "time.dt",
@@ -346,16 +339,10 @@ impl Validator<'_> {
         }
 
         if let Some(a) = raw.adaptive {
-            for (key, v) in [
-                ("time.adaptive.cfl", a.cfl),
-                ("time.adaptive.force_factor", a.force_factor),
-                ("time.adaptive.viscous_factor", a.viscous_factor),
-            ] {
-                if !(v > 0.0 && v <= 1.0) {
-                    return Err(self.invalid(key, format!("must be in (0, 1], got {v}")));
-                }
-            }
-            let min_dt = self.positive("time.adaptive.min_dt", a.min_dt)?;
+            self.bounded("time.adaptive.cfl", a.cfl)?;
+            self.bounded("time.adaptive.force_factor", a.force_factor)?;
+            self.bounded("time.adaptive.viscous_factor", a.viscous_factor)?;
+            let min_dt = self.bounded("time.adaptive.min_dt", a.min_dt)?;
             if min_dt > dt {
                 return Err(self.invalid(
                     "time.adaptive.min_dt",

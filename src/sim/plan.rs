@@ -17,6 +17,7 @@ use crate::sim::layout::{scan_level_lengths, BufferLayout};
 use crate::sim::params::{Grid, Specialisation};
 use crate::sim::{CellOrder, NeighbourSearch};
 
+pub mod costs;
 mod prose;
 
 use prose::{boundary_prose, solve_description, stage_prose, StageProse};

@@ -8,7 +8,7 @@ use super::*;
 use crate::error::Result;
 
 /// `[boundary]`: how the domain box holds the fluid (required).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "method", rename_all = "snake_case")]
 pub enum BoundaryMethod {
     /// The paper's: impulse collisions with damping plus a pseudo wall particle in the density.
@@ -24,7 +24,7 @@ pub enum BoundaryMethod {
 }
 
 /// `[boundary] method = "dummy_particles"`.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DummyBoundary {
     /// The wall velocity the viscosity sees: `free` (no viscous term against the walls, the
@@ -41,6 +41,7 @@ pub struct DummyBoundary {
     /// state, whose c is only a few times the fastest flow, needs more; the contact's period
     /// over 2 pi is `FACE_CONTACT_RANGE` spacings over (this c), which the step must resolve.
     #[serde(default = "default_face_contact_speed")]
+    #[schemars(extend("exclusiveMinimum" = 0, "maximum" = 1))]
     pub face_contact_speed: f32,
 }
 
@@ -66,7 +67,7 @@ impl Default for DummyBoundary {
 }
 
 /// The pressure of a dummy wall particle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum WallPressure {
     /// The equation of state at the density its fluid neighbours give it, measured against
@@ -92,7 +93,7 @@ impl WallPressure {
 }
 
 /// How the fluid slides along dummy-particle walls.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Slip {
     #[default]
@@ -109,17 +110,19 @@ impl Slip {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ParticleBoundary {
     /// Viscosity coefficient between fluid and walls (as the Müller mu; 0 = free slip, the
     /// default).
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub friction: f32,
     /// Factor on Akinci's per-sample volume psi_b = rho0 / sum_k W_bk. Default: calibrated so a
     /// lattice layer at a flat wall has rest density (1.0 is Akinci's plain volume, which
     /// over-counts a single layer of samples at a flat wall). Under `sampling = "lattice"`,
     /// a factor on the fluid particle's mass (default 1).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub volume_scale: Option<f32>,
     /// Where the samples lie: `surface` (the default) is Akinci's one layer on each wall face;
     /// `lattice` continues the fluid lattice through the walls one kernel radius deep, each sample
@@ -136,7 +139,7 @@ pub struct ParticleBoundary {
 }
 
 /// The pressure of `[boundary] method = "particles"` samples under DFSPH.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SamplePressure {
     #[default]
@@ -145,7 +148,7 @@ pub enum SamplePressure {
 }
 
 /// How `[boundary] method = "particles"` places its samples.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum BoundarySampling {
     #[default]
@@ -162,15 +165,17 @@ impl BoundarySampling {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ImpulseBoundary {
     /// Fraction of the normal velocity kept after a wall impulse (0 = fully damped); default 0.3.
     #[serde(default = "default_restitution")]
+    #[schemars(range(min = 0, max = 1))]
     pub restitution: f32,
     /// The pseudo wall particle's strength: one particle's density per wall within h, times
     /// this. Default: calibrated so a lattice layer at a flat wall has rest density (the paper
     /// used 4).
+    #[schemars(range(min = 0))]
     pub wall_density_scale: Option<f32>,
 }
 
@@ -194,18 +199,13 @@ impl BoundaryMethod {
     pub(in crate::scene) fn validate(&self, v: &Validator, pressure: &PressureModel) -> Result<()> {
         match self {
             BoundaryMethod::Impulse(b) => {
-                if !(0.0..=1.0).contains(&b.restitution) {
-                    return Err(v.invalid(
-                        "boundary.restitution",
-                        format!("must be between 0 and 1, got {}", b.restitution),
-                    ));
-                }
+                v.bounded("boundary.restitution", b.restitution)?;
                 if let Some(scale) = b.wall_density_scale {
-                    v.non_negative("boundary.wall_density_scale", scale)?;
+                    v.bounded("boundary.wall_density_scale", scale)?;
                 }
             }
             BoundaryMethod::Particles(b) => {
-                v.non_negative("boundary.friction", b.friction)?;
+                v.bounded("boundary.friction", b.friction)?;
                 if b.pressure == SamplePressure::Solved
                     && (pressure.dfsph().is_none() || b.sampling != BoundarySampling::Lattice)
                 {
@@ -215,17 +215,11 @@ impl BoundaryMethod {
                     ));
                 }
                 if let Some(scale) = b.volume_scale {
-                    v.positive("boundary.volume_scale", scale)?;
+                    v.bounded("boundary.volume_scale", scale)?;
                 }
             }
             BoundaryMethod::DummyParticles(d) => {
-                let speed = d.face_contact_speed;
-                if !(speed > 0.0 && speed <= 1.0) {
-                    return Err(v.invalid(
-                        "boundary.face_contact_speed",
-                        format!("must be a fraction of the speed of sound above 0 and at most 1, got {speed}"),
-                    ));
-                }
+                v.bounded("boundary.face_contact_speed", d.face_contact_speed)?;
                 if pressure.dfsph().is_some() {
                     return Err(v.invalid(
                         "boundary.method",

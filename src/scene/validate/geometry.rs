@@ -191,7 +191,7 @@ impl Validator<'_> {
             let lift_key = format!("{key}.lift_speed");
             let lift_speed = match raw_obstacle.lift_speed {
                 None => 0.0,
-                Some(v) => self.non_negative(&lift_key, v)?,
+                Some(v) => self.bounded(&lift_key, v)?,
             };
             if lift_speed > 0.0 {
                 // The shaders take the lift from the clock of adaptive runs.

@@ -20,13 +20,7 @@ impl Validator<'_> {
         if forward.normalize().cross(up).length() < 1e-4 {
             return Err(self.invalid("camera.up", "must not be parallel to the viewing direction"));
         }
-        let fov = raw.fov_degrees;
-        if !(fov > 1.0 && fov < 179.0) {
-            return Err(self.invalid(
-                "camera.fov_degrees",
-                format!("must be between 1 and 179 degrees, got {fov}"),
-            ));
-        }
+        let fov = self.bounded("camera.fov_degrees", raw.fov_degrees)?;
         let moves = camera_moves::validate(&raw.keys, raw.orbit.as_ref(), up)
             .map_err(|(key, problem)| self.invalid(&key, problem))?;
         // A path starts at its first key.
@@ -39,8 +33,8 @@ impl Validator<'_> {
             target,
             up,
             fov_degrees: fov,
-            width: self.image_side("camera.width", raw.width)?,
-            height: self.image_side("camera.height", raw.height)?,
+            width: self.bounded("camera.width", raw.width)?,
+            height: self.bounded("camera.height", raw.height)?,
             moves,
         })
     }
@@ -69,14 +63,14 @@ impl Validator<'_> {
             .max(1.5 * fastest_block)
             .max(0.1);
         let pressure_max = match raw.pressure_max {
-            Some(p) => self.positive("render.pressure_max", p)?,
+            Some(p) => self.bounded("render.pressure_max", p)?,
             // Hydrostatic pressure of the tallest block, or without gravity the dynamic
             // pressure of the fastest motion.
             None if g > 0.0 => material.rest_density * g * fluid_height,
             None => material.rest_density * default_speed_max * default_speed_max,
         };
         let speed_max = match raw.speed_max {
-            Some(s) => self.positive("render.speed_max", s)?,
+            Some(s) => self.bounded("render.speed_max", s)?,
             None => default_speed_max,
         };
         let colour_by = match raw.colour_by.as_deref() {
@@ -129,7 +123,7 @@ impl Validator<'_> {
             speed_max,
             // A surface is splatted from spheres that overlap their neighbours.
             radius_factor: match raw.radius_factor {
-                Some(r) => self.positive("render.radius_factor", r)?,
+                Some(r) => self.bounded("render.radius_factor", r)?,
                 None if style == RenderStyle::Surface => 1.0,
                 None => 0.5,
             },
@@ -201,20 +195,10 @@ impl Validator<'_> {
                 "meshes only with [output] surface = true: set it, or leave [surface] out",
             ));
         }
-        if !(s.iso_level > 0.0 && s.iso_level < 1.0) {
-            return Err(self.invalid(
-                "surface.iso_level",
-                format!(
-                    "must be a share of the rest density between 0 and 1 (got {})",
-                    s.iso_level
-                ),
-            ));
-        }
-        self.positive("surface.cell_size", s.cell_size)?;
-        self.positive("surface.kernel_radius", s.kernel_radius)?;
-        if s.smoothing > 1000 {
-            return Err(self.invalid("surface.smoothing", "at most 1000 iterations"));
-        }
+        self.bounded("surface.iso_level", s.iso_level)?;
+        self.bounded("surface.cell_size", s.cell_size)?;
+        self.bounded("surface.kernel_radius", s.kernel_radius)?;
+        self.bounded("surface.smoothing", s.smoothing)?;
         Ok(s)
     }
 }
