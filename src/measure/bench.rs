@@ -105,7 +105,7 @@ pub fn markdown_table(adapter: &str, results: &[BenchResult]) -> String {
 /// Time per step of each planned pass of a simulation.
 #[derive(Debug, Clone)]
 pub struct PassCosts {
-    /// "timestamp queries" or "timed submissions".
+    /// "timestamps at each pass's start and end" or "timed submissions".
     pub method: &'static str,
     /// (pass name, milliseconds per step).
     pub passes: Vec<(&'static str, f64)>,
@@ -117,8 +117,9 @@ impl PassCosts {
     }
 }
 
-/// Times each pass of `sim`'s plan, `repeats` times in a row: with timestamp queries between
-/// the passes where the adapter has them, else by timing a submission of each pass alone.
+/// Times each pass of `sim`'s plan, `repeats` times in a row: with timestamps at each compute
+/// pass's start and end where the adapter has them (rows by pass label), else by timing a
+/// submission of each pass alone.
 pub fn pass_costs(ctx: &GpuContext, sim: &Simulation, repeats: u32) -> Result<PassCosts> {
     let kinds: Vec<_> = sim.plan.passes.iter().map(|p| p.kind).collect();
     let repeats = repeats.max(1);
@@ -127,51 +128,25 @@ pub fn pass_costs(ctx: &GpuContext, sim: &Simulation, repeats: u32) -> Result<Pa
         .features()
         .contains(wgpu::Features::TIMESTAMP_QUERY)
     {
-        let markers = kinds.len() as u32 + 1;
-        let query_set = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("pass timestamps"),
-            ty: wgpu::QueryType::Timestamp,
-            count: markers,
-        });
-        let resolve = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("timestamp resolve"),
-            size: markers as u64 * 8,
-            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        // An empty compute pass that only writes a timestamp marks each boundary.
-        let marker = |encoder: &mut wgpu::CommandEncoder, index: u32| {
-            encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("timestamp"),
-                timestamp_writes: Some(wgpu::ComputePassTimestampWrites {
-                    query_set: &query_set,
-                    beginning_of_pass_write_index: Some(index),
-                    end_of_pass_write_index: None,
-                }),
-            });
-        };
+        // Each compute pass timed from a timestamp at its own start to one at its end, as
+        // `--profile` times a run: timestamps in empty passes between the passes were seen to
+        // miss most of a pass's time on lavapipe.
+        crate::gpu::profile::start(ctx)?;
         sim.run_recorded(ctx, |encoder| {
-            for (i, &kind) in kinds.iter().enumerate() {
-                marker(encoder, i as u32);
+            for &kind in &kinds {
                 for _ in 0..repeats {
                     sim.record_pass(encoder, kind);
                 }
             }
-            marker(encoder, kinds.len() as u32);
-            encoder.resolve_query_set(&query_set, 0..markers, &resolve, 0);
         });
-        let ticks: Vec<u64> = crate::gpu::read_buffer_as(&ctx.device, &ctx.queue, &resolve)?;
-        let period_ns = ctx.queue.get_timestamp_period() as f64;
-        let passes = kinds
+        let profile = crate::gpu::profile::finish(ctx)?.unwrap_or_default();
+        let passes = profile
+            .labels
             .iter()
-            .enumerate()
-            .map(|(i, k)| {
-                let ns = ticks[i + 1].saturating_sub(ticks[i]) as f64 * period_ns;
-                (k.name(), ns / 1e6 / repeats as f64)
-            })
+            .map(|(label, time)| (*label, time.nanoseconds / 1e6 / repeats as f64))
             .collect();
         Ok(PassCosts {
-            method: "timestamp queries",
+            method: "timestamps at each pass's start and end",
             passes,
         })
     } else {

@@ -48,7 +48,7 @@ pub fn pass_floor_bytes(pass: &str, cells_per_particle: f64) -> f64 {
         // read the particle's position (the whole struct is fetched), write cell and rank
         "grid_count" => 48.0 + 8.0,
         // read and write each cell count, read and write the block sums (per cell)
-        "scan" => 8.0 * cells_per_particle,
+        "scan" | "scan_single" | "scan_blocks" => 8.0 * cells_per_particle,
         // read particle, cell, rank and the cell start; write the particle
         "reorder" => 48.0 + 12.0 + 48.0,
         // read each cell's particles' ids and write them back in order, then write their
