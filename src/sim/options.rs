@@ -88,9 +88,9 @@ pub enum CellSize {
     /// One kernel radius (the paper's, the default): 27 cells searched.
     #[default]
     KernelRadius,
-    /// Half a kernel radius: 125 cells of an eighth the volume, ~42% less space searched for
-    /// the same neighbours in more, shorter ranges; 7-18% faster steps on lavapipe
-    /// (docs/benchmarks.md, which also says why it is not the default yet).
+    /// Half a kernel radius: 125 cells of an eighth the volume, less space searched for the
+    /// same neighbours in more, shorter ranges; not the default (docs/benchmarks.md measures
+    /// both).
     HalfKernelRadius,
 }
 
