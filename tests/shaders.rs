@@ -225,9 +225,25 @@ fn type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
     if let Some(name) = &ty.name {
         return name.clone();
     }
+    let scalar = |s: &naga::Scalar| {
+        let kind = match s.kind {
+            naga::ScalarKind::Float => "f",
+            naga::ScalarKind::Uint => "u",
+            naga::ScalarKind::Sint => "i",
+            other => return format!("{other:?}"),
+        };
+        format!("{kind}{}", s.width * 8)
+    };
+    let size = |n: naga::VectorSize| n as u8;
     match &ty.inner {
         naga::TypeInner::Array { base, .. } => format!("array<{}>", type_name(module, *base)),
-        naga::TypeInner::Atomic(scalar) => format!("{:?}", naga::TypeInner::Scalar(*scalar)),
+        naga::TypeInner::Atomic(s) | naga::TypeInner::Scalar(s) => scalar(s),
+        naga::TypeInner::Vector { size: n, scalar: s } => format!("vec{}<{}>", size(*n), scalar(s)),
+        naga::TypeInner::Matrix {
+            columns,
+            rows,
+            scalar: s,
+        } => format!("mat{}x{}<{}>", size(*columns), size(*rows), scalar(s)),
         // A texture one pass writes (storage) and the next reads (sampled) is one texture.
         naga::TypeInner::Image {
             dim: naga::ImageDimension::D2,
@@ -241,13 +257,13 @@ fn type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
                     kind: naga::ScalarKind::Float,
                     multi: false,
                 },
-        } => "2D texture of float texels".to_string(),
+        } => "texture_2d of rgba32float".to_string(),
         inner => format!("{inner:?}"),
     }
 }
 
 #[test]
-fn every_binding_names_a_registry_slot_that_holds_one_type_in_every_shader() {
+fn every_binding_names_a_registry_slot_of_its_stated_type_in_every_shader() {
     // In the sources: no binding number written by hand outside the renderer.
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
     let mut files = 0;
@@ -295,6 +311,19 @@ fn every_binding_names_a_registry_slot_that_holds_one_type_in_every_shader() {
         }
     }
     println!("{} slots bound", types.len());
+    // The registry states each slot's type: every shader that binds it declares that type.
+    let wrong: Vec<String> = types
+        .iter()
+        .filter_map(|(&number, (ty, pass))| {
+            let slot = Slot::ALL[number as usize];
+            (slot.wgsl_type() != ty).then(|| format!("{slot:?}: \"{ty}\" (in {pass})"))
+        })
+        .collect();
+    assert!(
+        wrong.is_empty(),
+        "the registry (src/sim/passes/slots.rs) states another type:\n{}",
+        wrong.join("\n")
+    );
 }
 
 /// The offset of every member of WGSL struct `name` in a module that declares it.

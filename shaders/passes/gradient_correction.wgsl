@@ -6,7 +6,7 @@
 // one-sided neighbours) the inverse would amplify noise: L_i is the identity there.
 
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
-@group(0) @binding(SLOT_CORRECTION) var<storage, read_write> correction: array<mat3x3<f32>>;
+@group(0) @binding(SLOT_GRADIENT_CORRECTION) var<storage, read_write> correction: array<mat3x3<f32>>;
 
 // M^-1 of a matrix with determinant det != 0, from the cross products of its columns.
 fn inverse3(m: mat3x3<f32>, det: f32) -> mat3x3<f32> {

@@ -3,7 +3,7 @@
 // near zero inside the fluid and points outwards at the surface.
 
 @group(0) @binding(SLOT_SORTED) var<storage, read> particles: array<Particle>;
-@group(0) @binding(SLOT_NORMALS) var<storage, read_write> normals: array<vec4<f32>>;
+@group(0) @binding(SLOT_SURFACE_NORMALS) var<storage, read_write> normals: array<vec4<f32>>;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {

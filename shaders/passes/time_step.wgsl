@@ -2,7 +2,7 @@
 // between min_dt and the scene's dt, shortened so the step lands exactly on the next output
 // frame. The clock then advances; once the frame is reached dt is 0 and later steps stand still.
 
-@group(0) @binding(SLOT_STATS) var<storage, read> stats: array<u32, 2>;
+@group(0) @binding(SLOT_STEP_STATS) var<storage, read> stats: array<u32, 2>;
 @group(0) @binding(SLOT_CLOCK) var<storage, read_write> clock: Clock;
 
 fn finite(x: f32) -> bool {

@@ -2,7 +2,7 @@
 // matrices of the sorted particles (gradient_correction.wgsl) applied to a pressure gradient.
 // SYMMETRIC_CORRECTION is set in front of this file (src/sim/passes/mod.rs `correction_wgsl`).
 
-@group(0) @binding(SLOT_CORRECTION) var<storage, read> correction: array<mat3x3<f32>>;
+@group(0) @binding(SLOT_GRADIENT_CORRECTION) var<storage, read> correction: array<mat3x3<f32>>;
 
 // The gradient particle i's pressure sum uses for the pair (i, j). `symmetric`:
 // (L_i + L_j) / 2 grad W_ij, antisymmetric in (i, j) as grad W_ij is, so a pair's pressure

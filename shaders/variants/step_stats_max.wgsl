@@ -5,7 +5,7 @@
 // adapters: a lane takes part only while its value is above the largest recorded so far, which
 // after the first few lanes of a step almost none is.
 
-@group(0) @binding(SLOT_STATS) var<storage, read_write> stats: array<atomic<u32>, 2>;
+@group(0) @binding(SLOT_STEP_STATS) var<storage, read_write> stats: array<atomic<u32>, 2>;
 
 fn record_step_stats(speed: f32, accel: f32) {
     let speed_bits = bitcast<u32>(speed);

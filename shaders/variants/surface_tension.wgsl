@@ -2,7 +2,7 @@
 // cohesion through the spline kernel C and a curvature term from the surface normals,
 // a_i = -gamma sum_j K_ij (m_j C(r) (x_i - x_j)/r + (n_i - n_j)), K_ij = 2 rho0 / (rho_i + rho_j).
 
-@group(0) @binding(SLOT_NORMALS) var<storage, read> normals: array<vec4<f32>>;
+@group(0) @binding(SLOT_SURFACE_NORMALS) var<storage, read> normals: array<vec4<f32>>;
 
 fn cohesion_kernel(r: f32) -> f32 {
     let h = params.h;

@@ -10,6 +10,74 @@ pub enum Binding {
     StorageTextureWrite,
 }
 
+/// What a binding slot is bound to.
+#[derive(Clone, Copy)]
+pub enum Resource<'a> {
+    Buffer(&'a wgpu::Buffer),
+    View(&'a wgpu::TextureView),
+}
+
+/// The bindings the entry point `main` of `source` uses, each with its number and how the
+/// shader declares it, read from the WGSL with naga: a pass's layout is its shader's, so no
+/// Rust list repeats what the composer put in.
+pub fn shader_bindings(source: &str) -> std::result::Result<Vec<(u32, Binding)>, String> {
+    let module = naga::front::wgsl::parse_str(source).map_err(|e| e.emit_to_string(source))?;
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .map_err(|e| e.emit_to_string(source))?;
+    let entry = module
+        .entry_points
+        .iter()
+        .position(|e| e.name == "main")
+        .ok_or("no entry point `main`")?;
+    let uses = info.get_entry_point(entry);
+    let mut bindings = Vec::new();
+    for (handle, global) in module.global_variables.iter() {
+        let Some(binding) = &global.binding else {
+            continue;
+        };
+        if uses[handle].is_empty() {
+            continue;
+        }
+        if binding.group != 0 {
+            return Err(format!(
+                "binding {} is in group {}, not 0",
+                binding.binding, binding.group
+            ));
+        }
+        let kind = match (global.space, &module.types[global.ty].inner) {
+            (naga::AddressSpace::Uniform, _) => Binding::Uniform,
+            (naga::AddressSpace::Storage { access }, _) => {
+                if access.contains(naga::StorageAccess::STORE) {
+                    Binding::StorageReadWrite
+                } else {
+                    Binding::StorageRead
+                }
+            }
+            (
+                naga::AddressSpace::Handle,
+                naga::TypeInner::Image {
+                    class: naga::ImageClass::Storage { .. },
+                    ..
+                },
+            ) => Binding::StorageTextureWrite,
+            (naga::AddressSpace::Handle, naga::TypeInner::Image { .. }) => Binding::Texture,
+            (space, _) => {
+                return Err(format!(
+                    "binding {} is in address space {space:?}",
+                    binding.binding
+                ))
+            }
+        };
+        bindings.push((binding.binding, kind));
+    }
+    bindings.sort_by_key(|&(number, _)| number);
+    Ok(bindings)
+}
+
 /// A compute pipeline and its bind-group layout: code only, no buffers.
 pub struct Kernel {
     pub pipeline: wgpu::ComputePipeline,
@@ -148,6 +216,8 @@ impl Kernel {
 pub struct BoundKernel {
     pub kernel: Kernel,
     pub bind_group: wgpu::BindGroup,
+    /// The binding numbers it binds.
+    bindings: Vec<u32>,
 }
 
 impl BoundKernel {
@@ -161,6 +231,50 @@ impl BoundKernel {
         constants: &[(&str, f64)],
     ) -> Self {
         Self::with_views(device, label, source, entries, &[], constants)
+    }
+
+    /// Compiles `source` and binds each binding its `main` uses (read from the WGSL) to what
+    /// `resources` gives its slot: the pass lists no bindings. An error names a slot the shader
+    /// uses that `resources` does not have.
+    pub fn reflected<'r, S: Copy + Into<u32> + std::fmt::Debug>(
+        device: &wgpu::Device,
+        label: &'static str,
+        source: &str,
+        slot_of: impl Fn(u32) -> Option<S>,
+        resources: impl Fn(S) -> Option<Resource<'r>>,
+        constants: &[(&str, f64)],
+    ) -> std::result::Result<Self, String> {
+        let bindings = shader_bindings(source).map_err(|e| format!("{label}: {e}"))?;
+        let mut layout = Vec::with_capacity(bindings.len());
+        let mut buffers = Vec::new();
+        let mut views = Vec::new();
+        for (number, kind) in bindings {
+            let slot =
+                slot_of(number).ok_or_else(|| format!("{label}: binding {number} is no slot"))?;
+            match resources(slot) {
+                Some(Resource::Buffer(buffer)) => buffers.push((number, buffer)),
+                Some(Resource::View(view)) => views.push((number, view)),
+                None => {
+                    return Err(format!(
+                        "{label} binds {slot:?}, which this scene's data lacks"
+                    ))
+                }
+            }
+            layout.push((number, kind));
+        }
+        let kernel = Kernel::with_bindings(device, label, source, &layout, constants);
+        let bind_group = kernel.bind_with_views(device, &buffers, &views);
+        let bindings = layout.iter().map(|&(number, _)| number).collect();
+        Ok(Self {
+            kernel,
+            bind_group,
+            bindings,
+        })
+    }
+
+    /// Whether it binds binding number `number`.
+    pub fn binds(&self, number: u32) -> bool {
+        self.bindings.contains(&number)
     }
 
     /// As `new`, with texture views too.
@@ -178,7 +292,12 @@ impl BoundKernel {
         let buffers: Vec<(S, &wgpu::Buffer)> = entries.iter().map(|&(s, _, b)| (s, b)).collect();
         let views: Vec<(S, &wgpu::TextureView)> = views.iter().map(|&(s, _, v)| (s, v)).collect();
         let bind_group = kernel.bind_with_views(device, &buffers, &views);
-        Self { kernel, bind_group }
+        let bindings = layout.iter().map(|&(slot, _)| slot.into()).collect();
+        Self {
+            kernel,
+            bind_group,
+            bindings,
+        }
     }
 
     /// One dispatch over `invocations` threads in workgroups of `WORKGROUP_SIZE`.

@@ -10,6 +10,8 @@ use crate::gpu::GpuContext;
 use crate::sim::layout::{BufferLayout, BufferSize};
 use crate::sim::params::{Grid, Particle, SimParams};
 
+mod resources;
+
 pub struct SimData {
     pub params: wgpu::Buffer,
     /// The state between steps (the paper's "particles (1)"); also the renderer's vertex buffer.
@@ -29,10 +31,10 @@ pub struct SimData {
     /// The adaptive time step's reduction target and clock, when the scene's step adapts.
     pub adaptive: Option<AdaptiveBuffers>,
     /// Surface normals, when the scene has surface tension.
-    pub normals: Option<wgpu::Buffer>,
+    pub surface_normals: Option<wgpu::Buffer>,
     /// `[gradient_correction]`: each sorted particle's correction matrix L_i (a WGSL
     /// mat3x3<f32>: three columns of 16 bytes).
-    pub correction: Option<wgpu::Buffer>,
+    pub gradient_correction: Option<wgpu::Buffer>,
     /// Obstacle boxes (min, max as vec4 pairs; min.w the lift speed) for the integrate guard,
     /// when the scene has any.
     pub obstacles: Option<wgpu::Buffer>,
@@ -102,7 +104,7 @@ fn texel_texture(
 
 pub struct AdaptiveBuffers {
     /// Bit patterns of the largest speed and acceleration of the current step.
-    pub stats: wgpu::Buffer,
+    pub step_stats: wgpu::Buffer,
     /// `Clock`: simulated time, current dt, the frame being stepped to, step count, dt range.
     pub clock: wgpu::Buffer,
 }
@@ -388,14 +390,14 @@ impl SimData {
                     .collect();
                 upload(buffer, bytemuck::cast_slice(&boxes))
             }),
-            normals: layout
+            surface_normals: layout
                 .surface_normals
                 .map(|buffer| storage(device, buffer, U::empty())),
-            correction: layout
+            gradient_correction: layout
                 .gradient_correction
                 .map(|buffer| storage(device, buffer, U::empty())),
             adaptive: layout.adaptive.as_ref().map(|a| AdaptiveBuffers {
-                stats: storage(device, a.step_stats, U::empty()),
+                step_stats: storage(device, a.step_stats, U::empty()),
                 clock: storage(device, a.clock, U::empty()),
             }),
             dfsph: layout

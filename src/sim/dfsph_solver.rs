@@ -52,7 +52,6 @@ impl DfsphSolver {
             .dfsph
             .as_ref()
             .ok_or_else(|| Error::missing_buffer("dfsph", "dfsph"))?;
-        let missing = |pass| Error::missing_buffer(pass, "dfsph");
         let cap = match check_mode {
             DfsphCheck::Trimmed { first_cap } if first_cap > 0 => {
                 first_cap.min(settings.max_iterations)
@@ -62,13 +61,11 @@ impl DfsphSolver {
         Ok(Self {
             settings,
             check_mode,
-            warm_start: DfsphWarmStart::new(device, data, spec)
-                .ok_or_else(|| missing("dfsph_warm_start"))?,
-            source: DfsphSource::new(device, data, spec).ok_or_else(|| missing("dfsph_source"))?,
-            correct: DfsphCorrect::new(device, data, spec)
-                .ok_or_else(|| missing("dfsph_correct"))?,
-            walls: crate::sim::passes::dfsph_walls::DfsphWallSource::new(device, data, spec),
-            check: DfsphCheckPass::new(device, data, spec).ok_or_else(|| missing("dfsph_check"))?,
+            warm_start: DfsphWarmStart::new(device, data, spec)?,
+            source: DfsphSource::new(device, data, spec)?,
+            correct: DfsphCorrect::new(device, data, spec)?,
+            walls: crate::sim::passes::dfsph_walls::DfsphWallSource::new(device, data, spec)?,
+            check: DfsphCheckPass::new(device, data, spec)?,
             dispatch: buffers.dispatch.clone(),
             log: buffers.log.clone(),
             last_frame: RefCell::new(DfsphFrameLog::default()),

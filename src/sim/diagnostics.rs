@@ -99,7 +99,7 @@ impl Simulation {
 
     /// Surface normals of the sorted particles (surface tension only).
     pub fn read_normals(&self, ctx: &GpuContext) -> Result<Option<Vec<[f32; 4]>>> {
-        match &self.data.normals {
+        match &self.data.surface_normals {
             Some(b) => Ok(Some(truncate(
                 read_buffer_as(&ctx.device, &ctx.queue, b)?,
                 self.particle_count(),
@@ -111,7 +111,7 @@ impl Simulation {
     /// `[gradient_correction]`: the correction matrix L_i of each sorted particle from the last
     /// gradient_correction pass, as three columns (the fourth entry of each is padding).
     pub fn read_gradient_correction(&self, ctx: &GpuContext) -> Result<Option<Vec<[[f32; 4]; 3]>>> {
-        match &self.data.correction {
+        match &self.data.gradient_correction {
             Some(b) => Ok(Some(truncate(
                 read_buffer_as(&ctx.device, &ctx.queue, b)?,
                 self.particle_count(),

@@ -190,7 +190,7 @@ impl Simulation {
         let step = Step::build(device, &plan, &data, dfsph.as_ref(), shared_walk)?;
         Ok(Self {
             step,
-            watchdog: Watchdog::new(device, &data),
+            watchdog: Watchdog::new(device, &data)?,
             dfsph,
             saved: None,
             probe_rows_pending: Vec::new(),

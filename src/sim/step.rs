@@ -68,47 +68,39 @@ impl Step {
             .iter()
             .map(|planned| {
                 let kind = planned.kind;
-                let missing = |buffer| Error::missing_buffer(kind.name(), buffer);
                 let built = match kind {
-                    PassKind::GridCount => BuiltPass::GridCount(GridCount::new(device, data)),
-                    PassKind::Scan => BuiltPass::Scan(Scan::new(device, data)),
-                    PassKind::Reorder => BuiltPass::Reorder(Reorder::new(device, data)),
-                    PassKind::SortCells => BuiltPass::SortCells(SortCells::new(device, data)),
+                    PassKind::GridCount => BuiltPass::GridCount(GridCount::new(device, data)?),
+                    PassKind::Scan => BuiltPass::Scan(Scan::new(device, data)?),
+                    PassKind::Reorder => BuiltPass::Reorder(Reorder::new(device, data)?),
+                    PassKind::SortCells => BuiltPass::SortCells(SortCells::new(device, data)?),
                     PassKind::CopyUnsorted => BuiltPass::CopyUnsorted,
                     PassKind::NeighbourTextures => {
-                        BuiltPass::NeighbourTextures(NeighbourTextures::new(device, data))
+                        BuiltPass::NeighbourTextures(NeighbourTextures::new(device, data)?)
                     }
                     PassKind::Density => {
-                        BuiltPass::Density(Density::new(device, data, spec, search, shared_walk))
+                        BuiltPass::Density(Density::new(device, data, spec, search, shared_walk)?)
                     }
-                    PassKind::GradientCorrection => BuiltPass::GradientCorrection(
-                        GradientCorrection::new(device, data, spec)
-                            .ok_or_else(|| missing("gradient correction"))?,
-                    ),
-                    PassKind::WallPressure => BuiltPass::WallPressure(
-                        WallPressure::new(device, data, spec)
-                            .ok_or_else(|| missing("wall state"))?,
-                    ),
-                    PassKind::SurfaceNormals => BuiltPass::SurfaceNormals(
-                        SurfaceNormals::new(device, data, spec)
-                            .ok_or_else(|| missing("surface normals"))?,
-                    ),
-                    PassKind::Forces => BuiltPass::Forces(Forces::new(device, data, spec, search)),
-                    PassKind::Probes => BuiltPass::Probes(
-                        Probes::new(device, data, spec).ok_or_else(|| missing("probe"))?,
-                    ),
-                    PassKind::TimeStep => BuiltPass::TimeStep(
-                        TimeStep::new(device, data).ok_or_else(|| missing("adaptive step"))?,
-                    ),
+                    PassKind::GradientCorrection => {
+                        BuiltPass::GradientCorrection(GradientCorrection::new(device, data, spec)?)
+                    }
+                    PassKind::WallPressure => {
+                        BuiltPass::WallPressure(WallPressure::new(device, data, spec)?)
+                    }
+                    PassKind::SurfaceNormals => {
+                        BuiltPass::SurfaceNormals(SurfaceNormals::new(device, data, spec)?)
+                    }
+                    PassKind::Forces => BuiltPass::Forces(Forces::new(device, data, spec, search)?),
+                    PassKind::Probes => BuiltPass::Probes(Probes::new(device, data, spec)?),
+                    PassKind::TimeStep => BuiltPass::TimeStep(TimeStep::new(device, data)?),
                     PassKind::Integrate => {
-                        BuiltPass::Integrate(Integrate::new(device, data, spec, search))
+                        BuiltPass::Integrate(Integrate::new(device, data, spec, search)?)
                     }
-                    PassKind::DfsphFactor => BuiltPass::DfsphFactor(
-                        DfsphFactor::new(device, data, spec).ok_or_else(|| missing("dfsph"))?,
-                    ),
-                    PassKind::DfsphPredict => BuiltPass::DfsphPredict(
-                        DfsphPredict::new(device, data, spec).ok_or_else(|| missing("dfsph"))?,
-                    ),
+                    PassKind::DfsphFactor => {
+                        BuiltPass::DfsphFactor(DfsphFactor::new(device, data, spec)?)
+                    }
+                    PassKind::DfsphPredict => {
+                        BuiltPass::DfsphPredict(DfsphPredict::new(device, data, spec)?)
+                    }
                     PassKind::DivergenceSolve => BuiltPass::Solve(solver(kind)?, Solve::Divergence),
                     PassKind::DensitySolve => BuiltPass::Solve(solver(kind)?, Solve::Density),
                 };

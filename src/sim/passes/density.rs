@@ -1,12 +1,11 @@
 //! Density (W_poly6, plus the boundary's share: pseudo wall particle or boundary particles) and
 //! pressure from the equation of state.
 
-use crate::gpu::{Binding, BoundKernel};
+use crate::error::Result;
+use crate::gpu::BoundKernel;
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::shaders;
-use crate::sim::passes::slots::Slot;
-use crate::sim::passes::{neighbour_bindings, step_neighbour_bindings};
+use crate::sim::passes::{self, shaders};
 use crate::sim::NeighbourSearch;
 
 pub struct Density {
@@ -22,36 +21,22 @@ impl Density {
         spec: Specialisation,
         search: NeighbourSearch,
         shared_walk: Option<u32>,
-    ) -> Self {
-        use Binding::*;
-        let mut entries = neighbour_bindings(data, StorageReadWrite);
-        entries.extend(step_neighbour_bindings(data, StorageReadWrite));
-        let textures = &data.neighbour_textures;
-        let mut views = vec![
-            (Slot::NeighbourPositions, Texture, &textures.positions),
-            (
-                Slot::NeighbourPressures,
-                StorageTextureWrite,
-                &textures.pressures,
-            ),
-        ];
-        views.extend(crate::sim::passes::boundary_views(data));
-        let pass = BoundKernel::with_views(
+    ) -> Result<Self> {
+        let pass = passes::kernel(
             device,
+            data,
             "density",
             &shaders::density(spec, shared_walk),
-            &entries,
-            &views,
             &[
                 ("EOS", spec.eos as f64),
                 ("ALL_PAIRS", search.all_pairs_constant()),
                 ("WALL_DENSITY", spec.wall_density as u32 as f64),
             ],
-        );
-        Self {
+        )?;
+        Ok(Self {
             pass,
             group: shared_walk.unwrap_or(crate::gpu::WORKGROUP_SIZE),
-        }
+        })
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {

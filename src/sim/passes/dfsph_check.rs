@@ -1,13 +1,12 @@
 //! DFSPH convergence on the GPU: begin a solve, then judge its residual after each iteration
 //! and switch the remaining indirect dispatches off once it has converged.
 
-use crate::gpu::{Binding, BoundKernel};
+use crate::error::Result;
+use crate::gpu::BoundKernel;
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::dfsph_constants;
-use crate::sim::passes::shaders;
-use crate::sim::passes::slots::Slot;
+use crate::sim::passes::{self, dfsph_constants, shaders};
 
 /// `STAGE` in dfsph_check.wgsl.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,40 +26,23 @@ pub struct DfsphCheck {
 }
 
 impl DfsphCheck {
-    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
-        use Binding::*;
-        let dfsph = data.dfsph.as_ref()?;
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Result<Self> {
+        let source = shaders::dfsph_check(spec);
         let make = |solve, stage: CheckStage| {
-            let mut entries = vec![
-                (Slot::Params, Uniform, &data.params),
-                (Slot::DfsphLog, StorageReadWrite, &dfsph.log),
-                (Slot::DfsphSettings, Uniform, &dfsph.settings),
-                (Slot::DfsphDispatch, StorageReadWrite, &dfsph.dispatch),
-            ];
-            if let Some(a) = &data.adaptive {
-                entries.push((Slot::Clock, StorageRead, &a.clock));
-            }
             let mut constants = dfsph_constants(spec, solve);
             constants.push(("STAGE", stage as u32 as f64));
-            BoundKernel::with_views(
-                device,
-                "dfsph_check",
-                &shaders::dfsph_check(spec),
-                &entries,
-                &crate::sim::passes::boundary_views(data),
-                &constants,
-            )
+            passes::kernel(device, data, "dfsph_check", &source, &constants)
         };
-        let stages = |solve| {
-            [
-                make(solve, CheckStage::Begin),
-                make(solve, CheckStage::First),
-                make(solve, CheckStage::Iteration),
-                make(solve, CheckStage::End),
-            ]
+        let stages = |solve| -> Result<[BoundKernel; 4]> {
+            Ok([
+                make(solve, CheckStage::Begin)?,
+                make(solve, CheckStage::First)?,
+                make(solve, CheckStage::Iteration)?,
+                make(solve, CheckStage::End)?,
+            ])
         };
-        Some(Self {
-            passes: [stages(Solve::Divergence), stages(Solve::Density)],
+        Ok(Self {
+            passes: [stages(Solve::Divergence)?, stages(Solve::Density)?],
         })
     }
 

@@ -3,13 +3,12 @@
 //! solves (`DfsphWallSource`, after dfsph_source, restarted at each solve's start), which
 //! dfsph_correct then applies to the fluid.
 
-use crate::gpu::{Binding, BoundKernel};
+use crate::error::Result;
+use crate::gpu::BoundKernel;
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::shaders;
-use crate::sim::passes::slots::Slot;
-use crate::sim::passes::{dfsph_constants, neighbour_bindings};
+use crate::sim::passes::{self, dfsph_constants, shaders};
 
 /// dfsph_walls.wgsl at one `WALL_STAGE` for one solve, and how many wall particles it covers;
 /// None unless the scene's DFSPH walls hold their own pressure.
@@ -19,31 +18,15 @@ fn wall_kernel(
     spec: Specialisation,
     solve: Solve,
     stage: u32,
-) -> Option<(BoundKernel, u32)> {
-    use Binding::*;
-    let dfsph = data.dfsph.as_ref()?;
-    let boundary = data.boundary.as_ref()?;
-    let walls = boundary.dfsph_walls.as_ref()?;
-    let mut entries = neighbour_bindings(data, StorageRead);
-    entries.push((Slot::DfsphLog, StorageReadWrite, &dfsph.log));
-    entries.push((Slot::DfsphWalls, StorageReadWrite, walls));
-    let [wall_fluid, _] = boundary.dfsph_wall_lists.as_ref()?;
-    entries.push((Slot::DfsphWallFluid, StorageReadWrite, wall_fluid));
-    entries.push((Slot::DfsphSettings, Uniform, &dfsph.settings));
-    if let Some(a) = &data.adaptive {
-        entries.push((Slot::Clock, StorageRead, &a.clock));
-    }
+) -> Result<Option<(BoundKernel, u32)>> {
+    let Some(boundary) = data.boundary.as_ref().filter(|b| b.dfsph_walls.is_some()) else {
+        return Ok(None);
+    };
     let mut constants = dfsph_constants(spec, solve);
     constants.push(("WALL_STAGE", stage as f64));
-    let kernel = BoundKernel::with_views(
-        device,
-        "dfsph_walls",
-        &shaders::dfsph_walls(spec),
-        &entries,
-        &crate::sim::passes::positions_and_boundary_views(data),
-        &constants,
-    );
-    Some((kernel, boundary.sample_count))
+    let source = shaders::dfsph_walls(spec);
+    let kernel = passes::kernel(device, data, "dfsph_walls", &source, &constants)?;
+    Ok(Some((kernel, boundary.sample_count)))
 }
 
 /// Each wall particle's density and factor, once a step.
@@ -53,12 +36,16 @@ pub struct DfsphWallFactor {
 }
 
 impl DfsphWallFactor {
-    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
-        let (pass, wall_particles) = wall_kernel(device, data, spec, Solve::Density, 0)?;
-        Some(Self {
+    pub fn new(
+        device: &wgpu::Device,
+        data: &SimData,
+        spec: Specialisation,
+    ) -> Result<Option<Self>> {
+        let built = wall_kernel(device, data, spec, Solve::Density, 0)?;
+        Ok(built.map(|(pass, wall_particles)| Self {
             pass,
             wall_particles,
-        })
+        }))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
@@ -77,15 +64,24 @@ pub struct DfsphWallSource {
 }
 
 impl DfsphWallSource {
-    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
-        let (divergence, wall_particles) = wall_kernel(device, data, spec, Solve::Divergence, 1)?;
-        let (density, _) = wall_kernel(device, data, spec, Solve::Density, 1)?;
-        let (restart, _) = wall_kernel(device, data, spec, Solve::Density, 2)?;
-        Some(Self {
+    pub fn new(
+        device: &wgpu::Device,
+        data: &SimData,
+        spec: Specialisation,
+    ) -> Result<Option<Self>> {
+        let stage = |solve, stage| wall_kernel(device, data, spec, solve, stage);
+        let (Some((divergence, wall_particles)), Some((density, _)), Some((restart, _))) = (
+            stage(Solve::Divergence, 1)?,
+            stage(Solve::Density, 1)?,
+            stage(Solve::Density, 2)?,
+        ) else {
+            return Ok(None);
+        };
+        Ok(Some(Self {
             passes: [divergence, density],
             restart,
             wall_particles,
-        })
+        }))
     }
 
     /// The walls' stiffness and sum back to zero before a solve's warm start is applied: both

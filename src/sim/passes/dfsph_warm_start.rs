@@ -1,38 +1,29 @@
 //! DFSPH warm start: each solve begins from a share of the last step's summed kappa.
 
-use crate::gpu::{Binding, BoundKernel};
+use crate::error::Result;
 use crate::sim::data::SimData;
 use crate::sim::dfsph::Solve;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::shaders;
-use crate::sim::passes::slots::Slot;
-use crate::sim::passes::{dfsph_constants, PerSolve};
+use crate::sim::passes::{self, dfsph_constants, shaders, PerSolve};
 
 pub struct DfsphWarmStart {
     passes: PerSolve,
 }
 
 impl DfsphWarmStart {
-    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
-        use Binding::*;
-        let dfsph = data.dfsph.as_ref()?;
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Result<Self> {
+        let source = shaders::dfsph_warm_start(spec);
         let make = |solve| {
-            BoundKernel::with_views(
+            passes::kernel(
                 device,
+                data,
                 "dfsph_warm_start",
-                &shaders::dfsph_warm_start(spec),
-                &[
-                    (Slot::Params, Uniform, &data.params),
-                    (Slot::Sorted, StorageReadWrite, &data.sorted),
-                    (Slot::DfsphKappa, StorageReadWrite, &dfsph.kappa),
-                    (Slot::DfsphSettings, Uniform, &dfsph.settings),
-                ],
-                &crate::sim::passes::boundary_views(data),
+                &source,
                 &dfsph_constants(spec, solve),
             )
         };
-        Some(Self {
-            passes: PerSolve::new(make),
+        Ok(Self {
+            passes: PerSolve::new(make)?,
         })
     }
 

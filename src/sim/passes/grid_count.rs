@@ -1,31 +1,18 @@
 //! Counting sort step 1: bin each particle into its cell with an atomic add.
 
-use crate::gpu::{Binding, BoundKernel};
+use crate::error::Result;
+use crate::gpu::BoundKernel;
 use crate::sim::data::SimData;
-use crate::sim::passes::shaders;
-use crate::sim::passes::slots::Slot;
+use crate::sim::passes::{self, shaders};
 
 pub struct GridCount {
     pass: BoundKernel,
 }
 
 impl GridCount {
-    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
-        use Binding::*;
-        let pass = BoundKernel::new(
-            device,
-            "grid_count",
-            &shaders::grid_count(),
-            &[
-                (Slot::Params, Uniform, &data.params),
-                (Slot::Particles, StorageRead, &data.particles),
-                (Slot::CellCount, StorageReadWrite, &data.cell_count),
-                (Slot::ParticleCell, StorageReadWrite, &data.particle_cell),
-                (Slot::ParticleRank, StorageReadWrite, &data.particle_rank),
-            ],
-            &[],
-        );
-        Self { pass }
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Result<Self> {
+        let pass = passes::kernel(device, data, "grid_count", &shaders::grid_count(), &[])?;
+        Ok(Self { pass })
     }
 
     /// Clears the per-cell counts, then counts.

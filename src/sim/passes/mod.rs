@@ -1,5 +1,6 @@
-//! One module per GPU pass, each beside `shaders/passes/<name>.wgsl` (composed by `shaders.rs`). A pass holds its kernel and the
-//! bind group that ties it to `SimData`; `record` appends its dispatch to an encoder.
+//! One module per GPU pass, each beside `shaders/passes/<name>.wgsl` (composed by `shaders.rs`).
+//! A pass holds its kernel and the bind group that ties it to `SimData`, its bindings read from
+//! its composed WGSL (`kernel`); `record` appends its dispatch to an encoder.
 
 pub mod density;
 pub mod dfsph_check;
@@ -27,117 +28,41 @@ pub mod watchdog;
 
 use slots::Slot;
 
-/// The gradient correction matrices, when the scene corrects.
-pub(crate) fn correction_binding(
-    data: &crate::sim::data::SimData,
-) -> Option<(Slot, crate::gpu::Binding, &wgpu::Buffer)> {
-    data.correction
-        .as_ref()
-        .map(|c| (Slot::Correction, crate::gpu::Binding::StorageRead, c))
+use crate::error::{Error, Result};
+use crate::gpu::{BoundKernel, Resource};
+use crate::sim::data::SimData;
+
+/// A pass's kernel: `source` compiled with `constants`, each binding its `main` uses (read
+/// from the composed WGSL) bound to what `data` holds at that slot. The composer alone decides
+/// what a pass binds; a binding the scene's data lacks is an error naming it.
+pub(crate) fn kernel(
+    device: &wgpu::Device,
+    data: &SimData,
+    label: &'static str,
+    source: &str,
+    constants: &[(&str, f64)],
+) -> Result<BoundKernel> {
+    kernel_with(device, label, source, constants, |slot| data.resource(slot))
 }
 
-/// The boundary particles' bindings (their grid and samples), when present; with a lifted
-/// obstacle, the obstacles and the clock their lift follows (boundary_lift.wgsl).
-pub(crate) fn boundary_bindings(
-    data: &crate::sim::data::SimData,
-) -> Vec<(Slot, crate::gpu::Binding, &wgpu::Buffer)> {
-    use crate::gpu::Binding::StorageRead;
-    let Some(b) = &data.boundary else {
-        return vec![];
-    };
-    let mut entries = vec![
-        (Slot::BoundaryCellStart, StorageRead, &b.cell_start),
-        (Slot::BoundaryCellCount, StorageRead, &b.cell_count),
-        (Slot::BoundarySamples, StorageRead, &b.samples),
-    ];
-    if data.lifted_obstacles {
-        if let (Some(obstacles), Some(adaptive)) = (&data.obstacles, &data.adaptive) {
-            entries.push((Slot::Obstacles, StorageRead, obstacles));
-            entries.push((Slot::LiftClock, StorageRead, &adaptive.clock));
-        }
-    }
-    entries
-}
-
-/// The boundary samples' texture, when the walls are made of samples: every pass composed with
-/// the boundary's walks binds it (`BoundKernel::with_views`).
-pub(crate) fn boundary_views(
-    data: &crate::sim::data::SimData,
-) -> Vec<(Slot, crate::gpu::Binding, &wgpu::TextureView)> {
-    data.boundary
-        .iter()
-        .map(|b| {
-            (
-                Slot::BoundarySampleTexels,
-                crate::gpu::Binding::Texture,
-                &b.sample_texels,
-            )
-        })
-        .collect()
-}
-
-/// The sorted positions' and velocities' textures as the pass that fills them after the sort
-/// binds them (`sort_cells`, or `neighbour_textures` where the cells are not ordered).
-pub(crate) fn neighbour_texture_writes(
-    data: &crate::sim::data::SimData,
-) -> [(Slot, crate::gpu::Binding, &wgpu::TextureView); 2] {
-    use crate::gpu::Binding::StorageTextureWrite;
-    let textures = &data.neighbour_textures;
-    [
-        (
-            Slot::NeighbourPositions,
-            StorageTextureWrite,
-            &textures.positions,
-        ),
-        (
-            Slot::NeighbourVelocities,
-            StorageTextureWrite,
-            &textures.velocities,
-        ),
-    ]
-}
-
-/// The sorted positions' texture and the boundary samples' one: what the passes composed with
-/// `lib/neighbour_positions.wgsl` and the boundary bind (DFSPH's factor, solves and walls, the
-/// gradient correction).
-pub(crate) fn positions_and_boundary_views(
-    data: &crate::sim::data::SimData,
-) -> Vec<(Slot, crate::gpu::Binding, &wgpu::TextureView)> {
-    let mut views = vec![(
-        Slot::NeighbourPositions,
-        crate::gpu::Binding::Texture,
-        &data.neighbour_textures.positions,
-    )];
-    views.extend(boundary_views(data));
-    views
-}
-
-/// What every neighbour-loop pass binds: the parameters, the sorted particles (with
-/// `particles` access), the grid's cell starts and counts and the boundary samples.
-pub(crate) fn neighbour_bindings(
-    data: &crate::sim::data::SimData,
-    particles: crate::gpu::Binding,
-) -> Vec<(Slot, crate::gpu::Binding, &wgpu::Buffer)> {
-    use crate::gpu::Binding::{StorageRead, Uniform};
-    let mut entries = vec![
-        (Slot::Params, Uniform, &data.params),
-        (Slot::Sorted, particles, &data.sorted),
-        (Slot::CellStart, StorageRead, &data.cell_start),
-        (Slot::CellCount, StorageRead, &data.cell_count),
-    ];
-    entries.extend(boundary_bindings(data));
-    entries
-}
-
-/// The step's neighbour list: written by density, read by the passes after it.
-pub(crate) fn step_neighbour_bindings(
-    data: &crate::sim::data::SimData,
-    access: crate::gpu::Binding,
-) -> [(Slot, crate::gpu::Binding, &wgpu::Buffer); 2] {
-    [
-        (Slot::StepNeighbourCount, access, &data.step_neighbour_count),
-        (Slot::StepNeighbours, access, &data.step_neighbours),
-    ]
+/// As `kernel`, with each slot's resource from `resources` (a pass that binds buffers of its
+/// own, as the scan's levels).
+pub(crate) fn kernel_with<'r>(
+    device: &wgpu::Device,
+    label: &'static str,
+    source: &str,
+    constants: &[(&str, f64)],
+    resources: impl Fn(Slot) -> Option<Resource<'r>>,
+) -> Result<BoundKernel> {
+    BoundKernel::reflected(
+        device,
+        label,
+        source,
+        Slot::from_number,
+        resources,
+        constants,
+    )
+    .map_err(Error::Internal)
 }
 
 /// The overridable constants of a DFSPH pass for one solve.
@@ -155,9 +80,11 @@ pub(crate) fn dfsph_constants(
 pub(crate) struct PerSolve([crate::gpu::BoundKernel; 2]);
 
 impl PerSolve {
-    pub(crate) fn new(make: impl Fn(crate::sim::dfsph::Solve) -> crate::gpu::BoundKernel) -> Self {
+    pub(crate) fn new(
+        make: impl Fn(crate::sim::dfsph::Solve) -> Result<BoundKernel>,
+    ) -> Result<Self> {
         use crate::sim::dfsph::Solve;
-        Self([make(Solve::Divergence), make(Solve::Density)])
+        Ok(Self([make(Solve::Divergence)?, make(Solve::Density)?]))
     }
 
     /// Records `solve`'s kernel as an indirect dispatch (the counts dfsph_check writes).

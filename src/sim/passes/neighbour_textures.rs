@@ -1,30 +1,20 @@
 //! After the sort: the sorted positions and velocities into the neighbour textures that density
 //! and forces gather neighbours from (`SimData::neighbour_textures`).
 
-use crate::gpu::{Binding, BoundKernel};
+use crate::error::Result;
+use crate::gpu::BoundKernel;
 use crate::sim::data::SimData;
-use crate::sim::passes::shaders;
-use crate::sim::passes::slots::Slot;
+use crate::sim::passes::{self, shaders};
 
 pub struct NeighbourTextures {
     pass: BoundKernel,
 }
 
 impl NeighbourTextures {
-    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
-        use Binding::*;
-        let pass = BoundKernel::with_views(
-            device,
-            "neighbour_textures",
-            &shaders::neighbour_textures_pass(),
-            &[
-                (Slot::Params, Uniform, &data.params),
-                (Slot::Sorted, StorageRead, &data.sorted),
-            ],
-            &crate::sim::passes::neighbour_texture_writes(data),
-            &[],
-        );
-        Self { pass }
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Result<Self> {
+        let source = shaders::neighbour_textures_pass();
+        let pass = passes::kernel(device, data, "neighbour_textures", &source, &[])?;
+        Ok(Self { pass })
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, particles: u32) {

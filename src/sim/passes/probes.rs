@@ -1,11 +1,11 @@
 //! Probes: one workgroup samples the scene's pressure, density and velocity points, height
 //! gauges and obstacle forces from the sorted state when a sample is due (`[probes]`).
 
-use crate::gpu::{Binding, BoundKernel};
+use crate::error::Result;
+use crate::gpu::BoundKernel;
 use crate::sim::data::SimData;
 use crate::sim::params::Specialisation;
-use crate::sim::passes::slots::Slot;
-use crate::sim::passes::{correction_binding, neighbour_bindings, shaders};
+use crate::sim::passes::{self, shaders};
 
 pub struct Probes {
     pass: BoundKernel,
@@ -13,31 +13,15 @@ pub struct Probes {
 
 impl Probes {
     /// None unless the scene has probes.
-    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Option<Self> {
-        use Binding::*;
-        let probes = data.probes.as_ref()?;
-        let mut entries = neighbour_bindings(data, StorageRead);
-        entries.extend(correction_binding(data));
-        if let Some(wall_state) = data.boundary.as_ref().and_then(|b| b.wall_state.as_ref()) {
-            entries.push((Slot::WallState, StorageRead, wall_state));
-        }
-        if let Some(adaptive) = &data.adaptive {
-            entries.push((Slot::Clock, StorageRead, &adaptive.clock));
-        }
-        entries.extend([
-            (Slot::ProbeTable, Uniform, &probes.table),
-            (Slot::ProbeState, StorageReadWrite, &probes.state),
-            (Slot::ProbeRows, StorageReadWrite, &probes.rows),
-        ]);
-        let pass = BoundKernel::with_views(
+    pub fn new(device: &wgpu::Device, data: &SimData, spec: Specialisation) -> Result<Self> {
+        let pass = passes::kernel(
             device,
+            data,
             "probes",
             &shaders::probes(spec),
-            &entries,
-            &crate::sim::passes::boundary_views(data),
             &[("PRESSURE_FORM", spec.pressure_form as f64)],
-        );
-        Some(Self { pass })
+        )?;
+        Ok(Self { pass })
     }
 
     /// One workgroup for all probes.

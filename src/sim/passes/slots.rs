@@ -1,186 +1,121 @@
-//! The binding registry: every buffer a compute pass of the step can bind, with its one binding
-//! slot. A WGSL declaration names its slot (`@binding(SLOT_SORTED)`), the composer puts the
-//! constants below in front of every compute shader, and a pass's Rust module binds by the same
-//! name (`(Slot::Sorted, StorageRead, &data.sorted)`). A buffer therefore has the same number in
-//! every shader, two buffers never share one, and a new buffer is one line here.
+//! The binding registry: every buffer and texture a compute pass of the step can bind, one row
+//! each with its slot (its place in the list) and the type WGSL declares it with. A WGSL
+//! declaration names its slot (`@binding(SLOT_SORTED)`), the composer puts the constants below
+//! in front of every compute shader, a pass reads which slots its composed shader uses with
+//! naga (`passes::kernel`), and `SimData::resource` says which buffer each slot is. A buffer
+//! therefore has one number and one name everywhere, two buffers never share one, and a new
+//! buffer is one row here and one arm there.
 
-/// A binding slot of the step's compute shaders (bind group 0).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Slot {
+/// The binding registry's rows: each slot's name (its number is its place in this list) and
+/// the type every WGSL declaration of it has (tests/shaders.rs holds each shader to it).
+macro_rules! slots {
+    ($($(#[doc = $doc:literal])* $name:ident: $ty:literal,)*) => {
+        /// A binding slot of the step's compute shaders (bind group 0).
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        pub enum Slot {
+            $($(#[doc = $doc])* $name,)*
+        }
+
+        impl Slot {
+            /// Every slot, in binding order.
+            pub const ALL: &'static [Slot] = &[$(Slot::$name),*];
+
+            /// The type of the binding as WGSL declares it (an atomic counts as its scalar, a
+            /// texture one pass writes and the next samples as one texture).
+            pub fn wgsl_type(self) -> &'static str {
+                match self {
+                    $(Slot::$name => $ty,)*
+                }
+            }
+        }
+    };
+}
+
+slots! {
     /// The scene's `SimParams` (uniform).
-    Params,
+    Params: "SimParams",
     /// The particles in cell order, as the neighbour passes read and write them.
-    Sorted,
+    Sorted: "array<Particle>",
     /// The particles as integrate writes them, before the next sort.
-    Particles,
-    CellStart,
-    CellCount,
+    Particles: "array<Particle>",
+    CellStart: "array<u32>",
+    CellCount: "array<u32>",
     /// Each particle's cell and its rank within it (the counting sort's keys).
-    ParticleCell,
-    ParticleRank,
-    Acceleration,
+    ParticleCell: "array<u32>",
+    ParticleRank: "array<u32>",
+    Acceleration: "array<vec4<f32>>",
     /// The adaptive clock (its step and time) and the per-step statistics it reads.
-    Clock,
-    Stats,
-    Obstacles,
-    GuardEvents,
-    WatchdogReport,
+    Clock: "Clock",
+    StepStats: "array<u32>",
+    Obstacles: "array<vec4<f32>>",
+    GuardEvents: "GuardLog",
+    WatchdogReport: "Report",
     /// The boundary samples (Akinci or dummy wall particles) and their own grid.
-    BoundaryCellStart,
-    BoundaryCellCount,
-    BoundarySamples,
+    BoundaryCellStart: "array<u32>",
+    BoundaryCellCount: "array<u32>",
+    BoundarySamples: "array<vec4<f32>>",
     /// Each dummy wall particle's pressure, density and velocity.
-    WallState,
+    WallState: "array<WallState>",
     /// Surface tension's colour-field normals.
-    Normals,
+    SurfaceNormals: "array<vec4<f32>>",
     /// The gradient correction matrices.
-    Correction,
+    GradientCorrection: "array<mat3x3<f32>>",
     /// DFSPH: its settings (uniform), iteration log, factors, stiffness and indirect dispatch.
-    DfsphSettings,
-    DfsphLog,
-    DfsphFactor,
-    DfsphKappa,
-    DfsphDispatch,
+    DfsphSettings: "DfsphSettings",
+    DfsphLog: "DfsphLog",
+    DfsphFactor: "array<f32>",
+    DfsphKappa: "array<vec2<f32>>",
+    DfsphDispatch: "array<u32>",
     /// DFSPH: each particle's static boundary gradients (force, density), computed with its
     /// factor and read by every iteration of the step's solves.
-    DfsphStaticGradients,
+    DfsphStaticGradients: "array<vec4<f32>>",
     /// DFSPH: each wall particle's share, density, factor and stiffness (walls with their own
     /// pressure).
-    DfsphWalls,
+    DfsphWalls: "array<vec4<f32>>",
     /// DFSPH walls with their own pressure: each wall particle's fluid neighbours within the
     /// kernel radius (up to `STEP_NEIGHBOUR_CAPACITY` sorted indices; their count is in
     /// `DfsphWalls`), and each fluid particle's wall neighbours (their count, then up to as many
     /// sample indices), listed once a step for the solves' iterations.
-    DfsphWallFluid,
-    DfsphFluidWalls,
+    DfsphWallFluid: "array<u32>",
+    DfsphFluidWalls: "array<u32>",
     /// Each particle's fluid neighbours within the kernel radius (their count, and up to
     /// `STEP_NEIGHBOUR_CAPACITY` sorted indices), listed by density for the passes after it.
-    StepNeighbourCount,
-    StepNeighbours,
+    StepNeighbourCount: "array<u32>",
+    StepNeighbours: "array<u32>",
     /// One level of the prefix sum: its uniform, the values it scans, their prefix, its block
     /// totals and the block offsets added back.
-    ScanLevel,
-    ScanValues,
-    ScanPrefix,
-    ScanBlockSums,
-    ScanBlockOffsets,
+    ScanLevel: "ScanParams",
+    ScanValues: "array<u32>",
+    ScanPrefix: "array<u32>",
+    ScanBlockSums: "array<u32>",
+    ScanBlockOffsets: "array<u32>",
     /// The diagnostic neighbour lists.
-    NeighbourCount,
-    NeighbourIds,
+    NeighbourCount: "array<u32>",
+    NeighbourIds: "array<u32>",
     /// The probes' table (uniform), their sampling state and the rows they append.
-    ProbeTable,
-    ProbeState,
-    ProbeRows,
+    ProbeTable: "ProbeTable",
+    ProbeState: "ProbeState",
+    ProbeRows: "array<u32>",
     /// The sorted particles' positions, velocities and (density, pressure) as textures: what
     /// the neighbour loops gather from each neighbour (`neighbour_textures.wgsl`).
-    NeighbourPositions,
-    NeighbourVelocities,
-    NeighbourPressures,
+    NeighbourPositions: "texture_2d of rgba32float",
+    NeighbourVelocities: "texture_2d of rgba32float",
+    NeighbourPressures: "texture_2d of rgba32float",
     /// The static boundary samples as a texture (`BoundaryBuffers::sample_texels`).
-    BoundarySampleTexels,
+    BoundarySampleTexels: "texture_2d of rgba32float",
     /// The adaptive clock again, read by the boundary's walks when an obstacle is lifted.
-    LiftClock,
+    LiftClock: "Clock",
 }
 
 impl Slot {
-    /// Every slot, in binding order.
-    pub const ALL: [Slot; 45] = [
-        Slot::Params,
-        Slot::Sorted,
-        Slot::Particles,
-        Slot::CellStart,
-        Slot::CellCount,
-        Slot::ParticleCell,
-        Slot::ParticleRank,
-        Slot::Acceleration,
-        Slot::Clock,
-        Slot::Stats,
-        Slot::Obstacles,
-        Slot::GuardEvents,
-        Slot::WatchdogReport,
-        Slot::BoundaryCellStart,
-        Slot::BoundaryCellCount,
-        Slot::BoundarySamples,
-        Slot::WallState,
-        Slot::Normals,
-        Slot::Correction,
-        Slot::DfsphSettings,
-        Slot::DfsphLog,
-        Slot::DfsphFactor,
-        Slot::DfsphKappa,
-        Slot::DfsphDispatch,
-        Slot::ScanLevel,
-        Slot::ScanValues,
-        Slot::ScanPrefix,
-        Slot::ScanBlockSums,
-        Slot::ScanBlockOffsets,
-        Slot::NeighbourCount,
-        Slot::NeighbourIds,
-        Slot::ProbeTable,
-        Slot::ProbeState,
-        Slot::ProbeRows,
-        Slot::DfsphStaticGradients,
-        Slot::StepNeighbourCount,
-        Slot::StepNeighbours,
-        Slot::DfsphWalls,
-        Slot::DfsphWallFluid,
-        Slot::DfsphFluidWalls,
-        Slot::NeighbourPositions,
-        Slot::NeighbourVelocities,
-        Slot::NeighbourPressures,
-        Slot::BoundarySampleTexels,
-        Slot::LiftClock,
-    ];
-
-    /// The binding number (its place in `ALL`, which a test holds).
+    /// The binding number: the slot's place in the list above.
     pub fn number(self) -> u32 {
-        match self {
-            Slot::Params => 0,
-            Slot::Sorted => 1,
-            Slot::Particles => 2,
-            Slot::CellStart => 3,
-            Slot::CellCount => 4,
-            Slot::ParticleCell => 5,
-            Slot::ParticleRank => 6,
-            Slot::Acceleration => 7,
-            Slot::Clock => 8,
-            Slot::Stats => 9,
-            Slot::Obstacles => 10,
-            Slot::GuardEvents => 11,
-            Slot::WatchdogReport => 12,
-            Slot::BoundaryCellStart => 13,
-            Slot::BoundaryCellCount => 14,
-            Slot::BoundarySamples => 15,
-            Slot::WallState => 16,
-            Slot::Normals => 17,
-            Slot::Correction => 18,
-            Slot::DfsphSettings => 19,
-            Slot::DfsphLog => 20,
-            Slot::DfsphFactor => 21,
-            Slot::DfsphKappa => 22,
-            Slot::DfsphDispatch => 23,
-            Slot::ScanLevel => 24,
-            Slot::ScanValues => 25,
-            Slot::ScanPrefix => 26,
-            Slot::ScanBlockSums => 27,
-            Slot::ScanBlockOffsets => 28,
-            Slot::NeighbourCount => 29,
-            Slot::NeighbourIds => 30,
-            Slot::ProbeTable => 31,
-            Slot::ProbeState => 32,
-            Slot::ProbeRows => 33,
-            Slot::DfsphStaticGradients => 34,
-            Slot::StepNeighbourCount => 35,
-            Slot::StepNeighbours => 36,
-            Slot::DfsphWalls => 37,
-            Slot::DfsphWallFluid => 38,
-            Slot::DfsphFluidWalls => 39,
-            Slot::NeighbourPositions => 40,
-            Slot::NeighbourVelocities => 41,
-            Slot::NeighbourPressures => 42,
-            Slot::BoundarySampleTexels => 43,
-            Slot::LiftClock => 44,
-        }
+        self as u32
+    }
+
+    /// The slot with binding number `number`, if any.
+    pub fn from_number(number: u32) -> Option<Slot> {
+        Slot::ALL.get(number as usize).copied()
     }
 
     /// The WGSL constant that holds the number: `SLOT_` and the name in upper snake case.

@@ -2,32 +2,19 @@
 //! them into the neighbour textures (`SimData::neighbour_textures`), the `NeighbourTextures`
 //! pass's work where the cells are not ordered.
 
-use crate::gpu::{Binding, BoundKernel};
+use crate::error::Result;
+use crate::gpu::BoundKernel;
 use crate::sim::data::SimData;
-use crate::sim::passes::shaders;
-use crate::sim::passes::slots::Slot;
+use crate::sim::passes::{self, shaders};
 
 pub struct SortCells {
     pass: BoundKernel,
 }
 
 impl SortCells {
-    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
-        use Binding::*;
-        let pass = BoundKernel::with_views(
-            device,
-            "sort_cells",
-            &shaders::sort_cells(),
-            &[
-                (Slot::Params, Uniform, &data.params),
-                (Slot::Sorted, StorageReadWrite, &data.sorted),
-                (Slot::CellStart, StorageRead, &data.cell_start),
-                (Slot::CellCount, StorageRead, &data.cell_count),
-            ],
-            &crate::sim::passes::neighbour_texture_writes(data),
-            &[],
-        );
-        Self { pass }
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Result<Self> {
+        let pass = passes::kernel(device, data, "sort_cells", &shaders::sort_cells(), &[])?;
+        Ok(Self { pass })
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, cells: u32) {

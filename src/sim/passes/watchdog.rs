@@ -1,10 +1,10 @@
 //! The per-frame health check: non-finite values, particles far outside the domain, the largest
 //! speed and density, reduced into a 64-byte report.
 
-use crate::gpu::{Binding, BoundKernel};
+use crate::error::Result;
+use crate::gpu::BoundKernel;
 use crate::sim::data::SimData;
-use crate::sim::passes::shaders;
-use crate::sim::passes::slots::Slot;
+use crate::sim::passes::{self, shaders};
 use crate::sim::watchdog::WatchdogReport;
 
 pub struct Watchdog {
@@ -12,25 +12,9 @@ pub struct Watchdog {
 }
 
 impl Watchdog {
-    pub fn new(device: &wgpu::Device, data: &SimData) -> Self {
-        use Binding::*;
-        let pass = BoundKernel::new(
-            device,
-            "watchdog",
-            &shaders::watchdog(),
-            &[
-                (Slot::Params, Uniform, &data.params),
-                (Slot::Particles, StorageRead, &data.particles),
-                (
-                    Slot::WatchdogReport,
-                    StorageReadWrite,
-                    &data.watchdog_report,
-                ),
-                (Slot::GuardEvents, StorageRead, &data.guard_events),
-            ],
-            &[],
-        );
-        Self { pass }
+    pub fn new(device: &wgpu::Device, data: &SimData) -> Result<Self> {
+        let pass = passes::kernel(device, data, "watchdog", &shaders::watchdog(), &[])?;
+        Ok(Self { pass })
     }
 
     pub fn record(
