@@ -1,7 +1,7 @@
 //! The library's modules import one another without a circle: each module's `crate::` paths
 //! (and the paths through a module it imported by name) point only at modules below it, so
 //! each can be read, tested and moved on its own. A module and its own submodules may refer to
-//! each other.
+//! each other. And no source file reaches 600 lines, nor a function 100.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -154,4 +154,59 @@ fn no_module_imports_itself_through_others() {
         })
         .collect();
     assert!(circles.is_empty(), "import circles among: {circles:#?}");
+}
+
+/// Every source file of the library and binary, with its text.
+fn source_files() -> Vec<(std::path::PathBuf, String)> {
+    let mut files = Vec::new();
+    let mut folders = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("src")];
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(&folder).unwrap().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                folders.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                files.push((path, text));
+            }
+        }
+    }
+    files
+}
+
+#[test]
+fn no_file_over_600_lines_and_no_function_over_100() {
+    let mut long = Vec::new();
+    for (path, text) in source_files() {
+        let lines: Vec<&str> = text.lines().collect();
+        if lines.len() >= 600 {
+            long.push(format!("{}: {} lines", path.display(), lines.len()));
+        }
+        // A function runs from its `fn` line to the first line that closes it at its indent.
+        for (start, line) in lines.iter().enumerate() {
+            let code = line.trim_start();
+            let is_fn = ["fn ", "pub fn ", "pub(crate) fn ", "pub(super) fn "]
+                .iter()
+                .any(|p| code.starts_with(p));
+            if !is_fn || line.trim_end().ends_with(';') {
+                continue;
+            }
+            let indent = &line[..line.len() - code.len()];
+            let close = format!("{indent}}}");
+            if let Some(length) = lines[start + 1..]
+                .iter()
+                .position(|l| l.trim_end() == close)
+            {
+                if length + 2 > 100 {
+                    long.push(format!(
+                        "{}:{}: a function of {} lines",
+                        path.display(),
+                        start + 1,
+                        length + 2
+                    ));
+                }
+            }
+        }
+    }
+    assert!(long.is_empty(), "too long:\n{}", long.join("\n"));
 }

@@ -143,8 +143,6 @@ pub fn fingerprints(scene: &Scene, outputs: Outputs, sim: &crate::sim::Simulatio
 /// Runs `scene` on `ctx` and writes the chosen outputs into `options.out_dir`; with
 /// `options.takeover` resuming, goes on from the restart file there.
 pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Result<RunSummary> {
-    let out = &options.out_dir;
-    let restart_file = restart_path(out);
     // The simulation first: a scene too large for the adapter fails before any file exists.
     if options.outputs.any_image() {
         crate::render::check_limits(
@@ -157,46 +155,15 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
     let start = Instant::now();
     let mut stepper = FrameStepper::new(ctx, scene)?;
     stepper.sim.stop_when(interrupt::stop_requested);
-    let expected = fingerprints(scene, options.outputs, &stepper.sim);
-    let mut folder = OutputFolder::claim(out, options.takeover)?;
-    let resumed = match options.takeover {
-        Takeover::Resume => Some(Restart::read(&restart_file, expected)?),
-        Takeover::Fresh | Takeover::Overwrite => None,
-    };
-    if let Some(restart) = &resumed {
-        let gif = restart.sinks.gif_partial.as_deref();
-        folder.remove_stale_partials(gif.as_slice())?;
-    }
-    let mut frame_log = Vec::new();
-    let mut earlier = Duration::ZERO;
-    if let Some(restart) = &resumed {
-        stepper.resume(ctx, restart)?;
-        frame_log = restart.frame_log.clone();
-        earlier = Duration::from_secs_f64(restart.elapsed_s);
-    }
-    let sinks = OutputSinks::open(
-        scene,
-        options.outputs,
-        out,
-        resumed.as_ref().map(|r| &r.sinks),
-    )?;
-    let capture = FrameCapture::new(ctx, scene, options.outputs);
-    let mut writer = OutputWriter::start(
-        sinks,
-        RestartTarget {
-            path: restart_file.clone(),
-            resume_command: options.resume_command.clone(),
-            last_frame: resumed.as_ref().map(|r| r.frame),
-        },
-    );
+    let mut run = OpenRun::open(ctx, scene, options, &mut stepper)?;
     let frames = scene.frame_count();
     let progress = frame_progress(options.show_progress, frames);
     progress.set_position(stepper.next_frame() as u64);
-    for note in &folder.notes {
+    for note in &run.folder.notes {
         say(&progress, note.clone());
     }
-    if let Some(restart) = &resumed {
-        say_resumed(&progress, restart, frames, &restart_file);
+    if let Some(restart) = &run.resumed {
+        say_resumed(&progress, restart, frames, &run.restart_file);
     }
     let interval = options.outputs.restart_interval;
     // With particle walls the clamp is a guard whose every move is news; for the impulse
@@ -208,27 +175,15 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
         let advanced = stepper.advance(ctx, scene);
         // The previous frame's copies went out before these steps: hand them to the writer.
         if let Some((pending, log)) = in_flight.take() {
-            let captured = capture.wait(ctx, pending)?;
-            writer.write(captured, log)?;
+            let captured = run.capture.wait(ctx, pending)?;
+            run.writer.write(captured, log)?;
         }
         let (frame, stats) = match advanced {
             Ok(Some(next)) => next,
             Ok(None) => break,
-            Err(crate::error::Error::FrameGivenUp) => {
-                progress.finish_and_clear();
-                // Every queued frame is written first, its restart file with it.
-                let written = writer.stop()?;
-                return Err(crate::error::Error::InterruptedDuringFrame {
-                    signal: interrupt::requested().unwrap_or("SIGINT"),
-                    frame: stepper.next_frame(),
-                    restart: written.restart_frame.map(|at| (restart_file.clone(), at)),
-                    resume: options.resume_command.clone(),
-                });
-            }
             Err(error) => {
                 progress.finish_and_clear();
-                writer.stop()?;
-                return Err(stepper::with_last_good_state(ctx, &stepper, out, error));
+                return Err(run.failed(ctx, &stepper, options, error));
             }
         };
         for note in stepper.take_notes() {
@@ -243,63 +198,176 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, options: &RunOptions) -> Resul
             &stats,
             walls_hold_by_themselves,
         );
-        frame_log.push(frame_entry(&stepper, frame, &stats));
+        run.frame_log.push(frame_entry(&stepper, frame, &stats));
         let signal = interrupt::requested();
         let last = frame + 1 == frames;
         let restart_due =
             signal.is_some() || (interval > 0 && (frame + 1) % interval == 0 && !last);
-        let log = restart_due.then(|| RestartLog {
-            fingerprints: expected,
-            elapsed_s: (earlier + start.elapsed()).as_secs_f64(),
-            retries: stepper.retries,
-            guard_events: stepper.guard_events,
-            frame_log: frame_log.clone(),
-            probe_rows: stepper
-                .probe_log
-                .as_ref()
-                .map_or_else(Vec::new, |log| log.rows.clone()),
-        });
-        in_flight = Some((capture.record(ctx, sim, frame, restart_due), log));
+        let log = restart_due.then(|| run.restart_log(&stepper, start));
+        in_flight = Some((run.capture.record(ctx, sim, frame, restart_due), log));
         progress.set_message(format!("t = {:.3} s", sim.simulated_time()));
         progress.inc(1);
         if let Some(signal) = signal {
             let (pending, log) = in_flight.take().expect("just recorded");
-            writer.write(capture.wait(ctx, pending)?, log)?;
-            writer.stop()?;
+            run.writer.write(run.capture.wait(ctx, pending)?, log)?;
+            run.writer.stop()?;
             progress.finish_and_clear();
             return Err(crate::error::Error::Interrupted {
                 signal,
                 frame,
-                restart: restart_file,
+                restart: run.restart_file,
                 resume: options.resume_command.clone(),
             });
         }
     }
     ctx.wait_idle();
-    let report = writer.finish()?;
-    let mut files = report.files;
-    if let Some(log) = &stepper.probe_log {
-        files.extend(log.write(out, &scene.name)?);
-    }
-    let earlier_removed = folder.remove_earlier_outputs(&files, &scene.name)?;
     progress.finish_and_clear();
-    let mut summary = RunSummary::new(ctx, scene, &stepper, earlier + start.elapsed(), out, files);
-    summary.restart_writes = report.restart_writes;
-    summary.restart_time = report.restart_time;
-    summary.files_from_earlier_pieces = resumed.as_ref().map_or(0, |r| r.sinks.files.len());
-    summary.earlier_outputs_removed = earlier_removed;
-    let text = summary.json(scene, frame_log);
-    summary
-        .files
-        .push(crate::export::write_text(&out.join("run.json"), &text)?);
-    // The run is whole: nothing is left to resume.
-    if restart_file.exists() {
-        std::fs::remove_file(&restart_file).map_err(|e| crate::error::Error::Write {
-            path: restart_file.clone(),
-            message: format!("cannot remove the finished run's restart file: {e}"),
-        })?;
+    run.finish(ctx, scene, &stepper, start)
+}
+
+/// A run's open output folder and writer, and what an earlier piece of it left.
+struct OpenRun {
+    out: PathBuf,
+    restart_file: PathBuf,
+    folder: OutputFolder,
+    resumed: Option<Restart>,
+    fingerprints: Fingerprints,
+    /// The frames of this run so far, earlier pieces' included.
+    frame_log: Vec<serde_json::Value>,
+    /// The wall time of earlier pieces.
+    earlier: Duration,
+    capture: FrameCapture,
+    writer: OutputWriter,
+}
+
+impl OpenRun {
+    /// Claims the output folder, takes up the restart file when resuming, and starts the writer.
+    fn open(
+        ctx: &GpuContext,
+        scene: &Scene,
+        options: &RunOptions,
+        stepper: &mut FrameStepper,
+    ) -> Result<Self> {
+        let out = options.out_dir.clone();
+        let restart_file = restart_path(&out);
+        let fingerprints = fingerprints(scene, options.outputs, &stepper.sim);
+        let mut folder = OutputFolder::claim(&out, options.takeover)?;
+        let resumed = match options.takeover {
+            Takeover::Resume => Some(Restart::read(&restart_file, fingerprints)?),
+            Takeover::Fresh | Takeover::Overwrite => None,
+        };
+        let mut frame_log = Vec::new();
+        let mut earlier = Duration::ZERO;
+        if let Some(restart) = &resumed {
+            let gif = restart.sinks.gif_partial.as_deref();
+            folder.remove_stale_partials(gif.as_slice())?;
+            stepper.resume(ctx, restart)?;
+            frame_log = restart.frame_log.clone();
+            earlier = Duration::from_secs_f64(restart.elapsed_s);
+        }
+        let sinks = OutputSinks::open(
+            scene,
+            options.outputs,
+            &out,
+            resumed.as_ref().map(|r| &r.sinks),
+        )?;
+        let writer = OutputWriter::start(
+            sinks,
+            RestartTarget {
+                path: restart_file.clone(),
+                resume_command: options.resume_command.clone(),
+                last_frame: resumed.as_ref().map(|r| r.frame),
+            },
+        );
+        Ok(Self {
+            out,
+            restart_file,
+            folder,
+            resumed,
+            fingerprints,
+            frame_log,
+            earlier,
+            capture: FrameCapture::new(ctx, scene, options.outputs),
+            writer,
+        })
     }
-    Ok(summary)
+
+    /// What a restart file written after this frame holds besides the state.
+    fn restart_log(&self, stepper: &FrameStepper, start: Instant) -> RestartLog {
+        RestartLog {
+            fingerprints: self.fingerprints,
+            elapsed_s: (self.earlier + start.elapsed()).as_secs_f64(),
+            retries: stepper.retries,
+            guard_events: stepper.guard_events,
+            frame_log: self.frame_log.clone(),
+            probe_rows: stepper
+                .probe_log
+                .as_ref()
+                .map_or_else(Vec::new, |log| log.rows.clone()),
+        }
+    }
+
+    /// The error a run ends with when a frame fails: every queued frame is written first (its
+    /// restart file with it); a frame given up for a stop names the restart file to go on from.
+    fn failed(
+        mut self,
+        ctx: &GpuContext,
+        stepper: &FrameStepper,
+        options: &RunOptions,
+        error: crate::error::Error,
+    ) -> crate::error::Error {
+        let written = match self.writer.stop() {
+            Ok(written) => written,
+            Err(write_error) => return write_error,
+        };
+        match error {
+            crate::error::Error::FrameGivenUp => crate::error::Error::InterruptedDuringFrame {
+                signal: interrupt::requested().unwrap_or("SIGINT"),
+                frame: stepper.next_frame(),
+                restart: written
+                    .restart_frame
+                    .map(|at| (self.restart_file.clone(), at)),
+                resume: options.resume_command.clone(),
+            },
+            error => stepper::with_last_good_state(ctx, stepper, &self.out, error),
+        }
+    }
+
+    /// Writes what is left, the probes' table and run.json, removes the earlier run's files
+    /// this one did not rewrite and the restart file: the run is whole.
+    fn finish(
+        self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        stepper: &FrameStepper,
+        start: Instant,
+    ) -> Result<RunSummary> {
+        let out = &self.out;
+        let report = self.writer.finish()?;
+        let mut files = report.files;
+        if let Some(log) = &stepper.probe_log {
+            files.extend(log.write(out, &scene.name)?);
+        }
+        let earlier_removed = self.folder.remove_earlier_outputs(&files, &scene.name)?;
+        let elapsed = self.earlier + start.elapsed();
+        let mut summary = RunSummary::new(ctx, scene, stepper, elapsed, out, files);
+        summary.restart_writes = report.restart_writes;
+        summary.restart_time = report.restart_time;
+        summary.files_from_earlier_pieces =
+            self.resumed.as_ref().map_or(0, |r| r.sinks.files.len());
+        summary.earlier_outputs_removed = earlier_removed;
+        let text = summary.json(scene, self.frame_log);
+        summary
+            .files
+            .push(crate::export::write_text(&out.join("run.json"), &text)?);
+        if self.restart_file.exists() {
+            std::fs::remove_file(&self.restart_file).map_err(|e| crate::error::Error::Write {
+                path: self.restart_file.clone(),
+                message: format!("cannot remove the finished run's restart file: {e}"),
+            })?;
+        }
+        Ok(summary)
+    }
 }
 
 /// What a resumed run says first: the frame files of earlier pieces that are gone, and where it
