@@ -9,6 +9,7 @@ set -euo pipefail
 old="$1"
 new="$2"
 work="${3:-$(mktemp -d)}"
+mkdir -p "$work"
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$repo"
 # scene, and the flags that keep its run short

@@ -1,3 +1,4 @@
+#import lib/neighbours
 // Diagnostic pass: writes the ids of every neighbour (within h, self excluded) of each sorted
 // particle, found through the grid exactly as density and forces find them, so tests can compare
 // the sets with the naive all-pairs search.

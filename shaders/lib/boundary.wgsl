@@ -1,3 +1,5 @@
+#import lib/neighbours
+#import boundary
 // What the boundary variants (variants/boundary_none.wgsl, variants/boundary_particles.wgsl)
 // return, declared once for both.
 

@@ -1,3 +1,4 @@
+#import lib/common
 // Counting sort, step 1 (Hoetzlein 2014): a particle finds its cell and takes a slot in it with
 // an atomic add; the returned old count is its rank inside the cell. Used by grid_count and, for
 // the next step, by integrate where it makes the new position (with the grid search), so only a

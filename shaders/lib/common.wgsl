@@ -1,3 +1,4 @@
+#import slots
 // Shared by every SPH pass: the particle and parameter structs (mirrored by #[repr(C)] structs in
 // src/sim/params.rs), Müller's viscosity kernel and the uniform grid helpers. The smoothing
 // kernels are in kernels.wgsl, composed into the neighbour passes.

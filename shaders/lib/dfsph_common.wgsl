@@ -1,3 +1,6 @@
+#import lib/boundary
+#import clock
+#import gradient_correction
 // DFSPH (Bender & Koschier 2015), shared by its passes (dfsph_factor, dfsph_warm_start,
 // dfsph_source, dfsph_correct, dfsph_check, dfsph_predict). Two gradients appear side by side,
 // both pointing from j to i:

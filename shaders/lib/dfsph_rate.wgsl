@@ -1,3 +1,4 @@
+#import lib/dfsph_static_cache
 // DFSPH: what the current velocities do to particle i's density, shared by dfsph_warm_start and
 // dfsph_source (both declare `particles`):
 //   D rho_i / Dt = sum_j m (v_j - v_i) . gD_ij - v_i . sum_b psi_b gD_ib,

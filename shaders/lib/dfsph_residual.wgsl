@@ -1,3 +1,4 @@
+#import lib/dfsph_common
 // DFSPH: each thread's residual into the running solve's fixed-point sum (a workgroup sum, then
 // one atomic add), shared by dfsph_source and dfsph_walls (both declare `log`). Call it from
 // uniform control flow: it holds workgroup barriers.

@@ -1,3 +1,6 @@
+#import lib/dfsph_common
+#import lib/step_neighbours
+#import lib/neighbour_positions
 // DFSPH: the static boundary gradients dfsph_factor kept for each sorted particle this step.
 // No particle moves during the solves, so their iterations read these instead of walking the
 // boundary samples again (composed before dfsph_rate.wgsl and dfsph_correct.wgsl).

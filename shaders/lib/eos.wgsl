@@ -1,3 +1,4 @@
+#import lib/common
 // The equation of state, composed into density.wgsl and wall_pressure.wgsl.
 
 // 0: Yan et al. 2009 (eq. 6), 1: ideal gas (eq. 5), 2: Tait, p = B((rho/rho0)^7 - 1);

@@ -1,3 +1,5 @@
+#import lib/common
+#import kernel
 // The smoothing kernels of the neighbour passes (src/sim/smoothing.rs holds their f64 twins),
 // chosen by KERNEL (composed in front): 0, Müller et al. 2003, the paper's: W_poly6 (eq. 9) for
 // the density and the spiky kernel's gradient (eq. 10, with Müller's 1/h^6 normalisation) for

@@ -1,3 +1,4 @@
+#import lib/neighbour_positions
 // Each sorted particle's (density, pressure) as density wrote it this step, for the passes after
 // it that gather them (the walls' pressure, the gradient correction, the surface normals,
 // forces). Composed after lib/neighbour_textures.wgsl.

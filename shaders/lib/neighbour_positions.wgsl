@@ -1,3 +1,4 @@
+#import lib/neighbour_textures
 // The sorted positions as the neighbour loops gather them: the first neighbour texture, written
 // after the sort (neighbour_textures.wgsl); no particle moves again until integrate, so density,
 // the walls' pressure, the gradient correction, the surface normals, forces and DFSPH's factor,

@@ -1,3 +1,4 @@
+#import neighbour_texture_width
 // The sorted particles as the neighbour loops gather them (src/sim/data.rs `NeighbourTextures`):
 // one rgba32float texel per particle, NEIGHBOUR_TEXTURE_WIDTH (a power of two, from the
 // composer) texels a row. neighbour_textures.wgsl writes the positions and velocities after the

@@ -1,3 +1,8 @@
+#import lib/common
+#import kernel
+#import periodic
+#import lib/kernels
+#import lib/neighbour_textures
 // Neighbour lookup in the sorted grid, shared by the passes that sum over neighbours (density,
 // forces). They bind the sort's outputs at bindings 2 and 3.
 

@@ -1,3 +1,4 @@
+#import lib/common
 // Two maxima over a workgroup, by a tree in workgroup memory: `reduce_max2(lane, a, b)` returns
 // the largest a and the largest b of the group in every lane. Used by the watchdog.
 

@@ -1,3 +1,4 @@
+#import slots
 // Shared by the prefix sum's passes (scan_blocks, scan_add, scan_single): a level's length, the
 // workgroup's shape, and the scan of the lanes' run totals across the workgroup.
 

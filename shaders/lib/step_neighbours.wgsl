@@ -1,3 +1,4 @@
+#import step_neighbour_capacity
 // The step's neighbour list: density lists each sorted particle's fluid neighbours within the
 // kernel radius, in the grid walk's order; the passes after it in the step (forces, DFSPH's
 // factor and solves), during which no particle moves, read the list instead of walking 27

@@ -1,3 +1,8 @@
+#import lib/boundary
+#import density_walk
+#import step_neighbour_capacity
+#import lib/eos
+#import lib/neighbour_positions
 // Density (paper eq. 4, W_poly6) over the 27 surrounding cells, plus the paper's pseudo wall
 // particle (section 3.1.4) when the boundary is the impulse one, or the boundary particles'
 // density; then pressure from the selected equation of state (eos.wgsl).

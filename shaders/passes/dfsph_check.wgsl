@@ -1,3 +1,4 @@
+#import lib/dfsph_common
 // DFSPH convergence on the GPU (one thread), so a solve needs no read-back: the later
 // iterations of a step are recorded up front as indirect dispatches, and once the solve has
 // converged (or reached max_iterations) this pass sets their workgroup count to zero.

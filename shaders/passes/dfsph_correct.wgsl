@@ -1,3 +1,5 @@
+#import lib/dfsph_static_cache
+#import dfsph_walls_push
 // DFSPH, one Jacobi iteration, step 2: the velocity correction of the kappa field the source
 // step computed, dv_i = dt sum_j m (kappa_i / rho_i + kappa_j / rho_j) gF_ij
 // + dt kappa_i / rho_i sum_b psi_b gF_ib; each particle adds its kappa to the solve's sum (the

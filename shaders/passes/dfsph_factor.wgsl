@@ -1,3 +1,7 @@
+#import lib/dfsph_common
+#import lib/step_neighbours
+#import lib/neighbour_positions
+#import dfsph_walls_list
 // DFSPH factor alpha_i = rho_i / (GF_i . GD_i + sum_j m^2 gF_ij . gD_ij), with GF_i and GD_i the
 // summed force and density gradients of fluid and static boundary (dfsph_common.wgsl). A
 // particle with (almost) no neighbours gets 0: nothing to correct against.

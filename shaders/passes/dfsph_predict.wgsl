@@ -1,3 +1,4 @@
+#import lib/dfsph_common
 // DFSPH: the non-pressure forces (viscosity, surface tension, boundary friction; forces.wgsl
 // without its pressure term), gravity and the settling damping advance the velocity before the
 // constant-density solve corrects it (kept admissible at the wall guard, dfsph_common.wgsl);

@@ -1,3 +1,5 @@
+#import lib/dfsph_rate
+#import lib/dfsph_residual
 // DFSPH, one Jacobi iteration, step 1: from the current velocities, each particle's predicted
 // compression and the kappa that would remove it; the compression, relative to rho0, is summed
 // into the solve's residual (a workgroup sum, then one fixed-point atomic add per workgroup).

@@ -1,3 +1,7 @@
+#import lib/dfsph_common
+#import step_neighbour_capacity
+#import lib/dfsph_residual
+#import lib/neighbour_positions
 // DFSPH's walls with their own pressure: every lattice boundary sample w is a wall particle
 // whose density is measured as a fluid particle's would be in its place, its own and its wall
 // neighbours' share being the constant that makes up rho0 at rest:

@@ -1,3 +1,4 @@
+#import lib/dfsph_common
 // DFSPH warm start: the solve begins by applying a share of the kappa this particle's solve
 // summed in the last step (dfsph_correct then adds it back into the sum), and the sum restarts.
 

@@ -1,3 +1,9 @@
+#import surface_tension
+#import step_stats
+#import gradient_correction
+#import lib/boundary
+#import lib/step_neighbours
+#import lib/neighbour_densities
 // Pressure force (paper eq. 7, spiky gradient) and the scene's viscosity method, summed over the
 // 27 surrounding cells into an acceleration; for adaptive runs also the largest speed and
 // acceleration the time_step pass reads.

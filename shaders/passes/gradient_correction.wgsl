@@ -1,3 +1,5 @@
+#import lib/boundary
+#import lib/neighbour_densities
 // Kernel gradient correction (Bonet & Lok 1999): each particle's matrix
 //   M_i = sum_j V_j grad_i W_ij (x) (x_j - x_i) = sum_j V_j |W'(r)| / r  r_ij r_ij^T
 // over its fluid neighbours (V_j = m / rho_j) and boundary samples (V_b = psi_b / rho0), with the

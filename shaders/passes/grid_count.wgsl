@@ -1,3 +1,5 @@
+#import lib/common
+#import lib/cell_count
 // Counting sort, step 1, for the first step of a submission (lib/cell_count.wgsl; the later
 // steps take the counts integrate made).
 

@@ -1,3 +1,9 @@
+#import lib/common
+#import periodic
+#import clock
+#import lib/face_contact
+#import obstacles
+#import cell_count
 // Gravity (when the scene has it), dummy walls' face contact, the settling phase's damping,
 // symplectic Euler integration, the next step's cell counts,
 // the periodic axes' wrap and the box clamp: for the impulse boundary the paper's collision (a

@@ -1,3 +1,5 @@
+#import lib/common
+#import lib/neighbour_textures
 // After the sort: each sorted particle's position and velocity into the neighbour textures
 // (lib/neighbour_textures.wgsl), which density and forces gather neighbours from.
 

@@ -1,3 +1,8 @@
+#import probe_settings
+#import clock
+#import gradient_correction
+#import lib/boundary
+#import lib/face_contact
 // Probes (src/scene/probes.rs): after forces, one workgroup samples every probe of the scene
 // from the sorted state when a sample is due, and appends a row [t, values...] to the rows the
 // CPU reads back. Point probes are Shepard interpolations over the fluid around the point (the

@@ -1,3 +1,4 @@
+#import lib/common
 // Counting sort, step 3: each particle moves to its cell's start plus its rank.
 
 @group(0) @binding(SLOT_PARTICLES) var<storage, read> unsorted: array<Particle>;

@@ -1,3 +1,4 @@
+#import lib/scan
 // Parallel exclusive prefix sum, step 2: add each block's scanned offset to its values (a
 // workgroup of LANES threads per block of BLOCK values, as scan_blocks).
 

@@ -1,3 +1,4 @@
+#import lib/scan
 // Parallel exclusive prefix sum, step 1: each workgroup scans a block of BLOCK values in shared
 // memory and writes the block's total for the next level. Each of its LANES threads loads and
 // stores PER_LANE values a lane apart (coalesced), scans its own PER_LANE consecutive values

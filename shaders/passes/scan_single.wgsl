@@ -1,3 +1,4 @@
+#import lib/scan
 // Parallel exclusive prefix sum of a grid small enough for one workgroup (SINGLE_SCAN_MAX values
 // at most): each of the LANES threads scans its own run of consecutive values serially in place,
 // the runs' totals are scanned across the workgroup (Hillis-Steele), and each thread adds the

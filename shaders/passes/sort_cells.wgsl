@@ -1,3 +1,5 @@
+#import lib/common
+#import lib/neighbour_textures
 // Deterministic order: the atomic count leaves particles in arbitrary order inside a cell, which
 // changes float sums from run to run. One thread per cell insertion-sorts its run of the sorted
 // buffer by particle id (cells hold a few dozen particles at most), then writes the run's

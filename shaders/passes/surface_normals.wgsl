@@ -1,3 +1,5 @@
+#import lib/neighbours
+#import lib/neighbour_densities
 // Surface tension (Akinci et al. 2013), step 1: each particle's surface normal, the scaled
 // gradient of the smoothed colour field, n_i = h sum_j m / rho_j grad W(x_i - x_j). It is
 // near zero inside the fluid and points outwards at the surface.

@@ -1,3 +1,4 @@
+#import lib/common
 // Adaptive time step, step 2 (one thread): dt from the CFL, force and viscous conditions,
 // between min_dt and the scene's dt, shortened so the step lands exactly on the next output
 // frame. The clock then advances; once the frame is reached dt is 0 and later steps stand still.

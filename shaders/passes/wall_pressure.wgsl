@@ -1,3 +1,7 @@
+#import lib/neighbours
+#import wall_pressure_walls
+#import lib/eos
+#import lib/neighbour_densities
 // Dummy-particle walls (Adami, Hu & Adams 2012, eqs. 27-28): every wall particle takes the
 // pressure the fluid around it implies, Shepard-interpolated with the hydrostatic term for
 // gravity (static walls: no wall acceleration),

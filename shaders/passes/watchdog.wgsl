@@ -1,3 +1,4 @@
+#import lib/reduce_max
 // Health check after each output frame, reduced on the GPU so only a 64-byte report comes back:
 // how many particles hold a non-finite value, how many are more than a kernel radius outside
 // the domain, the smallest id among them, and the largest speed and density of the rest; and

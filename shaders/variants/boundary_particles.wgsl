@@ -1,3 +1,6 @@
+#import boundary_walls
+#import boundary_wall_state
+#import boundary_lift
 // Boundary particles, composed into density and forces when the scene's boundary is made of
 // them: Akinci et al. 2012 samples, or dummy particles (Adami et al. 2012) whose state comes
 // from wall_pressure.wgsl (boundary_wall_state.wgsl, composed in front with WALL_PRESSURE and

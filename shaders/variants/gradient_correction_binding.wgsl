@@ -1,3 +1,4 @@
+#import symmetric_correction
 // Composed into forces and the DFSPH passes with [gradient_correction]: the correction
 // matrices of the sorted particles (gradient_correction.wgsl) applied to a pressure gradient.
 // SYMMETRIC_CORRECTION is set in front of this file (src/sim/passes/mod.rs `correction_wgsl`).

@@ -8,8 +8,12 @@
 //!   boundary's, the clock's, the obstacles', surface tension's, the gradient correction's);
 //! - `render/` and `debug/`: the renderer's impostors and the diagnostic neighbour list.
 //!
-//! A pass's module binds what its composed source declares; `tests/shaders.rs` parses and
-//! validates every composition with naga, without a GPU.
+//! A file names what it uses at its top, one `#import NAME` a line: a path (`lib/kernels`) is
+//! that file, a bare name (`boundary`, `clock`, `kernel`) is a choice this composer makes from
+//! the specialisation (`Choices`): a variant file, or constants it writes. Each file comes in
+//! once, after what it imports (WGSL declarations may come in any order). A pass's module binds
+//! what its composed source uses; `tests/shaders.rs` parses and validates every composition
+//! with naga, without a GPU.
 
 use crate::sim::params::Specialisation;
 use crate::sim::passes::slots;
@@ -20,352 +24,461 @@ macro_rules! wgsl {
     };
 }
 
-/// Structs and helpers every pass shares.
-pub const COMMON: &str = wgsl!("lib/common.wgsl");
+/// Every file an `#import` may name, by its path in `shaders/` without `.wgsl`.
+const FILES: &[(&str, &str)] = &[
+    ("lib/boundary", wgsl!("lib/boundary.wgsl")),
+    ("lib/cell_count", wgsl!("lib/cell_count.wgsl")),
+    ("lib/common", wgsl!("lib/common.wgsl")),
+    ("lib/dfsph_common", wgsl!("lib/dfsph_common.wgsl")),
+    ("lib/dfsph_rate", wgsl!("lib/dfsph_rate.wgsl")),
+    ("lib/dfsph_residual", wgsl!("lib/dfsph_residual.wgsl")),
+    (
+        "lib/dfsph_static_cache",
+        wgsl!("lib/dfsph_static_cache.wgsl"),
+    ),
+    ("lib/eos", wgsl!("lib/eos.wgsl")),
+    ("lib/face_contact", wgsl!("lib/face_contact.wgsl")),
+    ("lib/kernels", wgsl!("lib/kernels.wgsl")),
+    (
+        "lib/neighbour_densities",
+        wgsl!("lib/neighbour_densities.wgsl"),
+    ),
+    (
+        "lib/neighbour_positions",
+        wgsl!("lib/neighbour_positions.wgsl"),
+    ),
+    (
+        "lib/neighbour_textures",
+        wgsl!("lib/neighbour_textures.wgsl"),
+    ),
+    ("lib/neighbours", wgsl!("lib/neighbours.wgsl")),
+    ("lib/reduce_max", wgsl!("lib/reduce_max.wgsl")),
+    ("lib/scan", wgsl!("lib/scan.wgsl")),
+    ("lib/step_neighbours", wgsl!("lib/step_neighbours.wgsl")),
+    ("passes/density", wgsl!("passes/density.wgsl")),
+    ("passes/dfsph_check", wgsl!("passes/dfsph_check.wgsl")),
+    ("passes/dfsph_correct", wgsl!("passes/dfsph_correct.wgsl")),
+    ("passes/dfsph_factor", wgsl!("passes/dfsph_factor.wgsl")),
+    ("passes/dfsph_predict", wgsl!("passes/dfsph_predict.wgsl")),
+    ("passes/dfsph_source", wgsl!("passes/dfsph_source.wgsl")),
+    ("passes/dfsph_walls", wgsl!("passes/dfsph_walls.wgsl")),
+    (
+        "passes/dfsph_warm_start",
+        wgsl!("passes/dfsph_warm_start.wgsl"),
+    ),
+    ("passes/forces", wgsl!("passes/forces.wgsl")),
+    (
+        "passes/gradient_correction",
+        wgsl!("passes/gradient_correction.wgsl"),
+    ),
+    ("passes/grid_count", wgsl!("passes/grid_count.wgsl")),
+    ("passes/integrate", wgsl!("passes/integrate.wgsl")),
+    (
+        "passes/neighbour_textures",
+        wgsl!("passes/neighbour_textures.wgsl"),
+    ),
+    ("passes/probes", wgsl!("passes/probes.wgsl")),
+    ("passes/reorder", wgsl!("passes/reorder.wgsl")),
+    ("passes/scan_add", wgsl!("passes/scan_add.wgsl")),
+    ("passes/scan_blocks", wgsl!("passes/scan_blocks.wgsl")),
+    ("passes/scan_single", wgsl!("passes/scan_single.wgsl")),
+    ("passes/sort_cells", wgsl!("passes/sort_cells.wgsl")),
+    (
+        "passes/surface_normals",
+        wgsl!("passes/surface_normals.wgsl"),
+    ),
+    ("passes/time_step", wgsl!("passes/time_step.wgsl")),
+    ("passes/wall_pressure", wgsl!("passes/wall_pressure.wgsl")),
+    ("passes/watchdog", wgsl!("passes/watchdog.wgsl")),
+    (
+        "variants/boundary_lift",
+        wgsl!("variants/boundary_lift.wgsl"),
+    ),
+    (
+        "variants/boundary_lift_none",
+        wgsl!("variants/boundary_lift_none.wgsl"),
+    ),
+    (
+        "variants/boundary_none",
+        wgsl!("variants/boundary_none.wgsl"),
+    ),
+    (
+        "variants/boundary_particles",
+        wgsl!("variants/boundary_particles.wgsl"),
+    ),
+    (
+        "variants/boundary_wall_mirror",
+        wgsl!("variants/boundary_wall_mirror.wgsl"),
+    ),
+    (
+        "variants/boundary_wall_state",
+        wgsl!("variants/boundary_wall_state.wgsl"),
+    ),
+    (
+        "variants/clock_binding",
+        wgsl!("variants/clock_binding.wgsl"),
+    ),
+    ("variants/clock_none", wgsl!("variants/clock_none.wgsl")),
+    (
+        "variants/dfsph_walls_list",
+        wgsl!("variants/dfsph_walls_list.wgsl"),
+    ),
+    (
+        "variants/dfsph_walls_list_none",
+        wgsl!("variants/dfsph_walls_list_none.wgsl"),
+    ),
+    (
+        "variants/dfsph_walls_none",
+        wgsl!("variants/dfsph_walls_none.wgsl"),
+    ),
+    (
+        "variants/dfsph_walls_push",
+        wgsl!("variants/dfsph_walls_push.wgsl"),
+    ),
+    (
+        "variants/gradient_correction_binding",
+        wgsl!("variants/gradient_correction_binding.wgsl"),
+    ),
+    (
+        "variants/gradient_correction_none",
+        wgsl!("variants/gradient_correction_none.wgsl"),
+    ),
+    (
+        "variants/integrate_count_none",
+        wgsl!("variants/integrate_count_none.wgsl"),
+    ),
+    (
+        "variants/obstacles_guard",
+        wgsl!("variants/obstacles_guard.wgsl"),
+    ),
+    (
+        "variants/obstacles_none",
+        wgsl!("variants/obstacles_none.wgsl"),
+    ),
+    (
+        "variants/step_stats_max",
+        wgsl!("variants/step_stats_max.wgsl"),
+    ),
+    (
+        "variants/step_stats_none",
+        wgsl!("variants/step_stats_none.wgsl"),
+    ),
+    (
+        "variants/surface_tension",
+        wgsl!("variants/surface_tension.wgsl"),
+    ),
+    (
+        "variants/surface_tension_none",
+        wgsl!("variants/surface_tension_none.wgsl"),
+    ),
+    ("debug/neighbour_list", wgsl!("debug/neighbour_list.wgsl")),
+];
 
-/// The binding registry's slot numbers and the shared structs and helpers: what every compute
-/// shader starts with.
-fn common() -> String {
-    format!("{}\n{COMMON}", slots::wgsl_constants())
+/// The text of library file `path`.
+fn file(path: &str) -> &'static str {
+    FILES
+        .iter()
+        .find(|(name, _)| *name == path)
+        .map(|(_, text)| *text)
+        .unwrap_or_else(|| panic!("#import {path}: no such file in shaders/"))
 }
 
-/// A pass's source with the shared code in front.
-fn with_common(pass: &str) -> String {
-    format!("{}\n{pass}", common())
+/// What a bare `#import` name stands for in one composition.
+enum Choice {
+    /// A file of `shaders/`.
+    File(&'static str),
+    /// Text the composer writes (constants), which may `#import` in turn.
+    Text(String),
 }
 
-/// A reducing pass's source: shared code, the workgroup max reduction, then the pass.
-fn with_reduction(pass: &str) -> String {
-    format!("{}\n{}\n{pass}", common(), wgsl!("lib/reduce_max.wgsl"))
-}
+/// The choices of one composition: the specialisation's, and a pass's own constants.
+struct Choices(Vec<(&'static str, Choice)>);
 
-/// The periodic axes as a constant, so a scene without them compiles no wrapping.
-fn periodic_constant(spec: Specialisation) -> String {
-    let [x, y, z] = spec.periodic;
-    format!("const PERIODIC = vec3<bool>({x}, {y}, {z});")
-}
+impl Choices {
+    fn with(mut self, name: &'static str, choice: Choice) -> Self {
+        self.0.push((name, choice));
+        self
+    }
 
-/// A neighbour-summing pass's source: shared code, the smoothing kernel (`KERNEL`) and periodic
-/// axes as constants, the kernels, the grid's neighbour search, then the pass.
-pub fn with_neighbours(pass: &str, spec: Specialisation) -> String {
-    format!(
-        "{}\nconst KERNEL: u32 = {}u;\n{}\n{}\n{}\n{}\n{pass}",
-        common(),
-        spec.kernel.shader_id(),
-        periodic_constant(spec),
-        wgsl!("lib/kernels.wgsl"),
-        wgsl!("lib/neighbours.wgsl"),
-        neighbour_textures(),
-    )
-}
+    /// The choices every composition has: the slot numbers and the buffers' shapes.
+    fn plain() -> Self {
+        use Choice::Text;
+        Self(vec![
+            ("slots", Text(slots::wgsl_constants())),
+            (
+                "neighbour_texture_width",
+                Text(format!(
+                    "const NEIGHBOUR_TEXTURE_WIDTH: u32 = {}u;",
+                    crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH
+                )),
+            ),
+            (
+                "step_neighbour_capacity",
+                Text(format!(
+                    "const STEP_NEIGHBOUR_CAPACITY: u32 = {}u;",
+                    crate::sim::layout::STEP_NEIGHBOUR_CAPACITY
+                )),
+            ),
+        ])
+    }
 
-/// A pass that also sums over the boundary: with boundary particles their lookup and bindings
-/// 6-8 (for dummy-particle walls also the wall state at 15), otherwise functions that add
-/// nothing.
-fn with_boundary(pass: &str, spec: Specialisation) -> String {
-    let boundary = if spec.boundary_particles {
-        let wall_state = if spec.wall_pressure {
-            wgsl!("variants/boundary_wall_state.wgsl")
+    /// Every choice the specialisation makes, and the plain ones.
+    fn for_spec(spec: Specialisation) -> Self {
+        use Choice::{File, Text};
+        let pick = |on: bool, yes: &'static str, no: &'static str| File(if on { yes } else { no });
+        let [x, y, z] = spec.periodic;
+        let mut choices = Self::plain();
+        choices.0.extend([
+            (
+                "kernel",
+                Text(format!("const KERNEL: u32 = {}u;", spec.kernel.shader_id())),
+            ),
+            (
+                "periodic",
+                Text(format!("const PERIODIC = vec3<bool>({x}, {y}, {z});")),
+            ),
+            (
+                "boundary",
+                pick(
+                    spec.boundary_particles,
+                    "variants/boundary_particles",
+                    "variants/boundary_none",
+                ),
+            ),
+            (
+                "boundary_walls",
+                Text(format!(
+                    "const WALL_PRESSURE: bool = {};\nconst WALL_VISCOSITY: u32 = {}u;",
+                    spec.wall_pressure,
+                    if spec.no_slip { spec.viscosity } else { 0 }
+                )),
+            ),
+            (
+                "boundary_wall_state",
+                pick(
+                    spec.wall_pressure,
+                    "variants/boundary_wall_state",
+                    "variants/boundary_wall_mirror",
+                ),
+            ),
+            (
+                "boundary_lift",
+                pick(
+                    spec.lifted_obstacles,
+                    "variants/boundary_lift",
+                    "variants/boundary_lift_none",
+                ),
+            ),
+            (
+                "gradient_correction",
+                pick(
+                    spec.gradient_correction != 0,
+                    "variants/gradient_correction_binding",
+                    "variants/gradient_correction_none",
+                ),
+            ),
+            (
+                "symmetric_correction",
+                Text(format!(
+                    "const SYMMETRIC_CORRECTION: bool = {};",
+                    spec.gradient_correction == 2
+                )),
+            ),
+            (
+                "clock",
+                pick(
+                    spec.adaptive,
+                    "variants/clock_binding",
+                    "variants/clock_none",
+                ),
+            ),
+            (
+                "surface_tension",
+                pick(
+                    spec.surface_tension,
+                    "variants/surface_tension",
+                    "variants/surface_tension_none",
+                ),
+            ),
+            (
+                "step_stats",
+                pick(
+                    spec.adaptive,
+                    "variants/step_stats_max",
+                    "variants/step_stats_none",
+                ),
+            ),
+            (
+                "obstacles",
+                pick(
+                    spec.obstacles,
+                    "variants/obstacles_guard",
+                    "variants/obstacles_none",
+                ),
+            ),
+            (
+                "dfsph_walls_list",
+                pick(
+                    spec.dfsph_walls,
+                    "variants/dfsph_walls_list",
+                    "variants/dfsph_walls_list_none",
+                ),
+            ),
+            (
+                "dfsph_walls_push",
+                pick(
+                    spec.dfsph_walls,
+                    "variants/dfsph_walls_push",
+                    "variants/dfsph_walls_none",
+                ),
+            ),
+        ]);
+        choices
+    }
+
+    fn get(&self, name: &str) -> &Choice {
+        self.0
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, choice)| choice)
+            .unwrap_or_else(|| panic!("#import {name}: the composer makes no such choice"))
+    }
+
+    /// `entry` with everything it imports, each file once, in front of what imports it.
+    fn compose(&self, entry: &str) -> String {
+        let mut out = String::new();
+        let mut seen: Vec<String> = Vec::new();
+        self.include(entry, &mut seen, &mut out);
+        out
+    }
+
+    fn include(&self, name: &str, seen: &mut Vec<String>, out: &mut String) {
+        let (key, text) = if name.contains('/') {
+            (name.to_string(), file(name).to_string())
         } else {
-            wgsl!("variants/boundary_wall_mirror.wgsl")
+            match self.get(name) {
+                Choice::File(path) => (path.to_string(), file(path).to_string()),
+                Choice::Text(text) => (name.to_string(), text.clone()),
+            }
         };
-        let lift = if spec.lifted_obstacles {
-            wgsl!("variants/boundary_lift.wgsl")
-        } else {
-            wgsl!("variants/boundary_lift_none.wgsl")
-        };
-        format!(
-            "const WALL_PRESSURE: bool = {};\nconst WALL_VISCOSITY: u32 = {}u;\n{wall_state}\n{lift}\n{}",
-            spec.wall_pressure,
-            if spec.no_slip { spec.viscosity } else { 0 },
-            wgsl!("variants/boundary_particles.wgsl")
-        )
-    } else {
-        wgsl!("variants/boundary_none.wgsl").to_string()
-    };
-    with_neighbours(
-        &format!("{}\n{boundary}\n{pass}", wgsl!("lib/boundary.wgsl")),
-        spec,
-    )
-}
-
-/// The corrected pressure gradient (the matrices at binding 13) or the plain one.
-fn gradient_correction_variant(spec: Specialisation) -> String {
-    match spec.gradient_correction {
-        0 => wgsl!("variants/gradient_correction_none.wgsl").to_string(),
-        form => format!(
-            "const SYMMETRIC_CORRECTION: bool = {};\n{}",
-            form == 2,
-            wgsl!("variants/gradient_correction_binding.wgsl")
-        ),
+        if seen.contains(&key) {
+            return;
+        }
+        seen.push(key);
+        for line in text.lines() {
+            if let Some(import) = line.strip_prefix("#import ") {
+                self.include(import.trim(), seen, out);
+            }
+        }
+        for line in text.lines().filter(|l| !l.starts_with("#import ")) {
+            out.push_str(line);
+            out.push('\n');
+        }
     }
 }
 
-/// The clock's step for adaptive runs (binding 4), or the scene's fixed step.
-fn clock_variant(spec: Specialisation) -> &'static str {
-    if spec.adaptive {
-        wgsl!("variants/clock_binding.wgsl")
-    } else {
-        wgsl!("variants/clock_none.wgsl")
-    }
-}
-
-/// A DFSPH pass's source: the clock, the gradient correction, the solver's shared code, the
-/// boundary's terms, then the pass.
-fn dfsph(pass: &str, spec: Specialisation) -> String {
-    format!(
-        "{}\n{}\n{}\n{}",
-        clock_variant(spec),
-        gradient_correction_variant(spec),
-        wgsl!("lib/dfsph_common.wgsl"),
-        with_boundary(pass, spec)
-    )
-}
-
-/// A DFSPH pass that measures the velocities' compression.
-fn dfsph_with_rate(pass: &str, spec: Specialisation) -> String {
-    dfsph_with_static_cache(&format!("{}\n{pass}", wgsl!("lib/dfsph_rate.wgsl")), spec)
-}
-
-/// A DFSPH pass of the solves' iterations, which read the static boundary gradients
-/// dfsph_factor kept and the step's neighbour list.
-fn dfsph_with_static_cache(pass: &str, spec: Specialisation) -> String {
-    dfsph(
-        &with_step_neighbours(&with_neighbour_positions(&format!(
-            "{}\n{pass}",
-            wgsl!("lib/dfsph_static_cache.wgsl")
-        ))),
-        spec,
-    )
+/// `passes/<pass>` (or another entry file) composed with `spec`'s choices.
+fn pass(entry: &str, spec: Specialisation) -> String {
+    Choices::for_spec(spec).compose(entry)
 }
 
 pub fn grid_count() -> String {
-    format!(
-        "{}\n{}\n{}",
-        common(),
-        wgsl!("lib/cell_count.wgsl"),
-        wgsl!("passes/grid_count.wgsl")
-    )
-}
-
-/// The prefix sum's passes bind by slot but share no structs with the particle passes, only
-/// `lib/scan.wgsl` with one another.
-fn scan_pass(pass: &str) -> String {
-    format!(
-        "{}\n{}\n{pass}",
-        slots::wgsl_constants(),
-        wgsl!("lib/scan.wgsl")
-    )
+    Choices::plain().compose("passes/grid_count")
 }
 
 pub fn scan_blocks() -> String {
-    scan_pass(wgsl!("passes/scan_blocks.wgsl"))
+    Choices::plain().compose("passes/scan_blocks")
 }
 
 pub fn scan_single() -> String {
-    scan_pass(wgsl!("passes/scan_single.wgsl"))
+    Choices::plain().compose("passes/scan_single")
 }
 
 pub fn scan_add() -> String {
-    scan_pass(wgsl!("passes/scan_add.wgsl"))
+    Choices::plain().compose("passes/scan_add")
 }
 
 pub fn reorder() -> String {
-    with_common(wgsl!("passes/reorder.wgsl"))
+    Choices::plain().compose("passes/reorder")
 }
 
 pub fn sort_cells() -> String {
-    filling_neighbour_textures(wgsl!("passes/sort_cells.wgsl"))
-}
-
-/// The neighbour textures' texel lookup, with their width as a constant.
-fn neighbour_textures() -> String {
-    format!(
-        "const NEIGHBOUR_TEXTURE_WIDTH: u32 = {}u;\n{}",
-        crate::sim::layout::NEIGHBOUR_TEXTURE_WIDTH,
-        wgsl!("lib/neighbour_textures.wgsl")
-    )
-}
-
-/// A pass that fills the neighbour textures after the sort (`sort_cells`, or this one where the
-/// cells are not ordered): the shared code and the texel lookup.
-fn filling_neighbour_textures(pass: &str) -> String {
-    format!("{}\n{}\n{pass}", common(), neighbour_textures())
+    Choices::plain().compose("passes/sort_cells")
 }
 
 pub fn neighbour_textures_pass() -> String {
-    filling_neighbour_textures(wgsl!("passes/neighbour_textures.wgsl"))
+    Choices::plain().compose("passes/neighbour_textures")
 }
 
 /// Density, its lanes walking the grid per particle or, with `shared_walk` lanes a workgroup,
 /// together (`DensityWalk`).
 pub fn density(spec: Specialisation, shared_walk: Option<u32>) -> String {
-    with_boundary(
-        &format!(
-            "const SHARED_WALK: bool = {};\nconst DENSITY_GROUP: u32 = {}u;\n{}\n{}\n{}",
-            shared_walk.is_some(),
-            shared_walk.unwrap_or(crate::gpu::WORKGROUP_SIZE),
-            step_neighbour_capacity(),
-            wgsl!("lib/eos.wgsl"),
-            with_neighbour_positions(wgsl!("passes/density.wgsl"))
-        ),
-        spec,
-    )
+    let walk = format!(
+        "const SHARED_WALK: bool = {};\nconst DENSITY_GROUP: u32 = {}u;",
+        shared_walk.is_some(),
+        shared_walk.unwrap_or(crate::gpu::WORKGROUP_SIZE),
+    );
+    Choices::for_spec(spec)
+        .with("density_walk", Choice::Text(walk))
+        .compose("passes/density")
 }
 
 pub fn gradient_correction(spec: Specialisation) -> String {
-    with_boundary(
-        &with_neighbour_densities(wgsl!("passes/gradient_correction.wgsl")),
-        spec,
-    )
+    pass("passes/gradient_correction", spec)
 }
 
 pub fn wall_pressure(spec: Specialisation) -> String {
-    with_neighbours(
-        &format!(
-            "const NO_SLIP: bool = {};\nconst CONSERVATIVE: bool = {};\n{}\n{}",
-            spec.no_slip,
-            spec.conservative_walls,
-            wgsl!("lib/eos.wgsl"),
-            with_neighbour_densities(wgsl!("passes/wall_pressure.wgsl"))
-        ),
-        spec,
-    )
+    let walls = format!(
+        "const NO_SLIP: bool = {};\nconst CONSERVATIVE: bool = {};",
+        spec.no_slip, spec.conservative_walls,
+    );
+    Choices::for_spec(spec)
+        .with("wall_pressure_walls", Choice::Text(walls))
+        .compose("passes/wall_pressure")
 }
 
 pub fn surface_normals(spec: Specialisation) -> String {
-    with_neighbours(
-        &with_neighbour_densities(wgsl!("passes/surface_normals.wgsl")),
-        spec,
-    )
+    pass("passes/surface_normals", spec)
 }
 
-/// Forces: the boundary's terms, surface tension's pair term (or one that adds nothing) and the
-/// pressure gradient's correction (or none).
 pub fn forces(spec: Specialisation) -> String {
-    let tension = if spec.surface_tension {
-        wgsl!("variants/surface_tension.wgsl")
-    } else {
-        wgsl!("variants/surface_tension_none.wgsl")
-    };
-    let step_stats = if spec.adaptive {
-        wgsl!("variants/step_stats_max.wgsl")
-    } else {
-        wgsl!("variants/step_stats_none.wgsl")
-    };
-    format!(
-        "{tension}\n{step_stats}\n{}\n{}",
-        gradient_correction_variant(spec),
-        with_boundary(
-            &with_step_neighbours(&with_neighbour_densities(wgsl!("passes/forces.wgsl"))),
-            spec,
-        )
-    )
-}
-
-/// The list's capacity, shared by density (which writes the list) and its readers.
-fn step_neighbour_capacity() -> String {
-    format!(
-        "const STEP_NEIGHBOUR_CAPACITY: u32 = {}u;",
-        crate::sim::layout::STEP_NEIGHBOUR_CAPACITY
-    )
-}
-
-/// A pass that gathers the sorted positions from their texture (`lib/neighbour_positions.wgsl`).
-fn with_neighbour_positions(pass: &str) -> String {
-    format!("{}\n{pass}", wgsl!("lib/neighbour_positions.wgsl"))
-}
-
-/// A pass after density that gathers the positions and density's (density, pressure) texture
-/// (`lib/neighbour_densities.wgsl`).
-fn with_neighbour_densities(pass: &str) -> String {
-    with_neighbour_positions(&format!(
-        "{}\n{pass}",
-        wgsl!("lib/neighbour_densities.wgsl")
-    ))
-}
-
-/// A pass after density that reads the step's neighbour list (composed after the grid walk).
-fn with_step_neighbours(pass: &str) -> String {
-    format!(
-        "{}\n{}\n{pass}",
-        step_neighbour_capacity(),
-        wgsl!("lib/step_neighbours.wgsl")
-    )
+    pass("passes/forces", spec)
 }
 
 pub fn time_step() -> String {
-    with_common(wgsl!("passes/time_step.wgsl"))
+    Choices::plain().compose("passes/time_step")
 }
 
-/// Integrate: the clock (adaptive runs), the walls' face contact, the obstacles' contact and
-/// guard (scenes with obstacles) and the next step's cell counts (the grid search) bound only
-/// where used.
+/// Integrate, counting the next step's cells with the grid search (`counts_cells`).
 pub fn integrate(spec: Specialisation, counts_cells: bool) -> String {
-    let obstacles = if spec.obstacles {
-        wgsl!("variants/obstacles_guard.wgsl")
-    } else {
-        wgsl!("variants/obstacles_none.wgsl")
-    };
     let count = if counts_cells {
-        wgsl!("lib/cell_count.wgsl")
+        "lib/cell_count"
     } else {
-        wgsl!("variants/integrate_count_none.wgsl")
+        "variants/integrate_count_none"
     };
-    format!(
-        "{}\n{}\n{}\n{}\n{obstacles}\n{count}\n{}",
-        common(),
-        periodic_constant(spec),
-        clock_variant(spec),
-        wgsl!("lib/face_contact.wgsl"),
-        wgsl!("passes/integrate.wgsl")
-    )
+    Choices::for_spec(spec)
+        .with("cell_count", Choice::File(count))
+        .compose("passes/integrate")
 }
 
 pub fn watchdog() -> String {
-    with_reduction(wgsl!("passes/watchdog.wgsl"))
+    Choices::plain().compose("passes/watchdog")
 }
 
 pub fn dfsph_factor(spec: Specialisation) -> String {
-    let walls = if spec.dfsph_walls {
-        wgsl!("variants/dfsph_walls_list.wgsl")
-    } else {
-        wgsl!("variants/dfsph_walls_list_none.wgsl")
-    };
-    dfsph(
-        &with_step_neighbours(&with_neighbour_positions(&format!(
-            "{walls}\n{}",
-            wgsl!("passes/dfsph_factor.wgsl")
-        ))),
-        spec,
-    )
+    pass("passes/dfsph_factor", spec)
 }
 
 pub fn dfsph_warm_start(spec: Specialisation) -> String {
-    dfsph(wgsl!("passes/dfsph_warm_start.wgsl"), spec)
+    pass("passes/dfsph_warm_start", spec)
 }
 
 pub fn dfsph_source(spec: Specialisation) -> String {
-    dfsph_with_rate(
-        &format!(
-            "{}\n{}",
-            wgsl!("lib/dfsph_residual.wgsl"),
-            wgsl!("passes/dfsph_source.wgsl")
-        ),
-        spec,
-    )
+    pass("passes/dfsph_source", spec)
 }
 
 pub fn dfsph_correct(spec: Specialisation) -> String {
-    let walls = if spec.dfsph_walls {
-        wgsl!("variants/dfsph_walls_push.wgsl")
-    } else {
-        wgsl!("variants/dfsph_walls_none.wgsl")
-    };
-    dfsph_with_static_cache(
-        &format!("{walls}\n{}", wgsl!("passes/dfsph_correct.wgsl")),
-        spec,
-    )
+    pass("passes/dfsph_correct", spec)
 }
 
 /// The walls' own pass, which only boundary samples have (so it composes with them whatever
@@ -375,23 +488,15 @@ pub fn dfsph_walls(spec: Specialisation) -> String {
         boundary_particles: true,
         ..spec
     };
-    dfsph(
-        &format!(
-            "{}\n{}\n{}",
-            step_neighbour_capacity(),
-            wgsl!("lib/dfsph_residual.wgsl"),
-            with_neighbour_positions(wgsl!("passes/dfsph_walls.wgsl"))
-        ),
-        spec,
-    )
+    pass("passes/dfsph_walls", spec)
 }
 
 pub fn dfsph_check(spec: Specialisation) -> String {
-    dfsph(wgsl!("passes/dfsph_check.wgsl"), spec)
+    pass("passes/dfsph_check", spec)
 }
 
 pub fn dfsph_predict(spec: Specialisation) -> String {
-    dfsph(wgsl!("passes/dfsph_predict.wgsl"), spec)
+    pass("passes/dfsph_predict", spec)
 }
 
 /// Probes: the clock (adaptive runs), the gradient correction and the boundary's pair terms,
@@ -401,27 +506,17 @@ pub fn probes(spec: Specialisation) -> String {
     let no_walls = if spec.boundary_particles {
         ""
     } else {
-        "const WALL_PRESSURE: bool = false;"
+        "\nconst WALL_PRESSURE: bool = false;"
     };
-    format!(
-        "const ADAPTIVE: bool = {};\n{no_walls}\n{}\n{}\n{}",
-        spec.adaptive,
-        clock_variant(spec),
-        gradient_correction_variant(spec),
-        with_boundary(
-            &format!(
-                "{}\n{}",
-                wgsl!("lib/face_contact.wgsl"),
-                wgsl!("passes/probes.wgsl")
-            ),
-            spec
-        )
-    )
+    let settings = format!("const ADAPTIVE: bool = {};{no_walls}", spec.adaptive);
+    Choices::for_spec(spec)
+        .with("probe_settings", Choice::Text(settings))
+        .compose("passes/probes")
 }
 
 /// The diagnostic neighbour-list kernel (`Simulation::neighbour_lists`).
 pub fn neighbour_list(spec: Specialisation) -> String {
-    with_neighbours(wgsl!("debug/neighbour_list.wgsl"), spec)
+    pass("debug/neighbour_list", spec)
 }
 
 /// The renderer's impostor shader (vertex and fragment).
