@@ -95,6 +95,10 @@ pub enum Error {
     #[error("writing {path} failed: {message}")]
     Write { path: PathBuf, message: String },
 
+    /// A write that ran out of room: a full disk, a quota or a file-size limit.
+    #[error("writing {path} failed: {message}")]
+    NoRoom { path: PathBuf, message: String },
+
     /// A restart file that cannot be resumed from: missing, damaged, or another run's.
     #[error("restart file {path}: {problem}")]
     Restart { path: PathBuf, problem: String },

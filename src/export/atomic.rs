@@ -101,10 +101,23 @@ pub struct AtomicFile {
     keep_partial: bool,
 }
 
-fn write_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Write {
-        path: path.to_path_buf(),
-        message: e.to_string(),
+/// A failed write of `path`: out of room (a full disk, a quota, a file-size limit, by the
+/// `io::ErrorKind` anywhere among its causes) or any other failure.
+fn write_error(path: &Path, e: impl std::error::Error + 'static) -> Error {
+    use std::io::ErrorKind::{FileTooLarge, QuotaExceeded, StorageFull};
+    let mut cause: Option<&(dyn std::error::Error + 'static)> = Some(&e);
+    let mut out_of_room = false;
+    while let Some(c) = cause {
+        if let Some(io) = c.downcast_ref::<std::io::Error>() {
+            out_of_room |= matches!(io.kind(), StorageFull | QuotaExceeded | FileTooLarge);
+        }
+        cause = c.source();
+    }
+    let (path, message) = (path.to_path_buf(), e.to_string());
+    if out_of_room {
+        Error::NoRoom { path, message }
+    } else {
+        Error::Write { path, message }
     }
 }
 
@@ -203,7 +216,7 @@ impl AtomicFile {
     pub fn commit_with(mut self, writer: BufWriter<File>) -> Result<PathBuf> {
         let file = writer
             .into_inner()
-            .map_err(|e| write_error(&self.path, e.error()))?;
+            .map_err(|e| write_error(&self.path, e))?;
         file.sync_all().map_err(|e| write_error(&self.path, e))?;
         // Again at the end: something may have been put there while the file was written.
         check_replaceable(&self.path)?;
@@ -237,7 +250,7 @@ pub fn write_atomically(
     file.commit()
 }
 
-pub(crate) fn io_error(path: &Path, e: impl std::fmt::Display) -> Error {
+pub(crate) fn io_error(path: &Path, e: impl std::error::Error + 'static) -> Error {
     write_error(path, e)
 }
 
@@ -247,4 +260,41 @@ pub fn write_text(path: &Path, text: &str) -> Result<PathBuf> {
         w.write_all(text.as_bytes())
             .map_err(|e| write_error(path, e))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An encoder's error whose cause is an I/O error, as a GIF or PNG encoder reports one.
+    #[derive(Debug)]
+    struct Encoding(std::io::Error);
+
+    impl std::fmt::Display for Encoding {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "encoding failed")
+        }
+    }
+
+    impl std::error::Error for Encoding {
+        fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+            Some(&self.0)
+        }
+    }
+
+    #[test]
+    fn a_write_out_of_room_is_told_by_its_kind_not_its_words() {
+        let path = Path::new("out/x.png");
+        let full = || std::io::Error::from(std::io::ErrorKind::StorageFull);
+        assert!(matches!(write_error(path, full()), Error::NoRoom { .. }));
+        assert!(matches!(
+            write_error(path, Encoding(full())),
+            Error::NoRoom { .. }
+        ));
+        // Words alone do not make it one: only the kind does.
+        let worded = std::io::Error::other("No space left on device");
+        assert!(matches!(write_error(path, worded), Error::Write { .. }));
+        let denied = std::io::Error::from(std::io::ErrorKind::PermissionDenied);
+        assert!(matches!(write_error(path, denied), Error::Write { .. }));
+    }
 }

@@ -40,8 +40,8 @@ pub struct GifWriter {
 
 fn dimensions(path: &Path, width: u32, height: u32) -> Result<(u16, u16)> {
     Ok((
-        u16::try_from(width).map_err(|_| io_error(path, "GIF images are at most 65535 wide"))?,
-        u16::try_from(height).map_err(|_| io_error(path, "GIF images are at most 65535 high"))?,
+        u16::try_from(width).map_err(|_| too_wide(path, "wide"))?,
+        u16::try_from(height).map_err(|_| too_wide(path, "high"))?,
     ))
 }
 
@@ -139,5 +139,13 @@ impl GifWriter {
             .map_err(|e| io_error(&self.file_path, e))?;
         let file = self.file.take().expect("finish once");
         file.commit_with(stream.file)
+    }
+}
+
+/// A GIF's sides are 16-bit.
+fn too_wide(path: &Path, side: &str) -> crate::error::Error {
+    crate::error::Error::Write {
+        path: path.to_path_buf(),
+        message: format!("GIF images are at most 65535 {side}"),
     }
 }

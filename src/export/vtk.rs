@@ -140,8 +140,12 @@ pub fn write_obstacles_vtu(
 
 /// Writes a model built by this module (an unstructured grid of one inline piece) as `.vtu`.
 pub fn write_model(path: &Path, vtk: &Vtk) -> Result<PathBuf> {
-    let document =
-        crate::export::vtu_encode::encode_unstructured_grid(vtk).map_err(|e| io_error(path, e))?;
+    let document = crate::export::vtu_encode::encode_unstructured_grid(vtk).map_err(|message| {
+        crate::error::Error::Write {
+            path: path.to_path_buf(),
+            message,
+        }
+    })?;
     write_atomically(path, |w| {
         w.write_all(document.as_bytes())
             .map_err(|e| io_error(path, e))

@@ -177,26 +177,46 @@ fn write_restart(
 /// A failed write (a full disk, a lost folder, a file-size limit) says what is kept and how to
 /// go on once the trouble is fixed.
 pub fn with_resume_hint(error: Error, target: &RestartTarget) -> Error {
-    match (error, target.last_frame) {
-        (Error::Write { path, message }, Some(frame)) => {
-            // The OS's own words for a full disk, a quota and a file-size limit.
-            let room = ["No space left", "Disk quota", "File too large"]
-                .iter()
-                .any(|words| message.contains(words));
-            let when = if room {
-                "once there is room"
+    let Some(frame) = target.last_frame else {
+        return error;
+    };
+    let (path, message, when) = match error {
+        Error::Write { path, message } => (path, message, "once that is put right"),
+        Error::NoRoom { path, message } => (path, message, "once there is room"),
+        error => return error,
+    };
+    Error::Write {
+        path,
+        message: format!(
+            "{message}. Every complete output and the restart file {} (after frame {frame}) are kept: {when}, resume with: {}",
+            target.path.display(),
+            target.resume_command
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failed_write_says_when_to_resume() {
+        let target = RestartTarget {
+            path: PathBuf::from("out/restart.bin"),
+            resume_command: "wgsph run s.toml --resume".into(),
+            last_frame: Some(7),
+        };
+        let failed = |room: bool| {
+            let (path, message) = (PathBuf::from("out/a.png"), "failed".to_string());
+            let error = if room {
+                Error::NoRoom { path, message }
             } else {
-                "once that is put right"
+                Error::Write { path, message }
             };
-            Error::Write {
-                path,
-                message: format!(
-                    "{message}. Every complete output and the restart file {} (after frame {frame}) are kept: {when}, resume with: {}",
-                    target.path.display(),
-                    target.resume_command
-                ),
-            }
-        }
-        (error, _) => error,
+            with_resume_hint(error, &target).to_string()
+        };
+        assert!(failed(true).contains("once there is room"));
+        assert!(failed(false).contains("once that is put right"));
+        assert!(failed(true).contains("after frame 7") && failed(true).contains("--resume"));
     }
 }
