@@ -274,6 +274,30 @@ pub fn read_vtu(path: &Path) -> Result<Vec<Particle>> {
     read_vtu_bytes(path, &bytes)
 }
 
+thread_local! {
+    /// Whether a panic on this thread is being caught as a damaged file's error.
+    static CATCHING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// `read` under `catch_unwind`, its panic message kept off stderr: the panic hook is wrapped
+/// once, and stays quiet only on the thread that is catching, so other threads' panics are
+/// reported as ever.
+fn catch_quietly<T>(read: impl FnOnce() -> T + std::panic::UnwindSafe) -> std::thread::Result<T> {
+    static WRAPPED: std::sync::Once = std::sync::Once::new();
+    WRAPPED.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !CATCHING.with(std::cell::Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    CATCHING.with(|c| c.set(true));
+    let result = std::panic::catch_unwind(read);
+    CATCHING.with(|c| c.set(false));
+    result
+}
+
 /// `read_vtu` on a file's bytes; `path` names it in errors.
 pub fn read_vtu_bytes(path: &Path, text: &[u8]) -> Result<Vec<Particle>> {
     use vtkio::model::IOBuffer;
@@ -284,10 +308,7 @@ pub fn read_vtu_bytes(path: &Path, text: &[u8]) -> Result<Vec<Particle>> {
     check_declared_sizes(text).map_err(bad)?;
     // The sizes are bounded above; vtkio's own checks may still panic on a crafted file, and
     // a panic here is a damaged file, not a bug of this program.
-    let previous_hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
-    let parsed = std::panic::catch_unwind(|| Vtk::parse_xml(std::io::BufReader::new(text)));
-    std::panic::set_hook(previous_hook);
+    let parsed = catch_quietly(|| Vtk::parse_xml(std::io::BufReader::new(text)));
     let vtk = parsed
         .map_err(|_| bad("not a readable VTK file: its structure is damaged".into()))?
         .map_err(|e| bad(format!("not a readable VTK file: {e}")))?;
