@@ -276,7 +276,7 @@ pub fn markdown_with(notes: Notes) -> String {
         }
         plain.push((name.clone(), *schema));
     }
-    section(&mut out, root, "Top level", None, &plain, &top.required);
+    section(&mut out, root, "## Top level", None, &plain, &top.required);
     for (name, schema) in &top.properties {
         table(
             &mut out,
@@ -296,7 +296,7 @@ fn table(out: &mut String, root: &Value, notes: Notes, path: &str, schema: &Valu
     if let Some(items) = flat.items {
         let item = flatten(root, items);
         if item.types.iter().any(|t| t == "object") {
-            let heading = format!("[[{path}]]");
+            let heading = format!("## [[{path}]]");
             let keys = item.properties.clone();
             section(
                 out,
@@ -334,14 +334,14 @@ fn table(out: &mut String, root: &Value, notes: Notes, path: &str, schema: &Valu
                 .filter(|(k, _)| k != "method")
                 .cloned()
                 .collect();
-            let heading = format!("[{path}] method = \"{method}\"");
+            let heading = format!("### [{path}] method = \"{method}\"");
             let description = [v.description.clone(), notes(path, Some(&method))]
                 .into_iter()
                 .flatten()
                 .map(|text| one_line(&text))
                 .collect::<Vec<_>>();
             let description = (!description.is_empty()).then(|| description.join("\n\n"));
-            section3(out, root, &heading, description, &keys, &v.required);
+            section(out, root, &heading, description, &keys, &v.required);
         }
         return;
     }
@@ -361,7 +361,7 @@ fn table(out: &mut String, root: &Value, notes: Notes, path: &str, schema: &Valu
     section(
         out,
         root,
-        &format!("[{path}]"),
+        &format!("## [{path}]"),
         description,
         &keys,
         &flat.required,
@@ -405,6 +405,8 @@ fn without_heading(text: &str) -> &str {
     }
 }
 
+/// A heading (`## [table]`, or `### [table] method = "..."` for one method of it), its
+/// description and its keys' table; a method with no key of its own says so.
 fn section(
     out: &mut String,
     root: &Value,
@@ -413,26 +415,15 @@ fn section(
     keys: &[(String, &Value)],
     required: &[String],
 ) {
-    let _ = write!(out, "\n## {heading}\n\n");
+    let method = heading.starts_with("### ");
+    if !method {
+        out.push('\n');
+    }
+    let _ = write!(out, "{heading}\n\n");
     if let Some(text) = description {
         let _ = writeln!(out, "{text}\n");
     }
-    rows(out, root, keys, required);
-}
-
-fn section3(
-    out: &mut String,
-    root: &Value,
-    heading: &str,
-    description: Option<String>,
-    keys: &[(String, &Value)],
-    required: &[String],
-) {
-    let _ = write!(out, "### {heading}\n\n");
-    if let Some(text) = description {
-        let _ = writeln!(out, "{text}\n");
-    }
-    if keys.is_empty() {
+    if method && keys.is_empty() {
         let _ = writeln!(out, "No other key.\n");
         return;
     }

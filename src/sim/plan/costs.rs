@@ -107,21 +107,18 @@ pub fn note(table: &str, method: Option<&str>) -> Option<String> {
     let (passes, buffers) = plan_of(&scene);
     let named =
         |passes: &[PlannedWork], name: &str| passes.iter().find(|(n, _)| *n == name).cloned();
-    let added: Vec<String> = passes
-        .iter()
-        .filter(|(p, _)| named(&base_passes, p).is_none())
-        .map(|(p, _)| format!("`{p}`"))
-        .collect();
-    let changed: Vec<String> = passes
-        .iter()
-        .filter(|(p, applies)| named(&base_passes, p).is_some_and(|(_, a)| a != *applies))
-        .map(|(p, _)| format!("`{p}`"))
-        .collect();
-    let removed: Vec<String> = base_passes
-        .iter()
-        .filter(|(p, _)| named(&passes, p).is_none())
-        .map(|(p, _)| format!("`{p}`"))
-        .collect();
+    // The names of the passes of `of` that `keep` holds to, as the note quotes them.
+    let names = |of: &[PlannedWork], keep: &dyn Fn(&PlannedWork) -> bool| -> Vec<String> {
+        of.iter()
+            .filter(|work| keep(work))
+            .map(|(p, _)| format!("`{p}`"))
+            .collect()
+    };
+    let added = names(&passes, &|(p, _)| named(&base_passes, p).is_none());
+    let changed = names(&passes, &|(p, applies)| {
+        named(&base_passes, p).is_some_and(|(_, a)| a != *applies)
+    });
+    let removed = names(&base_passes, &|(p, _)| named(&passes, p).is_none());
     let new_buffers: Vec<String> = buffers
         .iter()
         .filter(|(name, _)| !base_buffers.iter().any(|(n, _)| n == name))
