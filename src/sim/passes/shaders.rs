@@ -225,57 +225,76 @@ impl Choices {
     /// Every choice the specialisation makes, and the plain ones.
     fn for_spec(spec: Specialisation) -> Self {
         use Choice::{File, Text};
-        let pick = |on: bool, yes: &'static str, no: &'static str| File(if on { yes } else { no });
-        let [x, y, z] = spec.periodic;
-        let mut choices = Self::plain();
-        choices.0.extend([
-            (
-                "kernel",
-                Text(format!("const KERNEL: u32 = {}u;", spec.kernel.shader_id())),
-            ),
-            (
-                "periodic",
-                Text(format!("const PERIODIC = vec3<bool>({x}, {y}, {z});")),
-            ),
+        // Each variant point: the name files import, whether the effect is on, its two files.
+        let variants = [
             (
                 "boundary",
-                pick(
-                    spec.boundary_particles,
-                    "variants/boundary_particles",
-                    "variants/boundary_none",
-                ),
-            ),
-            (
-                "boundary_walls",
-                Text(format!(
-                    "const WALL_PRESSURE: bool = {};\nconst WALL_VISCOSITY: u32 = {}u;",
-                    spec.wall_pressure,
-                    if spec.no_slip { spec.viscosity } else { 0 }
-                )),
+                spec.boundary_particles,
+                "boundary_particles",
+                "boundary_none",
             ),
             (
                 "boundary_wall_state",
-                pick(
-                    spec.wall_pressure,
-                    "variants/boundary_wall_state",
-                    "variants/boundary_wall_mirror",
-                ),
+                spec.wall_pressure,
+                "boundary_wall_state",
+                "boundary_wall_mirror",
             ),
             (
                 "boundary_lift",
-                pick(
-                    spec.lifted_obstacles,
-                    "variants/boundary_lift",
-                    "variants/boundary_lift_none",
-                ),
+                spec.lifted_obstacles,
+                "boundary_lift",
+                "boundary_lift_none",
             ),
             (
                 "gradient_correction",
-                pick(
-                    spec.gradient_correction != 0,
-                    "variants/gradient_correction_binding",
-                    "variants/gradient_correction_none",
-                ),
+                spec.gradient_correction != 0,
+                "gradient_correction_binding",
+                "gradient_correction_none",
+            ),
+            ("clock", spec.adaptive, "clock_binding", "clock_none"),
+            (
+                "surface_tension",
+                spec.surface_tension,
+                "surface_tension",
+                "surface_tension_none",
+            ),
+            (
+                "step_stats",
+                spec.adaptive,
+                "step_stats_max",
+                "step_stats_none",
+            ),
+            (
+                "obstacles",
+                spec.obstacles,
+                "obstacles_guard",
+                "obstacles_none",
+            ),
+            (
+                "dfsph_walls_list",
+                spec.dfsph_walls,
+                "dfsph_walls_list",
+                "dfsph_walls_list_none",
+            ),
+            (
+                "dfsph_walls_push",
+                spec.dfsph_walls,
+                "dfsph_walls_push",
+                "dfsph_walls_none",
+            ),
+        ];
+        let [x, y, z] = spec.periodic;
+        let wall_viscosity = if spec.no_slip { spec.viscosity } else { 0 };
+        let mut choices = Self::plain();
+        choices.0.extend([
+            ("kernel", Text(format!("const KERNEL: u32 = {}u;", spec.kernel.shader_id()))),
+            ("periodic", Text(format!("const PERIODIC = vec3<bool>({x}, {y}, {z});"))),
+            (
+                "boundary_walls",
+                Text(format!(
+                    "const WALL_PRESSURE: bool = {};\nconst WALL_VISCOSITY: u32 = {wall_viscosity}u;",
+                    spec.wall_pressure
+                )),
             ),
             (
                 "symmetric_correction",
@@ -284,55 +303,15 @@ impl Choices {
                     spec.gradient_correction == 2
                 )),
             ),
-            (
-                "clock",
-                pick(
-                    spec.adaptive,
-                    "variants/clock_binding",
-                    "variants/clock_none",
-                ),
-            ),
-            (
-                "surface_tension",
-                pick(
-                    spec.surface_tension,
-                    "variants/surface_tension",
-                    "variants/surface_tension_none",
-                ),
-            ),
-            (
-                "step_stats",
-                pick(
-                    spec.adaptive,
-                    "variants/step_stats_max",
-                    "variants/step_stats_none",
-                ),
-            ),
-            (
-                "obstacles",
-                pick(
-                    spec.obstacles,
-                    "variants/obstacles_guard",
-                    "variants/obstacles_none",
-                ),
-            ),
-            (
-                "dfsph_walls_list",
-                pick(
-                    spec.dfsph_walls,
-                    "variants/dfsph_walls_list",
-                    "variants/dfsph_walls_list_none",
-                ),
-            ),
-            (
-                "dfsph_walls_push",
-                pick(
-                    spec.dfsph_walls,
-                    "variants/dfsph_walls_push",
-                    "variants/dfsph_walls_none",
-                ),
-            ),
         ]);
+        choices.0.extend(variants.map(|(name, on, yes, no)| {
+            let file = FILES
+                .iter()
+                .map(|(path, _)| *path)
+                .find(|path| path.strip_prefix("variants/") == Some(if on { yes } else { no }))
+                .unwrap_or_else(|| panic!("#import {name}: no variant file for it"));
+            (name, File(file))
+        }));
         choices
     }
 
