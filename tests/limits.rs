@@ -35,7 +35,7 @@ fn the_largest_buffer_over_the_limit_is_named_with_what_would_fit() {
     // With a few particles the wall state is the largest buffer.
     let few = 16;
     let wall_bytes = size(few, "wall state");
-    assert!(wall_bytes > size(few, "neighbours") && wall_bytes > size(few, "particles"));
+    assert!(wall_bytes > size(few, "step neighbours") && wall_bytes > size(few, "particles"));
     check_layout(&limits(wall_bytes), &scene, few, grid, samples).unwrap();
     let error = check_layout(&limits(wall_bytes - 1), &scene, few, grid, samples)
         .unwrap_err()
@@ -50,14 +50,14 @@ fn the_largest_buffer_over_the_limit_is_named_with_what_would_fit() {
     // the limit is named with the count that fits. Without wall samples, so only buffers that
     // grow with the fluid can be over the limit.
     let dry = &scene;
-    let list_bytes = size(particles, "neighbours");
+    let list_bytes = size(particles, "step neighbours");
     assert!(list_bytes > size(particles, "particles"));
     check_layout(&limits(list_bytes), dry, particles, grid, 0).unwrap();
     let limit = list_bytes / 2;
     let error = check_layout(&limits(limit), dry, particles, grid, 0)
         .unwrap_err()
         .to_string();
-    assert!(error.contains("the neighbours buffer"), "{error}");
+    assert!(error.contains("the step neighbours buffer"), "{error}");
     let fits: u64 = error
         .split(" particles fit")
         .next()

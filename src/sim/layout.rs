@@ -195,8 +195,8 @@ impl BufferLayout {
             ),
             checkpoint: buffer("checkpoint", particle_bytes),
             guard_events: buffer("guard events", 8),
-            step_neighbour_count: buffer("neighbour count", n * 4),
-            step_neighbours: buffer("neighbours", n * STEP_NEIGHBOUR_CAPACITY as u64 * 4),
+            step_neighbour_count: buffer("step neighbour count", n * 4),
+            step_neighbours: buffer("step neighbours", n * STEP_NEIGHBOUR_CAPACITY as u64 * 4),
             neighbour_textures: NeighbourTextureSize::for_particles(n),
             scan_levels: scan_level_lengths(cells as u32)
                 .into_iter()
