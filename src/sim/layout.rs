@@ -3,8 +3,9 @@
 //! this, so what `wgsph run --plan` lists is what the GPU holds.
 
 use crate::scene::{BoundaryMethod, Scene};
-use crate::sim::params::{Clock, Grid, Particle, SimParams, WallState};
-use crate::sim::probes::{ProbeState, ProbeTable};
+use crate::sim::params::{Grid, Particle};
+use crate::sim::passes::slots::{Counts, Slot};
+use crate::sim::probes::ProbeState;
 
 /// Scan blocks hold this many values; must match `BLOCK` in the scan shaders.
 pub const SCAN_BLOCK: u32 = 1024;
@@ -166,10 +167,16 @@ impl NeighbourTextureSize {
     }
 }
 
-/// Fluid neighbours the density pass lists per particle for the passes after it in the step
-/// (forces, DFSPH's factor and solves); a particle with more is walked through the grid by
-/// them instead (the same neighbours in the same order).
-pub const STEP_NEIGHBOUR_CAPACITY: u32 = 48;
+pub use crate::sim::passes::slots::STEP_NEIGHBOUR_CAPACITY;
+
+/// The buffer of `slot` for `counts`, by the slot table's label and size rule.
+fn slot_buffer(slot: Slot, counts: Counts) -> BufferSize {
+    let bytes = slot
+        .size()
+        .bytes(counts)
+        .unwrap_or_else(|| panic!("{slot:?} is sized where it is made, not by the table"));
+    buffer(slot.label(), bytes)
+}
 
 impl BufferLayout {
     /// The buffers a scene's step needs for `particles` particles in `grid`, with
@@ -177,26 +184,28 @@ impl BufferLayout {
     pub fn new(scene: &Scene, particles: u64, grid: Grid, boundary_samples: usize) -> Self {
         let n = particles;
         let cells = grid.cell_count();
-        let particle_bytes = n * std::mem::size_of::<Particle>() as u64;
+        let counts = Counts {
+            particles: n,
+            cells,
+            samples: boundary_samples as u64,
+        };
+        let of = |slot| slot_buffer(slot, counts);
         let effects = &scene.effects;
-        let size_of = |bytes: usize| bytes as u64;
         Self {
-            params: buffer("sim params", size_of(std::mem::size_of::<SimParams>())),
-            particles: buffer("particles", particle_bytes),
-            sorted: buffer("sorted particles", particle_bytes),
-            acceleration: buffer("acceleration", n * 16),
-            particle_cell: buffer("particle cell", n * 4),
-            particle_rank: buffer("particle rank", n * 4),
-            cell_count: buffer("cell count", cells * 4),
-            cell_start: buffer("cell start", cells * 4),
-            watchdog_report: buffer(
-                "watchdog report",
-                size_of(std::mem::size_of::<crate::sim::watchdog::WatchdogReport>()),
-            ),
-            checkpoint: buffer("checkpoint", particle_bytes),
-            guard_events: buffer("guard events", 8),
-            step_neighbour_count: buffer("step neighbour count", n * 4),
-            step_neighbours: buffer("step neighbours", n * STEP_NEIGHBOUR_CAPACITY as u64 * 4),
+            params: of(Slot::Params),
+            particles: of(Slot::Particles),
+            sorted: of(Slot::Sorted),
+            acceleration: of(Slot::Acceleration),
+            particle_cell: of(Slot::ParticleCell),
+            particle_rank: of(Slot::ParticleRank),
+            cell_count: of(Slot::CellCount),
+            cell_start: of(Slot::CellStart),
+            watchdog_report: of(Slot::WatchdogReport),
+            // The watchdog's copy of the state, not a binding of its own.
+            checkpoint: buffer("checkpoint", n * std::mem::size_of::<Particle>() as u64),
+            guard_events: of(Slot::GuardEvents),
+            step_neighbour_count: of(Slot::StepNeighbourCount),
+            step_neighbours: of(Slot::StepNeighbours),
             neighbour_textures: NeighbourTextureSize::for_particles(n),
             scan_levels: scan_level_lengths(cells as u32)
                 .into_iter()
@@ -206,66 +215,52 @@ impl BufferLayout {
                 })
                 .collect(),
             obstacles: (!scene.obstacles.is_empty())
-                .then(|| buffer("obstacles", scene.obstacles.len() as u64 * 32)),
+                .then(|| buffer(Slot::Obstacles.label(), scene.obstacles.len() as u64 * 32)),
             gradient_correction: effects
                 .gradient_correction
                 .is_some()
-                .then(|| buffer("gradient correction", n * 48)),
+                .then(|| of(Slot::GradientCorrection)),
             surface_normals: effects
                 .surface_tension
                 .is_some()
-                .then(|| buffer("surface normals", n * 16)),
+                .then(|| of(Slot::SurfaceNormals)),
             dfsph: effects.pressure.dfsph().map(|_| DfsphLayout {
-                settings: buffer(
-                    "dfsph settings",
-                    size_of(std::mem::size_of::<crate::sim::dfsph::DfsphSettings>()),
-                ),
-                log: buffer("dfsph log", crate::sim::dfsph::LOG_BYTES),
-                factor: buffer("dfsph factor", n * 4),
-                kappa: buffer("dfsph kappa", n * 8),
+                settings: of(Slot::DfsphSettings),
+                log: of(Slot::DfsphLog),
+                factor: of(Slot::DfsphFactor),
+                kappa: of(Slot::DfsphKappa),
                 // The fluid passes' indirect arguments, then the walls' own pass's at 16 bytes.
-                dispatch: buffer("dfsph dispatch", 32),
-                static_gradients: buffer("dfsph static grads", n * 32),
+                dispatch: of(Slot::DfsphDispatch),
+                static_gradients: of(Slot::DfsphStaticGradients),
             }),
             adaptive: scene.adaptive.is_some().then(|| AdaptiveLayout {
-                step_stats: buffer("step stats", 8),
-                clock: buffer("clock", size_of(std::mem::size_of::<Clock>())),
+                step_stats: of(Slot::StepStats),
+                clock: of(Slot::Clock),
             }),
             boundary: (boundary_samples > 0).then(|| BoundaryLayout {
-                samples: buffer("boundary samples", boundary_samples as u64 * 16),
-                cell_start: buffer("boundary cell start", cells * 4),
-                cell_count: buffer("boundary cell count", cells * 4),
-                wall_state: matches!(effects.boundary, BoundaryMethod::DummyParticles(_)).then(
-                    || {
-                        buffer(
-                            "wall state",
-                            boundary_samples as u64 * size_of(std::mem::size_of::<WallState>()),
-                        )
-                    },
-                ),
-                dfsph_walls: effects
+                samples: of(Slot::BoundarySamples),
+                cell_start: of(Slot::BoundaryCellStart),
+                cell_count: of(Slot::BoundaryCellCount),
+                wall_state: matches!(effects.boundary, BoundaryMethod::DummyParticles(_))
+                    .then(|| of(Slot::WallState)),
+                dfsph_walls: effects.dfsph_solved_walls().then(|| of(Slot::DfsphWalls)),
+                dfsph_wall_lists: effects
                     .dfsph_solved_walls()
-                    .then(|| buffer("dfsph walls", boundary_samples as u64 * 32)),
-                dfsph_wall_lists: effects.dfsph_solved_walls().then(|| {
-                    let capacity = STEP_NEIGHBOUR_CAPACITY as u64;
-                    [
-                        buffer("dfsph wall fluid", boundary_samples as u64 * capacity * 4),
-                        buffer("dfsph fluid walls", n * (capacity + 1) * 4),
-                    ]
-                }),
+                    .then(|| [of(Slot::DfsphWallFluid), of(Slot::DfsphFluidWalls)]),
             }),
             probes: scene.probes.as_ref().map(|probes| {
                 let capacity = crate::sim::probes::row_capacity(
                     scene,
                     crate::sim::stepping::MAX_ADAPTIVE_BATCH,
                 );
-                let state_bytes = size_of(std::mem::size_of::<ProbeState>());
+                let state_bytes = std::mem::size_of::<ProbeState>() as u64;
                 ProbeLayout {
-                    table: buffer("probe table", size_of(std::mem::size_of::<ProbeTable>())),
-                    state: buffer("probe state", state_bytes),
+                    table: of(Slot::ProbeTable),
+                    state: of(Slot::ProbeState),
+                    // The state as the last checkpoint left it, not a binding of its own.
                     saved_state: buffer("probe state checkpoint", state_bytes),
                     rows: buffer(
-                        "probe rows",
+                        Slot::ProbeRows.label(),
                         capacity as u64 * (probes.row_width() as u64 + 1) * 4,
                     ),
                     capacity,

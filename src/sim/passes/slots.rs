@@ -6,10 +6,59 @@
 //! therefore has one number and one name everywhere, two buffers never share one, and a new
 //! buffer is one row here and one arm there.
 
-/// The binding registry's rows: each slot's name (its number is its place in this list) and
-/// the type every WGSL declaration of it has (tests/shaders.rs holds each shader to it).
+use std::mem::size_of;
+
+use crate::sim::dfsph::{DfsphSettings, LOG_BYTES};
+use crate::sim::params::{Clock, Particle, SimParams, WallState};
+use crate::sim::probes::{ProbeState, ProbeTable};
+use crate::sim::watchdog::WatchdogReport;
+
+/// Fluid neighbours the density pass lists per particle for the passes after it in the step
+/// (forces, DFSPH's factor and solves); a particle with more is walked through the grid by
+/// them instead (the same neighbours in the same order).
+pub const STEP_NEIGHBOUR_CAPACITY: u32 = 48;
+
+/// How big a slot's buffer is, in bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Size {
+    /// So many a fluid particle.
+    PerParticle(usize),
+    /// So many a grid cell.
+    PerCell(usize),
+    /// So many a boundary sample.
+    PerSample(usize),
+    Fixed(usize),
+    /// Sized where it is made: a texture, the scan's levels, the obstacles' boxes, the probes'
+    /// rows, the diagnostic lists, or another slot's buffer again (`LiftClock`).
+    Elsewhere,
+}
+
+/// What the sizes count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Counts {
+    pub particles: u64,
+    pub cells: u64,
+    pub samples: u64,
+}
+
+impl Size {
+    /// The bytes for `counts`; None for `Elsewhere`.
+    pub fn bytes(self, counts: Counts) -> Option<u64> {
+        Some(match self {
+            Size::PerParticle(b) => counts.particles * b as u64,
+            Size::PerCell(b) => counts.cells * b as u64,
+            Size::PerSample(b) => counts.samples * b as u64,
+            Size::Fixed(b) => b as u64,
+            Size::Elsewhere => return None,
+        })
+    }
+}
+
+/// The binding registry's rows: each slot's name (its number is its place in this list), the
+/// type every WGSL declaration of it has (tests/shaders.rs holds each shader to it), its
+/// buffer's label and its size rule.
 macro_rules! slots {
-    ($($(#[doc = $doc:literal])* $name:ident: $ty:literal,)*) => {
+    ($($(#[doc = $doc:literal])* $name:ident: $ty:literal, $label:literal, $size:expr,)*) => {
         /// A binding slot of the step's compute shaders (bind group 0).
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
         pub enum Slot {
@@ -27,84 +76,99 @@ macro_rules! slots {
                     $(Slot::$name => $ty,)*
                 }
             }
+
+            /// The buffer's name, as the plan lists it and the GPU labels it.
+            pub fn label(self) -> &'static str {
+                match self {
+                    $(Slot::$name => $label,)*
+                }
+            }
+
+            /// How big the buffer is (`BufferLayout` sizes it by this).
+            pub fn size(self) -> Size {
+                use Size::*;
+                match self {
+                    $(Slot::$name => $size,)*
+                }
+            }
         }
     };
 }
 
 slots! {
     /// The scene's `SimParams` (uniform).
-    Params: "SimParams",
+    Params: "SimParams", "sim params", Fixed(size_of::<SimParams>()),
     /// The particles in cell order, as the neighbour passes read and write them.
-    Sorted: "array<Particle>",
+    Sorted: "array<Particle>", "sorted particles", PerParticle(size_of::<Particle>()),
     /// The particles as integrate writes them, before the next sort.
-    Particles: "array<Particle>",
-    CellStart: "array<u32>",
-    CellCount: "array<u32>",
+    Particles: "array<Particle>", "particles", PerParticle(size_of::<Particle>()),
+    CellStart: "array<u32>", "cell start", PerCell(4),
+    CellCount: "array<u32>", "cell count", PerCell(4),
     /// Each particle's cell and its rank within it (the counting sort's keys).
-    ParticleCell: "array<u32>",
-    ParticleRank: "array<u32>",
-    Acceleration: "array<vec4<f32>>",
+    ParticleCell: "array<u32>", "particle cell", PerParticle(4),
+    ParticleRank: "array<u32>", "particle rank", PerParticle(4),
+    Acceleration: "array<vec4<f32>>", "acceleration", PerParticle(16),
     /// The adaptive clock (its step and time) and the per-step statistics it reads.
-    Clock: "Clock",
-    StepStats: "array<u32>",
-    Obstacles: "array<vec4<f32>>",
-    GuardEvents: "GuardLog",
-    WatchdogReport: "Report",
+    Clock: "Clock", "clock", Fixed(size_of::<Clock>()),
+    StepStats: "array<u32>", "step stats", Fixed(8),
+    Obstacles: "array<vec4<f32>>", "obstacles", Elsewhere,
+    GuardEvents: "GuardLog", "guard events", Fixed(8),
+    WatchdogReport: "Report", "watchdog report", Fixed(size_of::<WatchdogReport>()),
     /// The boundary samples (Akinci or dummy wall particles) and their own grid.
-    BoundaryCellStart: "array<u32>",
-    BoundaryCellCount: "array<u32>",
-    BoundarySamples: "array<vec4<f32>>",
+    BoundaryCellStart: "array<u32>", "boundary cell start", PerCell(4),
+    BoundaryCellCount: "array<u32>", "boundary cell count", PerCell(4),
+    BoundarySamples: "array<vec4<f32>>", "boundary samples", PerSample(16),
     /// Each dummy wall particle's pressure, density and velocity.
-    WallState: "array<WallState>",
+    WallState: "array<WallState>", "wall state", PerSample(size_of::<WallState>()),
     /// Surface tension's colour-field normals.
-    SurfaceNormals: "array<vec4<f32>>",
+    SurfaceNormals: "array<vec4<f32>>", "surface normals", PerParticle(16),
     /// The gradient correction matrices.
-    GradientCorrection: "array<mat3x3<f32>>",
+    GradientCorrection: "array<mat3x3<f32>>", "gradient correction", PerParticle(48),
     /// DFSPH: its settings (uniform), iteration log, factors, stiffness and indirect dispatch.
-    DfsphSettings: "DfsphSettings",
-    DfsphLog: "DfsphLog",
-    DfsphFactor: "array<f32>",
-    DfsphKappa: "array<vec2<f32>>",
-    DfsphDispatch: "array<u32>",
+    DfsphSettings: "DfsphSettings", "dfsph settings", Fixed(size_of::<DfsphSettings>()),
+    DfsphLog: "DfsphLog", "dfsph log", Fixed(LOG_BYTES as usize),
+    DfsphFactor: "array<f32>", "dfsph factor", PerParticle(4),
+    DfsphKappa: "array<vec2<f32>>", "dfsph kappa", PerParticle(8),
+    DfsphDispatch: "array<u32>", "dfsph dispatch", Fixed(32),
     /// DFSPH: each particle's static boundary gradients (force, density), computed with its
     /// factor and read by every iteration of the step's solves.
-    DfsphStaticGradients: "array<vec4<f32>>",
+    DfsphStaticGradients: "array<vec4<f32>>", "dfsph static grads", PerParticle(32),
     /// DFSPH: each wall particle's share, density, factor and stiffness (walls with their own
     /// pressure).
-    DfsphWalls: "array<vec4<f32>>",
+    DfsphWalls: "array<vec4<f32>>", "dfsph walls", PerSample(32),
     /// DFSPH walls with their own pressure: each wall particle's fluid neighbours within the
     /// kernel radius (up to `STEP_NEIGHBOUR_CAPACITY` sorted indices; their count is in
     /// `DfsphWalls`), and each fluid particle's wall neighbours (their count, then up to as many
     /// sample indices), listed once a step for the solves' iterations.
-    DfsphWallFluid: "array<u32>",
-    DfsphFluidWalls: "array<u32>",
+    DfsphWallFluid: "array<u32>", "dfsph wall fluid", PerSample(STEP_NEIGHBOUR_CAPACITY as usize * 4),
+    DfsphFluidWalls: "array<u32>", "dfsph fluid walls", PerParticle((STEP_NEIGHBOUR_CAPACITY as usize + 1) * 4),
     /// Each particle's fluid neighbours within the kernel radius (their count, and up to
     /// `STEP_NEIGHBOUR_CAPACITY` sorted indices), listed by density for the passes after it.
-    StepNeighbourCount: "array<u32>",
-    StepNeighbours: "array<u32>",
+    StepNeighbourCount: "array<u32>", "step neighbour count", PerParticle(4),
+    StepNeighbours: "array<u32>", "step neighbours", PerParticle(STEP_NEIGHBOUR_CAPACITY as usize * 4),
     /// One level of the prefix sum: its uniform, the values it scans, their prefix, its block
     /// totals and the block offsets added back.
-    ScanLevel: "ScanParams",
-    ScanValues: "array<u32>",
-    ScanPrefix: "array<u32>",
-    ScanBlockSums: "array<u32>",
-    ScanBlockOffsets: "array<u32>",
+    ScanLevel: "ScanParams", "scan params", Elsewhere,
+    ScanValues: "array<u32>", "scan values", Elsewhere,
+    ScanPrefix: "array<u32>", "scan prefix", Elsewhere,
+    ScanBlockSums: "array<u32>", "scan block sums", Elsewhere,
+    ScanBlockOffsets: "array<u32>", "scan block prefix", Elsewhere,
     /// The diagnostic neighbour lists.
-    NeighbourCount: "array<u32>",
-    NeighbourIds: "array<u32>",
+    NeighbourCount: "array<u32>", "neighbour count", Elsewhere,
+    NeighbourIds: "array<u32>", "neighbour ids", Elsewhere,
     /// The probes' table (uniform), their sampling state and the rows they append.
-    ProbeTable: "ProbeTable",
-    ProbeState: "ProbeState",
-    ProbeRows: "array<u32>",
+    ProbeTable: "ProbeTable", "probe table", Fixed(size_of::<ProbeTable>()),
+    ProbeState: "ProbeState", "probe state", Fixed(size_of::<ProbeState>()),
+    ProbeRows: "array<u32>", "probe rows", Elsewhere,
     /// The sorted particles' positions, velocities and (density, pressure) as textures: what
     /// the neighbour loops gather from each neighbour (`neighbour_textures.wgsl`).
-    NeighbourPositions: "texture_2d of rgba32float",
-    NeighbourVelocities: "texture_2d of rgba32float",
-    NeighbourPressures: "texture_2d of rgba32float",
+    NeighbourPositions: "texture_2d of rgba32float", "neighbour positions (texture)", Elsewhere,
+    NeighbourVelocities: "texture_2d of rgba32float", "neighbour velocities (texture)", Elsewhere,
+    NeighbourPressures: "texture_2d of rgba32float", "neighbour pressures (texture)", Elsewhere,
     /// The static boundary samples as a texture (`BoundaryBuffers::sample_texels`).
-    BoundarySampleTexels: "texture_2d of rgba32float",
+    BoundarySampleTexels: "texture_2d of rgba32float", "boundary sample texels (texture)", Elsewhere,
     /// The adaptive clock again, read by the boundary's walks when an obstacle is lifted.
-    LiftClock: "Clock",
+    LiftClock: "Clock", "clock", Elsewhere,
 }
 
 impl Slot {
@@ -164,5 +228,29 @@ mod tests {
         for (i, slot) in Slot::ALL.iter().enumerate() {
             assert_eq!(slot.number() as usize, i, "{slot:?}");
         }
+    }
+
+    #[test]
+    fn every_buffer_has_its_own_label_and_the_per_particle_ones_scale() {
+        // LiftClock is the clock bound a second time: the one alias.
+        let labels: std::collections::HashSet<&str> = Slot::ALL
+            .iter()
+            .filter(|&&s| s != Slot::LiftClock)
+            .map(|s| s.label())
+            .collect();
+        assert_eq!(labels.len(), Slot::ALL.len() - 1);
+        assert_eq!(Slot::LiftClock.label(), Slot::Clock.label());
+        let counts = |particles| Counts {
+            particles,
+            cells: 10,
+            samples: 5,
+        };
+        let sorted = |n| Slot::Sorted.size().bytes(counts(n)).unwrap();
+        assert_eq!(sorted(2), 2 * sorted(1));
+        assert_eq!(
+            Slot::Params.size().bytes(counts(7)),
+            Slot::Params.size().bytes(counts(1))
+        );
+        assert_eq!(Slot::NeighbourPositions.size().bytes(counts(1)), None);
     }
 }
