@@ -1,5 +1,6 @@
-//! The library's modules import one another without a circle: each module's `crate::` paths
-//! (and the paths through a module it imported by name) point only at modules below it, so
+//! The library's modules import one another without a circle: each module's `crate::` and
+//! `super::` paths (and the paths through a module it imported by name) point only at modules
+//! below it, so
 //! each can be read, tested and moved on its own. A module and its own submodules may refer to
 //! each other. And no source file reaches 600 lines, nor a function 100.
 
@@ -89,6 +90,28 @@ fn edges(modules: &BTreeMap<String, String>) -> BTreeMap<String, BTreeSet<String
                 if let Some(target) = module_of(item, modules) {
                     targets.insert(target);
                 }
+            }
+        }
+        // `super::x` (and `super::super::x`): the same tree, counted from this module.
+        for path in paths_after(code, "super::") {
+            let mut rest = path.as_str();
+            let mut up = 1;
+            while let Some(more) = rest.strip_prefix("super::") {
+                rest = more;
+                up += 1;
+            }
+            let parts: Vec<&str> = module.split("::").filter(|p| !p.is_empty()).collect();
+            if up > parts.len() {
+                continue;
+            }
+            let base = parts[..parts.len() - up].join("::");
+            let full = if base.is_empty() {
+                rest.to_string()
+            } else {
+                format!("{base}::{rest}")
+            };
+            if let Some(target) = module_of(&full, modules) {
+                targets.insert(target);
             }
         }
         // A module imported by name (`use crate::commands;`), then used as `commands::run::x`.

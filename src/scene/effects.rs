@@ -7,7 +7,7 @@ mod boundary;
 
 pub use boundary::*;
 
-use super::validate::Validator;
+use super::validator::Validator;
 use super::MAX_DFSPH_ITERATIONS;
 use crate::error::Result;
 

@@ -10,7 +10,9 @@ mod raw;
 pub mod reference;
 #[cfg(test)]
 mod rejections;
+mod schema;
 mod validate;
+mod validator;
 
 use std::path::{Path, PathBuf};
 
@@ -28,7 +30,7 @@ pub use effects::{
 };
 pub use probes::{Probe, ProbeKind, Probes};
 use raw::RawScene;
-use validate::Validator;
+use validator::Validator;
 
 /// `[time.adaptive]`: the step follows the CFL condition, with `time.dt` as its largest size.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, schemars::JsonSchema)]
@@ -451,7 +453,12 @@ impl Scene {
             path: path.to_path_buf(),
             message: excerpt(e.to_string().trim_end()),
         })?;
-        Validator { path, text }.scene(raw)
+        Validator {
+            path,
+            text,
+            schema: reference::schema(),
+        }
+        .scene(raw)
     }
 
     /// Number of output frames for the scene's duration (frame 0 is the initial state).

@@ -165,6 +165,8 @@ pub(super) struct ProbeContext<'a> {
     pub(super) domain: Aabb,
     pub(super) obstacles: &'a [Aabb],
     pub(super) boundary_particles: bool,
+    /// `probes.interval`'s bound in the scene schema.
+    pub(super) interval_bound: Option<super::schema::Bound>,
 }
 
 /// Checks `[probes]`; an error is (key, problem).
@@ -173,7 +175,7 @@ pub(super) fn validate(
     scene: &ProbeContext,
 ) -> std::result::Result<Probes, (String, String)> {
     let interval = match raw.interval {
-        Some(t) => match super::reference::bound("probes.interval") {
+        Some(t) => match scene.interval_bound {
             Some(bound) if bound.contains(t.into()) => Some(t),
             bound => {
                 let rule = bound.map_or_else(|| "has no bound".into(), |b| b.requirement());

@@ -1,59 +1,14 @@
 //! Scene validation: every value checked with a message naming the file, the key and what would
 //! be valid; each effect's own rules live beside its parameter block (`effects.rs`).
 
-use std::path::Path;
-
-use glam::Vec3;
-
 use super::raw::*;
 use super::*;
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 mod geometry;
 mod view;
 
-pub(super) struct Validator<'a> {
-    pub(super) path: &'a Path,
-    pub(super) text: &'a str,
-}
-
 impl Validator<'_> {
-    pub(crate) fn invalid(&self, key: &str, problem: impl Into<String>) -> Error {
-        Error::SceneInvalid {
-            path: self.path.to_path_buf(),
-            key: key.to_string(),
-            problem: problem.into(),
-        }
-    }
-
-    /// `value` held to the bound the scene schema gives `key` (`reference.rs`): the one
-    /// definition behind both this check and docs/scene-reference.md.
-    pub(crate) fn bounded<T: Copy + Into<f64> + std::fmt::Display>(
-        &self,
-        key: &str,
-        value: T,
-    ) -> Result<T> {
-        let Some(bound) = super::reference::bound(key) else {
-            return Err(self.invalid(
-                key,
-                "has no bound in the scene schema (a wgsph bug: please report it)",
-            ));
-        };
-        if bound.contains(value.into()) {
-            Ok(value)
-        } else {
-            Err(self.invalid(key, format!("{}, got {value}", bound.requirement())))
-        }
-    }
-
-    pub(crate) fn finite3(&self, key: &str, v: [f32; 3]) -> Result<Vec3> {
-        if v.iter().all(|c| c.is_finite()) {
-            Ok(Vec3::from(v))
-        } else {
-            Err(self.invalid(key, format!("must hold three finite numbers, got {v:?}")))
-        }
-    }
-
     /// Types an effect table; errors name the effect, its method and the table's line.
     fn effect<T: serde::de::DeserializeOwned>(
         &self,
@@ -181,6 +136,7 @@ impl Validator<'_> {
                         domain,
                         obstacles: &obstacles,
                         boundary_particles: effects.boundary.has_particles(),
+                        interval_bound: super::schema::bound_in(self.schema, "probes.interval"),
                     },
                 )
                 .map_err(|(key, problem)| self.invalid(&key, problem))?,

@@ -3,7 +3,7 @@
 
 use serde::Deserialize;
 
-use super::super::validate::Validator;
+use super::super::validator::Validator;
 use super::*;
 use crate::error::Result;
 

@@ -3,8 +3,8 @@
 use glam::Vec3;
 
 use super::super::raw::*;
+use super::super::validator::Validator;
 use super::super::*;
-use super::Validator;
 use crate::error::Result;
 
 impl Validator<'_> {
