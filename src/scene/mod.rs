@@ -71,16 +71,16 @@ fn default_min_dt() -> f32 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Outputs {
-    /// Each frame as frames/NNNNN.png.
+    /// Each frame as frames/frame_NNNNN.png.
     #[serde(default = "default_true")]
     pub png: bool,
-    /// All frames as one animation.gif.
+    /// All frames as one NAME.gif.
     #[serde(default = "default_true")]
     pub gif: bool,
-    /// Each frame's particles as series/ .vtu files with a .pvd (ParaView).
+    /// Each frame's particles as vtk/frame_NNNNN.vtu, with NAME.pvd for ParaView.
     #[serde(default = "default_true")]
     pub vtk: bool,
-    /// Each frame's particles as a .ply point cloud.
+    /// Each frame's particles as ply/frame_NNNNN.ply.
     #[serde(default = "default_true")]
     pub ply: bool,
     /// A surface mesh per frame (`[surface]`), `.vtu` series with its `.pvd` and PLY.
@@ -192,24 +192,50 @@ pub struct RenderSettings {
 }
 
 /// `[render] style`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, schemars::JsonSchema)]
+#[schemars(rename_all = "snake_case")]
 pub enum RenderStyle {
+    /// Each particle a shaded sphere.
     #[default]
     Particles,
+    /// The fluid's surface, from the spheres' depth filtered and shaded.
     Surface,
 }
 
+impl RenderStyle {
+    pub const ALL: [RenderStyle; 2] = [RenderStyle::Particles, RenderStyle::Surface];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            RenderStyle::Particles => "particles",
+            RenderStyle::Surface => "surface",
+        }
+    }
+}
+
 /// `[render] colour_by`: the paper's two-field gradient, or one exported field.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, schemars::JsonSchema)]
+#[schemars(rename_all = "snake_case")]
 pub enum ColourBy {
+    /// The paper's: pressure and speed blended.
     #[default]
     Paper,
+    /// Each particle's pressure over `range` (or 0 to `pressure_max`).
     Pressure,
+    /// Each particle's speed over `range` (or 0 to `speed_max`).
     Speed,
+    /// Each particle's density over `range` (or rho0 within 1% either way).
     Density,
 }
 
 impl ColourBy {
+    pub const ALL: [ColourBy; 4] = [
+        ColourBy::Paper,
+        ColourBy::Pressure,
+        ColourBy::Speed,
+        ColourBy::Density,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             ColourBy::Paper => "paper",

@@ -189,13 +189,15 @@ pub(super) struct RawRender {
     /// Sphere radius as a multiple of the spacing.
     #[schemars(extend("exclusiveMinimum" = 0))]
     pub(super) radius_factor: Option<f32>,
-    /// "paper" (default), "pressure", "speed" or "density".
+    /// What the colours show (default `paper`).
+    #[schemars(with = "Option<super::ColourBy>")]
     pub(super) colour_by: Option<String>,
     /// The field's range [low, high] for a single-field colour map.
     pub(super) range: Option<[f32; 2]>,
     /// Draw a colour bar for single-field colour maps (default: with them).
     pub(super) colour_bar: Option<bool>,
-    /// "particles" (default) or "surface".
+    /// How the fluid is drawn (default `particles`).
+    #[schemars(with = "Option<super::RenderStyle>")]
     pub(super) style: Option<String>,
     /// Draw the tank's floor and far walls (default: with the surface style).
     pub(super) tank: Option<bool>,

@@ -74,16 +74,17 @@ impl Validator<'_> {
             None => default_speed_max,
         };
         let colour_by = match raw.colour_by.as_deref() {
-            None | Some("paper") => ColourBy::Paper,
-            Some("pressure") => ColourBy::Pressure,
-            Some("speed") => ColourBy::Speed,
-            Some("density") => ColourBy::Density,
-            Some(other) => {
-                return Err(self.invalid(
-                    "render.colour_by",
-                    format!("unknown field {other:?}: use \"paper\", \"pressure\", \"speed\" or \"density\""),
-                ))
-            }
+            None => ColourBy::default(),
+            Some(name) => ColourBy::ALL
+                .into_iter()
+                .find(|c| c.name() == name)
+                .ok_or_else(|| {
+                    let names = ColourBy::ALL.map(|c| format!("\"{}\"", c.name()));
+                    self.invalid(
+                        "render.colour_by",
+                        format!("unknown field {name:?}: use {}", names.join(", ")),
+                    )
+                })?,
         };
         let range = self.colour_range(raw.range, colour_by, pressure_max, speed_max, material)?;
         let colour_bar = raw.colour_bar.unwrap_or(false);
@@ -94,14 +95,17 @@ impl Validator<'_> {
             ));
         }
         let style = match raw.style.as_deref() {
-            None | Some("particles") => RenderStyle::Particles,
-            Some("surface") => RenderStyle::Surface,
-            Some(other) => {
-                return Err(self.invalid(
-                    "render.style",
-                    format!("unknown style {other:?}: use \"particles\" or \"surface\""),
-                ))
-            }
+            None => RenderStyle::default(),
+            Some(name) => RenderStyle::ALL
+                .into_iter()
+                .find(|s| s.name() == name)
+                .ok_or_else(|| {
+                    let names = RenderStyle::ALL.map(|s| format!("\"{}\"", s.name()));
+                    self.invalid(
+                        "render.style",
+                        format!("unknown style {name:?}: use {}", names.join(" or ")),
+                    )
+                })?,
         };
         let tint = raw.tint.unwrap_or(false);
         if tint && style != RenderStyle::Surface {
