@@ -75,16 +75,13 @@ impl Validator<'_> {
         };
         let colour_by = match raw.colour_by.as_deref() {
             None => ColourBy::default(),
-            Some(name) => ColourBy::ALL
-                .into_iter()
-                .find(|c| c.name() == name)
-                .ok_or_else(|| {
-                    let names = ColourBy::ALL.map(|c| format!("\"{}\"", c.name()));
-                    self.invalid(
-                        "render.colour_by",
-                        format!("unknown field {name:?}: use {}", names.join(", ")),
-                    )
-                })?,
+            Some(name) => self.named(
+                "render.colour_by",
+                "field",
+                name,
+                &ColourBy::ALL,
+                ColourBy::name,
+            )?,
         };
         let range = self.colour_range(raw.range, colour_by, pressure_max, speed_max, material)?;
         let colour_bar = raw.colour_bar.unwrap_or(false);
@@ -96,16 +93,13 @@ impl Validator<'_> {
         }
         let style = match raw.style.as_deref() {
             None => RenderStyle::default(),
-            Some(name) => RenderStyle::ALL
-                .into_iter()
-                .find(|s| s.name() == name)
-                .ok_or_else(|| {
-                    let names = RenderStyle::ALL.map(|s| format!("\"{}\"", s.name()));
-                    self.invalid(
-                        "render.style",
-                        format!("unknown style {name:?}: use {}", names.join(" or ")),
-                    )
-                })?,
+            Some(name) => self.named(
+                "render.style",
+                "style",
+                name,
+                &RenderStyle::ALL,
+                RenderStyle::name,
+            )?,
         };
         let tint = raw.tint.unwrap_or(false);
         if tint && style != RenderStyle::Surface {
@@ -132,6 +126,28 @@ impl Validator<'_> {
                 None => 0.5,
             },
         })
+    }
+
+    /// The one of `all` whose name is `name`; else an error at `key` listing the names.
+    fn named<T: Copy>(
+        &self,
+        key: &str,
+        what: &str,
+        name: &str,
+        all: &[T],
+        name_of: fn(T) -> &'static str,
+    ) -> Result<T> {
+        all.iter()
+            .copied()
+            .find(|&t| name_of(t) == name)
+            .ok_or_else(|| {
+                let names: Vec<String> =
+                    all.iter().map(|&t| format!("\"{}\"", name_of(t))).collect();
+                self.invalid(
+                    key,
+                    format!("unknown {what} {name:?}: use {}", names.join(", ")),
+                )
+            })
     }
 
     /// `render.range`: given only with a field to colour by, low below high; by default the
