@@ -17,10 +17,11 @@ pub enum Resource<'a> {
     View(&'a wgpu::TextureView),
 }
 
-/// The bindings the entry point `main` of `source` uses, each with its number and how the
-/// shader declares it, read from the WGSL with naga: a pass's layout is its shader's, so no
-/// Rust list repeats what the composer put in.
-pub fn shader_bindings(source: &str) -> std::result::Result<Vec<(u32, Binding)>, String> {
+/// `source` parsed and validated by naga, and the bindings its entry point `main` uses, each
+/// with its number and how the shader declares it: a pass's layout is its shader's, so no Rust
+/// list repeats what the composer put in. The module goes to wgpu as it is, so the WGSL is
+/// parsed once.
+pub fn reflect(source: &str) -> std::result::Result<(naga::Module, Vec<(u32, Binding)>), String> {
     let module = naga::front::wgsl::parse_str(source).map_err(|e| e.emit_to_string(source))?;
     let info = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
@@ -75,7 +76,7 @@ pub fn shader_bindings(source: &str) -> std::result::Result<Vec<(u32, Binding)>,
         bindings.push((binding.binding, kind));
     }
     bindings.sort_by_key(|&(number, _)| number);
-    Ok(bindings)
+    Ok((module, bindings))
 }
 
 /// A compute pipeline and its bind-group layout: code only, no buffers.
@@ -122,9 +123,21 @@ impl Kernel {
         bindings: &[(S, Binding)],
         constants: &[(&str, f64)],
     ) -> Self {
+        let source = wgpu::ShaderSource::Wgsl(source.into());
+        Self::from_shader(device, label, source, bindings, constants)
+    }
+
+    /// As `with_bindings`, from a shader in any form wgpu takes (a naga module, say).
+    fn from_shader<S: Copy + Into<u32>>(
+        device: &wgpu::Device,
+        label: &'static str,
+        source: wgpu::ShaderSource<'_>,
+        bindings: &[(S, Binding)],
+        constants: &[(&str, f64)],
+    ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(label),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
+            source,
         });
         let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
             .iter()
@@ -244,7 +257,7 @@ impl BoundKernel {
         resources: impl Fn(S) -> Option<Resource<'r>>,
         constants: &[(&str, f64)],
     ) -> std::result::Result<Self, String> {
-        let bindings = shader_bindings(source).map_err(|e| format!("{label}: {e}"))?;
+        let (module, bindings) = reflect(source).map_err(|e| format!("{label}: {e}"))?;
         let mut layout = Vec::with_capacity(bindings.len());
         let mut buffers = Vec::new();
         let mut views = Vec::new();
@@ -262,7 +275,8 @@ impl BoundKernel {
             }
             layout.push((number, kind));
         }
-        let kernel = Kernel::with_bindings(device, label, source, &layout, constants);
+        let source = wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module));
+        let kernel = Kernel::from_shader(device, label, source, &layout, constants);
         let bind_group = kernel.bind_with_views(device, &buffers, &views);
         let bindings = layout.iter().map(|&(number, _)| number).collect();
         Ok(Self {

@@ -7,9 +7,7 @@ pub mod profile;
 mod readback;
 
 pub use context::GpuContext;
-pub use kernel::{
-    dispatch_size, shader_bindings, Binding, BoundKernel, Kernel, Resource, WORKGROUP_SIZE,
-};
+pub use kernel::{dispatch_size, reflect, Binding, BoundKernel, Kernel, Resource, WORKGROUP_SIZE};
 pub use readback::{read_buffer, read_buffer_as, read_texture_rgba8, PendingRead};
 
 /// Shared WGSL: SPH kernels, the parameter block and grid helpers. Every pass is compiled with it.
