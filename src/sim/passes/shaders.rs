@@ -230,57 +230,62 @@ impl Choices {
             (
                 "boundary",
                 spec.boundary_particles,
-                "boundary_particles",
-                "boundary_none",
+                "variants/boundary_particles",
+                "variants/boundary_none",
             ),
             (
                 "boundary_wall_state",
                 spec.wall_pressure,
-                "boundary_wall_state",
-                "boundary_wall_mirror",
+                "variants/boundary_wall_state",
+                "variants/boundary_wall_mirror",
             ),
             (
                 "boundary_lift",
                 spec.lifted_obstacles,
-                "boundary_lift",
-                "boundary_lift_none",
+                "variants/boundary_lift",
+                "variants/boundary_lift_none",
             ),
             (
                 "gradient_correction",
                 spec.gradient_correction != 0,
-                "gradient_correction_binding",
-                "gradient_correction_none",
+                "variants/gradient_correction_binding",
+                "variants/gradient_correction_none",
             ),
-            ("clock", spec.adaptive, "clock_binding", "clock_none"),
+            (
+                "clock",
+                spec.adaptive,
+                "variants/clock_binding",
+                "variants/clock_none",
+            ),
             (
                 "surface_tension",
                 spec.surface_tension,
-                "surface_tension",
-                "surface_tension_none",
+                "variants/surface_tension",
+                "variants/surface_tension_none",
             ),
             (
                 "step_stats",
                 spec.adaptive,
-                "step_stats_max",
-                "step_stats_none",
+                "variants/step_stats_max",
+                "variants/step_stats_none",
             ),
             (
                 "obstacles",
                 spec.obstacles,
-                "obstacles_guard",
-                "obstacles_none",
+                "variants/obstacles_guard",
+                "variants/obstacles_none",
             ),
             (
                 "dfsph_walls_list",
                 spec.dfsph_walls,
-                "dfsph_walls_list",
-                "dfsph_walls_list_none",
+                "variants/dfsph_walls_list",
+                "variants/dfsph_walls_list_none",
             ),
             (
                 "dfsph_walls_push",
                 spec.dfsph_walls,
-                "dfsph_walls_push",
-                "dfsph_walls_none",
+                "variants/dfsph_walls_push",
+                "variants/dfsph_walls_none",
             ),
         ];
         let [x, y, z] = spec.periodic;
@@ -304,14 +309,9 @@ impl Choices {
                 )),
             ),
         ]);
-        choices.0.extend(variants.map(|(name, on, yes, no)| {
-            let file = FILES
-                .iter()
-                .map(|(path, _)| *path)
-                .find(|path| path.strip_prefix("variants/") == Some(if on { yes } else { no }))
-                .unwrap_or_else(|| panic!("#import {name}: no variant file for it"));
-            (name, File(file))
-        }));
+        choices
+            .0
+            .extend(variants.map(|(name, on, yes, no)| (name, File(if on { yes } else { no }))));
         choices
     }
 
