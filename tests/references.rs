@@ -43,7 +43,7 @@ fn the_cli_reference_is_generated_from_the_flags() {
 fn the_scene_reference_is_generated_from_the_schema() {
     check_or_update(
         "docs/scene-reference.md",
-        &wgsph::scene::reference::markdown_with(&wgsph::sim::plan::costs::note),
+        &wgsph::scene::reference::markdown(&wgsph::sim::plan::costs::note),
     );
 }
 

@@ -22,17 +22,13 @@ pub fn bound(key: &str) -> Option<Bound> {
     super::schema::bound_in(schema(), key)
 }
 
-/// docs/scene-reference.md: every table and key of a scene file with its type, default, valid
-/// range and meaning; each effect table's methods with their own keys.
-pub fn markdown() -> String {
-    markdown_with(&|_, _| None)
-}
-
 /// A note for a table, or one method of it: what naming it adds to a step.
 pub type Notes<'a> = &'a dyn Fn(&str, Option<&str>) -> Option<String>;
 
-/// As `markdown`, with each table's (and method's) note from `notes` under its heading.
-pub fn markdown_with(notes: Notes) -> String {
+/// docs/scene-reference.md: every table and key of a scene file with its type, default, valid
+/// range and meaning; each effect table's methods with their own keys; under each heading the
+/// note `notes` gives it (`sim::plan::costs::note`: what naming it adds to a step).
+pub fn markdown(notes: Notes) -> String {
     let root = schema();
     let mut out = String::from(
         "# Scene file reference\n\n\
