@@ -58,7 +58,7 @@ pub fn check_replaceable(path: &Path) -> Result<()> {
     };
     match std::fs::symlink_metadata(path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
-        Err(e) => Err(write_error(path, e)),
+        Err(e) => Err(io_error(path, e)),
         Ok(meta) if meta.file_type().is_symlink() => Err(refuse(
             "it is a symbolic link, and wgsph neither writes through a link nor replaces one; remove the link, or choose another --out",
         )),
@@ -103,7 +103,7 @@ pub struct AtomicFile {
 
 /// A failed write of `path`: out of room (a full disk, a quota, a file-size limit, by the
 /// `io::ErrorKind` anywhere among its causes) or any other failure.
-fn write_error(path: &Path, e: impl std::error::Error + 'static) -> Error {
+pub(crate) fn io_error(path: &Path, e: impl std::error::Error + 'static) -> Error {
     use std::io::ErrorKind::{FileTooLarge, QuotaExceeded, StorageFull};
     let mut cause: Option<&(dyn std::error::Error + 'static)> = Some(&e);
     let mut out_of_room = false;
@@ -124,7 +124,7 @@ fn write_error(path: &Path, e: impl std::error::Error + 'static) -> Error {
 impl AtomicFile {
     pub fn create(path: &Path) -> Result<Self> {
         check_replaceable(path)?;
-        let (file, temp) = create_tracked(path).map_err(|e| write_error(path, e))?;
+        let (file, temp) = create_tracked(path).map_err(|e| io_error(path, e))?;
         Ok(Self {
             temp,
             path: path.to_path_buf(),
@@ -163,13 +163,12 @@ impl AtomicFile {
             .custom_flags(libc::O_NOFOLLOW)
             .open(&temp)
             .map_err(|e| missing(format!("cannot be opened ({e})")))?;
-        let have = file.metadata().map_err(|e| write_error(path, e))?.len();
+        let have = file.metadata().map_err(|e| io_error(path, e))?.len();
         if have < len {
             return Err(missing(format!("has only {have} bytes")));
         }
-        file.set_len(len).map_err(|e| write_error(path, e))?;
-        file.seek(SeekFrom::End(0))
-            .map_err(|e| write_error(path, e))?;
+        file.set_len(len).map_err(|e| io_error(path, e))?;
+        file.seek(SeekFrom::End(0)).map_err(|e| io_error(path, e))?;
         track(&temp, true);
         Ok(Self {
             temp,
@@ -214,13 +213,11 @@ impl AtomicFile {
 
     /// Flushes `writer` (this file's stream) and renames the file into place.
     pub fn commit_with(mut self, writer: BufWriter<File>) -> Result<PathBuf> {
-        let file = writer
-            .into_inner()
-            .map_err(|e| write_error(&self.path, e))?;
-        file.sync_all().map_err(|e| write_error(&self.path, e))?;
+        let file = writer.into_inner().map_err(|e| io_error(&self.path, e))?;
+        file.sync_all().map_err(|e| io_error(&self.path, e))?;
         // Again at the end: something may have been put there while the file was written.
         check_replaceable(&self.path)?;
-        std::fs::rename(&self.temp, &self.path).map_err(|e| write_error(&self.path, e))?;
+        std::fs::rename(&self.temp, &self.path).map_err(|e| io_error(&self.path, e))?;
         self.committed = true;
         untrack(&self.temp);
         Ok(self.path.clone())
@@ -246,19 +243,14 @@ pub fn write_atomically(
 ) -> Result<PathBuf> {
     let mut file = AtomicFile::create(path)?;
     write(file.writer())?;
-    file.writer().flush().map_err(|e| write_error(path, e))?;
+    file.writer().flush().map_err(|e| io_error(path, e))?;
     file.commit()
-}
-
-pub(crate) fn io_error(path: &Path, e: impl std::error::Error + 'static) -> Error {
-    write_error(path, e)
 }
 
 /// Writes a whole text file atomically.
 pub fn write_text(path: &Path, text: &str) -> Result<PathBuf> {
     write_atomically(path, |w| {
-        w.write_all(text.as_bytes())
-            .map_err(|e| write_error(path, e))
+        w.write_all(text.as_bytes()).map_err(|e| io_error(path, e))
     })
 }
 
@@ -286,15 +278,15 @@ mod tests {
     fn a_write_out_of_room_is_told_by_its_kind_not_its_words() {
         let path = Path::new("out/x.png");
         let full = || std::io::Error::from(std::io::ErrorKind::StorageFull);
-        assert!(matches!(write_error(path, full()), Error::NoRoom { .. }));
+        assert!(matches!(io_error(path, full()), Error::NoRoom { .. }));
         assert!(matches!(
-            write_error(path, Encoding(full())),
+            io_error(path, Encoding(full())),
             Error::NoRoom { .. }
         ));
         // Words alone do not make it one: only the kind does.
         let worded = std::io::Error::other("No space left on device");
-        assert!(matches!(write_error(path, worded), Error::Write { .. }));
+        assert!(matches!(io_error(path, worded), Error::Write { .. }));
         let denied = std::io::Error::from(std::io::ErrorKind::PermissionDenied);
-        assert!(matches!(write_error(path, denied), Error::Write { .. }));
+        assert!(matches!(io_error(path, denied), Error::Write { .. }));
     }
 }

@@ -9,6 +9,7 @@ pub mod surface;
 pub mod vtk;
 mod vtu_encode;
 
+pub(crate) use atomic::io_error;
 pub use atomic::{
     check_replaceable, exit_removing_unfinished_files, is_partial_file_name, write_atomically,
     write_text, AtomicFile,

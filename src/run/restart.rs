@@ -173,10 +173,8 @@ impl Restart {
         let bytes = self.to_bytes();
         crate::export::write_atomically(path, |w| {
             use std::io::Write;
-            w.write_all(&bytes).map_err(|e| Error::Write {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            })
+            w.write_all(&bytes)
+                .map_err(|e| crate::export::io_error(path, e))
         })
     }
 
