@@ -69,6 +69,18 @@ fn default_min_dt() -> f32 {
     1e-6
 }
 
+impl Default for AdaptiveTimeStep {
+    /// The values a `[time.adaptive]` table with no field gets.
+    fn default() -> Self {
+        Self {
+            cfl: default_cfl(),
+            force_factor: default_force_factor(),
+            viscous_factor: default_viscous_factor(),
+            min_dt: default_min_dt(),
+        }
+    }
+}
+
 /// Which files a run writes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]

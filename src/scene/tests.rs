@@ -27,3 +27,9 @@ fn frames_override_is_exact_where_an_f32_duration_is_not() {
         assert_eq!(scene.run_length().0, frames as f64);
     }
 }
+
+#[test]
+fn adaptive_defaults_are_those_of_an_empty_table() {
+    let parsed: AdaptiveTimeStep = toml::from_str("").unwrap();
+    assert_eq!(parsed, AdaptiveTimeStep::default());
+}

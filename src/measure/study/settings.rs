@@ -150,12 +150,7 @@ impl Setting {
 
 /// The adaptive step's CFL factor, the step made adaptive with the usual factors if it was not.
 fn apply_cfl(scene: &mut Scene, cfl: f32) {
-    let adaptive = scene.adaptive.unwrap_or(AdaptiveTimeStep {
-        cfl: 0.4,
-        force_factor: 0.25,
-        viscous_factor: 0.125,
-        min_dt: 1e-6,
-    });
+    let adaptive = scene.adaptive.unwrap_or_default();
     scene.adaptive = Some(AdaptiveTimeStep { cfl, ..adaptive });
 }
 
