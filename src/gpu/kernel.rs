@@ -114,25 +114,12 @@ fn binding_type(b: Binding) -> wgpu::BindingType {
 
 impl Kernel {
     /// Compiles `source` with entry point `main`, specialised by pipeline-overridable
-    /// `constants`, with each binding at its slot (anything that names a binding number, such
-    /// as the step's `Slot`).
-    pub fn with_bindings<S: Copy + Into<u32>>(
-        device: &wgpu::Device,
-        label: &'static str,
-        source: &str,
-        bindings: &[(S, Binding)],
-        constants: &[(&str, f64)],
-    ) -> Self {
-        let source = wgpu::ShaderSource::Wgsl(source.into());
-        Self::from_shader(device, label, source, bindings, constants)
-    }
-
-    /// As `with_bindings`, from a shader in any form wgpu takes (a naga module, say).
-    fn from_shader<S: Copy + Into<u32>>(
+    /// `constants`, with each binding at its number.
+    fn from_shader(
         device: &wgpu::Device,
         label: &'static str,
         source: wgpu::ShaderSource<'_>,
-        bindings: &[(S, Binding)],
+        bindings: &[(u32, Binding)],
         constants: &[(&str, f64)],
     ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -142,7 +129,7 @@ impl Kernel {
         let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
             .iter()
             .map(|&(slot, b)| wgpu::BindGroupLayoutEntry {
-                binding: slot.into(),
+                binding: slot,
                 visibility: wgpu::ShaderStages::COMPUTE,
                 ty: binding_type(b),
                 count: None,
@@ -175,31 +162,22 @@ impl Kernel {
         }
     }
 
-    /// A bind group with each buffer at its slot.
-    pub fn bind<S: Copy + Into<u32>>(
-        &self,
-        device: &wgpu::Device,
-        buffers: &[(S, &wgpu::Buffer)],
-    ) -> wgpu::BindGroup {
-        self.bind_with_views(device, buffers, &[])
-    }
-
     /// A bind group with each buffer and texture view at its slot.
-    pub fn bind_with_views<S: Copy + Into<u32>>(
+    pub fn bind_with_views(
         &self,
         device: &wgpu::Device,
-        buffers: &[(S, &wgpu::Buffer)],
-        views: &[(S, &wgpu::TextureView)],
+        buffers: &[(u32, &wgpu::Buffer)],
+        views: &[(u32, &wgpu::TextureView)],
     ) -> wgpu::BindGroup {
         let mut entries: Vec<wgpu::BindGroupEntry> = buffers
             .iter()
             .map(|&(slot, b)| wgpu::BindGroupEntry {
-                binding: slot.into(),
+                binding: slot,
                 resource: b.as_entire_binding(),
             })
             .collect();
         entries.extend(views.iter().map(|&(slot, v)| wgpu::BindGroupEntry {
-            binding: slot.into(),
+            binding: slot,
             resource: wgpu::BindingResource::TextureView(v),
         }));
         device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -234,22 +212,10 @@ pub struct BoundKernel {
 }
 
 impl BoundKernel {
-    /// Compiles `source` and binds each buffer at its slot with its binding type: layout and
-    /// bind group from one list.
-    pub fn new<S: Copy + Into<u32>>(
-        device: &wgpu::Device,
-        label: &'static str,
-        source: &str,
-        entries: &[(S, Binding, &wgpu::Buffer)],
-        constants: &[(&str, f64)],
-    ) -> Self {
-        Self::with_views(device, label, source, entries, &[], constants)
-    }
-
     /// Compiles `source` and binds each binding its `main` uses (read from the WGSL) to what
     /// `resources` gives its slot: the pass lists no bindings. An error names a slot the shader
     /// uses that `resources` does not have.
-    pub fn reflected<'r, S: Copy + Into<u32> + std::fmt::Debug>(
+    pub fn reflected<'r, S: Copy + std::fmt::Debug>(
         device: &wgpu::Device,
         label: &'static str,
         source: &str,
@@ -289,29 +255,6 @@ impl BoundKernel {
     /// Whether it binds binding number `number`.
     pub fn binds(&self, number: u32) -> bool {
         self.bindings.contains(&number)
-    }
-
-    /// As `new`, with texture views too.
-    pub fn with_views<S: Copy + Into<u32>>(
-        device: &wgpu::Device,
-        label: &'static str,
-        source: &str,
-        entries: &[(S, Binding, &wgpu::Buffer)],
-        views: &[(S, Binding, &wgpu::TextureView)],
-        constants: &[(&str, f64)],
-    ) -> Self {
-        let mut layout: Vec<(S, Binding)> = entries.iter().map(|&(s, b, _)| (s, b)).collect();
-        layout.extend(views.iter().map(|&(s, b, _)| (s, b)));
-        let kernel = Kernel::with_bindings(device, label, source, &layout, constants);
-        let buffers: Vec<(S, &wgpu::Buffer)> = entries.iter().map(|&(s, _, b)| (s, b)).collect();
-        let views: Vec<(S, &wgpu::TextureView)> = views.iter().map(|&(s, _, v)| (s, v)).collect();
-        let bind_group = kernel.bind_with_views(device, &buffers, &views);
-        let bindings = layout.iter().map(|&(slot, _)| slot.into()).collect();
-        Self {
-            kernel,
-            bind_group,
-            bindings,
-        }
     }
 
     /// One dispatch over `invocations` threads in workgroups of `WORKGROUP_SIZE`.

@@ -38,7 +38,7 @@ impl Simulation {
     /// (diagnostic: builds its pass and buffers on demand). Lists longer than `max` come back
     /// truncated, with their true length in the second vector.
     pub fn neighbour_lists(&self, ctx: &GpuContext, max: u32) -> Result<(Vec<Vec<u32>>, Vec<u32>)> {
-        use crate::gpu::{Binding::*, BoundKernel};
+        use crate::gpu::Resource;
         use crate::sim::passes::slots::Slot;
         let device = &ctx.device;
         let n = self.particle_count() as u64;
@@ -52,20 +52,20 @@ impl Simulation {
         };
         let counts = buffer("neighbour count", n * 4);
         let ids = buffer("neighbour ids", n * max as u64 * 4);
-        let kernel = BoundKernel::new(
-            device,
-            "neighbour_list",
-            &passes::shaders::neighbour_list(self.plan.specialisation),
-            &[
-                (Slot::Params, Uniform, &self.data.params),
-                (Slot::Sorted, StorageRead, &self.data.sorted),
-                (Slot::CellStart, StorageRead, &self.data.cell_start),
-                (Slot::CellCount, StorageRead, &self.data.cell_count),
-                (Slot::NeighbourCount, StorageReadWrite, &counts),
-                (Slot::NeighbourIds, StorageReadWrite, &ids),
-            ],
-            &[("MAX_NEIGHBOURS", max as f64)],
-        );
+        let source = passes::shaders::neighbour_list(self.plan.specialisation);
+        let constants = [("MAX_NEIGHBOURS", max as f64)];
+        let kernel =
+            passes::kernel_with(
+                device,
+                "neighbour_list",
+                &source,
+                &constants,
+                |slot| match slot {
+                    Slot::NeighbourCount => Some(Resource::Buffer(&counts)),
+                    Slot::NeighbourIds => Some(Resource::Buffer(&ids)),
+                    other => self.data.resource(other),
+                },
+            )?;
         self.run_recorded(ctx, |e| kernel.dispatch(e, self.particle_count()));
         let counts: Vec<u32> = truncate(
             read_buffer_as(device, &ctx.queue, &counts)?,

@@ -195,12 +195,6 @@ impl Slot {
     }
 }
 
-impl From<Slot> for u32 {
-    fn from(slot: Slot) -> u32 {
-        slot.number()
-    }
-}
-
 /// `const SLOT_...: u32 = N;` for every slot, put in front of every composed compute shader.
 pub fn wgsl_constants() -> String {
     Slot::ALL
