@@ -41,7 +41,7 @@ fn axes() -> Vec<Axis> {
             }));
         }
     }
-    vec![
+    let mut axes = vec![
         axis("boundary", boundary),
         axis(
             "surface tension",
@@ -98,7 +98,27 @@ fn axes() -> Vec<Axis> {
                 Box::new(|s| s.kernel = SmoothingKernel::Wendland),
             ],
         ),
-    ]
+        axis(
+            "domain walls",
+            vec![Box::new(|_| {}), Box::new(|s| s.domain_walls = false)],
+        ),
+    ];
+    // Each registered effect, off and on.
+    axes.extend(
+        wgsph::sim::registry::REGISTERED
+            .iter()
+            .enumerate()
+            .map(|(i, effect)| {
+                axis(
+                    effect.name(),
+                    vec![
+                        Box::new(|_| {}),
+                        Box::new(move |s: &mut Specialisation| s.effects.0 |= 1 << i),
+                    ],
+                )
+            }),
+    );
+    axes
 }
 
 fn base() -> Specialisation {

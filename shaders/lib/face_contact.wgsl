@@ -1,4 +1,5 @@
 #import lib/common
+#import periodic
 // Dummy-particle walls' face contact: a fluid particle closer than face_contact_range to a wall
 // face is pushed off along the face's normal by the potential k/2 (1 - d/d0)^2, k =
 // face_contact_stiffness. The contact between particles (wall_contact) is weakest midway
@@ -23,7 +24,7 @@ fn box_contact(x: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>) -> vec3<f32> {
 fn domain_face_contact(x: vec3<f32>) -> vec3<f32> {
     let d0 = params.face_contact_range;
     var push = vec3<f32>(0.0);
-    if (d0 <= 0.0) {
+    if (d0 <= 0.0 || !DOMAIN_WALLS) {
         return push;
     }
     let k = params.face_contact_stiffness / d0;

@@ -3,6 +3,7 @@
 #import clock
 #import lib/face_contact
 #import obstacles
+#import registered_integrate
 #import cell_count
 // Gravity (when the scene has it), dummy walls' face contact, the settling phase's damping,
 // symplectic Euler integration, the next step's cell counts,
@@ -50,7 +51,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             a += params.gravity;
         }
         // Dummy-particle walls' face contact (zero range for other boundaries).
-        a += domain_face_contact(p.position) + obstacle_contact(p.position);
+        a += domain_face_contact(p.position) + obstacle_contact(p.position)
+            + registered_acceleration(p.position);
         v += dt * a;
         if (DAMPING) {
             v *= exp(-params.damping_rate * dt);
@@ -76,6 +78,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     x = clamp(x, lo, hi);
     var guarded = any(outside);
     guarded = obstacle_guard(&x, &v) || guarded;
+    // The registered effects' guards (`registered_integrate`, written by the composer).
+    guarded = registered_guard(&x, &v) || guarded;
     if (guarded) {
         atomicAdd(&guard_events.count, 1u);
         atomicMax(&guard_events.lowest_id_inverted, 0xffffffffu - p.id);

@@ -5,6 +5,7 @@
 
 pub mod camera_moves;
 pub mod effects;
+pub mod mesh;
 pub mod probes;
 mod raw;
 pub mod reference;
@@ -12,6 +13,7 @@ pub mod reference;
 mod rejections;
 mod render_settings;
 mod schema;
+pub mod solid;
 mod validate;
 mod validator;
 
@@ -203,6 +205,11 @@ pub struct Scene {
     /// Per obstacle, the speed (m/s) at which it rises along +y from t = 0, lifted out of the
     /// flow as a dam-break gate is; 0 for a static obstacle.
     pub obstacle_lift_speeds: Vec<f32>,
+    /// Walls from closed meshes (`[[solid]]`); no fluid is created in or next to them.
+    pub solids: Vec<solid::Solid>,
+    /// Whether the domain's faces are walls; without, the solids hold the fluid and the
+    /// domain is the grid's extent.
+    pub domain_walls: bool,
     pub material: Material,
     pub effects: Effects,
     /// The fixed step, or with `adaptive` the largest step.
@@ -376,6 +383,20 @@ impl Scene {
             .any(|b| p.cmpgt(b.min - margin).all() && p.cmplt(b.max + margin).all())
     }
 
+    /// Whether anything holds the fluid: the domain's faces (walls, not all periodic), an
+    /// obstacle or a solid.
+    pub fn has_walls(&self) -> bool {
+        (self.domain_walls && !self.periodic.iter().all(|&p| p))
+            || !self.obstacles.is_empty()
+            || !self.solids.is_empty()
+    }
+
+    /// Whether a fluid lattice site at `p` is taken by an obstacle (or lies within
+    /// `obstacle_margin` of one) or by a solid (or lies closer to it than half a spacing).
+    pub fn displaces_fluid(&self, p: Vec3, obstacle_margin: f32) -> bool {
+        self.in_obstacle(p, obstacle_margin) || solid::occupies(self, p)
+    }
+
     /// Loads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self> {
         Self::load_from(crate::bundled::Source::Files, path)
@@ -477,14 +498,14 @@ impl Scene {
                     let site = Vec3::new(i as f32, j as f32, k as f32) + 0.5;
                     (block.region.min + site * s, block)
                 })
-                .filter(move |(p, _)| !self.in_obstacle(*p, 0.25 * s))
+                .filter(move |(p, _)| !self.displaces_fluid(*p, 0.25 * s))
         })
     }
 
     /// Fluid particles the blocks' lattices hold once obstacles have taken theirs; without
     /// obstacles, without walking the sites.
     pub fn fluid_particle_count(&self) -> u64 {
-        if self.obstacles.is_empty() {
+        if self.obstacles.is_empty() && self.solids.is_empty() {
             return self
                 .fluids
                 .iter()

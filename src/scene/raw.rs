@@ -22,6 +22,9 @@ pub(super) struct RawScene {
     /// Boxes inside the domain (need a boundary made of particles), static or lifted.
     #[serde(rename = "obstacle", default)]
     pub(super) obstacles: Vec<RawObstacle>,
+    /// Walls from closed triangle meshes (need a boundary of lattice particles).
+    #[serde(rename = "solid", default)]
+    pub(super) solids: Vec<super::solid::RawSolid>,
     /// The fluid.
     pub(super) material: RawMaterial,
     // Effect tables are typed in a second step, so errors can name the method; the schema
@@ -68,6 +71,14 @@ pub(super) struct RawDomain {
     /// Axes along which the domain wraps around ("x", "y", "z"): no walls there.
     #[serde(default)]
     pub(super) periodic: Vec<String>,
+    /// Whether the domain's faces are walls (default true); false: the domain is only the
+    /// extent of the grid, and `[[solid]]` meshes hold the fluid.
+    #[serde(default = "yes")]
+    pub(super) walls: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 #[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]

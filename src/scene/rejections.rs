@@ -11,7 +11,14 @@ const TINY: &str = include_str!("../../tests/scenes/tiny.toml");
 enum Edit {
     Replace(&'static str, &'static str),
     Append(&'static str),
+    /// The tiny scene on dummy-particle walls, with a table appended (a `[[solid]]`'s mesh
+    /// path is relative to `scenes/bad.toml`).
+    OnDummyWalls(&'static str),
+    /// Several replacements, in order.
+    Replaces(&'static [(&'static str, &'static str)]),
 }
+
+const IMPULSE: &str = "method = \"impulse\"\nrestitution = 0.3";
 
 struct Case {
     name: &'static str,
@@ -231,6 +238,70 @@ const CASES: &[Case] = &[
         edit: Edit::Append("[render]\nstyle = \"voxels\"\n"),
         needles: &["render.style", "voxels", "\"surface\""],
     },
+    Case {
+        name: "a missing mesh file",
+        edit: Edit::OnDummyWalls("[[solid]]\nmesh = \"../tests/meshes/nothing.obj\"\n"),
+        needles: &["solid[0].mesh", "nothing.obj", "cannot read"],
+    },
+    Case {
+        name: "an unreadable mesh",
+        edit: Edit::OnDummyWalls("[[solid]]\nmesh = \"../tests/meshes/garbage.stl\"\n"),
+        needles: &["solid[0].mesh", "garbage.stl", "as STL"],
+    },
+    Case {
+        name: "an empty mesh",
+        edit: Edit::OnDummyWalls("[[solid]]\nmesh = \"../tests/meshes/empty.obj\"\n"),
+        needles: &["solid[0].mesh", "empty.obj", "no triangle"],
+    },
+    Case {
+        name: "a mesh of another format",
+        edit: Edit::OnDummyWalls("[[solid]]\nmesh = \"../tests/scenes/tiny.toml\"\n"),
+        needles: &["solid[0].mesh", "neither an OBJ"],
+    },
+    Case {
+        name: "an open mesh, with its open edges",
+        edit: Edit::OnDummyWalls(
+            "[[solid]]\nmesh = \"../tests/meshes/open_box.obj\"\nscale = 0.05\n",
+        ),
+        needles: &["solid[0].mesh", "open_box.obj", "not closed", "4 of its edges"],
+    },
+    Case {
+        name: "a solid outside the domain",
+        edit: Edit::OnDummyWalls("[[solid]]\nmesh = \"../assets/meshes/box.obj\"\n"),
+        needles: &["solid[0]", "outside the domain"],
+    },
+    Case {
+        name: "a zero scale",
+        edit: Edit::OnDummyWalls(
+            "[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = [0.05, 0.0, 0.05]\n",
+        ),
+        needles: &["solid[0].scale", "above 0"],
+    },
+    Case {
+        name: "a rotation about no axis",
+        edit: Edit::OnDummyWalls(
+            "[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = 0.05\nrotate = { axis = [0.0, 0.0, 0.0], degrees = 30.0 }\n",
+        ),
+        needles: &["solid[0].rotate", "non-zero axis"],
+    },
+    Case {
+        name: "a solid on the impulse boundary",
+        edit: Edit::Append("[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = 0.05\n"),
+        needles: &["solid[0]", "dummy_particles"],
+    },
+    Case {
+        name: "a domain without walls on the impulse boundary",
+        edit: Edit::Replace("max = [0.3, 0.2, 0.1]", "max = [0.3, 0.2, 0.1]\nwalls = false"),
+        needles: &["domain.walls", "particles"],
+    },
+    Case {
+        name: "a domain without walls and nothing else to hold the fluid",
+        edit: Edit::Replaces(&[
+            (IMPULSE, "method = \"dummy_particles\""),
+            ("max = [0.3, 0.2, 0.1]", "max = [0.3, 0.2, 0.1]\nwalls = false"),
+        ]),
+        needles: &["domain.walls", "no wall"],
+    },
 ];
 
 #[test]
@@ -249,6 +320,14 @@ fn bad_scenes_are_refused_naming_the_file_the_key_and_what_is_valid() {
                 TINY.replace(from, to)
             }
             Edit::Append(tail) => format!("{TINY}\n{tail}"),
+            Edit::Replaces(edits) => edits.iter().fold(TINY.to_string(), |text, (from, to)| {
+                assert!(text.contains(from), "{}: no {from:?}", case.name);
+                text.replace(from, to)
+            }),
+            Edit::OnDummyWalls(tail) => format!(
+                "{}\n{tail}",
+                TINY.replace(IMPULSE, "method = \"dummy_particles\"")
+            ),
         };
         let message = match Scene::from_toml(&text, path) {
             Ok(_) => panic!("{}: accepted", case.name),

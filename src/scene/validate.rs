@@ -128,6 +128,7 @@ impl Validator<'_> {
         let effects = self.effects(&raw)?;
         self.dfsph_particles(&raw.particles, &effects, kernel_radius / spacing)?;
         let (obstacles, obstacle_lift_speeds) = self.obstacles(&raw, domain, &effects)?;
+        let solids = super::solid::validate(self, &raw.solids, domain, &effects, kernel_radius)?;
         let probes = match &raw.probes {
             Some(probes) => Some(
                 probes::validate(
@@ -158,6 +159,8 @@ impl Validator<'_> {
             fluids,
             obstacles,
             obstacle_lift_speeds,
+            solids,
+            domain_walls: raw.domain.walls,
             material,
             effects,
             dt,
@@ -184,13 +187,18 @@ impl Validator<'_> {
                 "holds no particle: the obstacles cover every [[fluid]] block; move the blocks or the obstacles",
             ));
         }
-        if scene.effects.boundary.has_particles()
-            && scene.periodic.iter().all(|&p| p)
-            && scene.obstacles.is_empty()
-        {
+        if scene.effects.boundary.has_particles() && !scene.has_walls() {
+            let (key, problem) = if scene.domain_walls {
+                ("domain.periodic", "makes every axis periodic, so there is no wall for the [boundary] particles to sample; keep one axis bounded, or use [boundary] method = \"impulse\"")
+            } else {
+                ("domain.walls", "is false and no obstacle or mesh stands in the domain, so there is no wall for the [boundary] particles to sample; keep the domain's walls, or add one")
+            };
+            return Err(self.invalid(key, problem));
+        }
+        if !scene.domain_walls && !scene.effects.boundary.has_particles() {
             return Err(self.invalid(
-                "domain.periodic",
-                "makes every axis periodic, so there is no wall for the [boundary] particles to sample; keep one axis bounded, or use [boundary] method = \"impulse\"",
+                "domain.walls",
+                "= false needs a boundary made of particles (the impulse boundary is the domain's own faces)",
             ));
         }
         if scene.outputs.surface {

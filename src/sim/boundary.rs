@@ -135,7 +135,7 @@ fn lattice_positions(scene: &Scene) -> Vec<(DVec3, f64)> {
             for &x in &xs {
                 let p = DVec3::new(x, y, z);
                 let d = distance_to_box(&scene.domain, p, scene.periodic);
-                if d > 0.0 && d < h {
+                if scene.domain_walls && d > 0.0 && d < h {
                     out.push((p, 1.0));
                 }
             }
@@ -157,6 +157,9 @@ fn lattice_positions(scene: &Scene) -> Vec<(DVec3, f64)> {
                 }
             }
         }
+    }
+    for effect in crate::sim::registry::named_in(scene) {
+        out.extend(effect.wall_sites(scene));
     }
     out
 }
@@ -335,7 +338,7 @@ fn fluid_sites(scene: &Scene) -> Vec<DVec3> {
         for j in 0..counts.y as i64 {
             for i in 0..counts.x as i64 {
                 let p = origin + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * s;
-                if !scene.in_obstacle(p.as_vec3(), 0.0) {
+                if !scene.displaces_fluid(p.as_vec3(), 0.0) {
                     out.push(p);
                 }
             }

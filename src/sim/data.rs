@@ -44,6 +44,8 @@ pub struct SimData {
     pub dfsph: Option<DfsphBuffers>,
     /// `[probes]`: the probe pass's table, state and rows.
     pub probes: Option<crate::sim::probes::ProbeBuffers>,
+    /// The registered effects' buffers (`sim::registry`), by slot.
+    pub effect_buffers: Vec<(crate::sim::passes::slots::Slot, wgpu::Buffer)>,
     /// The per-frame watchdog's reduced report.
     pub watchdog_report: wgpu::Buffer,
     /// How many times integrate's guard moved a particle since the last watchdog report.
@@ -331,6 +333,8 @@ pub struct InitialContents<'a> {
     pub obstacle_lift_speeds: &'a [f32],
     pub dfsph: Option<&'a crate::sim::dfsph::DfsphSettings>,
     pub probes: Option<&'a crate::sim::probes::ProbeTable>,
+    /// The registered effects' buffers' contents (`StepEffect::contents`).
+    pub effects: Vec<crate::sim::effect::EffectBuffer>,
 }
 
 impl SimData {
@@ -344,6 +348,7 @@ impl SimData {
             obstacle_lift_speeds,
             dfsph,
             probes,
+            effects,
         } = initial;
         let device = &ctx.device;
         let queue = &ctx.queue;
@@ -415,6 +420,18 @@ impl SimData {
                 .as_ref()
                 .zip(probes)
                 .map(|(l, table)| probe_buffers(ctx, l, table)),
+            effect_buffers: layout
+                .effects
+                .iter()
+                .map(|&(slot, buffer)| {
+                    let contents = effects
+                        .iter()
+                        .find(|e| e.slot == slot)
+                        .map(|e| e.contents.as_slice())
+                        .unwrap_or_else(|| panic!("{slot:?}: its effect gave no contents"));
+                    (slot, upload(buffer, contents))
+                })
+                .collect(),
         }
     }
 }

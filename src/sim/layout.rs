@@ -124,6 +124,8 @@ pub struct BufferLayout {
     pub adaptive: Option<AdaptiveLayout>,
     pub boundary: Option<BoundaryLayout>,
     pub probes: Option<ProbeLayout>,
+    /// The registered effects' buffers (`sim::registry`), by slot.
+    pub effects: Vec<(Slot, BufferSize)>,
 }
 
 /// Texels per row of the neighbour textures: a power of two, so a particle's texel is its
@@ -266,6 +268,10 @@ impl BufferLayout {
                     capacity,
                 }
             }),
+            effects: crate::sim::registry::named_in(scene)
+                .flat_map(|effect| effect.buffers(scene))
+                .map(|(slot, bytes)| (slot, buffer(slot.label(), bytes)))
+                .collect(),
         }
     }
 
@@ -324,6 +330,7 @@ impl BufferLayout {
         if let Some(p) = &self.probes {
             out.extend([p.table, p.state, p.saved_state, p.rows]);
         }
+        out.extend(self.effects.iter().map(|(_, b)| *b));
         out
     }
 

@@ -7,6 +7,7 @@ pub mod data;
 pub mod dfsph;
 pub mod dfsph_solver;
 mod diagnostics;
+pub mod effect;
 pub mod init;
 pub mod layout;
 mod options;
@@ -14,6 +15,7 @@ pub mod params;
 pub mod passes;
 pub mod plan;
 pub mod probes;
+pub mod registry;
 pub mod smoothing;
 pub mod snapshot;
 pub mod step;
@@ -171,6 +173,7 @@ impl Simulation {
                 obstacle_lift_speeds: &scene.obstacle_lift_speeds_all(),
                 dfsph: dfsph_settings.as_ref(),
                 probes: probe_table.as_ref(),
+                effects: registry::contents(scene),
             },
         );
         let device = &ctx.device;

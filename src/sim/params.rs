@@ -215,6 +215,11 @@ pub struct Specialisation {
     pub gradient_correction: u32,
     /// Obstacles: integrate is composed with their guard (obstacles_guard.wgsl).
     pub obstacles: bool,
+    /// The registered effects the scene names (`sim::registry`): each composes its variant.
+    pub effects: EffectSet,
+    /// `DOMAIN_WALLS`: the domain's faces are walls (their face contact); false, only the
+    /// grid's extent, its clamp a counted guard.
+    pub domain_walls: bool,
     /// Lifted obstacles: the boundary's walks leave out the samples a lifted obstacle has risen
     /// off (boundary_lift.wgsl), and the guard and contact follow the risen boxes.
     pub lifted_obstacles: bool,
@@ -274,6 +279,8 @@ impl Specialisation {
             // Scene-level settings, filled in by the plan.
             obstacles: false,
             lifted_obstacles: false,
+            effects: Default::default(),
+            domain_walls: true,
         }
     }
 }
@@ -417,5 +424,16 @@ pub fn wall_margin(scene: &Scene) -> f32 {
         BoundaryMethod::DummyParticles(_) => 0.0,
         _ if scene.effects.dfsph_solved_walls() => 0.0,
         _ => 0.5 * scene.spacing,
+    }
+}
+
+/// Which registered effects a scene names: one bit each, by the effect's place in
+/// `registry::REGISTERED`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub struct EffectSet(pub u32);
+
+impl EffectSet {
+    pub fn contains(self, index: usize) -> bool {
+        self.0 & (1 << index) != 0
     }
 }

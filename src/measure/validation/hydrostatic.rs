@@ -49,7 +49,7 @@ impl DepthBand {
     pub fn measure(scene: &Scene, particles: &[Particle], fill_height: f64) -> Self {
         let rho0 = scene.material.rest_density as f64;
         let g = scene.effects.gravity_vector().length() as f64;
-        let floor = scene.domain.min.y as f64;
+        let floor = floor(scene);
         let band: Vec<&Particle> = particles
             .iter()
             .filter(|p| {
@@ -119,7 +119,17 @@ pub fn fill_height(scene: &Scene) -> f64 {
         .iter()
         .map(|f| f.region.max.y)
         .fold(f32::MIN, f32::max) as f64
-        - scene.domain.min.y as f64
+        - floor(scene)
+}
+
+/// The tank's floor: where the lowest fluid block starts (the domain's floor, or a mesh
+/// tank's inside the domain).
+pub fn floor(scene: &Scene) -> f64 {
+    scene
+        .fluids
+        .iter()
+        .map(|f| f.region.min.y)
+        .fold(f32::MAX, f32::min) as f64
 }
 
 /// Fraction of particles whose surface (a sphere of half a spacing) is within half a spacing of

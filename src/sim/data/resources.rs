@@ -62,6 +62,13 @@ impl SimData {
             | Slot::ScanBlockOffsets
             | Slot::NeighbourCount
             | Slot::NeighbourIds => return None,
+            // A registered effect's buffer (`sim::registry`), by its slot.
+            slot => Buffer(
+                self.effect_buffers
+                    .iter()
+                    .find(|(s, _)| *s == slot)
+                    .map(|(_, b)| b)?,
+            ),
         })
     }
 }

@@ -17,6 +17,7 @@
 
 use crate::sim::params::Specialisation;
 use crate::sim::passes::slots;
+use crate::sim::registry::REGISTERED;
 
 macro_rules! wgsl {
     ($path:literal) => {
@@ -174,12 +175,18 @@ const FILES: &[(&str, &str)] = &[
     ("debug/neighbour_list", wgsl!("debug/neighbour_list.wgsl")),
 ];
 
-/// The text of library file `path`.
+/// The text of library file `path`: one of `FILES`, or a registered effect's variant.
 fn file(path: &str) -> &'static str {
+    let effects = REGISTERED
+        .iter()
+        .filter_map(|e| e.integrate_hook())
+        .map(|hook| hook.file);
     FILES
         .iter()
+        .copied()
+        .chain(effects)
         .find(|(name, _)| *name == path)
-        .map(|(_, text)| *text)
+        .map(|(_, text)| text)
         .unwrap_or_else(|| panic!("#import {path}: no such file in shaders/"))
 }
 
@@ -293,7 +300,13 @@ impl Choices {
         let mut choices = Self::plain();
         choices.0.extend([
             ("kernel", Text(format!("const KERNEL: u32 = {}u;", spec.kernel.shader_id()))),
-            ("periodic", Text(format!("const PERIODIC = vec3<bool>({x}, {y}, {z});"))),
+            (
+                "periodic",
+                Text(format!(
+                    "const PERIODIC = vec3<bool>({x}, {y}, {z});\nconst DOMAIN_WALLS: bool = {};",
+                    spec.domain_walls
+                )),
+            ),
             (
                 "boundary_walls",
                 Text(format!(
@@ -312,6 +325,9 @@ impl Choices {
         choices
             .0
             .extend(variants.map(|(name, on, yes, no)| (name, File(if on { yes } else { no }))));
+        choices
+            .0
+            .push(("registered_integrate", registered_integrate(spec)));
         choices
     }
 
@@ -354,6 +370,33 @@ impl Choices {
             out.push('\n');
         }
     }
+}
+
+/// `#import registered_integrate`: the named effects' integrate hooks (`IntegrateHook`), each
+/// file imported and its functions called in registration order.
+fn registered_integrate(spec: Specialisation) -> Choice {
+    let hooks: Vec<_> = REGISTERED
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| spec.effects.contains(*i))
+        .filter_map(|(_, effect)| effect.integrate_hook())
+        .collect();
+    let imports: String = hooks
+        .iter()
+        .map(|h| format!("#import {}\n", h.file.0))
+        .collect();
+    let accelerations: String = hooks
+        .iter()
+        .map(|h| format!(" + {}(x)", h.acceleration))
+        .collect();
+    let guards: String = hooks
+        .iter()
+        .map(|h| format!("    moved = {}(x, v) || moved;\n", h.guard))
+        .collect();
+    Choice::Text(format!(
+        "{imports}fn registered_acceleration(x: vec3<f32>) -> vec3<f32> {{\n    return vec3<f32>(0.0){accelerations};\n}}\n\n\
+         fn registered_guard(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {{\n    var moved = false;\n{guards}    return moved;\n}}\n"
+    ))
 }
 
 /// `passes/<pass>` (or another entry file) composed with `spec`'s choices.

@@ -28,6 +28,8 @@ pub enum Size {
     /// So many a boundary sample.
     PerSample(usize),
     Fixed(usize),
+    /// Sized and filled by its registered effect (`sim::effect`).
+    Effect,
     /// Sized where it is made: a texture, the scan's levels, the obstacles' boxes, the probes'
     /// rows, the diagnostic lists, or another slot's buffer again (`LiftClock`).
     Elsewhere,
@@ -49,7 +51,7 @@ impl Size {
             Size::PerCell(b) => counts.cells * b as u64,
             Size::PerSample(b) => counts.samples * b as u64,
             Size::Fixed(b) => b as u64,
-            Size::Elsewhere => return None,
+            Size::Effect | Size::Elsewhere => return None,
         })
     }
 }
@@ -169,6 +171,9 @@ slots! {
     BoundarySampleTexels: "texture_2d of rgba32float", "boundary sample texels (texture)", Elsewhere,
     /// The adaptive clock again, read by the boundary's walks when an obstacle is lifted.
     LiftClock: "Clock", "clock", Elsewhere,
+    /// `[[solid]]`: the signed distance to the meshes' surfaces on a grid, for the guard and
+    /// the face contact.
+    SolidDistance: "SolidDistance", "solid distance", Effect,
 }
 
 impl Slot {

@@ -6,7 +6,11 @@ use super::*;
 /// What integrate's guard does, and where: it counts every particle it moves (the watchdog
 /// reports them per frame), since with particle walls it should never act.
 fn guard_description(scene: &Scene, place: &str) -> String {
-    let mut text = format!("guard: clamp into the box {place} (counted)");
+    let mut text = if scene.domain_walls {
+        format!("guard: clamp into the box {place} (counted)")
+    } else {
+        "the domain has no walls: clamp into it (counted)".to_string()
+    };
     if !scene.obstacles.is_empty() {
         text.push_str(&format!(
             ", and out of {} obstacle box(es)",

@@ -1,0 +1,146 @@
+//! `[[solid]]` meshes as walls. The hydrostatic tank built from a mesh (the unit box scaled to
+//! the tank, unturned; a cylinder; the box turned by 30 degrees about the vertical), on a
+//! domain without walls of its own: the all-particle pressure slope over 15-85% of the depth,
+//! averaged over the last quarter second, within 2% of rho0 g (the turned box within 3%: its
+//! walls cut the lattice at an angle and the slope falls 2-3% short), every frame's density in
+//! that band within 1% of its median, not one guard event; the unturned box mesh's slope
+//! within 1% of the box tank's. A closed mesh box
+//! without viscosity keeps its energy within 5% over 0.5 s, as the box does.
+
+mod common;
+
+use common::*;
+use glam::DVec3;
+use wgsph::measure::validation::energy::total_energy;
+use wgsph::measure::validation::hydrostatic::{fill_height, DepthBand};
+use wgsph::run::FrameStepper;
+use wgsph::sim::boundary::boundary_samples;
+use wgsph::sim::params::Grid;
+use wgsph::Scene;
+
+/// Runs a tank to its end: the depth band's slope averaged over the last quarter second and
+/// the largest density spread then, asserting no guard event in any frame.
+fn settle(scene: &Scene) -> (f64, f64) {
+    let ctx = gpu();
+    let mut stepper = FrameStepper::new(&ctx, scene).unwrap();
+    let (mut slopes, mut spread) = (Vec::new(), 0.0f64);
+    while let Some((frame, _)) = stepper.advance(&ctx, scene).unwrap() {
+        let t = frame as f64 / scene.frame_rate as f64;
+        let particles = stepper.sim.read_particles(&ctx).unwrap();
+        assert_finite_and_inside(scene, &particles);
+        let band = DepthBand::measure(scene, &particles, fill_height(scene));
+        println!("{}: t = {t:.2}: {band}", scene.name);
+        if t >= scene.duration as f64 - 0.25 - 1e-9 {
+            slopes.push(band.slope_ratio);
+            spread = spread.max(band.density_spread);
+        }
+        assert_eq!(stepper.guard_events, 0, "t = {t:.2}: the guard had to act");
+    }
+    let slope = slopes.iter().sum::<f64>() / slopes.len() as f64;
+    println!(
+        "{}: slope {slope:.4} x rho0 g, density spread {:.3}%",
+        scene.name,
+        100.0 * spread
+    );
+    (slope, spread)
+}
+
+#[test]
+fn the_unturned_box_mesh_samples_the_box_tanks_walls() {
+    let boxed = load_scene("scenes/hydrostatic_tank.toml");
+    let meshed = load_scene("tests/scenes/mesh_tank_box.toml");
+    let sites = |scene: &Scene| {
+        let mut s: Vec<[i64; 3]> = boundary_samples(scene, Grid::for_scene(scene))
+            .unwrap()
+            .samples
+            .iter()
+            .map(|s| [s[0], s[1], s[2]].map(|c| (c as f64 / scene.spacing as f64).floor() as i64))
+            .collect();
+        s.sort();
+        s
+    };
+    assert_eq!(sites(&boxed), sites(&meshed));
+    assert_eq!(boxed.fluid_particle_count(), meshed.fluid_particle_count());
+}
+
+#[test]
+fn mesh_tanks_hold_the_hydrostatic_state_as_the_box_tank_does() {
+    let (box_slope, _) = settle(&load_scene("scenes/hydrostatic_tank.toml"));
+    for path in [
+        "tests/scenes/mesh_tank_box.toml",
+        "scenes/hydrostatic_tank_mesh.toml",
+        "tests/scenes/mesh_tank_cylinder.toml",
+    ] {
+        let (slope, spread) = settle(&load_scene(path));
+        let bound = if path.contains("hydrostatic_tank_mesh") {
+            0.03
+        } else {
+            0.02
+        };
+        assert!(
+            (slope - 1.0).abs() < bound,
+            "{path}: slope {slope:.4} x rho0 g"
+        );
+        assert!(
+            spread < 0.01,
+            "{path}: density spread {:.3}%",
+            100.0 * spread
+        );
+        if path.contains("mesh_tank_box") {
+            assert!(
+                (slope / box_slope - 1.0).abs() < 0.01,
+                "{path}: slope {slope:.4}, the box tank's {box_slope:.4}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_closed_mesh_box_keeps_its_energy_and_never_touches_the_guard() {
+    let scene = load_scene("tests/scenes/mesh_closed_box.toml");
+    assert!(scene.effects.viscosity.is_none() && !scene.domain_walls);
+    let ctx = gpu();
+    let mut stepper = FrameStepper::new(&ctx, &scene).unwrap();
+    let initial = total_energy(&scene, &stepper.sim.read_particles(&ctx).unwrap());
+    let mut drift = 0.0f64;
+    while stepper.advance(&ctx, &scene).unwrap().is_some() {
+        let e = total_energy(&scene, &stepper.sim.read_particles(&ctx).unwrap());
+        drift = drift.max((e - initial).abs() / initial);
+    }
+    println!(
+        "mesh box: energy drift {:.3}% over {} s, {} guard events",
+        100.0 * drift,
+        scene.duration,
+        stepper.guard_events
+    );
+    assert!(drift < 0.05, "energy drift {:.2}%", 100.0 * drift);
+    assert_eq!(stepper.guard_events, 0);
+    let moving = stepper.sim.read_particles(&ctx).unwrap();
+    let (kinetic, _) = wgsph::measure::validation::energy::kinetic_and_potential(&scene, &moving);
+    assert!(kinetic > 0.05 * initial, "the block hardly moves");
+}
+
+#[test]
+fn no_fluid_particle_starts_inside_a_solid() {
+    let scene = load_scene("scenes/hydrostatic_tank_mesh.toml");
+    let tank = &scene.solids[0];
+    let particles = wgsph::sim::init::lattice_particles(&scene);
+    assert!(!particles.is_empty());
+    for p in &particles {
+        let x = DVec3::from(p.position.map(f64::from));
+        let d = tank.fluid_side_distance(x);
+        assert!(
+            d >= 0.49 * scene.spacing as f64,
+            "a particle at {x:?} stands {d:.4} m from the tank's inside"
+        );
+    }
+    // The turned tank holds about as much water as its volume to the fill height, less the
+    // half spacing its wall particles take at each side.
+    let s = scene.spacing as f64;
+    let volume = (0.15 - s) * (0.1 - s) * 0.3;
+    let filled = particles.len() as f64 * (scene.spacing as f64).powi(3);
+    assert!(
+        (filled / volume - 1.0).abs() < 0.1,
+        "{filled:.5} m^3 of lattice for {volume:.5} m^3 of tank"
+    );
+}
