@@ -242,7 +242,7 @@ fn validate_probe(
             if !domain.contains(p) {
                 return Err(("position", "lies outside the domain".into()));
             }
-            // On a face is where a wall probe belongs; strictly inside is solid.
+            // On a face is where a wall probe belongs; strictly inside is the obstacle itself.
             if scene
                 .obstacles
                 .iter()
