@@ -16,7 +16,7 @@ use super::{Aabb, BoundaryMethod, BoundarySampling, Effects, Scene};
 use crate::error::Result;
 use crate::sim::effect::{EffectBuffer, IntegrateHook, StepEffect};
 use crate::sim::passes::slots::Slot;
-use crate::sim::plan::PassKind;
+use crate::sim::plan::kind::PassKind;
 
 /// A `[[solid]]` table as written.
 #[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]

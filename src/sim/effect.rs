@@ -6,7 +6,7 @@ use glam::DVec3;
 
 use crate::scene::Scene;
 use crate::sim::passes::slots::Slot;
-use crate::sim::plan::PassKind;
+use crate::sim::plan::kind::PassKind;
 
 /// What an effect composes into integrate where a scene names it: its WGSL file (path under
 /// `shaders/` without `.wgsl`, and text) and the two functions of it that integrate calls

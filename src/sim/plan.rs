@@ -18,7 +18,7 @@ use crate::sim::params::{Grid, Specialisation};
 use crate::sim::{CellOrder, NeighbourSearch};
 
 pub mod costs;
-mod kind;
+pub mod kind;
 mod prose;
 
 pub use kind::PassKind;
@@ -54,6 +54,17 @@ pub struct Plan {
     pub specialisation: Specialisation,
     pub passes: Vec<PlannedPass>,
     pub buffers: BufferLayout,
+}
+
+/// What each registered effect the scene names says of the passes it changes.
+fn add_registered_words(scene: &Scene, passes: &mut [PlannedPass]) {
+    for effect in crate::sim::registry::named_in(scene) {
+        for (kind, words) in effect.plan_words(scene) {
+            if let Some(p) = passes.iter_mut().find(|p| p.kind == kind) {
+                p.applies.push(words);
+            }
+        }
+    }
 }
 
 fn pass(kind: PassKind, over: &'static str, applies: Vec<String>) -> PlannedPass {
@@ -231,13 +242,7 @@ impl Plan {
             integrate.push(prose::next_cell_counts());
         }
         passes.push(pass(PassKind::Integrate, "per particle", integrate));
-        for effect in crate::sim::registry::named_in(scene) {
-            for (kind, words) in effect.plan_words(scene) {
-                if let Some(p) = passes.iter_mut().find(|p| p.kind == kind) {
-                    p.applies.push(words);
-                }
-            }
-        }
+        add_registered_words(scene, &mut passes);
 
         let buffers = BufferLayout::new(scene, particles, grid, boundary.samples);
 
