@@ -90,6 +90,21 @@ impl Solid {
             d
         }
     }
+
+    /// `fluid_side_distance`, measured only within `cap` of the mesh's bounds; beyond them,
+    /// `cap` on the fluid's side (outside the mesh) or `-cap` in the solid (outside an
+    /// inverted one), without querying the mesh.
+    pub fn distance_within(&self, p: DVec3, cap: f64) -> f64 {
+        let near = self.bounds.min.as_dvec3() - cap;
+        let far = self.bounds.max.as_dvec3() + cap;
+        if p.cmpge(near).all() && p.cmple(far).all() {
+            self.fluid_side_distance(p)
+        } else if self.inverted {
+            -cap
+        } else {
+            cap
+        }
+    }
 }
 
 /// The solids of a scene, each checked: its file read and closed, its placement valid, its
@@ -278,7 +293,7 @@ pub fn occupies(scene: &Scene, p: Vec3) -> bool {
     scene
         .solids
         .iter()
-        .any(|solid| solid.fluid_side_distance(p.as_dvec3()) < clearance)
+        .any(|solid| solid.distance_within(p.as_dvec3(), clearance) < clearance)
 }
 
 /// The signed-distance grid over the domain (two cells beyond it on every side), one value
@@ -314,17 +329,10 @@ impl DistanceGrid {
             for j in 0..dims[1] {
                 for i in 0..dims[0] {
                     let p = (origin + Vec3::new(i as f32, j as f32, k as f32) * cell).as_dvec3();
-                    let d = scene.solids.iter().fold(cap, |d, solid| {
-                        let near = solid.bounds.min.as_dvec3() - cap;
-                        let far = solid.bounds.max.as_dvec3() + cap;
-                        let close = p.cmpge(near).all() && p.cmple(far).all();
-                        let here = match (close, solid.inverted) {
-                            (true, _) => solid.fluid_side_distance(p),
-                            (false, false) => cap,
-                            (false, true) => -cap,
-                        };
-                        d.min(here)
-                    });
+                    let d = scene
+                        .solids
+                        .iter()
+                        .fold(cap, |d, solid| d.min(solid.distance_within(p, cap)));
                     values.push(d.clamp(-cap, cap) as f32);
                 }
             }
