@@ -7,16 +7,25 @@
 // is the same everywhere on the face. A resting lattice stands half a spacing off the faces,
 // beyond its range, so it acts only on a particle driven at the wall.
 
-// The acceleration from the box [lo, hi] on a particle outside it, by the distance to its
-// nearest point (so edges and corners push along their diagonal).
-fn box_contact(x: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>) -> vec3<f32> {
+// The acceleration on a particle at distance d from a face, along the face's unit normal n
+// (pointing away from the wall).
+fn face_push(d: f32, n: vec3<f32>) -> vec3<f32> {
     let d0 = params.face_contact_range;
-    let r = x - clamp(x, lo, hi);
-    let d = length(r);
     if (d0 <= 0.0 || d >= d0 || d <= 0.0) {
         return vec3<f32>(0.0);
     }
-    return params.face_contact_stiffness / d0 * (1.0 - d / d0) * (r / d);
+    return params.face_contact_stiffness / d0 * (1.0 - d / d0) * n;
+}
+
+// The acceleration from the box [lo, hi] on a particle outside it, by the distance to its
+// nearest point (so edges and corners push along their diagonal).
+fn box_contact(x: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>) -> vec3<f32> {
+    let r = x - clamp(x, lo, hi);
+    let d = length(r);
+    if (d <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    return face_push(d, r / d);
 }
 
 // The acceleration from the domain's faces (not along periodic axes) on a particle inside it.

@@ -1,3 +1,4 @@
+#import lib/face_contact
 // Composed into integrate when the scene has [[solid]] meshes: their face contact and the
 // guard behind their walls, both from the signed distance to the meshes' surfaces sampled on
 // a grid (positive on the fluid's side). Like the box clamp, the guard puts a particle that got
@@ -47,18 +48,18 @@ fn solid_field(x: vec3<f32>) -> vec4<f32> {
     return vec4<f32>(vec3<f32>(dx, dy, dz) / solid_distance.origin.w, value);
 }
 
+// The face contact (face_push, lib/face_contact.wgsl) by the surfaces' distance; the field is
+// not sampled where the walls have no face contact.
 fn solid_contact(x: vec3<f32>) -> vec3<f32> {
-    let d0 = params.face_contact_range;
-    if (d0 <= 0.0) {
+    if (params.face_contact_range <= 0.0) {
         return vec3<f32>(0.0);
     }
     let field = solid_field(x);
-    let d = field.w;
     let slope = length(field.xyz);
-    if (d >= d0 || d <= 0.0 || slope <= 0.0) {
+    if (slope <= 0.0) {
         return vec3<f32>(0.0);
     }
-    return params.face_contact_stiffness / d0 * (1.0 - d / d0) * (field.xyz / slope);
+    return face_push(field.w, field.xyz / slope);
 }
 
 fn solid_guard(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
