@@ -1,5 +1,6 @@
 #import lib/common
 #import periodic
+#import domain_walls
 // Dummy-particle walls' face contact: a fluid particle closer than face_contact_range to a wall
 // face is pushed off along the face's normal by the potential k/2 (1 - d/d0)^2, k =
 // face_contact_stiffness. The contact between particles (wall_contact) is weakest midway

@@ -300,12 +300,10 @@ impl Choices {
         let mut choices = Self::plain();
         choices.0.extend([
             ("kernel", Text(format!("const KERNEL: u32 = {}u;", spec.kernel.shader_id()))),
+            ("periodic", Text(format!("const PERIODIC = vec3<bool>({x}, {y}, {z});"))),
             (
-                "periodic",
-                Text(format!(
-                    "const PERIODIC = vec3<bool>({x}, {y}, {z});\nconst DOMAIN_WALLS: bool = {};",
-                    spec.domain_walls
-                )),
+                "domain_walls",
+                Text(format!("const DOMAIN_WALLS: bool = {};", spec.domain_walls)),
             ),
             (
                 "boundary_walls",
