@@ -113,7 +113,7 @@ fn axes() -> Vec<Axis> {
                     effect.name(),
                     vec![
                         Box::new(|_| {}),
-                        Box::new(move |s: &mut Specialisation| s.effects.0 |= 1 << i),
+                        Box::new(move |s: &mut Specialisation| s.effects = s.effects.with(i)),
                     ],
                 )
             }),

@@ -178,7 +178,7 @@ impl TriangleMesh {
     }
 
     /// The closed surface as a distance query, its triangles turned outward if they wound
-    /// the other way; None where parry refuses the topology.
+    /// the other way; an error where parry refuses the topology.
     pub fn closed_surface(&self) -> Result<ClosedSurface, String> {
         let flip = self.signed_volume() < 0.0;
         let vertices = self
@@ -223,7 +223,7 @@ mod tests {
     use super::*;
 
     /// The unit cube [0, 1]^3 as twelve outward triangles.
-    pub(crate) fn cube() -> TriangleMesh {
+    fn cube() -> TriangleMesh {
         let vertices = (0..8)
             .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
             .collect();

@@ -116,20 +116,20 @@ pub(super) fn validate(
     effects: &Effects,
     kernel_radius: f32,
 ) -> Result<Vec<Solid>> {
+    let lattice_walls = match effects.boundary {
+        BoundaryMethod::DummyParticles(_) => true,
+        BoundaryMethod::Particles(p) => p.sampling == BoundarySampling::Lattice,
+        BoundaryMethod::Impulse(_) => false,
+    };
+    if !raw.is_empty() && !lattice_walls {
+        return Err(v.invalid(
+            "solid[0]",
+            "needs walls made of lattice particles: [boundary] method = \"dummy_particles\", or method = \"particles\" with sampling = \"lattice\"",
+        ));
+    }
     let mut out = Vec::with_capacity(raw.len());
     for (i, solid) in raw.iter().enumerate() {
         let key = format!("solid[{i}]");
-        let lattice_walls = match effects.boundary {
-            BoundaryMethod::DummyParticles(_) => true,
-            BoundaryMethod::Particles(p) => p.sampling == BoundarySampling::Lattice,
-            BoundaryMethod::Impulse(_) => false,
-        };
-        if !lattice_walls {
-            return Err(v.invalid(
-                &key,
-                "needs walls made of lattice particles: [boundary] method = \"dummy_particles\", or method = \"particles\" with sampling = \"lattice\"",
-            ));
-        }
         let placement = placement(v, &key, solid)?;
         let base = v.path.parent().unwrap_or(std::path::Path::new("."));
         let mesh_file = base.join(&solid.mesh);

@@ -30,9 +30,10 @@ pub struct EffectBuffer {
 pub trait StepEffect: Sync {
     /// Its scene table's name.
     fn name(&self) -> &'static str;
-    /// Whether `scene` calls for it; where it does not, it has no buffer and its shader
-    /// variant is the empty one.
+    /// Whether `scene` calls for it; where it does not, it has no buffer, no wall sites, and
+    /// its integrate hook is not composed.
     fn wanted(&self, scene: &Scene) -> bool;
+    /// Its WGSL in integrate, if it acts there.
     fn integrate_hook(&self) -> Option<IntegrateHook> {
         None
     }

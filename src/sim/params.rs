@@ -215,7 +215,8 @@ pub struct Specialisation {
     pub gradient_correction: u32,
     /// Obstacles: integrate is composed with their guard (obstacles_guard.wgsl).
     pub obstacles: bool,
-    /// The registered effects the scene names (`sim::registry`): each composes its variant.
+    /// The registered effects the scene names (`sim::registry`): each composes its integrate
+    /// hook.
     pub effects: EffectSet,
     /// `DOMAIN_WALLS`: the domain's faces are walls (their face contact); false, only the
     /// grid's extent, its clamp a counted guard.
@@ -435,5 +436,10 @@ pub struct EffectSet(pub u32);
 impl EffectSet {
     pub fn contains(self, index: usize) -> bool {
         self.0 & (1 << index) != 0
+    }
+
+    /// The set with the effect at `index` in it too.
+    pub fn with(self, index: usize) -> Self {
+        Self(self.0 | 1 << index)
     }
 }

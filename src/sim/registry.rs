@@ -9,16 +9,14 @@ pub static REGISTERED: &[&dyn StepEffect] = &[&crate::scene::solid::MeshSolids];
 
 /// The registered effects `scene` names.
 pub fn wanted(scene: &Scene) -> EffectSet {
-    EffectSet(
-        REGISTERED
-            .iter()
-            .enumerate()
-            .filter(|(_, e)| e.wanted(scene))
-            .fold(0, |bits, (i, _)| bits | 1 << i),
-    )
+    REGISTERED
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.wanted(scene))
+        .fold(EffectSet::default(), |set, (i, _)| set.with(i))
 }
 
-/// The registered effects `scene` names, each with its place in the list.
+/// The registered effects `scene` names.
 pub fn named_in(scene: &Scene) -> impl Iterator<Item = &'static dyn StepEffect> + '_ {
     REGISTERED.iter().copied().filter(|e| e.wanted(scene))
 }
