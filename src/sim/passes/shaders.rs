@@ -25,154 +25,80 @@ macro_rules! wgsl {
     };
 }
 
+/// `(path, text)` of `shaders/<path>.wgsl`, as `FILES` lists it.
+macro_rules! wgsl_file {
+    ($path:literal) => {
+        (
+            $path,
+            include_str!(concat!("../../../shaders/", $path, ".wgsl")),
+        )
+    };
+}
+
 /// Every file an `#import` may name, by its path in `shaders/` without `.wgsl`.
 const FILES: &[(&str, &str)] = &[
-    ("lib/boundary", wgsl!("lib/boundary.wgsl")),
-    ("lib/cell_count", wgsl!("lib/cell_count.wgsl")),
-    ("lib/common", wgsl!("lib/common.wgsl")),
-    ("lib/dfsph_common", wgsl!("lib/dfsph_common.wgsl")),
-    ("lib/dfsph_rate", wgsl!("lib/dfsph_rate.wgsl")),
-    ("lib/dfsph_residual", wgsl!("lib/dfsph_residual.wgsl")),
-    (
-        "lib/dfsph_static_cache",
-        wgsl!("lib/dfsph_static_cache.wgsl"),
-    ),
-    ("lib/eos", wgsl!("lib/eos.wgsl")),
-    ("lib/face_contact", wgsl!("lib/face_contact.wgsl")),
-    ("lib/kernels", wgsl!("lib/kernels.wgsl")),
-    (
-        "lib/neighbour_densities",
-        wgsl!("lib/neighbour_densities.wgsl"),
-    ),
-    (
-        "lib/neighbour_positions",
-        wgsl!("lib/neighbour_positions.wgsl"),
-    ),
-    (
-        "lib/neighbour_textures",
-        wgsl!("lib/neighbour_textures.wgsl"),
-    ),
-    ("lib/neighbours", wgsl!("lib/neighbours.wgsl")),
-    ("lib/reduce_max", wgsl!("lib/reduce_max.wgsl")),
-    ("lib/scan", wgsl!("lib/scan.wgsl")),
-    ("lib/step_neighbours", wgsl!("lib/step_neighbours.wgsl")),
-    ("passes/density", wgsl!("passes/density.wgsl")),
-    ("passes/dfsph_check", wgsl!("passes/dfsph_check.wgsl")),
-    ("passes/dfsph_correct", wgsl!("passes/dfsph_correct.wgsl")),
-    ("passes/dfsph_factor", wgsl!("passes/dfsph_factor.wgsl")),
-    ("passes/dfsph_predict", wgsl!("passes/dfsph_predict.wgsl")),
-    ("passes/dfsph_source", wgsl!("passes/dfsph_source.wgsl")),
-    ("passes/dfsph_walls", wgsl!("passes/dfsph_walls.wgsl")),
-    (
-        "passes/dfsph_warm_start",
-        wgsl!("passes/dfsph_warm_start.wgsl"),
-    ),
-    ("passes/forces", wgsl!("passes/forces.wgsl")),
-    (
-        "passes/gradient_correction",
-        wgsl!("passes/gradient_correction.wgsl"),
-    ),
-    ("passes/grid_count", wgsl!("passes/grid_count.wgsl")),
-    ("passes/integrate", wgsl!("passes/integrate.wgsl")),
-    (
-        "passes/neighbour_textures",
-        wgsl!("passes/neighbour_textures.wgsl"),
-    ),
-    ("passes/probes", wgsl!("passes/probes.wgsl")),
-    ("passes/reorder", wgsl!("passes/reorder.wgsl")),
-    ("passes/scan_add", wgsl!("passes/scan_add.wgsl")),
-    ("passes/scan_blocks", wgsl!("passes/scan_blocks.wgsl")),
-    ("passes/scan_single", wgsl!("passes/scan_single.wgsl")),
-    ("passes/sort_cells", wgsl!("passes/sort_cells.wgsl")),
-    (
-        "passes/surface_normals",
-        wgsl!("passes/surface_normals.wgsl"),
-    ),
-    ("passes/time_step", wgsl!("passes/time_step.wgsl")),
-    ("passes/wall_pressure", wgsl!("passes/wall_pressure.wgsl")),
-    ("passes/watchdog", wgsl!("passes/watchdog.wgsl")),
-    (
-        "variants/boundary_lift",
-        wgsl!("variants/boundary_lift.wgsl"),
-    ),
-    (
-        "variants/boundary_lift_none",
-        wgsl!("variants/boundary_lift_none.wgsl"),
-    ),
-    (
-        "variants/boundary_none",
-        wgsl!("variants/boundary_none.wgsl"),
-    ),
-    (
-        "variants/boundary_particles",
-        wgsl!("variants/boundary_particles.wgsl"),
-    ),
-    (
-        "variants/boundary_wall_mirror",
-        wgsl!("variants/boundary_wall_mirror.wgsl"),
-    ),
-    (
-        "variants/boundary_wall_state",
-        wgsl!("variants/boundary_wall_state.wgsl"),
-    ),
-    (
-        "variants/clock_binding",
-        wgsl!("variants/clock_binding.wgsl"),
-    ),
-    ("variants/clock_none", wgsl!("variants/clock_none.wgsl")),
-    (
-        "variants/dfsph_walls_list",
-        wgsl!("variants/dfsph_walls_list.wgsl"),
-    ),
-    (
-        "variants/dfsph_walls_list_none",
-        wgsl!("variants/dfsph_walls_list_none.wgsl"),
-    ),
-    (
-        "variants/dfsph_walls_none",
-        wgsl!("variants/dfsph_walls_none.wgsl"),
-    ),
-    (
-        "variants/dfsph_walls_push",
-        wgsl!("variants/dfsph_walls_push.wgsl"),
-    ),
-    (
-        "variants/gradient_correction_binding",
-        wgsl!("variants/gradient_correction_binding.wgsl"),
-    ),
-    (
-        "variants/gradient_correction_none",
-        wgsl!("variants/gradient_correction_none.wgsl"),
-    ),
-    (
-        "variants/integrate_count_none",
-        wgsl!("variants/integrate_count_none.wgsl"),
-    ),
-    (
-        "variants/obstacles_guard",
-        wgsl!("variants/obstacles_guard.wgsl"),
-    ),
-    (
-        "variants/obstacles_none",
-        wgsl!("variants/obstacles_none.wgsl"),
-    ),
-    (
-        "variants/step_stats_max",
-        wgsl!("variants/step_stats_max.wgsl"),
-    ),
-    (
-        "variants/step_stats_none",
-        wgsl!("variants/step_stats_none.wgsl"),
-    ),
-    (
-        "variants/surface_tension",
-        wgsl!("variants/surface_tension.wgsl"),
-    ),
-    (
-        "variants/surface_tension_none",
-        wgsl!("variants/surface_tension_none.wgsl"),
-    ),
-    ("debug/neighbour_list", wgsl!("debug/neighbour_list.wgsl")),
+    wgsl_file!("lib/boundary"),
+    wgsl_file!("lib/cell_count"),
+    wgsl_file!("lib/common"),
+    wgsl_file!("lib/dfsph_common"),
+    wgsl_file!("lib/dfsph_rate"),
+    wgsl_file!("lib/dfsph_residual"),
+    wgsl_file!("lib/dfsph_static_cache"),
+    wgsl_file!("lib/eos"),
+    wgsl_file!("lib/face_contact"),
+    wgsl_file!("lib/kernels"),
+    wgsl_file!("lib/neighbour_densities"),
+    wgsl_file!("lib/neighbour_positions"),
+    wgsl_file!("lib/neighbour_textures"),
+    wgsl_file!("lib/neighbours"),
+    wgsl_file!("lib/reduce_max"),
+    wgsl_file!("lib/scan"),
+    wgsl_file!("lib/step_neighbours"),
+    wgsl_file!("passes/density"),
+    wgsl_file!("passes/dfsph_check"),
+    wgsl_file!("passes/dfsph_correct"),
+    wgsl_file!("passes/dfsph_factor"),
+    wgsl_file!("passes/dfsph_predict"),
+    wgsl_file!("passes/dfsph_source"),
+    wgsl_file!("passes/dfsph_walls"),
+    wgsl_file!("passes/dfsph_warm_start"),
+    wgsl_file!("passes/forces"),
+    wgsl_file!("passes/gradient_correction"),
+    wgsl_file!("passes/grid_count"),
+    wgsl_file!("passes/integrate"),
+    wgsl_file!("passes/neighbour_textures"),
+    wgsl_file!("passes/probes"),
+    wgsl_file!("passes/reorder"),
+    wgsl_file!("passes/scan_add"),
+    wgsl_file!("passes/scan_blocks"),
+    wgsl_file!("passes/scan_single"),
+    wgsl_file!("passes/sort_cells"),
+    wgsl_file!("passes/surface_normals"),
+    wgsl_file!("passes/time_step"),
+    wgsl_file!("passes/wall_pressure"),
+    wgsl_file!("passes/watchdog"),
+    wgsl_file!("variants/boundary_lift"),
+    wgsl_file!("variants/boundary_lift_none"),
+    wgsl_file!("variants/boundary_none"),
+    wgsl_file!("variants/boundary_particles"),
+    wgsl_file!("variants/boundary_wall_mirror"),
+    wgsl_file!("variants/boundary_wall_state"),
+    wgsl_file!("variants/clock_binding"),
+    wgsl_file!("variants/clock_none"),
+    wgsl_file!("variants/dfsph_walls_list"),
+    wgsl_file!("variants/dfsph_walls_list_none"),
+    wgsl_file!("variants/dfsph_walls_none"),
+    wgsl_file!("variants/dfsph_walls_push"),
+    wgsl_file!("variants/gradient_correction_binding"),
+    wgsl_file!("variants/gradient_correction_none"),
+    wgsl_file!("variants/integrate_count_none"),
+    wgsl_file!("variants/obstacles_guard"),
+    wgsl_file!("variants/obstacles_none"),
+    wgsl_file!("variants/step_stats_max"),
+    wgsl_file!("variants/step_stats_none"),
+    wgsl_file!("variants/surface_tension"),
+    wgsl_file!("variants/surface_tension_none"),
+    wgsl_file!("debug/neighbour_list"),
 ];
 
 /// The text of library file `path`: one of `FILES`, or a registered effect's variant.
