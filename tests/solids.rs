@@ -11,7 +11,6 @@ mod common;
 
 use common::*;
 use glam::DVec3;
-use wgsph::measure::validation::energy::total_energy;
 use wgsph::measure::validation::hydrostatic::{fill_height, DepthBand};
 use wgsph::run::FrameStepper;
 use wgsph::sim::boundary::boundary_samples;
@@ -99,25 +98,19 @@ fn mesh_tanks_hold_the_hydrostatic_state_as_the_box_tank_does() {
 fn a_closed_mesh_box_keeps_its_energy_and_never_touches_the_guard() {
     let scene = load_scene("tests/scenes/mesh_closed_box.toml");
     assert!(scene.effects.viscosity.is_none() && !scene.domain_walls);
-    let ctx = gpu();
-    let mut stepper = FrameStepper::new(&ctx, &scene).unwrap();
-    let initial = total_energy(&scene, &stepper.sim.read_particles(&ctx).unwrap());
-    let mut drift = 0.0f64;
-    while stepper.advance(&ctx, &scene).unwrap().is_some() {
-        let e = total_energy(&scene, &stepper.sim.read_particles(&ctx).unwrap());
-        drift = drift.max((e - initial).abs() / initial);
-    }
+    let run = energy_run(&scene);
     println!(
         "mesh box: energy drift {:.3}% over {} s, {} guard events",
-        100.0 * drift,
+        100.0 * run.drift,
         scene.duration,
-        stepper.guard_events
+        run.guard_events
     );
-    assert!(drift < 0.05, "energy drift {:.2}%", 100.0 * drift);
-    assert_eq!(stepper.guard_events, 0);
-    let moving = stepper.sim.read_particles(&ctx).unwrap();
-    let (kinetic, _) = wgsph::measure::validation::energy::kinetic_and_potential(&scene, &moving);
-    assert!(kinetic > 0.05 * initial, "the block hardly moves");
+    assert!(run.drift < 0.05, "energy drift {:.2}%", 100.0 * run.drift);
+    assert_eq!(run.guard_events, 0);
+    assert!(
+        run.final_kinetic > 0.05 * run.initial,
+        "the block hardly moves"
+    );
 }
 
 #[test]

@@ -5,7 +5,6 @@
 mod common;
 
 use common::*;
-use wgsph::measure::validation::energy::total_energy;
 use wgsph::run::FrameStepper;
 use wgsph::scene::{BoundaryMethod, DummyBoundary, SmoothingKernel};
 use wgsph::{Particle, Scene, SimOptions, Simulation};
@@ -40,30 +39,17 @@ fn the_dam_break_runs_its_whole_duration_without_a_guard_event() {
 fn a_closed_box_keeps_its_energy_and_never_touches_the_guard() {
     let scene = load_scene("scenes/studies/closed_box.toml");
     assert!(scene.effects.viscosity.is_none());
-    let ctx = gpu();
-    let mut stepper = FrameStepper::new(&ctx, &scene).unwrap();
-    let initial = total_energy(&scene, &stepper.sim.read_particles(&ctx).unwrap());
-    let mut drift = 0.0f64;
-    let mut lowest_kinetic_share = f64::MAX;
-    while stepper.advance(&ctx, &scene).unwrap().is_some() {
-        let state = stepper.sim.read_particles(&ctx).unwrap();
-        let e = total_energy(&scene, &state);
-        drift = drift.max((e - initial).abs() / initial);
-        let (kinetic, _) =
-            wgsph::measure::validation::energy::kinetic_and_potential(&scene, &state);
-        lowest_kinetic_share = lowest_kinetic_share.min(kinetic / initial);
-    }
+    let run = energy_run(&scene);
     println!(
         "energy drift {:.3}% over {} s, {} guard events",
-        100.0 * drift,
+        100.0 * run.drift,
         scene.duration,
-        stepper.guard_events
+        run.guard_events
     );
-    assert!(drift < 0.02, "energy drift {:.2}%", 100.0 * drift);
-    assert_eq!(stepper.guard_events, 0);
+    assert!(run.drift < 0.02, "energy drift {:.2}%", 100.0 * run.drift);
+    assert_eq!(run.guard_events, 0);
     // It did move: a box at rest would conserve energy trivially.
-    let moving = stepper.sim.read_particles(&ctx).unwrap();
-    let (kinetic, _) = wgsph::measure::validation::energy::kinetic_and_potential(&scene, &moving);
+    let (kinetic, initial) = (run.final_kinetic, run.initial);
     assert!(
         kinetic > 0.05 * initial,
         "the block hardly moves: kinetic {kinetic:.3e} of {initial:.3e} J/kg"

@@ -196,3 +196,33 @@ pub fn wait_for_file(child: &mut std::process::Child, file: &Path) {
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
 }
+
+/// A scene run frame by frame to its end: the largest drift of its total energy from the
+/// start (a fraction of it), the guard events, and the first and last states' energies.
+pub struct EnergyRun {
+    pub drift: f64,
+    pub guard_events: u64,
+    pub initial: f64,
+    /// The last frame's kinetic energy, J/kg as `total_energy` counts it.
+    pub final_kinetic: f64,
+}
+
+pub fn energy_run(scene: &Scene) -> EnergyRun {
+    use wgsph::measure::validation::energy::{kinetic_and_potential, total_energy};
+    let ctx = gpu();
+    let mut stepper = wgsph::run::FrameStepper::new(&ctx, scene).unwrap();
+    let initial = total_energy(scene, &stepper.sim.read_particles(&ctx).unwrap());
+    let mut drift = 0.0f64;
+    while stepper.advance(&ctx, scene).unwrap().is_some() {
+        let e = total_energy(scene, &stepper.sim.read_particles(&ctx).unwrap());
+        drift = drift.max((e - initial).abs() / initial);
+    }
+    let (final_kinetic, _) =
+        kinetic_and_potential(scene, &stepper.sim.read_particles(&ctx).unwrap());
+    EnergyRun {
+        drift,
+        guard_events: stepper.guard_events,
+        initial,
+        final_kinetic,
+    }
+}
