@@ -23,6 +23,11 @@ enum Input {
         &'static [(&'static str, &'static str)],
         &'static [&'static str],
     ),
+    /// The tiny dam break edited likewise, as `scene.toml`, with `wgsph validate` and `args`.
+    Validate(
+        &'static [(&'static str, &'static str)],
+        &'static [&'static str],
+    ),
     /// The tiny dam break without its `name`, saved under this file name, with `--plan`.
     Unnamed(&'static str),
     /// `wgsph inspect` on a VTU whose first array's block header is this (UInt64 words in
@@ -41,6 +46,27 @@ const VTU_HEAD: &str = "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGri
 const VTU_TAIL: &str = "</DataArray></Points></Piece></UnstructuredGrid></VTKFile>\n";
 
 const CASES: &[Case] = &[
+    Case {
+        name: "a wavemaker validation of a scene without a piston",
+        input: Input::Validate(&[], &["--case", "wavemaker", "scene.toml"]),
+        status: 1,
+        needles: &["scene.toml", "`solid.motion`", "piston"],
+    },
+    Case {
+        name: "a wavemaker validation without a scene",
+        input: Input::Validate(&[], &["--case", "wavemaker"]),
+        status: 1,
+        needles: &["--case wavemaker", "flume scenes"],
+    },
+    Case {
+        name: "a wavemaker validation given fewer probe files than scenes",
+        input: Input::Validate(
+            &[],
+            &["--case", "wavemaker", "scene.toml", "scene.toml", "--probes", "probes.csv"],
+        ),
+        status: 1,
+        needles: &["--probes", "1 files for 2 scenes"],
+    },
     Case {
         name: "obstacles covering all the fluid",
         input: Input::PeriodicBox(
@@ -243,6 +269,11 @@ fn bad_scenes_files_and_flags_are_refused_before_anything_is_written() {
                 let mut all = vec!["run".to_string(), "scene.toml".into()];
                 all.extend(args.iter().map(|a| a.to_string()));
                 ("scene.toml", edited(base, edits), all)
+            }
+            Input::Validate(edits, args) => {
+                let mut all = vec!["validate".to_string()];
+                all.extend(args.iter().map(|a| a.to_string()));
+                ("scene.toml", edited("tests/scenes/tiny.toml", edits), all)
             }
             Input::Unnamed(file) => {
                 let text = edited("tests/scenes/tiny.toml", &[("name = \"tiny\"\n", "")]);

@@ -1,11 +1,13 @@
 //! Validation: measured against experiment (the Martin & Moyce dam break) and against analytic
-//! solutions (the hydrostatic tank), with the measures shared by the tests, `wgsph validate` and
+//! solutions (the hydrostatic tank, the piston wavemaker), with the measures shared by the tests, `wgsph validate` and
 //! the accuracy study.
 
 pub mod energy;
 pub mod hydrostatic;
 pub mod martin_moyce;
 pub mod summary;
+pub mod wavemaker;
+pub mod wavemaker_report;
 
 pub use hydrostatic::{wall_contact_fraction, HydrostaticState, WallContact};
 pub use martin_moyce::{
