@@ -17,6 +17,7 @@ mod rejections;
 mod render_settings;
 mod schema;
 pub mod solid;
+mod solid_paths;
 mod validate;
 mod validator;
 

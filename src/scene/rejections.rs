@@ -386,6 +386,20 @@ const CASES: &[Case] = &[
         needles: &["solid[0].motion.axis", "zero vector"],
     },
     Case {
+        name: "a moving solid carried out of the domain",
+        edit: Edit::OnDummyWalls(
+            "[time.adaptive]\n\n[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = 0.05\ntranslate = [0.2, 0.0, 0.02]\n\n[solid.motion]\nkind = \"piston\"\naxis = [1.0, 0.0, 0.0]\nstroke = 0.2\nperiod = 0.2\n",
+        ),
+        needles: &["solid[0].motion", "out of the domain", "t = 0.0"],
+    },
+    Case {
+        name: "a moving solid passing through another",
+        edit: Edit::OnDummyWalls(
+            "[time.adaptive]\n\n[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = [0.05, 0.1, 0.09]\ntranslate = [0.1, 0.0, 0.005]\n\n[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = 0.05\ntranslate = [0.2, 0.0, 0.02]\n\n[solid.motion]\nkind = \"piston\"\naxis = [-1.0, 0.0, 0.0]\nstroke = 0.16\nperiod = 0.2\n",
+        ),
+        needles: &["solid[1].motion", "passes through solid[0]", "t = 0.0"],
+    },
+    Case {
         name: "a motion of an unknown kind",
         edit: Edit::OnDummyWalls(
             "[time.adaptive]\n\n[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = 0.05\ntranslate = [0.2, 0.0, 0.02]\n\n[solid.motion]\nkind = \"wobble\"\n",

@@ -153,6 +153,13 @@ impl Validator<'_> {
             None => None,
         };
         let (dt, duration, frame_rate) = self.time(&raw.time)?;
+        super::solid_paths::check(
+            self,
+            &solids,
+            domain,
+            duration as f64,
+            (0.5 * spacing as f64, kernel_radius as f64),
+        )?;
         let camera = self.camera(&raw.camera)?;
         let render = self.render(&raw.render, &fluids, &effects, &material, spacing)?;
         let scene = Scene {

@@ -1,0 +1,107 @@
+//! Moving solids' paths checked at load: over the scene's duration no moving solid may carry
+//! its walls out of the domain or pass through another solid. Each solid's vertices are posed
+//! at times through the run and tested against every other solid's surface (and the other's
+//! vertices against it), so a crossing is found where a vertex goes inside; an edge crossing an
+//! edge with no vertex inside is not.
+
+use glam::DVec3;
+
+use super::motion::Pose;
+use super::solid::Solid;
+use super::validator::Validator;
+use super::Aabb;
+use crate::error::Result;
+
+/// The vertex positions tested over a run, at most: the times are spread so that a scene's
+/// check stays well under a second.
+const VERTEX_TESTS: usize = 2_000_000;
+
+/// How many times through the run are tested, at least and at most.
+const TIMES: (usize, usize) = (200, 4000);
+
+/// Where the point `p` of the posed solid stands with the solid at rest.
+fn at_rest(pose: &Pose, p: DVec3) -> DVec3 {
+    pose.pivot + pose.rotation.inverse() * (p - pose.pivot - pose.offset)
+}
+
+fn pose_of(solid: &Solid, t: f64) -> Option<Pose> {
+    solid.motion.as_ref().map(|m| m.pose(t))
+}
+
+/// How deep the posed point `p` lies inside `solid` at time t (posed by `pose`), m; zero or
+/// less on the fluid's side.
+fn depth_inside(solid: &Solid, pose: Option<&Pose>, p: DVec3, cap: f64) -> f64 {
+    let rest = pose.map_or(p, |pose| at_rest(pose, p));
+    -solid.distance_within(rest, cap)
+}
+
+/// Checks `solids`' paths over `duration` s; `tolerance` (m) is how deep a vertex may touch
+/// another solid, `reach` how far an inverted solid's walls lie outside its mesh.
+pub(super) fn check(
+    v: &Validator,
+    solids: &[Solid],
+    domain: Aabb,
+    duration: f64,
+    (tolerance, reach): (f64, f64),
+) -> Result<()> {
+    if solids.iter().all(|s| s.motion.is_none()) {
+        return Ok(());
+    }
+    let vertices: usize = solids.iter().map(|s| s.triangles.vertices.len()).sum();
+    let times = (VERTEX_TESTS / vertices.max(1)).clamp(TIMES.0, TIMES.1);
+    let (lo, hi) = (domain.min.as_dvec3(), domain.max.as_dvec3());
+    for step in 0..=times {
+        let t = duration * step as f64 / times as f64;
+        let poses: Vec<Option<Pose>> = solids.iter().map(|s| pose_of(s, t)).collect();
+        let posed: Vec<Vec<DVec3>> = solids.iter().map(|s| s.vertices_at(t)).collect();
+        for (i, solid) in solids.iter().enumerate() {
+            if solid.motion.is_none() {
+                continue;
+            }
+            let margin = if solid.inverted { reach } else { 0.0 };
+            if let Some(p) = posed[i]
+                .iter()
+                .find(|p| p.cmplt(lo + margin).any() || p.cmpgt(hi - margin).any())
+            {
+                return Err(v.invalid(
+                    &format!("solid[{i}].motion"),
+                    format!(
+                        "carries the solid's walls out of the domain at t = {t:.3} s (a vertex at {:.4?}, the domain {:?}..{:?}): change the path, the placement or the domain",
+                        p.to_array(),
+                        domain.min,
+                        domain.max
+                    ),
+                ));
+            }
+            for (j, other) in solids.iter().enumerate() {
+                if j == i || (other.motion.is_some() && j < i) {
+                    continue;
+                }
+                let cap = 2.0 * tolerance;
+                let into_other = posed[i]
+                    .iter()
+                    .map(|&p| depth_inside(other, poses[j].as_ref(), p, cap))
+                    .fold(0.0, f64::max);
+                let into_this = posed[j]
+                    .iter()
+                    .map(|&p| depth_inside(solid, poses[i].as_ref(), p, cap))
+                    .fold(0.0, f64::max);
+                let depth = into_other.max(into_this);
+                if depth > tolerance {
+                    return Err(v.invalid(
+                        &format!("solid[{i}].motion"),
+                        format!(
+                            "passes through solid[{j}] at t = {t:.3} s (a vertex {} inside it): change the path or the placement so that the solids stay apart",
+                            if depth >= cap {
+                                format!("at least {:.1} mm", 1e3 * cap)
+                            } else {
+                                format!("{:.1} mm", 1e3 * depth)
+                            }
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
