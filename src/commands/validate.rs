@@ -101,7 +101,7 @@ fn wavemaker(args: ValidateArgs) -> anyhow::Result<()> {
         eprintln!(
             "{}: H = {:.4} m against Biesel's {:.4} m ({:+.1}%); wrote {}",
             scene.name,
-            case.gauges.iter().map(|g| g.height).sum::<f64>() / case.gauges.len() as f64,
+            case.compared_height(),
             case.flume.theory_height(),
             100.0 * case.relative_error(),
             plot.display()

@@ -208,6 +208,10 @@ pub struct GaugeHeight {
     pub height: f64,
     /// The mean crest-to-trough height of the zero-up-crossing waves in the window, m.
     pub crest_to_trough: f64,
+    /// Two to three wavelengths from the paddle: compared with Biesel's height.
+    pub compared: bool,
+    /// (t, elevation over the still level, m), for the plot.
+    pub series: Vec<(f64, f64)>,
 }
 
 /// A flume's gauges against Biesel's height.
@@ -216,14 +220,12 @@ pub struct WavemakerComparison {
     pub scene: String,
     pub flume: Flume,
     pub particles: u32,
-    /// The gauges two to three wavelengths from the paddle.
+    /// Every gauge whose window holds a whole period, the compared ones among them.
     pub gauges: Vec<GaugeHeight>,
-    /// (t, elevation over the still level, m) at each compared gauge, for the plot.
-    pub series: Vec<Vec<(f64, f64)>>,
 }
 
 impl WavemakerComparison {
-    /// Measures the compared gauges from the probe samples (time, values) of a run.
+    /// Measures the gauges from the probe samples (time, values) of a run.
     pub fn measure(
         scene: &Scene,
         flume: Flume,
@@ -233,14 +235,11 @@ impl WavemakerComparison {
         let wavelength = flume.wavelength();
         let omega = flume.omega();
         let mut gauges = Vec::new();
-        let mut series = Vec::new();
         let last_time = rows.last().map(|r| r.0).unwrap_or(0.0);
         for (name, place, column) in &flume.gauges {
             let distance = place - flume.paddle;
             let reach = distance / wavelength;
-            if reach < GAUGE_WAVELENGTHS.0 || reach > GAUGE_WAVELENGTHS.1 {
-                continue;
-            }
+            let compared = (GAUGE_WAVELENGTHS.0..=GAUGE_WAVELENGTHS.1).contains(&reach);
             let samples: Vec<(f64, f64)> = rows
                 .iter()
                 .map(|(t, values)| (*t, values[*column]))
@@ -249,6 +248,9 @@ impl WavemakerComparison {
             let (start, reflected) = flume.window(distance);
             let end = reflected.min(last_time);
             let periods = ((end - start) / flume.period).floor();
+            if periods < 1.0 && !compared {
+                continue;
+            }
             if periods < 1.0 {
                 return Err(Error::SceneInvalid {
                     path: scene.source.clone(),
@@ -269,10 +271,11 @@ impl WavemakerComparison {
                 periods: periods as u32,
                 height: 2.0 * fitted,
                 crest_to_trough: crest_to_trough(&samples, window),
+                compared,
+                series: samples.iter().map(|&(t, v)| (t, v - still)).collect(),
             });
-            series.push(samples.iter().map(|&(t, v)| (t, v - still)).collect());
         }
-        if gauges.is_empty() {
+        if !gauges.iter().any(|g| g.compared) {
             return Err(Error::SceneInvalid {
                 path: scene.source.clone(),
                 key: "probes.probe".into(),
@@ -287,14 +290,22 @@ impl WavemakerComparison {
             flume,
             particles,
             gauges,
-            series,
         })
+    }
+
+    pub fn compared(&self) -> impl Iterator<Item = &GaugeHeight> {
+        self.gauges.iter().filter(|g| g.compared)
+    }
+
+    /// The compared gauges' mean height, m.
+    pub fn compared_height(&self) -> f64 {
+        let heights: Vec<f64> = self.compared().map(|g| g.height).collect();
+        heights.iter().sum::<f64>() / heights.len() as f64
     }
 
     /// The compared gauges' mean height over Biesel's, less 1.
     pub fn relative_error(&self) -> f64 {
-        let mean = self.gauges.iter().map(|g| g.height).sum::<f64>() / self.gauges.len() as f64;
-        mean / self.flume.theory_height() - 1.0
+        self.compared_height() / self.flume.theory_height() - 1.0
     }
 }
 

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use super::wavemaker::{piston_height_ratio, WavemakerComparison, GAUGE_WAVELENGTHS};
 use crate::error::Result;
 
-/// The Markdown table: one row a compared gauge, then each flume's mean.
+/// The Markdown table: one row a measured gauge (the compared ones' error in bold), then each
+/// flume's mean over the compared gauges.
 pub fn markdown(cases: &[WavemakerComparison]) -> String {
     let mut out = String::from(
         "| scene | particles | T (s) | kh | L (m) | gauge | x / L | window (s) | H fitted (m) | H crest to trough (m) | Biesel H (m) | error |\n\
@@ -20,8 +21,9 @@ pub fn markdown(cases: &[WavemakerComparison]) -> String {
             flume.theory_height(),
         );
         for gauge in &case.gauges {
+            let error = 100.0 * (gauge.height / theory - 1.0);
             out.push_str(&format!(
-                "| {} | {} | {:.2} | {:.3} | {:.3} | {} | {:.2} | {:.2} .. {:.2} ({} periods) | {:.4} | {:.4} | {:.4} | {:+.1}% |\n",
+                "| {} | {} | {:.2} | {:.3} | {:.3} | {} | {:.2} | {:.2} .. {:.2} ({} periods) | {:.4} | {:.4} | {:.4} | {} |\n",
                 case.scene,
                 case.particles,
                 flume.period,
@@ -35,12 +37,18 @@ pub fn markdown(cases: &[WavemakerComparison]) -> String {
                 gauge.height,
                 gauge.crest_to_trough,
                 theory,
-                100.0 * (gauge.height / theory - 1.0),
+                match gauge.compared {
+                    true => format!("**{error:+.1}%**"),
+                    false => format!("{error:+.1}%"),
+                },
             ));
         }
         out.push_str(&format!(
-            "| {} | | | | | **mean** | | | | | | **{:+.1}%** |\n",
+            "| {} | | | | | **mean, {}-{} L** | | | **{:.4}** | | | **{:+.1}%** |\n",
             case.scene,
+            GAUGE_WAVELENGTHS.0,
+            GAUGE_WAVELENGTHS.1,
+            case.compared_height(),
             100.0 * case.relative_error()
         ));
     }
@@ -51,8 +59,8 @@ pub fn markdown(cases: &[WavemakerComparison]) -> String {
 pub fn series_csv(cases: &[WavemakerComparison]) -> String {
     let mut out = String::from("scene,gauge,t,elevation\n");
     for case in cases {
-        for (gauge, series) in case.gauges.iter().zip(&case.series) {
-            for (t, v) in series {
+        for gauge in &case.gauges {
+            for (t, v) in &gauge.series {
                 out.push_str(&format!("{},{},{t},{v}\n", case.scene, gauge.name));
             }
         }
@@ -121,15 +129,14 @@ pub fn write_transfer_plot(cases: &[WavemakerComparison], path: &Path) -> Result
 pub fn write_gauge_plot(case: &WavemakerComparison, path: &Path) -> Result<PathBuf> {
     use plotters::prelude::*;
     let t_max = case
-        .series
+        .gauges
         .iter()
-        .filter_map(|s| s.last().map(|p| p.0))
+        .filter_map(|g| g.series.last().map(|p| p.0))
         .fold(1.0, f64::max);
     let half = 0.5 * case.flume.theory_height();
     let extent = case
-        .series
-        .iter()
-        .flatten()
+        .compared()
+        .flat_map(|g| g.series.iter())
         .map(|p| p.1.abs())
         .fold(half, f64::max)
         * 1.3;
@@ -158,7 +165,7 @@ pub fn write_gauge_plot(case: &WavemakerComparison, path: &Path) -> Result<PathB
             .y_desc("elevation over the still level (m)")
             .label_style(("sans-serif", 14))
             .draw()?;
-        for (i, (gauge, series)) in case.gauges.iter().zip(&case.series).enumerate() {
+        for (i, gauge) in case.compared().enumerate() {
             let colour = palette[i % palette.len()];
             chart.draw_series(std::iter::once(Rectangle::new(
                 [(gauge.window.0, -extent), (gauge.window.1, extent)],
@@ -166,7 +173,7 @@ pub fn write_gauge_plot(case: &WavemakerComparison, path: &Path) -> Result<PathB
             )))?;
             chart
                 .draw_series(LineSeries::new(
-                    series.iter().copied(),
+                    gauge.series.iter().copied(),
                     colour.stroke_width(2),
                 ))?
                 .label(format!(
