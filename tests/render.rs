@@ -174,6 +174,48 @@ fn a_moving_solid_is_drawn_where_it_stands() {
     );
 }
 
+/// A see-through solid (`opacity` below 1) shows what is behind it, tinted, where an opaque one
+/// hides it: a particle inside the box piston, seen through its front face.
+#[test]
+fn a_see_through_solid_shows_the_fluid_behind_it() {
+    let ctx = gpu();
+    let mut scene = load_scene("tests/scenes/mesh_piston_still.toml");
+    scene.render.radius_factor = 4.0;
+    let inside = Vec3::new(0.04, 0.1, 0.05);
+    let particles = [Particle::new(0, inside.to_array(), [0.0; 3])];
+    let sim = Simulation::with_particles(&ctx, &scene, &particles, NeighbourSearch::Grid).unwrap();
+    let (x, y) = project_to_pixel(&scene.camera, inside).unwrap();
+    let at = |scene: &wgsph::Scene, count: u32| {
+        let rgba = Renderer::new(&ctx, scene)
+            .render_at(&ctx, sim.particle_buffer(), count, 0.0)
+            .unwrap();
+        pixel(
+            &rgba,
+            scene.camera.width,
+            x.round() as u32,
+            y.round() as u32,
+        )
+    };
+    let (opaque_with, opaque_without) = (at(&scene, 1), at(&scene, 0));
+    scene.solids[0].opacity = 0.15;
+    let (clear_with, clear_without) = (at(&scene, 1), at(&scene, 0));
+    println!(
+        "opaque {opaque_with:?} (no particle {opaque_without:?}); see-through {clear_with:?} (no particle {clear_without:?})"
+    );
+    assert_eq!(
+        opaque_with, opaque_without,
+        "the opaque solid let the particle show"
+    );
+    assert!(
+        !close(clear_with, clear_without, 20),
+        "{clear_with:?}: the particle does not show through the see-through solid"
+    );
+    assert!(
+        clear_with[2] > clear_with[0],
+        "{clear_with:?} is not the particle's blue under the glass's tint"
+    );
+}
+
 /// A camera that orbits renders another picture a quarter turn on and the same one a whole
 /// turn on; a fixed camera renders the same picture at every time.
 #[test]

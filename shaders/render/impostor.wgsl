@@ -180,3 +180,49 @@ fn fs_box(in: BoxOut) -> @location(0) vec4<f32> {
     }
     return vec4<f32>(base * (0.4 + 0.6 * diffuse), 1.0);
 }
+
+// See-through solids (a glass): drawn last, blended over the fluid and the scene. A face seen
+// face-on hides `opacity` of what is behind it, one seen edge-on nearly all (Schlick's Fresnel
+// term), so the outline reads however clear the solid is; highlights add their own cover.
+const GLASS: vec3<f32> = vec3<f32>(0.84, 0.90, 0.95);
+
+struct SeeThroughOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) normal_view: vec3<f32>,
+    @location(1) position_view: vec3<f32>,
+    @location(2) @interpolate(flat) opacity: f32,
+}
+
+@vertex
+fn vs_see_through(
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) checker: f32,
+    @location(3) opacity: f32,
+) -> SeeThroughOut {
+    var out: SeeThroughOut;
+    let view = rp.view * vec4<f32>(position, 1.0);
+    out.clip = rp.proj * view;
+    out.normal_view = (rp.view * vec4<f32>(normal, 0.0)).xyz;
+    out.position_view = view.xyz;
+    out.opacity = opacity;
+    return out;
+}
+
+@fragment
+fn fs_see_through(in: SeeThroughOut) -> @location(0) vec4<f32> {
+    let to_eye = normalize(-in.position_view);
+    var n = normalize(in.normal_view);
+    // Both sides are drawn: light the side that faces the camera.
+    if (dot(n, to_eye) < 0.0) {
+        n = -n;
+    }
+    let facing = clamp(dot(n, to_eye), 0.0, 1.0);
+    let fresnel = pow(1.0 - facing, 5.0);
+    let light = normalize(LIGHT);
+    let diffuse = max(dot(n, light), 0.0);
+    let specular = pow(max(dot(reflect(-light, n), to_eye), 0.0), 48.0);
+    let colour = GLASS * (0.55 + 0.45 * diffuse) + vec3<f32>(0.7 * specular);
+    let cover = in.opacity + (1.0 - in.opacity) * fresnel + 0.6 * specular;
+    return vec4<f32>(min(colour, vec3<f32>(1.0)), clamp(cover, 0.0, 1.0));
+}

@@ -23,6 +23,8 @@ pub struct Renderer {
     /// The solids, when one moves, and where their faces start in the faces' buffer (after
     /// the obstacles' and the tank's): rewritten for each frame's time.
     moving_solids: Option<(Vec<crate::scene::solid::Solid>, u64)>,
+    /// The see-through solids' pipeline and their vertices, at the faces' buffer's end.
+    see_through: Option<(wgpu::RenderPipeline, u32)>,
     /// Where the camera stands at the start: which of a container's walls are drawn.
     eye: glam::Vec3,
     bind_group: wgpu::BindGroup,
@@ -97,6 +99,16 @@ impl Renderer {
         let moving_solids = scene
             .has_moving_solids()
             .then(|| (scene.solids.clone(), solids_offset));
+        let clear = crate::render::solid_faces::see_through_vertices(&vertices);
+        let see_through = (clear > 0).then(|| {
+            let pipeline = crate::render::solid_faces::see_through_pipeline(
+                device,
+                &module,
+                &layout,
+                depth_format,
+            );
+            (pipeline, clear)
+        });
         let obstacles = (!vertices.is_empty()).then(|| {
             let pipeline = obstacle_pipeline(device, &module, &layout, depth_format);
             (
@@ -120,6 +132,7 @@ impl Renderer {
             obstacles,
             lifted,
             moving_solids,
+            see_through,
             eye,
             bind_group,
             uniform,
@@ -181,7 +194,7 @@ impl Renderer {
         if let (Some((solids, offset)), Some((_, faces, _))) =
             (&self.moving_solids, &self.obstacles)
         {
-            let faces_now = solid_faces(solids, time as f64, self.eye);
+            let faces_now = crate::render::solid_faces::solid_faces(solids, time as f64, self.eye);
             ctx.queue
                 .write_buffer(faces, *offset, bytemuck::cast_slice(&faces_now));
         }
@@ -236,7 +249,7 @@ impl Renderer {
                     view: &self.depth_view,
                     depth_ops: Some(wgpu::Operations {
                         load: wgpu::LoadOp::Clear(1.0),
-                        store: if self.surface.is_some() {
+                        store: if self.surface.is_some() || self.see_through.is_some() {
                             wgpu::StoreOp::Store
                         } else {
                             wgpu::StoreOp::Discard
@@ -254,9 +267,10 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.bind_group, &[]);
             if let Some((pipeline, faces, vertices)) = &self.obstacles {
+                let clear = self.see_through.as_ref().map_or(0, |s| s.1);
                 pass.set_pipeline(pipeline);
                 pass.set_vertex_buffer(0, faces.slice(..));
-                pass.draw(0..*vertices, 0..1);
+                pass.draw(0..*vertices - clear, 0..1);
             }
             if self.surface.is_none() {
                 pass.set_pipeline(&self.pipeline);
@@ -274,17 +288,70 @@ impl Renderer {
                 &self.colour,
             );
         }
+        if let (Some((pipeline, clear)), Some((_, faces, vertices))) =
+            (&self.see_through, &self.obstacles)
+        {
+            self.record_see_through(
+                encoder,
+                &view,
+                pipeline,
+                faces,
+                *vertices - clear..*vertices,
+            );
+        }
+    }
+
+    /// The see-through solids over the finished frame, tested against its depth.
+    fn record_see_through(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        view: &wgpu::TextureView,
+        pipeline: &wgpu::RenderPipeline,
+        faces: &wgpu::Buffer,
+        range: std::ops::Range<u32>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("see-through solids"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: self.surface.is_some().then_some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Discard,
+                }),
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_pipeline(pipeline);
+        pass.set_vertex_buffer(0, faces.slice(..));
+        pass.draw(range, 0..1);
     }
 }
 
-/// One vertex of a face: position, the face's normal, and its checker size (0: plain).
-type FaceVertex = [f32; 7];
+/// One vertex of a face: position, the face's normal, its checker size (0: plain) and its
+/// opacity (1: opaque).
+pub(super) type FaceVertex = [f32; 8];
 
 /// A quad as two triangles, its corners in order around it.
 fn quad(corners: [glam::Vec3; 4], normal: glam::Vec3, checker: f32) -> [FaceVertex; 6] {
     [0, 1, 2, 0, 2, 3].map(|k| {
         let p = corners[k];
-        [p.x, p.y, p.z, normal.x, normal.y, normal.z, checker]
+        [p.x, p.y, p.z, normal.x, normal.y, normal.z, checker, 1.0]
     })
 }
 
@@ -372,41 +439,12 @@ fn scene_faces(scene: &Scene) -> (Vec<FaceVertex>, u64) {
         vertices.extend(tank_faces(scene));
     }
     let solids_offset = (vertices.len() * std::mem::size_of::<FaceVertex>()) as u64;
-    vertices.extend(solid_faces(&scene.solids, 0.0, scene.camera.position));
+    vertices.extend(crate::render::solid_faces::solid_faces(
+        &scene.solids,
+        0.0,
+        scene.camera.position,
+    ));
     (vertices, solids_offset)
-}
-
-/// Every solid's triangles where it stands at time `t`, each vertex its position, its face's
-/// normal and no checker. A container (an inverted solid) keeps, as the tank does, only the
-/// walls whose inside the camera at `eye` sees at rest (none between the camera and the
-/// fluid), lit from inside; the choice is made at rest so a moving one keeps its count.
-fn solid_faces(solids: &[crate::scene::solid::Solid], t: f64, eye: glam::Vec3) -> Vec<FaceVertex> {
-    let mut vertices = Vec::new();
-    for solid in solids {
-        let mesh = &solid.triangles;
-        let posed = solid.vertices_at(t);
-        // The fluid's side: outward, or inward for a container.
-        let outward = if mesh.signed_volume() < 0.0 {
-            -1.0
-        } else {
-            1.0
-        };
-        let facing = if solid.inverted { -outward } else { outward };
-        let normal_at =
-            |[a, b, c]: [glam::DVec3; 3]| (b - a).cross(c - a).normalize_or_zero() * facing;
-        for triangle in &mesh.triangles {
-            let rest = triangle.map(|i| mesh.vertices[i as usize]);
-            if solid.inverted && normal_at(rest).dot(eye.as_dvec3() - rest[0]) <= 0.0 {
-                continue;
-            }
-            let corners = triangle.map(|i| posed[i as usize]);
-            let n = normal_at(corners).as_vec3();
-            for p in corners.map(|p| p.as_vec3()) {
-                vertices.push([p.x, p.y, p.z, n.x, n.y, n.z, 0.0]);
-            }
-        }
-    }
-    vertices
 }
 
 /// Every face of every box as two triangles, each vertex its position, the face's normal and

@@ -6,6 +6,7 @@ pub mod colormap;
 pub mod colour_bar;
 mod impostors;
 mod pipelines;
+mod solid_faces;
 pub mod surface;
 
 pub use impostors::Renderer;

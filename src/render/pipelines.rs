@@ -19,6 +19,8 @@ pub(crate) enum DepthUse {
     None,
     /// Depth-tested and written in a target of this format.
     Tested(wgpu::TextureFormat),
+    /// Depth-tested in a target of this format, not written.
+    TestedUnwritten(wgpu::TextureFormat),
     /// Depth-tested and written, and the stencil set to FLUID_STENCIL wherever a fragment is
     /// kept (the masked format).
     TestedMarkingFluid,
@@ -187,6 +189,11 @@ fn depth_stencil_state(depth: DepthUse) -> Option<wgpu::DepthStencilState> {
     match depth {
         DepthUse::None => None,
         DepthUse::Tested(format) => Some(state(format, true, Default::default())),
+        DepthUse::TestedUnwritten(format) => Some(wgpu::DepthStencilState {
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            ..state(format, true, Default::default())
+        }),
         DepthUse::TestedMarkingFluid => Some(state(
             MASKED_DEPTH_FORMAT,
             true,

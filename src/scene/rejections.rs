@@ -386,6 +386,13 @@ const CASES: &[Case] = &[
         needles: &["solid[0].motion.axis", "zero vector"],
     },
     Case {
+        name: "a solid's opacity above 1",
+        edit: Edit::OnDummyWalls(
+            "[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = 0.05\ntranslate = [0.2, 0.0, 0.02]\nopacity = 1.5\n",
+        ),
+        needles: &["solid[0].opacity", "from 0 (clear) to 1 (opaque)"],
+    },
+    Case {
         name: "a moving solid carried out of the domain",
         edit: Edit::OnDummyWalls(
             "[time.adaptive]\n\n[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = 0.05\ntranslate = [0.2, 0.0, 0.02]\n\n[solid.motion]\nkind = \"piston\"\naxis = [1.0, 0.0, 0.0]\nstroke = 0.2\nperiod = 0.2\n",

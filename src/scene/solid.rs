@@ -42,6 +42,14 @@ pub(super) struct RawSolid {
     pub(super) inverted: bool,
     /// A path the solid moves on (`[solid.motion]`); without, it stands still.
     pub(super) motion: Option<super::motion::RawMotion>,
+    /// How much of what lies behind the solid its faces hide where seen face-on, from 0 (clear
+    /// glass: its outline and edges still show) to 1 (opaque, the default). Drawing only.
+    #[serde(default = "opaque")]
+    pub(super) opacity: f32,
+}
+
+fn opaque() -> f32 {
+    1.0
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -75,18 +83,26 @@ pub struct Solid {
     pub motion: Option<super::motion::Motion>,
     /// Its placed triangles, as the outputs draw and export it.
     pub triangles: mesh::TriangleMesh,
+    /// 1 opaque; below, drawn see-through (`opacity`).
+    pub opacity: f32,
     surface: ClosedSurface,
 }
 
 impl PartialEq for Solid {
     fn eq(&self, other: &Self) -> bool {
-        (&self.mesh_file, self.placement, self.inverted, &self.motion)
-            == (
-                &other.mesh_file,
-                other.placement,
-                other.inverted,
-                &other.motion,
-            )
+        (
+            &self.mesh_file,
+            self.placement,
+            self.inverted,
+            &self.motion,
+            self.opacity,
+        ) == (
+            &other.mesh_file,
+            other.placement,
+            other.inverted,
+            &other.motion,
+            other.opacity,
+        )
     }
 }
 
@@ -184,6 +200,15 @@ pub(super) fn validate(
             Some(raw) => Some(moving(v, &key, raw, effects, adaptive, periodic)?),
             None => None,
         };
+        if !(0.0..=1.0).contains(&solid.opacity) {
+            return Err(v.invalid(
+                &format!("{key}.opacity"),
+                format!(
+                    "must be from 0 (clear) to 1 (opaque), got {}",
+                    solid.opacity
+                ),
+            ));
+        }
         out.push(Solid {
             mesh_file,
             placement,
@@ -191,6 +216,7 @@ pub(super) fn validate(
             bounds,
             motion,
             triangles,
+            opacity: solid.opacity,
             surface,
         });
     }
