@@ -255,7 +255,7 @@ fn every_variant_of_every_pass_parses_validates_and_declares_each_slot_once() {
     }
     println!("{modules} modules validated");
     // The render shaders too.
-    parse_and_validate("impostor", "render", shaders::impostor());
+    parse_and_validate("impostor", "render", &shaders::impostor());
     parse_and_validate("surface", "render", &shaders::surface());
 }
 
@@ -434,7 +434,7 @@ fn every_rust_mirror_matches_its_wgsl_struct_field_by_field() {
     assert_mirror(
         &common,
         "Particle",
-        rust_layout!(Particle; position, id, velocity, density, pressure, kappa_density, kappa_divergence),
+        rust_layout!(Particle; position, id, velocity, density, pressure, kappa_density, kappa_divergence, flags),
     );
     assert_mirror(
         &common,
@@ -491,7 +491,7 @@ fn every_rust_mirror_matches_its_wgsl_struct_field_by_field() {
             non_finite, outside, first_bad, max_speed_bits, max_density_bits, guard_events,
             guard_lowest_id, guard_lowest_position, guard_lowest_speed),
     );
-    let render = parse_and_validate("impostor", "layouts", shaders::impostor());
+    let render = parse_and_validate("impostor", "layouts", &shaders::impostor());
     use wgsph::render::camera::RenderParams;
     assert_mirror(
         &render,

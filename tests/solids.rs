@@ -183,3 +183,42 @@ fn a_fluid_mesh_fills_its_mesh_on_the_domain_lattice() {
         "{lattice:.6} m^3 of lattice for {volume:.6} m^3 of mesh"
     );
 }
+
+/// A domain without walls removes the particles that leave it, and counts them: each frame's
+/// VTU holds the particles not yet removed, all inside the domain, run.json's count per frame
+/// is the VTU's shortfall, and the guard never acts.
+#[test]
+fn particles_leaving_a_domain_without_walls_are_removed_and_counted() {
+    let out = tempfile::tempdir().unwrap();
+    let scene = load_scene("tests/scenes/outflow.toml");
+    let frames = scene.frame_count();
+    run_outputs("tests/scenes/outflow.toml", frames, "vtk", out.path());
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("run.json")).unwrap())
+            .unwrap();
+    let total = run["particles"].as_u64().unwrap();
+    assert_eq!(run["guard_events"].as_u64(), Some(0), "the guard acted");
+    let mut last_removed = 0;
+    for entry in run["frame_log"].as_array().unwrap() {
+        let frame = entry["frame"].as_u64().unwrap();
+        let removed = entry["removed_particles"].as_u64().unwrap();
+        assert!(
+            removed >= last_removed,
+            "frame {frame}: a removed particle came back"
+        );
+        last_removed = removed;
+        let points = vtu_points(&out.path().join(format!("vtk/frame_{frame:05}.vtu")));
+        assert_eq!(
+            points.len() as u64 / 3,
+            total - removed,
+            "frame {frame}: the VTU is not the particles left"
+        );
+        let (lo, hi) = (scene.domain.min, scene.domain.max);
+        for p in points.chunks(3) {
+            let inside = (0..3).all(|a| p[a] >= lo[a] && p[a] <= hi[a]);
+            assert!(inside, "frame {frame}: {p:?} is outside the domain");
+        }
+    }
+    assert!(last_removed > 0, "no particle left the domain");
+    assert_eq!(run["removed_particles"].as_u64(), Some(last_removed));
+}

@@ -1,4 +1,5 @@
 #import slots
+#import particle_flags
 // Shared by every SPH pass: the particle and parameter structs (mirrored by #[repr(C)] structs in
 // src/sim/params.rs), Müller's viscosity kernel and the uniform grid helpers. The smoothing
 // kernels are in kernels.wgsl, composed into the neighbour passes.
@@ -15,7 +16,22 @@ struct Particle {
     // the particle through the sort to warm-start the next step's solves. Zero otherwise.
     kappa_density: f32,
     kappa_divergence: f32,
-    _pad0: u32,
+    // PARTICLE_REMOVED once the particle has left a domain without walls.
+    flags: u32,
+}
+
+// A particle that left a domain without walls (flag PARTICLE_REMOVED, `Particle::REMOVED`):
+// parked far below the domain's low corner along each axis that is not periodic, each at its
+// own spot two kernel radii from the next, so that no walk finds it a neighbour (not even
+// another parked one), and drawn and written nowhere.
+const PARKING_DISTANCE: f32 = 1.0e4;
+
+fn parking_offset(id: u32) -> f32 {
+    return PARKING_DISTANCE + 2.0 * params.h * f32(id);
+}
+
+fn is_removed(p: Particle) -> bool {
+    return (p.flags & PARTICLE_REMOVED) != 0u;
 }
 
 struct SimParams {

@@ -11,7 +11,9 @@
 // particle that leaves the box, shrunk by wall_margin, is put back on it and its outward
 // velocity reflected with damping); with particle walls the same clamp is a guard that should
 // never act, and every particle it moves is counted (guard_events, read by the watchdog), with
-// the lowest id among them, so a report can say where the walls failed.
+// the lowest id among them, so a report can say where the walls failed. A domain without walls
+// of its own has no clamp: a particle that leaves it is removed (parked, PARTICLE_REMOVED) and
+// stays so; the watchdog counts the removed.
 
 override GRAVITY: bool = true;
 // Adaptive runs take the step size from the GPU clock (binding 4).
@@ -44,6 +46,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         dt = clock_dt();
     }
     var p = sorted[i];
+    if (is_removed(p)) {
+        integrated[i] = p;
+        count_into_cell(i, p.position);
+        return;
+    }
     var v = p.velocity;
     if (!VELOCITY_ADVANCED) {
         var a = acceleration[i].xyz;
@@ -70,6 +77,18 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         let above = PERIODIC & (x >= params.domain_max);
         x = select(x, x + period, below);
         x = select(x, x - period, above);
+    }
+
+    if (!DOMAIN_WALLS) {
+        let left = !PERIODIC & ((x < params.domain_min) | (x > params.domain_max));
+        if (any(left)) {
+            p.flags |= PARTICLE_REMOVED;
+            p.position = select(params.domain_min - vec3<f32>(parking_offset(p.id)), x, PERIODIC);
+            p.velocity = vec3<f32>(0.0);
+            integrated[i] = p;
+            count_into_cell(i, p.position);
+            return;
+        }
     }
 
     let lo = select(params.domain_min + vec3<f32>(params.wall_margin), vec3<f32>(-3.4e38), PERIODIC);

@@ -3,7 +3,8 @@
 // how many particles hold a non-finite value, how many are more than a kernel radius outside
 // the domain, the smallest id among them, and the largest speed and density of the rest; and
 // the guard events integrate counted over the frame's steps, with the lowest id it moved and
-// where that particle is now.
+// where that particle is now; and how many particles have been removed (left a domain without
+// walls), which are not checked.
 
 struct Report {
     non_finite: atomic<u32>,
@@ -15,7 +16,9 @@ struct Report {
     guard_lowest_id: u32,
     guard_lowest_position: array<f32, 3>,
     guard_lowest_speed: f32,
-    _pad: array<u32, 5>,
+    // Particles removed so far (left a domain without walls): parked, not checked.
+    removed: atomic<u32>,
+    _pad: array<u32, 4>,
 }
 
 // integrate's record, read after the frame's steps.
@@ -50,7 +53,9 @@ fn main(
     }
     var speed = 0.0;
     var density = 0.0;
-    if (i < params.particle_count) {
+    if (i < params.particle_count && is_removed(particles[i])) {
+        atomicAdd(&report.removed, 1u);
+    } else if (i < params.particle_count) {
         let p = particles[i];
         let ok = finite3(p.position) && finite3(p.velocity) && finite(p.density)
             && finite(p.pressure);

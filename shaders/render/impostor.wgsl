@@ -65,10 +65,15 @@ struct Impostor {
     centre_view: vec3<f32>,
 }
 
-fn impostor_corner(vertex: u32, position: vec3<f32>) -> Impostor {
+fn impostor_corner(vertex: u32, position: vec3<f32>, flags: u32) -> Impostor {
     let uv = vec2<f32>(f32(vertex & 1u) * 2.0 - 1.0, f32(vertex >> 1u) * 2.0 - 1.0);
     let centre = (rp.view * vec4<f32>(position, 1.0)).xyz;
-    return Impostor(rp.proj * vec4<f32>(centre + vec3<f32>(uv * rp.radius, 0.0), 1.0), uv, centre);
+    var clip = rp.proj * vec4<f32>(centre + vec3<f32>(uv * rp.radius, 0.0), 1.0);
+    // A removed particle (it left a domain without walls): every corner outside the view.
+    if ((flags & PARTICLE_REMOVED) != 0u) {
+        clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
+    }
+    return Impostor(clip, uv, centre);
 }
 
 @vertex
@@ -78,8 +83,9 @@ fn vs_main(
     @location(1) velocity: vec3<f32>,
     @location(2) pressure: f32,
     @location(3) density: f32,
+    @location(4) flags: u32,
 ) -> VertexOut {
-    let corner = impostor_corner(vertex, position);
+    let corner = impostor_corner(vertex, position, flags);
     var out: VertexOut;
     out.clip = corner.clip;
     out.uv = corner.uv;
@@ -105,8 +111,12 @@ struct ShapeOut {
 }
 
 @vertex
-fn vs_shape(@builtin(vertex_index) vertex: u32, @location(0) position: vec3<f32>) -> ShapeOut {
-    let corner = impostor_corner(vertex, position);
+fn vs_shape(
+    @builtin(vertex_index) vertex: u32,
+    @location(0) position: vec3<f32>,
+    @location(4) flags: u32,
+) -> ShapeOut {
+    let corner = impostor_corner(vertex, position, flags);
     return ShapeOut(corner.clip, corner.uv, corner.centre_view);
 }
 

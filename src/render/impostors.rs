@@ -6,8 +6,8 @@ use crate::render::camera::RenderParams;
 use crate::scene::Scene;
 
 use crate::render::pipelines::{
-    render_pipeline, sphere_pipeline, DepthUse, ImpostorVertex, PipelineSpec, COLOR_FORMAT,
-    DEPTH_FORMAT, IMPOSTOR_VERTICES, MASKED_DEPTH_FORMAT,
+    render_pipeline, sphere_pipeline, DepthUse, FaceVertex, ImpostorVertex, PipelineSpec,
+    COLOR_FORMAT, DEPTH_FORMAT, IMPOSTOR_VERTICES, MASKED_DEPTH_FORMAT,
 };
 
 /// Draws the particle buffer, the scene's obstacles as boxes and its solids as their meshes,
@@ -95,28 +95,8 @@ impl Renderer {
         };
         let lifted = scene.obstacle_motion();
         let eye = scene.camera.position;
-        let (vertices, solids_offset) = scene_faces(scene);
-        let moving_solids = scene
-            .has_moving_solids()
-            .then(|| (scene.solids.clone(), solids_offset));
-        let clear = crate::render::solid_faces::see_through_vertices(&vertices);
-        let see_through = (clear > 0).then(|| {
-            let pipeline = crate::render::solid_faces::see_through_pipeline(
-                device,
-                &module,
-                &layout,
-                depth_format,
-            );
-            (pipeline, clear)
-        });
-        let obstacles = (!vertices.is_empty()).then(|| {
-            let pipeline = obstacle_pipeline(device, &module, &layout, depth_format);
-            (
-                pipeline,
-                face_buffer(device, &vertices),
-                vertices.len() as u32,
-            )
-        });
+        let (obstacles, see_through, moving_solids) =
+            faces_and_pipelines(device, &module, &layout, scene, depth_format);
         let (colour, depth) = frame_targets(device, width, height, depth_format);
         let surface = surface_style.then(|| {
             crate::render::surface::SurfacePasses::new(
@@ -343,10 +323,6 @@ impl Renderer {
     }
 }
 
-/// One vertex of a face: position, the face's normal, its checker size (0: plain) and its
-/// opacity (1: opaque).
-pub(super) type FaceVertex = [f32; 8];
-
 /// A quad as two triangles, its corners in order around it.
 fn quad(corners: [glam::Vec3; 4], normal: glam::Vec3, checker: f32) -> [FaceVertex; 6] {
     [0, 1, 2, 0, 2, 3].map(|k| {
@@ -420,6 +396,42 @@ fn tank_faces(scene: &Scene) -> Vec<FaceVertex> {
         }
     }
     faces
+}
+
+/// The faces drawn with the scene (the obstacles', the tank's and the solids'), their buffer and
+/// pipeline; the see-through solids' pipeline and vertex count; and the solids when one moves,
+/// with where their faces start in the buffer.
+#[allow(clippy::type_complexity)]
+fn faces_and_pipelines(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::BindGroupLayout,
+    scene: &Scene,
+    depth_format: wgpu::TextureFormat,
+) -> (
+    Option<(wgpu::RenderPipeline, wgpu::Buffer, u32)>,
+    Option<(wgpu::RenderPipeline, u32)>,
+    Option<(Vec<crate::scene::solid::Solid>, u64)>,
+) {
+    let (vertices, solids_offset) = scene_faces(scene);
+    let moving_solids = scene
+        .has_moving_solids()
+        .then(|| (scene.solids.clone(), solids_offset));
+    let clear = crate::render::solid_faces::see_through_vertices(&vertices);
+    let see_through = (clear > 0).then(|| {
+        let pipeline =
+            crate::render::solid_faces::see_through_pipeline(device, module, layout, depth_format);
+        (pipeline, clear)
+    });
+    let obstacles = (!vertices.is_empty()).then(|| {
+        let pipeline = obstacle_pipeline(device, module, layout, depth_format);
+        (
+            pipeline,
+            face_buffer(device, &vertices),
+            vertices.len() as u32,
+        )
+    });
+    (obstacles, see_through, moving_solids)
 }
 
 /// The faces' vertex buffer, rewritten where obstacles or solids move.

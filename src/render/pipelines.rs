@@ -28,6 +28,10 @@ pub(crate) enum DepthUse {
     FluidOnly,
 }
 
+/// One vertex of a face: position, the face's normal, its checker size (0: plain) and its
+/// opacity (1: opaque).
+pub(crate) type FaceVertex = [f32; 8];
+
 /// Vertices of one impostor: a triangle strip over its square.
 pub(crate) const IMPOSTOR_VERTICES: u32 = 4;
 
@@ -56,7 +60,7 @@ pub(crate) fn sphere_pipeline(
     let attributes = impostor_attributes();
     let (entry, attributes) = match vertex {
         ImpostorVertex::Coloured => ("vs_main", &attributes[..]),
-        ImpostorVertex::Shape => ("vs_shape", &attributes[..1]),
+        ImpostorVertex::Shape => ("vs_shape", &attributes[..2]),
     };
     render_pipeline(
         device,
@@ -79,13 +83,19 @@ pub(crate) fn sphere_pipeline(
     )
 }
 
-/// What the impostors' vertex stage reads of each particle, straight from the particle buffer.
-fn impostor_attributes() -> [wgpu::VertexAttribute; 4] {
+/// What the impostors' vertex stage reads of each particle, straight from the particle buffer:
+/// the shape's stage the first two (where it is, and whether it was removed).
+fn impostor_attributes() -> [wgpu::VertexAttribute; 5] {
     [
         wgpu::VertexAttribute {
             format: wgpu::VertexFormat::Float32x3,
             offset: std::mem::offset_of!(Particle, position) as u64,
             shader_location: 0,
+        },
+        wgpu::VertexAttribute {
+            format: wgpu::VertexFormat::Uint32,
+            offset: std::mem::offset_of!(Particle, flags) as u64,
+            shader_location: 4,
         },
         wgpu::VertexAttribute {
             format: wgpu::VertexFormat::Float32x3,

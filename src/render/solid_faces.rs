@@ -2,8 +2,7 @@
 //! and the see-through ones (`[[solid]] opacity` below 1) drawn last, over the fluid, blended
 //! and depth-tested against everything drawn before them but not hiding it.
 
-use crate::render::impostors::FaceVertex;
-use crate::render::pipelines::{render_pipeline, DepthUse, PipelineSpec, COLOR_FORMAT};
+use crate::render::pipelines::{render_pipeline, DepthUse, FaceVertex, PipelineSpec, COLOR_FORMAT};
 use crate::scene::solid::Solid;
 
 /// Every solid's triangles where it stands at time `t`, each vertex its position, its face's

@@ -106,6 +106,8 @@ impl FrameCapture {
             (Some(bytes), true) => {
                 let mut all: Vec<Particle> = bytemuck::pod_collect_to_vec(bytes);
                 all.truncate(pending.particle_count as usize);
+                // A removed particle (it left a domain without walls) is in no output.
+                all.retain(|p| !p.is_removed());
                 Some(all)
             }
             _ => None,

@@ -135,7 +135,7 @@ pub fn fingerprints(scene: &Scene, outputs: Outputs, sim: &crate::sim::Simulatio
             .into_iter()
             .map(|(_, source)| source)
             .collect();
-    shaders.push(crate::sim::passes::shaders::impostor().to_string());
+    shaders.push(crate::sim::passes::shaders::impostor());
     shaders.push(crate::sim::passes::shaders::surface());
     Fingerprints::new(scene, outputs, &shaders)
 }
@@ -420,6 +420,18 @@ fn say_frame(
         }
         say(progress, line);
     }
+    if stepper.removed > stepper.removed_before {
+        let left = stepper.removed - stepper.removed_before;
+        say(
+            progress,
+            format!(
+                "frame {frame}: {left} particle{} left the domain and {} removed ({} in all)",
+                if left == 1 { "" } else { "s" },
+                if left == 1 { "was" } else { "were" },
+                stepper.removed
+            ),
+        );
+    }
     if let Some(first) = stepper
         .frame_lowest_guarded
         .filter(|_| walls_hold_by_themselves)
@@ -452,6 +464,7 @@ fn frame_entry(
         "dt_min_s": stats.dt_min,
         "dt_max_s": stats.dt_max,
         "guard_events": stepper.frame_guard_events,
+        "removed_particles": stepper.removed,
         "lowest_guarded": stepper.frame_lowest_guarded,
         "dfsph": stats.dfsph,
         "dfsph_steps": sim.dfsph_frame_log().map(|log| log.steps),

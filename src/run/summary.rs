@@ -20,6 +20,8 @@ pub struct RunSummary {
     /// Particles integrate's box or obstacle clamp moved over the whole run: with particle
     /// walls a guard that should never act; for the impulse boundary its collisions.
     pub guard_events: u64,
+    /// Particles that left a domain without walls and were removed, over the run.
+    pub removed: u32,
     /// Whether the clamp is the boundary's own collision (impulse) rather than a guard.
     pub clamp_is_boundary: bool,
     /// DFSPH: frames redone because a solve needed more iterations than were recorded.
@@ -59,6 +61,7 @@ impl RunSummary {
             wall_time,
             retried_frames: stepper.retries,
             guard_events: stepper.guard_events,
+            removed: stepper.removed,
             clamp_is_boundary: matches!(scene.effects.boundary, BoundaryMethod::Impulse(_)),
             dfsph_redone_frames: scene
                 .effects
@@ -95,6 +98,7 @@ impl RunSummary {
             "particle_steps_per_second": self.particle_steps_per_second(),
             "retried_frames": self.retried_frames,
             "guard_events": self.guard_events,
+            "removed_particles": self.removed,
             "clamp_is_boundary": self.clamp_is_boundary,
             "dfsph_redone_frames": self.dfsph_redone_frames,
             "probe_samples": self.probe_samples,
@@ -145,6 +149,13 @@ impl std::fmt::Display for RunSummary {
                 f,
                 "guard events     {} (particles the box or obstacle clamp had to move)",
                 self.guard_events
+            )?;
+        }
+        if self.removed > 0 {
+            writeln!(
+                f,
+                "removed          {} particles (left the domain, which has no walls)",
+                self.removed
             )?;
         }
         if self.restart_writes > 0 {

@@ -396,6 +396,43 @@ fn keyframes(
     })
 }
 
+/// The motion of `solid[..]` at `key`, checked, with what moving walls need of the scene.
+pub(super) fn validate_for_scene(
+    v: &Validator,
+    key: &str,
+    raw: &RawMotion,
+    effects: &super::Effects,
+    adaptive: bool,
+    periodic: [bool; 3],
+) -> Result<Motion> {
+    let key = format!("{key}.motion");
+    if !adaptive {
+        return Err(v.invalid(
+            &key,
+            "needs an adaptive step: add [time.adaptive] (a moving solid follows the simulated time the adaptive clock keeps)",
+        ));
+    }
+    if effects.pressure.dfsph().is_some() {
+        return Err(v.invalid(
+            &key,
+            "moves walls DFSPH does not yet see move: use an equation of state (tait, yan, ideal_gas)",
+        ));
+    }
+    if !matches!(effects.boundary, super::BoundaryMethod::DummyParticles(_)) {
+        return Err(v.invalid(
+            &key,
+            "moves walls that only dummy particles follow: set [boundary] method = \"dummy_particles\"",
+        ));
+    }
+    if periodic.iter().any(|&p| p) {
+        return Err(v.invalid(
+            &key,
+            "moves walls in a periodic domain: use a domain without periodic axes",
+        ));
+    }
+    validate(v, &key, raw)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

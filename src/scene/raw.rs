@@ -75,7 +75,8 @@ pub(super) struct RawDomain {
     #[serde(default)]
     pub(super) periodic: Vec<String>,
     /// Whether the domain's faces are walls (default true); false: the domain is only the
-    /// extent of the grid, and `[[solid]]` meshes hold the fluid.
+    /// extent of the grid, `[[solid]]` meshes hold the fluid, and a particle that leaves the
+    /// domain is removed (counted per frame and in the run's summary, and in no output after).
     #[serde(default = "yes")]
     pub(super) walls: bool,
 }

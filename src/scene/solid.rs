@@ -197,7 +197,9 @@ pub(super) fn validate(
             ));
         }
         let motion = match &solid.motion {
-            Some(raw) => Some(moving(v, &key, raw, effects, adaptive, periodic)?),
+            Some(raw) => Some(super::motion::validate_for_scene(
+                v, &key, raw, effects, adaptive, periodic,
+            )?),
             None => None,
         };
         if !(0.0..=1.0).contains(&solid.opacity) {
@@ -229,43 +231,6 @@ pub(super) fn validate(
         ));
     }
     Ok(out)
-}
-
-/// The motion of `solid[..]` at `key`, checked, with what moving walls need of the scene.
-fn moving(
-    v: &Validator,
-    key: &str,
-    raw: &super::motion::RawMotion,
-    effects: &Effects,
-    adaptive: bool,
-    periodic: [bool; 3],
-) -> Result<super::motion::Motion> {
-    let key = format!("{key}.motion");
-    if !adaptive {
-        return Err(v.invalid(
-            &key,
-            "needs an adaptive step: add [time.adaptive] (a moving solid follows the simulated time the adaptive clock keeps)",
-        ));
-    }
-    if effects.pressure.dfsph().is_some() {
-        return Err(v.invalid(
-            &key,
-            "moves walls DFSPH does not yet see move: use an equation of state (tait, yan, ideal_gas)",
-        ));
-    }
-    if !matches!(effects.boundary, BoundaryMethod::DummyParticles(_)) {
-        return Err(v.invalid(
-            &key,
-            "moves walls that only dummy particles follow: set [boundary] method = \"dummy_particles\"",
-        ));
-    }
-    if periodic.iter().any(|&p| p) {
-        return Err(v.invalid(
-            &key,
-            "moves walls in a periodic domain: use a domain without periodic axes",
-        ));
-    }
-    super::motion::validate(v, &key, raw)
 }
 
 /// The mesh file named at `{key}.mesh` (relative to the scene), read, placed and checked

@@ -358,10 +358,14 @@ impl Simulation {
         ctx.wait_idle();
     }
 
-    /// The state between steps.
+    /// The state between steps: every particle but the removed (those that left a domain
+    /// without walls).
     pub fn read_particles(&self, ctx: &GpuContext) -> Result<Vec<Particle>> {
-        read_buffer_as(&ctx.device, &ctx.queue, &self.data.particles)
-            .map(|v| truncate(v, self.particle_count()))
+        let mut particles: Vec<Particle> =
+            read_buffer_as(&ctx.device, &ctx.queue, &self.data.particles)
+                .map(|v| truncate(v, self.particle_count()))?;
+        particles.retain(|p| !p.is_removed());
+        Ok(particles)
     }
 }
 

@@ -17,7 +17,8 @@ pub struct Particle {
     /// DFSPH: the summed kappa each solve applied in the last step (warm start); zero otherwise.
     pub kappa_density: f32,
     pub kappa_divergence: f32,
-    pub _pad: u32,
+    /// `Particle::REMOVED` once the particle has left a domain without walls.
+    pub flags: u32,
 }
 
 impl Particle {
@@ -30,8 +31,16 @@ impl Particle {
             pressure: 0.0,
             kappa_density: 0.0,
             kappa_divergence: 0.0,
-            _pad: 0,
+            flags: 0,
         }
+    }
+
+    /// The flag of a particle that left a domain without walls: parked far outside it, in no
+    /// neighbour's reach, and left out of every output (WGSL `PARTICLE_REMOVED`).
+    pub const REMOVED: u32 = 1;
+
+    pub fn is_removed(&self) -> bool {
+        self.flags & Self::REMOVED != 0
     }
 
     pub fn speed(&self) -> f32 {

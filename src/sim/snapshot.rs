@@ -21,6 +21,19 @@ pub struct SimSnapshot {
     pub dfsph: Option<([u32; 2], u32)>,
 }
 
+impl SimSnapshot {
+    /// How many of the snapshot's particles have been removed (left a domain without walls).
+    pub fn particles_removed(&self) -> u32 {
+        let count = self.params.particle_count as usize;
+        let particles: Vec<params::Particle> = bytemuck::pod_collect_to_vec(&self.particles);
+        particles
+            .iter()
+            .take(count)
+            .filter(|p| p.is_removed())
+            .count() as u32
+    }
+}
+
 impl Simulation {
     /// The part of the state the host holds; the buffers' bytes (`particle_buffer`,
     /// `probe_state_buffer`) left empty for the caller to read back.

@@ -28,7 +28,9 @@ pub struct WatchdogReport {
     pub guard_lowest_id: u32,
     pub guard_lowest_position: [f32; 3],
     pub guard_lowest_speed: f32,
-    pub _pad: [u32; 5],
+    /// Particles removed so far (left a domain without walls).
+    pub removed: u32,
+    pub _pad: [u32; 4],
 }
 
 impl WatchdogReport {
@@ -42,7 +44,8 @@ impl WatchdogReport {
         guard_lowest_id: 0,
         guard_lowest_position: [0.0; 3],
         guard_lowest_speed: 0.0,
-        _pad: [0; 5],
+        removed: 0,
+        _pad: [0; 4],
     };
 }
 
@@ -59,6 +62,8 @@ pub struct Health {
     pub guard_events: u32,
     /// The particle with the lowest id the guard moved in the frame, when it moved any.
     pub lowest_guarded: Option<GuardedParticle>,
+    /// Particles removed so far, over the run (left a domain without walls).
+    pub removed: u32,
     /// The largest step of the frame and its Courant number dt (c + v_max) / h.
     pub dt_max: f32,
     pub courant: f32,
@@ -91,6 +96,7 @@ impl Health {
             max_speed,
             max_density: f32::from_bits(report.max_density_bits),
             guard_events: report.guard_events,
+            removed: report.removed,
             lowest_guarded: (report.guard_events > 0).then_some(GuardedParticle {
                 id: report.guard_lowest_id,
                 position: report.guard_lowest_position,

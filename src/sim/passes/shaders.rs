@@ -142,6 +142,7 @@ impl Choices {
         use Choice::Text;
         Self(vec![
             ("slots", Text(slots::wgsl_constants())),
+            ("particle_flags", Text(particle_flags())),
             (
                 "neighbour_texture_width",
                 Text(format!(
@@ -501,17 +502,22 @@ pub fn neighbour_list(spec: Specialisation) -> String {
 }
 
 /// The renderer's impostor shader (vertex and fragment).
-pub fn impostor() -> &'static str {
-    wgsl!("render/impostor.wgsl")
+pub fn impostor() -> String {
+    format!("{}\n{}", particle_flags(), wgsl!("render/impostor.wgsl"))
+}
+
+/// The particle's flag bits as WGSL constants (`Particle::REMOVED`), for the passes and the
+/// renderer alike.
+fn particle_flags() -> String {
+    format!(
+        "const PARTICLE_REMOVED: u32 = {}u;",
+        crate::sim::params::Particle::REMOVED
+    )
 }
 
 /// The surface style's passes, on the impostors' vertex stage.
 pub fn surface() -> String {
-    format!(
-        "{}\n{}",
-        wgsl!("render/impostor.wgsl"),
-        wgsl!("render/surface.wgsl")
-    )
+    format!("{}\n{}", impostor(), wgsl!("render/surface.wgsl"))
 }
 
 /// Every compute shader a step with `spec` can build, by pass name (DFSPH's passes and the

@@ -9,7 +9,7 @@ fn guard_description(scene: &Scene, place: &str) -> String {
     let mut text = if scene.domain_walls {
         format!("guard: clamp into the box {place} (counted)")
     } else {
-        "the domain has no walls: clamp into it (counted)".to_string()
+        "the domain has no walls: a particle that leaves it is removed (parked out of every neighbour's reach and every output; counted)".to_string()
     };
     if !scene.obstacles.is_empty() {
         text.push_str(&format!(
