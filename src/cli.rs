@@ -27,7 +27,8 @@ pub enum Command {
     Run(RunArgs),
     /// Render a scene's frames and compare them with golden images (exit 1 on a mismatch).
     Check(CheckArgs),
-    /// Validate against Martin & Moyce (1952): surge front and residual column of a dam break.
+    /// Validate against Martin & Moyce (1952): surge front and residual column of a dam break;
+    /// or (--case wavemaker) piston wavemaker flumes against Biesel's transfer function.
     Validate(ValidateArgs),
     /// Print the GPU adapter, backend and limits.
     Info,
