@@ -6,8 +6,8 @@ use crate::render::camera::RenderParams;
 use crate::scene::Scene;
 
 use crate::render::pipelines::{
-    render_pipeline, sphere_pipeline, DepthUse, FaceVertex, ImpostorVertex, PipelineSpec,
-    COLOR_FORMAT, DEPTH_FORMAT, IMPOSTOR_VERTICES, MASKED_DEPTH_FORMAT,
+    face_pipeline, sphere_pipeline, DepthUse, FaceVertex, ImpostorVertex, COLOR_FORMAT,
+    DEPTH_FORMAT, IMPOSTOR_VERTICES, MASKED_DEPTH_FORMAT,
 };
 
 /// Draws the particle buffer, the scene's obstacles as boxes and its solids as their meshes,
@@ -497,25 +497,13 @@ fn obstacle_pipeline(
     layout: &wgpu::BindGroupLayout,
     depth_format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
-    let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32];
-    render_pipeline(
+    face_pipeline(
         device,
         module,
-        &[layout],
-        PipelineSpec {
-            label: "obstacles",
-            vertex: "vs_box",
-            fragment: "fs_box",
-            buffer: Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<FaceVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &attributes,
-            }),
-            topology: wgpu::PrimitiveTopology::TriangleList,
-            format: COLOR_FORMAT,
-            blend: None,
-            depth: DepthUse::Tested(depth_format),
-        },
+        layout,
+        ("obstacles", ("vs_box", "fs_box")),
+        None,
+        DepthUse::Tested(depth_format),
     )
 }
 

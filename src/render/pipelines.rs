@@ -32,6 +32,43 @@ pub(crate) enum DepthUse {
 /// opacity (1: opaque).
 pub(crate) type FaceVertex = [f32; 8];
 
+/// A pipeline drawing faces (`FaceVertex` triangles) with the entry points `stages` (vertex,
+/// fragment), blended and depth-tested as given.
+pub(crate) fn face_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::BindGroupLayout,
+    (label, stages): (&'static str, (&'static str, &'static str)),
+    blend: Option<wgpu::BlendState>,
+    depth: DepthUse,
+) -> wgpu::RenderPipeline {
+    let attributes = wgpu::vertex_attr_array![
+        0 => Float32x3,
+        1 => Float32x3,
+        2 => Float32,
+        3 => Float32
+    ];
+    render_pipeline(
+        device,
+        module,
+        &[layout],
+        PipelineSpec {
+            label,
+            vertex: stages.0,
+            fragment: stages.1,
+            buffer: Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<FaceVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &attributes,
+            }),
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            format: COLOR_FORMAT,
+            blend,
+            depth,
+        },
+    )
+}
+
 /// Vertices of one impostor: a triangle strip over its square.
 pub(crate) const IMPOSTOR_VERTICES: u32 = 4;
 

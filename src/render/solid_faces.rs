@@ -2,7 +2,7 @@
 //! and the see-through ones (`[[solid]] opacity` below 1) drawn last, over the fluid, blended
 //! and depth-tested against everything drawn before them but not hiding it.
 
-use crate::render::pipelines::{render_pipeline, DepthUse, FaceVertex, PipelineSpec, COLOR_FORMAT};
+use crate::render::pipelines::{face_pipeline, DepthUse, FaceVertex};
 use crate::scene::solid::Solid;
 
 /// Every solid's triangles where it stands at time `t`, each vertex its position, its face's
@@ -58,29 +58,12 @@ pub(super) fn see_through_pipeline(
     layout: &wgpu::BindGroupLayout,
     depth_format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
-    let attributes = wgpu::vertex_attr_array![
-        0 => Float32x3,
-        1 => Float32x3,
-        2 => Float32,
-        3 => Float32
-    ];
-    render_pipeline(
+    face_pipeline(
         device,
         module,
-        &[layout],
-        PipelineSpec {
-            label: "see-through solids",
-            vertex: "vs_see_through",
-            fragment: "fs_see_through",
-            buffer: Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<FaceVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &attributes,
-            }),
-            topology: wgpu::PrimitiveTopology::TriangleList,
-            format: COLOR_FORMAT,
-            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-            depth: DepthUse::TestedUnwritten(depth_format),
-        },
+        layout,
+        ("see-through solids", ("vs_see_through", "fs_see_through")),
+        Some(wgpu::BlendState::ALPHA_BLENDING),
+        DepthUse::TestedUnwritten(depth_format),
     )
 }
