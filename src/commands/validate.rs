@@ -90,7 +90,7 @@ fn wavemaker(args: ValidateArgs) -> anyhow::Result<()> {
                     std::io::IsTerminal::is_terminal(&std::io::stderr()),
                     scene.frame_count(),
                 );
-                let case = wavemaker::run_flume(ctx, scene, &progress)?;
+                let (case, _steps) = wavemaker::run_flume(ctx, scene, &progress)?;
                 progress.finish_and_clear();
                 case
             }

@@ -32,6 +32,9 @@ pub enum Measure {
     /// GPU float32 against the CPU float64 reference over `steps` fixed steps from the same
     /// lattice: the largest distance between the two trajectories, over the spacing.
     ReferenceDivergence,
+    /// A piston wavemaker flume: the mean wave height at the gauges two to three wavelengths
+    /// from the paddle against Biesel's, |H / H_Biesel - 1|.
+    WaveHeight,
 }
 
 impl Measure {
@@ -41,6 +44,7 @@ impl Measure {
             Measure::DamBreakFront => "dam_break_front",
             Measure::EnergyDrift => "energy_drift",
             Measure::ReferenceDivergence => "reference_divergence",
+            Measure::WaveHeight => "wave_height",
         }
     }
 
@@ -51,6 +55,7 @@ impl Measure {
             Measure::DamBreakFront => &["front_rms_error", "front_rms_error_clock_fitted"],
             Measure::EnergyDrift => &["energy_drift"],
             Measure::ReferenceDivergence => &["divergence_over_spacing"],
+            Measure::WaveHeight => &["wave_height_error"],
         }
     }
 }
@@ -143,7 +148,23 @@ pub fn measure(ctx: &GpuContext, case: &Case, scene: &Scene) -> Result<Measured>
         }
         Measure::EnergyDrift => energy_drift(ctx, scene),
         Measure::ReferenceDivergence => reference_divergence(ctx, scene, case.steps),
+        Measure::WaveHeight => wave_height(ctx, scene),
     }
+}
+
+fn wave_height(ctx: &GpuContext, scene: &Scene) -> Result<Measured> {
+    let progress = indicatif::ProgressBar::hidden();
+    let (flume, steps) = crate::measure::validation::wavemaker::run_flume(ctx, scene, &progress)?;
+    Ok(Measured {
+        timed_seconds: None,
+        particles: flume.particles,
+        steps,
+        errors: vec![("wave_height_error", flume.relative_error().abs())],
+        notes: vec![
+            ("wave_height".to_string(), flume.compared_height()),
+            ("biesel_height".to_string(), flume.flume.theory_height()),
+        ],
+    })
 }
 
 fn hydrostatic(ctx: &GpuContext, scene: &Scene) -> Result<Measured> {

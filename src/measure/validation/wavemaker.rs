@@ -310,12 +310,12 @@ impl WavemakerComparison {
 }
 
 /// Runs a flume scene frame by frame under the watchdog (as `wgsph run`, with no outputs) and
-/// measures its gauges; `progress` shows the frames.
+/// measures its gauges, with the steps the run took; `progress` shows the frames.
 pub fn run_flume(
     ctx: &crate::gpu::GpuContext,
     scene: &Scene,
     progress: &indicatif::ProgressBar,
-) -> Result<WavemakerComparison> {
+) -> Result<(WavemakerComparison, u64)> {
     let flume = Flume::of(scene)?;
     let mut stepper = crate::run::FrameStepper::new(ctx, scene)?;
     while let Some((frame, stats)) = stepper.advance(ctx, scene)? {
@@ -333,7 +333,10 @@ pub fn run_flume(
         .into_iter()
         .map(|r| (r.time as f64, r.values.iter().map(|&v| v as f64).collect()))
         .collect();
-    WavemakerComparison::measure(scene, flume, stepper.sim.params.particle_count, &rows)
+    let steps = stepper.sim.steps_done();
+    let comparison =
+        WavemakerComparison::measure(scene, flume, stepper.sim.params.particle_count, &rows)?;
+    Ok((comparison, steps))
 }
 
 /// The mean elevation before the waves arrive (`until` s), the still water level.
