@@ -489,7 +489,7 @@ fn every_rust_mirror_matches_its_wgsl_struct_field_by_field() {
         "Report",
         rust_layout!(WatchdogReport;
             non_finite, outside, first_bad, max_speed_bits, max_density_bits, guard_events,
-            guard_lowest_id, guard_lowest_position, guard_lowest_speed),
+            guard_lowest_id, guard_lowest_position, guard_lowest_speed, removed),
     );
     let render = parse_and_validate("impostor", "layouts", &shaders::impostor());
     use wgsph::render::camera::RenderParams;
