@@ -419,12 +419,28 @@ fn faces_and_pipelines(
         .then(|| (scene.solids.clone(), solids_offset));
     let clear = crate::render::solid_faces::see_through_vertices(&vertices);
     let see_through = (clear > 0).then(|| {
-        let pipeline =
-            crate::render::solid_faces::see_through_pipeline(device, module, layout, depth_format);
+        // Both sides of every face, blended over what is drawn, depth-tested against it and
+        // not written, so a face behind another still shows through.
+        let pipeline = face_pipeline(
+            device,
+            module,
+            layout,
+            ("see-through solids", ("vs_see_through", "fs_see_through")),
+            Some(wgpu::BlendState::ALPHA_BLENDING),
+            DepthUse::TestedUnwritten(depth_format),
+        );
         (pipeline, clear)
     });
     let obstacles = (!vertices.is_empty()).then(|| {
-        let pipeline = obstacle_pipeline(device, module, layout, depth_format);
+        // Opaque lit faces, none culled: the winding differs by face.
+        let pipeline = face_pipeline(
+            device,
+            module,
+            layout,
+            ("obstacles", ("vs_box", "fs_box")),
+            None,
+            DepthUse::Tested(depth_format),
+        );
         (
             pipeline,
             face_buffer(device, &vertices),
@@ -488,23 +504,6 @@ fn obstacle_faces(boxes: &[crate::scene::Aabb]) -> Vec<FaceVertex> {
         }
     }
     vertices
-}
-
-/// The obstacles' pipeline: opaque lit faces (none culled: the winding differs by face).
-fn obstacle_pipeline(
-    device: &wgpu::Device,
-    module: &wgpu::ShaderModule,
-    layout: &wgpu::BindGroupLayout,
-    depth_format: wgpu::TextureFormat,
-) -> wgpu::RenderPipeline {
-    face_pipeline(
-        device,
-        module,
-        layout,
-        ("obstacles", ("vs_box", "fs_box")),
-        None,
-        DepthUse::Tested(depth_format),
-    )
 }
 
 /// The colour target (copied out) and its depth buffer.

@@ -2,7 +2,7 @@
 //! and the see-through ones (`[[solid]] opacity` below 1) drawn last, over the fluid, blended
 //! and depth-tested against everything drawn before them but not hiding it.
 
-use crate::render::pipelines::{face_pipeline, DepthUse, FaceVertex};
+use crate::render::pipelines::FaceVertex;
 use crate::scene::solid::Solid;
 
 /// Every solid's triangles where it stands at time `t`, each vertex its position, its face's
@@ -48,22 +48,4 @@ pub(super) fn solid_faces(solids: &[Solid], t: f64, eye: glam::Vec3) -> Vec<Face
 /// How many of `solid_faces`' vertices, at its end, are see-through.
 pub(super) fn see_through_vertices(faces: &[FaceVertex]) -> u32 {
     faces.iter().rev().take_while(|v| v[7] < 1.0).count() as u32
-}
-
-/// The see-through faces' pipeline: both sides of every face, blended over what is drawn,
-/// depth-tested against it and not written, so a face behind another still shows through.
-pub(super) fn see_through_pipeline(
-    device: &wgpu::Device,
-    module: &wgpu::ShaderModule,
-    layout: &wgpu::BindGroupLayout,
-    depth_format: wgpu::TextureFormat,
-) -> wgpu::RenderPipeline {
-    face_pipeline(
-        device,
-        module,
-        layout,
-        ("see-through solids", ("vs_see_through", "fs_see_through")),
-        Some(wgpu::BlendState::ALPHA_BLENDING),
-        DepthUse::TestedUnwritten(depth_format),
-    )
 }
