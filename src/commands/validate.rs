@@ -66,9 +66,10 @@ fn wavemaker(args: ValidateArgs) -> anyhow::Result<()> {
         .iter()
         .map(|p| Scene::load(p))
         .collect::<Result<_, _>>()?;
-    for scene in &scenes {
-        wavemaker::Flume::of(scene)?;
-    }
+    let flumes: Vec<wavemaker::Flume> = scenes
+        .iter()
+        .map(wavemaker::Flume::of)
+        .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("output folder {}", args.out.display()))?;
     let ctx = match args.probes.is_empty() {
@@ -76,12 +77,11 @@ fn wavemaker(args: ValidateArgs) -> anyhow::Result<()> {
         false => None,
     };
     let mut cases = Vec::new();
-    for (i, scene) in scenes.iter().enumerate() {
+    for (i, (scene, flume)) in scenes.iter().zip(flumes).enumerate() {
         let case = match (&ctx, args.probes.get(i)) {
             (_, Some(csv)) => {
                 let rows = wavemaker::read_probe_rows(csv)?;
-                let flume = wavemaker::Flume::of(scene)?;
-                let particles = crate::sim::init::lattice_particles(scene).len() as u32;
+                let particles = scene.fluid_particle_count() as u32;
                 wavemaker::WavemakerComparison::measure(scene, flume, particles, &rows)?
             }
             (Some(ctx), None) => {
@@ -90,7 +90,7 @@ fn wavemaker(args: ValidateArgs) -> anyhow::Result<()> {
                     std::io::IsTerminal::is_terminal(&std::io::stderr()),
                     scene.frame_count(),
                 );
-                let (case, _steps) = wavemaker::run_flume(ctx, scene, &progress)?;
+                let (case, _steps) = wavemaker::run_flume(ctx, scene, flume, &progress)?;
                 progress.finish_and_clear();
                 case
             }

@@ -153,8 +153,9 @@ pub fn measure(ctx: &GpuContext, case: &Case, scene: &Scene) -> Result<Measured>
 }
 
 fn wave_height(ctx: &GpuContext, scene: &Scene) -> Result<Measured> {
+    use crate::measure::validation::wavemaker::{run_flume, Flume};
     let progress = indicatif::ProgressBar::hidden();
-    let (flume, steps) = crate::measure::validation::wavemaker::run_flume(ctx, scene, &progress)?;
+    let (flume, steps) = run_flume(ctx, scene, Flume::of(scene)?, &progress)?;
     Ok(Measured {
         timed_seconds: None,
         particles: flume.particles,

@@ -309,14 +309,15 @@ impl WavemakerComparison {
     }
 }
 
-/// Runs a flume scene frame by frame under the watchdog (as `wgsph run`, with no outputs) and
-/// measures its gauges, with the steps the run took; `progress` shows the frames.
+/// Runs a flume scene (its wavemaker `flume`, `Flume::of` the scene) frame by frame under the
+/// watchdog (as `wgsph run`, with no outputs) and measures its gauges, with the steps the run
+/// took; `progress` shows the frames.
 pub fn run_flume(
     ctx: &crate::gpu::GpuContext,
     scene: &Scene,
+    flume: Flume,
     progress: &indicatif::ProgressBar,
 ) -> Result<(WavemakerComparison, u64)> {
-    let flume = Flume::of(scene)?;
     let mut stepper = crate::run::FrameStepper::new(ctx, scene)?;
     while let Some((frame, stats)) = stepper.advance(ctx, scene)? {
         progress.set_position(frame as u64 + 1);
