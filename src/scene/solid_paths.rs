@@ -4,6 +4,8 @@
 //! vertices against it), so a crossing is found where a vertex goes inside; an edge crossing an
 //! edge with no vertex inside is not.
 
+use std::borrow::Cow;
+
 use glam::DVec3;
 
 use super::motion::Pose;
@@ -53,7 +55,21 @@ pub(super) fn check(
     for step in 0..=times {
         let t = duration * step as f64 / times as f64;
         let poses: Vec<Option<Pose>> = solids.iter().map(|s| pose_of(s, t)).collect();
-        let posed: Vec<Vec<DVec3>> = solids.iter().map(|s| s.vertices_at(t)).collect();
+        // A still solid's vertices stand where they were placed: borrowed, not copied.
+        let posed: Vec<Cow<[DVec3]>> = solids
+            .iter()
+            .zip(&poses)
+            .map(|(s, pose)| match pose {
+                Some(pose) => Cow::Owned(
+                    s.triangles
+                        .vertices
+                        .iter()
+                        .map(|&v| pose.apply(v))
+                        .collect(),
+                ),
+                None => Cow::Borrowed(&s.triangles.vertices[..]),
+            })
+            .collect();
         for (i, solid) in solids.iter().enumerate() {
             if solid.motion.is_none() {
                 continue;
