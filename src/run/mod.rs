@@ -420,8 +420,8 @@ fn say_frame(
         }
         say(progress, line);
     }
-    if stepper.removed > stepper.removed_before {
-        let left = stepper.removed - stepper.removed_before;
+    if stepper.frame_removed > 0 {
+        let left = stepper.frame_removed;
         say(
             progress,
             format!(

@@ -28,9 +28,8 @@ pub struct FrameStepper {
     /// Guard events (particles integrate's clamp moved) of the last frame and of the run.
     pub frame_guard_events: u32,
     pub guard_events: u64,
-    /// Particles removed (left a domain without walls) by the end of the previous frame and of
-    /// the last one.
-    pub removed_before: u32,
+    /// Particles removed (they left a domain without walls) in the last frame, and by its end.
+    pub frame_removed: u32,
     pub removed: u32,
     /// The particle with the lowest id the guard moved in the last frame, when it moved any.
     pub frame_lowest_guarded: Option<crate::sim::watchdog::GuardedParticle>,
@@ -50,7 +49,7 @@ impl FrameStepper {
             retries: 0,
             frame_guard_events: 0,
             guard_events: 0,
-            removed_before: 0,
+            frame_removed: 0,
             removed: 0,
             frame_lowest_guarded: None,
             probe_log: scene.probes.clone().map(crate::run::ProbeLog::new),
@@ -86,7 +85,7 @@ impl FrameStepper {
                 self.frame_guard_events = health.guard_events;
                 self.frame_lowest_guarded = health.lowest_guarded;
                 self.guard_events += health.guard_events as u64;
-                self.removed_before = self.removed;
+                self.frame_removed = health.removed - self.removed;
                 self.removed = health.removed;
                 self.next_frame += 1;
                 let rows = self.sim.take_probe_rows();
@@ -129,8 +128,7 @@ impl FrameStepper {
         self.next_frame = restart.frame + 1;
         self.retries = restart.retries;
         self.guard_events = restart.guard_events;
-        let removed = restart.sim.particles_removed();
-        (self.removed_before, self.removed) = (removed, removed);
+        self.removed = restart.sim.particles_removed();
         if let Some(log) = &mut self.probe_log {
             log.rows = restart.probe_rows.clone();
         }
