@@ -139,6 +139,34 @@ fn no_fluid_particle_starts_inside_a_solid() {
     );
 }
 
+/// A box block that does not start on the domain's lattice still meets a solid's wall
+/// particles a whole spacing away: beside solids a box takes the domain lattice's sites.
+#[test]
+fn a_box_block_off_the_lattice_keeps_a_spacing_from_the_solids_walls() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenes/mesh_piston_still.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let shifted = text.replace("min = [0.06, 0.0, 0.0]", "min = [0.0633, 0.0, 0.0]");
+    assert_ne!(shifted, text, "the scene's fluid block moved");
+    let scene = Scene::from_toml(&shifted, &path).unwrap();
+    let s = scene.spacing as f64;
+    let walls = wgsph::scene::solid::wall_sites(&scene);
+    assert!(!walls.is_empty());
+    let fluid: Vec<DVec3> = scene.fluid_sites().map(|(p, _)| p.as_dvec3()).collect();
+    assert!(fluid.len() > 1000, "{} sites", fluid.len());
+    for p in &fluid {
+        let nearest = walls
+            .iter()
+            .map(|(w, _)| (*w - *p).length())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest > 0.99 * s,
+            "a fluid site at {p:?} stands {nearest:.4} m from a wall particle"
+        );
+        assert!(p.x > 0.0633, "a fluid site at {p:?} lies outside its block");
+    }
+}
+
 /// `[[fluid]] mesh`: the cylinder tank filled from the cylinder mesh itself holds exactly the
 /// sites of the box block its container cuts (both on the domain's lattice); in the open, the
 /// mesh holds its volume's worth of particles.

@@ -506,8 +506,9 @@ impl Scene {
     }
 
     /// Every fluid lattice site the obstacles and solids leave, block by block in x-fastest
-    /// order, with its block. A box block's first layer sits half a spacing inside its face; a
-    /// mesh block holds the domain lattice's sites inside its mesh.
+    /// order, with its block. A box block's first layer sits half a spacing inside its face
+    /// (beside solids, the domain lattice's sites inside the box); a mesh block holds the
+    /// domain lattice's sites inside its mesh.
     pub fn fluid_sites(&self) -> impl Iterator<Item = (Vec3, &FluidBlock)> + '_ {
         let s = self.spacing;
         self.fluids
@@ -515,6 +516,14 @@ impl Scene {
             .flat_map(move |block| {
                 let sites: Box<dyn Iterator<Item = Vec3>> = match &block.shape {
                     Some(shape) => Box::new(shape.sites(self, block.region)),
+                    // Beside solids a box takes the domain lattice's sites too: the solids'
+                    // wall particles continue that lattice, and a block on a lattice of its
+                    // own could start a fraction of a spacing from them.
+                    None if !self.solids.is_empty() => Box::new(
+                        solid::lattice_sites(self, block.region, 0.0)
+                            .map(|p| p.as_vec3())
+                            .filter(move |&p| block.region.contains(p)),
+                    ),
                     None => {
                         let [nx, ny, nz] = self.lattice_dims(block);
                         Box::new(
