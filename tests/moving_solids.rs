@@ -2,8 +2,8 @@
 //! mesh keyframed 5 cm into a tank of water: at every frame no fluid particle stands inside
 //! the piston where the CPU's pose (`Motion::pose`) puts it (less half a spacing), the water
 //! keeps up with its face (the nearest particle within 1.5 spacings of it), nothing is
-//! non-finite, and the guard never acts. A paddle turning in a cylinder stirs the water its
-//! way.
+//! non-finite, and the guard never acts; the same across a domain periodic along z. A paddle
+//! turning in a cylinder stirs the water its way.
 
 mod common;
 
@@ -13,17 +13,36 @@ use wgsph::run::FrameStepper;
 
 #[test]
 fn a_keyframed_piston_pushes_the_water_and_keeps_it_out() {
-    let scene = load_scene("tests/scenes/mesh_piston.toml");
+    piston_pushes_the_water_and_keeps_it_out(&load_scene("tests/scenes/mesh_piston.toml"));
+}
+
+/// The same piston across a domain periodic along z: its wall particles are found across the
+/// seam as the static walls' are.
+#[test]
+fn a_piston_across_a_periodic_domain_pushes_the_water_and_keeps_it_out() {
+    let path = scene_path("tests/scenes/mesh_piston.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let periodic = text.replace(
+        "max = [0.4, 0.2, 0.1]\n",
+        "max = [0.4, 0.2, 0.1]\nperiodic = [\"z\"]\n",
+    );
+    assert_ne!(periodic, text, "the scene's domain moved");
+    let scene = wgsph::Scene::from_toml(&periodic, &path).unwrap();
+    assert!(scene.periodic[2]);
+    piston_pushes_the_water_and_keeps_it_out(&scene);
+}
+
+fn piston_pushes_the_water_and_keeps_it_out(scene: &wgsph::Scene) {
     let piston = &scene.solids[0];
     let motion = piston.motion.as_ref().expect("the piston moves");
     let s = scene.spacing as f64;
     let ctx = gpu();
-    let mut stepper = FrameStepper::new(&ctx, &scene).unwrap();
+    let mut stepper = FrameStepper::new(&ctx, scene).unwrap();
     let mut peak_speed = 0.0f32;
-    while let Some((frame, _)) = stepper.advance(&ctx, &scene).unwrap() {
+    while let Some((frame, _)) = stepper.advance(&ctx, scene).unwrap() {
         let t = frame as f64 / scene.frame_rate as f64;
         let particles = stepper.sim.read_particles(&ctx).unwrap();
-        assert_finite_and_inside(&scene, &particles);
+        assert_finite_and_inside(scene, &particles);
         let face = motion
             .pose(t)
             .apply(DVec3::new(piston.bounds.max.x as f64, 0.0, 0.0))

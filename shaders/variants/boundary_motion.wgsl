@@ -1,4 +1,5 @@
 #import lib/solid_pose
+#import periodic
 // Composed into the boundary's walks when solids move (src/sim/moving.rs). Each moving
 // group's samples were binned at rest in a grid of their own; the solid_poses pass has posed
 // each group at the step's time (and half a difference step before and after). A walk looks
@@ -24,10 +25,12 @@ fn moving_rest_point(k: u32, x: vec3<f32>) -> vec3<f32> {
     return pose.pivot + transpose(pose.rotation) * (x - pose.pivot - pose.offset);
 }
 
-// Whether the rest-frame point x lies within a kernel radius of moving solid k's samples.
+// Whether the rest-frame point x lies within a kernel radius of moving solid k's samples;
+// along a periodic axis (which no motion moves along) the samples may lie across the seam.
 fn near_moving_solid(k: u32, x: vec3<f32>) -> bool {
     let s = moving_solids[k];
-    return all(x > s.rest_min.xyz - params.h) && all(x < s.rest_max.xyz + params.h);
+    let within = (x > s.rest_min.xyz - params.h) & (x < s.rest_max.xyz + params.h);
+    return all(within | PERIODIC);
 }
 
 // The samples of a row of cells in moving solid k's rest grid.

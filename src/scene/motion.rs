@@ -403,7 +403,6 @@ pub(super) fn validate_for_scene(
     raw: &RawMotion,
     effects: &super::Effects,
     adaptive: bool,
-    periodic: [bool; 3],
 ) -> Result<Motion> {
     let key = format!("{key}.motion");
     if !adaptive {
@@ -422,12 +421,6 @@ pub(super) fn validate_for_scene(
         return Err(v.invalid(
             &key,
             "moves walls that only dummy particles follow: set [boundary] method = \"dummy_particles\"",
-        ));
-    }
-    if periodic.iter().any(|&p| p) {
-        return Err(v.invalid(
-            &key,
-            "moves walls in a periodic domain: use a domain without periodic axes",
         ));
     }
     validate(v, &key, raw)

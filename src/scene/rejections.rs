@@ -407,6 +407,18 @@ const CASES: &[Case] = &[
         needles: &["solid[1].motion", "passes through solid[0]", "t = 0.0"],
     },
     Case {
+        name: "a moving solid moved along a periodic axis",
+        edit: Edit::Replaces(&[
+            ("max = [0.3, 0.2, 0.1]", "max = [0.3, 0.2, 0.1]\nperiodic = [\"x\"]"),
+            (IMPULSE, "method = \"dummy_particles\""),
+            (
+                "[material]",
+                "[time.adaptive]\n\n[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = 0.05\ntranslate = [0.2, 0.0, 0.02]\n\n[solid.motion]\nkind = \"piston\"\naxis = [1.0, 0.0, 0.0]\nstroke = 0.02\nperiod = 0.2\n\n[material]",
+            ),
+        ]),
+        needles: &["solid[0].motion", "periodic axis x", "keeps every vertex's x"],
+    },
+    Case {
         name: "a motion of an unknown kind",
         edit: Edit::OnDummyWalls(
             "[time.adaptive]\n\n[[solid]]\nmesh = \"../assets/meshes/box.obj\"\nscale = 0.05\ntranslate = [0.2, 0.0, 0.02]\n\n[solid.motion]\nkind = \"wobble\"\n",

@@ -154,7 +154,7 @@ pub(super) fn validate(
     domain: Aabb,
     effects: &Effects,
     kernel_radius: f32,
-    (adaptive, periodic): (bool, [bool; 3]),
+    adaptive: bool,
 ) -> Result<Vec<Solid>> {
     let lattice_walls = match effects.boundary {
         BoundaryMethod::DummyParticles(_) => true,
@@ -198,7 +198,7 @@ pub(super) fn validate(
         }
         let motion = match &solid.motion {
             Some(raw) => Some(super::motion::validate_for_scene(
-                v, &key, raw, effects, adaptive, periodic,
+                v, &key, raw, effects, adaptive,
             )?),
             None => None,
         };

@@ -1,5 +1,6 @@
 //! Moving solids' paths checked at load: over the scene's duration no moving solid may carry
-//! its walls out of the domain or pass through another solid. Each solid's vertices are posed
+//! its walls out of the domain, move along a periodic axis (its wall particles would have to
+//! wrap across the seam) or pass through another solid. Each solid's vertices are posed
 //! at times through the run and tested against every other solid's surface (and the other's
 //! vertices against it), so a crossing is found where a vertex goes inside; an edge crossing an
 //! edge with no vertex inside is not.
@@ -42,7 +43,7 @@ fn depth_inside(solid: &Solid, pose: Option<&Pose>, p: DVec3, cap: f64) -> f64 {
 pub(super) fn check(
     v: &Validator,
     solids: &[Solid],
-    domain: Aabb,
+    (domain, periodic): (Aabb, [bool; 3]),
     duration: f64,
     (tolerance, reach): (f64, f64),
 ) -> Result<()> {
@@ -89,6 +90,7 @@ pub(super) fn check(
                     ),
                 ));
             }
+            along_periodic_axis(v, i, solid, &posed[i], (domain, periodic), t)?;
             for (j, other) in solids.iter().enumerate() {
                 if j == i || (other.motion.is_some() && j < i) {
                     continue;
@@ -117,6 +119,40 @@ pub(super) fn check(
                     ));
                 }
             }
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a pose that moves any vertex of `solid` (`solid[i]`) along a periodic axis: a
+/// piston along x or a turn about z keeps every z, as a domain periodic along z needs.
+fn along_periodic_axis(
+    v: &Validator,
+    i: usize,
+    solid: &Solid,
+    posed: &[DVec3],
+    (domain, periodic): (Aabb, [bool; 3]),
+    t: f64,
+) -> Result<()> {
+    const AXES: [&str; 3] = ["x", "y", "z"];
+    for axis in (0..3).filter(|&a| periodic[a]) {
+        let tolerance = 1e-6 * domain.size()[axis] as f64;
+        let moved = solid
+            .triangles
+            .vertices
+            .iter()
+            .zip(posed)
+            .map(|(rest, now)| (now[axis] - rest[axis]).abs())
+            .fold(0.0, f64::max);
+        if moved > tolerance {
+            return Err(v.invalid(
+                &format!("solid[{i}].motion"),
+                format!(
+                    "moves the solid along the periodic axis {} ({:.2} mm at t = {t:.3} s): in a domain periodic along {0} a moving solid keeps every vertex's {0} (a translation across it, a turn about it)",
+                    AXES[axis],
+                    1e3 * moved
+                ),
+            ));
         }
     }
     Ok(())

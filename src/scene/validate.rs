@@ -134,7 +134,7 @@ impl Validator<'_> {
             domain,
             &effects,
             kernel_radius,
-            (raw.time.adaptive.is_some(), periodic),
+            raw.time.adaptive.is_some(),
         )?;
         let damping_zones = super::damping_zone::validate(self, &raw.damping_zones, domain)?;
         let probes = match &raw.probes {
@@ -156,7 +156,7 @@ impl Validator<'_> {
         super::solid_paths::check(
             self,
             &solids,
-            domain,
+            (domain, periodic),
             duration as f64,
             (0.5 * spacing as f64, kernel_radius as f64),
         )?;
