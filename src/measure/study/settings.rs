@@ -67,6 +67,9 @@ pub struct Sweep {
     /// The lift speed, m/s, of every obstacle the base scene lifts (a dam-break gate).
     #[serde(default)]
     pub lift_speed: Vec<f32>,
+    /// The artificial viscosity's alpha (the base scene's viscosity must be artificial).
+    #[serde(default)]
+    pub alpha: Vec<f32>,
 }
 
 /// One setting changed from the base scene.
@@ -84,6 +87,7 @@ pub enum Setting {
     Gradient(GradientNormalisation),
     Dfsph { tolerance: f32, dt: f32 },
     LiftSpeed(f32),
+    Alpha(f32),
 }
 
 impl Setting {
@@ -102,6 +106,7 @@ impl Setting {
             Setting::Gradient(v) => format!("gradient {}", v.name()),
             Setting::Dfsph { tolerance, dt } => format!("dfsph tol {tolerance} dt {dt}"),
             Setting::LiftSpeed(v) => format!("lift {v} m/s"),
+            Setting::Alpha(v) => format!("alpha {v}"),
         }
     }
 
@@ -144,6 +149,15 @@ impl Setting {
                     *speed = *v;
                 }
             }
+            Setting::Alpha(v) => match &mut scene.effects.viscosity {
+                Some(Viscosity::Artificial(artificial)) if v.is_finite() && *v >= 0.0 => {
+                    artificial.alpha = *v;
+                }
+                Some(Viscosity::Artificial(_)) => {
+                    return Err(format!("alpha: must be 0 or more, got {v}"));
+                }
+                _ => return Err("alpha: the base scene's viscosity is not artificial".into()),
+            },
         }
         Ok(scene)
     }
@@ -316,6 +330,7 @@ impl Sweep {
                 .map(|&[tolerance, dt]| Setting::Dfsph { tolerance, dt }),
         );
         out.extend(self.lift_speed.iter().map(|&v| Setting::LiftSpeed(v)));
+        out.extend(self.alpha.iter().map(|&v| Setting::Alpha(v)));
         out
     }
 }
@@ -348,5 +363,27 @@ mod tests {
             refused.contains("conservative") && refused.contains("extrapolated"),
             "{refused}"
         );
+    }
+
+    #[test]
+    fn an_alpha_sets_the_artificial_viscosity_and_needs_one() {
+        use crate::scene::{Scene, Viscosity};
+        let sweep: Sweep = toml::from_str("alpha = [0.01]").unwrap();
+        assert_eq!(sweep.settings(), [Setting::Base, Setting::Alpha(0.01)]);
+        let text = include_str!("../../../scenes/wavemaker_t09.toml");
+        let flume =
+            Scene::from_toml(text, std::path::Path::new("scenes/wavemaker_t09.toml")).unwrap();
+        let lower = Setting::Alpha(0.01).apply(&flume).unwrap();
+        assert!(matches!(
+            lower.effects.viscosity,
+            Some(Viscosity::Artificial(a)) if a.alpha == 0.01
+        ));
+        assert!(Setting::Alpha(-1.0).apply(&flume).is_err());
+        let inviscid = text.replace("[viscosity]\nmethod = \"artificial\"\nalpha = 0.02\n", "");
+        assert_ne!(inviscid, text, "the flume's viscosity moved");
+        let inviscid =
+            Scene::from_toml(&inviscid, std::path::Path::new("scenes/wavemaker_t09.toml")).unwrap();
+        let refused = Setting::Alpha(0.01).apply(&inviscid).unwrap_err();
+        assert!(refused.contains("not artificial"), "{refused}");
     }
 }
