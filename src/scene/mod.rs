@@ -523,7 +523,9 @@ impl Scene {
         Ok(())
     }
 
-    /// Sets the duration so that exactly `frames` output frames are written (the CLI's `--frames`).
+    /// Sets the duration so that exactly `frames` output frames are written (the CLI's
+    /// `--frames`); a run made longer than the scene's has its moving solids' paths checked
+    /// over the longer one.
     pub fn set_frame_count(&mut self, frames: u32) -> Result<()> {
         if frames == 0 {
             return Err(Error::InvalidOption {
@@ -531,7 +533,11 @@ impl Scene {
                 problem: "must be at least 1".into(),
             });
         }
-        self.duration = (frames - 1) as f32 / self.frame_rate;
+        let duration = (frames - 1) as f32 / self.frame_rate;
+        if duration > self.duration {
+            solid_paths::check_longer_run(self, duration as f64, frames)?;
+        }
+        self.duration = duration;
         self.frames = Some(frames);
         Ok(())
     }

@@ -12,8 +12,8 @@ use glam::DVec3;
 use super::motion::Pose;
 use super::solid::Solid;
 use super::validator::Validator;
-use super::Aabb;
-use crate::error::Result;
+use super::{Aabb, Scene};
+use crate::error::{Error, Result};
 
 /// The vertex positions tested over a run, at most: the times are spread so that a scene's
 /// check stays well under a second.
@@ -156,4 +156,32 @@ fn along_periodic_axis(
         }
     }
     Ok(())
+}
+
+/// The paths of `scene`'s moving solids checked over `duration` s, the `frames` that
+/// `--frames` asks for, longer than the scene's own duration it was checked over at load.
+pub(super) fn check_longer_run(scene: &Scene, duration: f64, frames: u32) -> Result<()> {
+    let v = Validator {
+        path: &scene.source,
+        text: "",
+        schema: super::reference::schema(),
+    };
+    let tolerances = (0.5 * scene.spacing as f64, scene.kernel_radius as f64);
+    check(
+        &v,
+        &scene.solids,
+        (scene.domain, scene.periodic),
+        duration,
+        tolerances,
+    )
+    .map_err(|e| match e {
+        Error::SceneInvalid { path, key, problem } => Error::SceneInvalid {
+            path,
+            key,
+            problem: format!(
+                "{problem} (over the {duration:.3} s that --frames {frames} runs, past the scene's duration)"
+            ),
+        },
+        other => other,
+    })
 }
