@@ -38,18 +38,20 @@ fn depth_inside(solid: &Solid, pose: Option<&Pose>, p: DVec3, cap: f64) -> f64 {
     -solid.distance_within(rest, cap)
 }
 
-/// Checks `solids`' paths over `duration` s; `tolerance` (m) is how deep a vertex may touch
-/// another solid, `reach` how far an inverted solid's walls lie outside its mesh.
+/// Checks `solids`' paths over `duration` s on a lattice of `spacing` with `kernel_radius`: a
+/// vertex may touch another solid to half a spacing deep, and an inverted solid's walls lie a
+/// kernel radius outside its mesh.
 pub(super) fn check(
     v: &Validator,
     solids: &[Solid],
     (domain, periodic): (Aabb, [bool; 3]),
     duration: f64,
-    (tolerance, reach): (f64, f64),
+    (spacing, kernel_radius): (f32, f32),
 ) -> Result<()> {
     if solids.iter().all(|s| s.motion.is_none()) {
         return Ok(());
     }
+    let (tolerance, reach) = (0.5 * spacing as f64, kernel_radius as f64);
     let vertices: usize = solids.iter().map(|s| s.triangles.vertices.len()).sum();
     let times = (VERTEX_TESTS / vertices.max(1)).clamp(TIMES.0, TIMES.1);
     let (lo, hi) = (domain.min.as_dvec3(), domain.max.as_dvec3());
@@ -166,13 +168,12 @@ pub(super) fn check_longer_run(scene: &Scene, duration: f64, frames: u32) -> Res
         text: "",
         schema: super::reference::schema(),
     };
-    let tolerances = (0.5 * scene.spacing as f64, scene.kernel_radius as f64);
     check(
         &v,
         &scene.solids,
         (scene.domain, scene.periodic),
         duration,
-        tolerances,
+        (scene.spacing, scene.kernel_radius),
     )
     .map_err(|e| match e {
         Error::SceneInvalid { path, key, problem } => Error::SceneInvalid {

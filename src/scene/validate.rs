@@ -158,7 +158,7 @@ impl Validator<'_> {
             &solids,
             (domain, periodic),
             duration as f64,
-            (0.5 * spacing as f64, kernel_radius as f64),
+            (spacing, kernel_radius),
         )?;
         let camera = self.camera(&raw.camera)?;
         let render = self.render(&raw.render, &fluids, &effects, &material, spacing)?;
